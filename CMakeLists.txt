@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.16.3)
+# C is needed by the HDF5 check in Debian's ITK configuration.
+project(UnionOfSpheres VERSION 0.1.0 LANGUAGES C CXX)
+
+set(UnionOfSpheres_LIBRARIES UnionOfSpheres)
+
+# (a) Inside an ITK source tree, as a remote module.
+if(ITK_SOURCE_DIR OR COMMAND itk_module_impl AND NOT UnionOfSpheres_STANDALONE)
+  itk_module_impl()
+  return()
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The ITK modules the library, the tests and the command line use.
+set(UnionOfSpheres_ITK_COMPONENTS
+  ITKCommon ITKMesh ITKImageFunction ITKImageSources ITKImageGrid ITKImageIntensity
+  ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG ITKIOTIFF)
+find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_ITK_COMPONENTS})
+
+# (b) Standalone against an ITK that ships ITKModuleExternal.cmake.
+if(EXISTS "${ITK_CMAKE_DIR}/ITKModuleExternal.cmake" AND NOT UnionOfSpheres_STANDALONE)
+  list(APPEND CMAKE_MODULE_PATH ${ITK_CMAKE_DIR})
+  include(ITKModuleExternal)
+  return()
+endif()
+
+# (c) Plain standalone build, e.g. against Debian's ITK 5.2, which lacks ITKModuleExternal.cmake.
+include(${ITK_USE_FILE})
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+option(BUILD_SHARED_LIBS "Build the UnionOfSpheres library shared (keeps CGAL's link private)" ON)
+option(BUILD_TESTING "Build the tests" ON)
+option(UnionOfSpheres_BUILD_EXAMPLES "Build the uos command line" ON)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_subdirectory(src)
+if(UnionOfSpheres_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+# Installed package: find_package(UnionOfSpheres) gives the target UnionOfSpheres::UnionOfSpheres.
+set(UnionOfSpheres_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/UnionOfSpheres)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/UnionOfSpheres)
+install(FILES ${CMAKE_BINARY_DIR}/src/UnionOfSpheresExport.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/UnionOfSpheres)
+install(EXPORT UnionOfSpheresTargets NAMESPACE UnionOfSpheres:: DESTINATION ${UnionOfSpheres_INSTALL_CMAKE_DIR})
+configure_package_config_file(cmake/UnionOfSpheresConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/UnionOfSpheresConfig.cmake
+  INSTALL_DESTINATION ${UnionOfSpheres_INSTALL_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/UnionOfSpheresConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/UnionOfSpheresConfig.cmake ${CMAKE_BINARY_DIR}/UnionOfSpheresConfigVersion.cmake
+  DESTINATION ${UnionOfSpheres_INSTALL_CMAKE_DIR})

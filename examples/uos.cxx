@@ -1,0 +1,83 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+// uos: the UnionOfSpheres command line, one subcommand per job.
+
+#include "uosCommon.h"
+#include "itkMacro.h"
+
+#include <cstring>
+#include <iostream>
+
+namespace
+{
+struct Subcommand
+{
+  const char * name;
+  int (*run)(int, char **);
+  const char * summary;
+};
+
+const Subcommand subcommands[] = {
+  { "spheres", uos::Spheres, "build the union of spheres of an image and write it as VTK" },
+  { "bench", uos::Bench, "time the stages on synthetic and real images (bench spheres)" },
+};
+
+void
+PrintUsage(std::ostream & os)
+{
+  os << "usage: uos SUBCOMMAND [ARGS] [--json] [--help]\n\nsubcommands:\n";
+  for (const auto & s : subcommands)
+  {
+    os << "  " << s.name << std::string(10 - std::strlen(s.name), ' ') << s.summary << "\n";
+  }
+  os << "\n'uos SUBCOMMAND --help' describes one. Images: any format ITK reads (PNG, NRRD, NIfTI, MetaImage).\n";
+}
+} // namespace
+
+int
+main(int argc, char ** argv)
+{
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)
+  {
+    PrintUsage(argc < 2 ? std::cerr : std::cout);
+    return argc < 2 ? 2 : 0;
+  }
+  for (const auto & s : subcommands)
+  {
+    if (std::strcmp(argv[1], s.name) == 0)
+    {
+      try
+      {
+        return s.run(argc, argv);
+      }
+      catch (const itk::ExceptionObject & e)
+      {
+        std::cerr << "uos " << s.name << ": " << e.GetDescription() << std::endl;
+        return 1;
+      }
+      catch (const std::exception & e)
+      {
+        std::cerr << "uos " << s.name << ": " << e.what() << std::endl;
+        return 1;
+      }
+    }
+  }
+  std::cerr << "uos: unknown subcommand '" << argv[1] << "'\n\n";
+  PrintUsage(std::cerr);
+  return 2;
+}

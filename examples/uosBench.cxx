@@ -1,0 +1,156 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "uosSpheres.h"
+
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkResampleImageFilter.h"
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+namespace uos
+{
+namespace
+{
+
+GreyImage::Pointer
+MakeImage(unsigned int nx, unsigned int ny)
+{
+  auto image = GreyImage::New();
+  image->SetRegions(GreyImage::SizeType{ { nx, ny } });
+  image->Allocate();
+  return image;
+}
+
+/** A smooth image: a few broad Gaussian bumps over a gentle ramp, 0..255. */
+GreyImage::Pointer
+SmoothImage(unsigned int nx, unsigned int ny)
+{
+  auto image = MakeImage(nx, ny);
+  for (itk::ImageRegionIteratorWithIndex<GreyImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    const double u = it.GetIndex()[0] / double(nx);
+    const double v = it.GetIndex()[1] / double(ny);
+    const double bumps = std::exp(-((u - 0.3) * (u - 0.3) + (v - 0.4) * (v - 0.4)) / 0.02) +
+                         0.7 * std::exp(-((u - 0.7) * (u - 0.7) + (v - 0.6) * (v - 0.6)) / 0.05);
+    it.Set(static_cast<float>(40.0 * u + 200.0 * bumps));
+  }
+  return image;
+}
+
+/** The smooth image plus uniform noise of +-20 grey levels (fixed seed). */
+GreyImage::Pointer
+NoisyImage(unsigned int nx, unsigned int ny)
+{
+  auto                                  image = SmoothImage(nx, ny);
+  std::mt19937                          random(12345);
+  std::uniform_real_distribution<float> noise(-20.0f, 20.0f);
+  for (itk::ImageRegionIterator<GreyImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    it.Set(it.Get() + noise(random));
+  }
+  return image;
+}
+
+/** A real image resampled (linear) to nx x ny pixels of spacing 1. */
+GreyImage::Pointer
+RealImage(const GreyImage * real, unsigned int nx, unsigned int ny)
+{
+  using Resampler = itk::ResampleImageFilter<GreyImage, GreyImage>;
+  auto       resampler = Resampler::New();
+  const auto size = real->GetLargestPossibleRegion().GetSize();
+  resampler->SetInput(real);
+  resampler->SetSize(GreyImage::SizeType{ { nx, ny } });
+  GreyImage::SpacingType spacing;
+  spacing[0] = real->GetSpacing()[0] * size[0] / nx;
+  spacing[1] = real->GetSpacing()[1] * size[1] / ny;
+  resampler->SetOutputSpacing(spacing);
+  resampler->SetOutputOrigin(real->GetOrigin());
+  resampler->SetInterpolator(itk::LinearInterpolateImageFunction<GreyImage, double>::New());
+  resampler->Update();
+  GreyImage::Pointer out = resampler->GetOutput();
+  out->SetSpacing(1.0);
+  out->SetOrigin(0.0);
+  return out;
+}
+
+} // namespace
+
+int
+Bench(int argc, char ** argv)
+{
+  const Arguments args(argc, argv, 2, { "json", "help", "quick", "invert" });
+  if (args.Has("help") || args.Positionals().empty())
+  {
+    std::cout << "usage: uos bench spheres [--real IMAGE] [--quick] [--height-scale S] [--json]\n"
+                 "Times image to union of spheres on a smooth synthetic image, a noisy one and a real one\n"
+                 "(default: the bundled BrainProtonDensitySliceBorder20.png) resampled to 72x66, 256x256\n"
+                 "and 512x512 (--quick: the two smaller sizes), one case at a time, and prints points,\n"
+                 "spheres, seconds, peak memory and fidelity per case. --json: one JSON object.\n";
+    return args.Has("help") ? 0 : 2;
+  }
+  args.Expect(1, { "json", "quick", "real", "height-scale", "height-offset", "invert" });
+  if (args.Positionals()[0] != "spheres")
+  {
+    throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] + "' (known: spheres)");
+  }
+  const auto real =
+    ReadImage<GreyImage>(args.Get("real", UnionOfSpheres_DATA_DIR "/BrainProtonDensitySliceBorder20.png"));
+
+  std::vector<std::pair<unsigned int, unsigned int>> sizes = { { 72, 66 }, { 256, 256 } };
+  if (!args.Has("quick"))
+  {
+    sizes.emplace_back(512, 512);
+  }
+  std::string cases = "[";
+  for (const auto & size : sizes)
+  {
+    const std::pair<const char *, GreyImage::Pointer> images[] = {
+      { "smooth", SmoothImage(size.first, size.second) },
+      { "noisy", NoisyImage(size.first, size.second) },
+      { "real", RealImage(real, size.first, size.second) },
+    };
+    for (const auto & image : images)
+    {
+      Json json;
+      json.Add("image", image.first);
+      json.Add("size", std::to_string(size.first) + "x" + std::to_string(size.second));
+      ResetPeakMemory();
+      BuildGreySpheres(image.second, args, json);
+      json.Add("peak_mb", PeakMemoryMB());
+      if (!args.Has("json"))
+      {
+        json.Print(std::cout, false);
+        std::cout << std::endl;
+      }
+      cases += (cases.size() > 1 ? ", " : "") + json.Str();
+    }
+  }
+  if (args.Has("json"))
+  {
+    Json all;
+    all.Add("benchmark", "spheres");
+    all.AddRaw("cases", cases + "]");
+    all.Print(std::cout, true);
+  }
+  return 0;
+}
+
+} // namespace uos

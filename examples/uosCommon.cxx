@@ -1,0 +1,241 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "uosCommon.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <unistd.h>
+
+namespace uos
+{
+
+Arguments::Arguments(int argc, char ** argv, int first, const std::vector<std::string> & flags)
+{
+  for (int i = first; i < argc; ++i)
+  {
+    const std::string word = argv[i];
+    if (word.size() > 2 && word.compare(0, 2, "--") == 0)
+    {
+      const std::string name = word.substr(2);
+      bool              isFlag = false;
+      for (const auto & f : flags)
+      {
+        isFlag = isFlag || f == name;
+      }
+      if (isFlag)
+      {
+        m_Options[name] = "";
+      }
+      else if (i + 1 < argc)
+      {
+        m_Options[name] = argv[++i];
+      }
+      else
+      {
+        throw std::invalid_argument("option --" + name + " needs a value");
+      }
+    }
+    else
+    {
+      m_Positionals.push_back(word);
+    }
+  }
+}
+
+std::string
+Arguments::Get(const std::string & name, const std::string & fallback) const
+{
+  const auto it = m_Options.find(name);
+  return it == m_Options.end() ? fallback : it->second;
+}
+
+double
+Arguments::GetNumber(const std::string & name, double fallback) const
+{
+  const auto it = m_Options.find(name);
+  if (it == m_Options.end())
+  {
+    return fallback;
+  }
+  std::size_t used = 0;
+  double      value = 0.0;
+  try
+  {
+    value = std::stod(it->second, &used);
+  }
+  catch (const std::exception &)
+  {
+    used = 0;
+  }
+  if (used != it->second.size() || !std::isfinite(value))
+  {
+    throw std::invalid_argument("--" + name + " takes a number, not '" + it->second + "'");
+  }
+  return value;
+}
+
+void
+Arguments::Expect(std::size_t n, const std::vector<std::string> & known) const
+{
+  if (m_Positionals.size() != n)
+  {
+    throw std::invalid_argument("expected " + std::to_string(n) + " arguments, got " +
+                                std::to_string(m_Positionals.size()) + " (see --help)");
+  }
+  for (const auto & option : m_Options)
+  {
+    bool found = false;
+    for (const auto & k : known)
+    {
+      found = found || k == option.first;
+    }
+    if (!found)
+    {
+      throw std::invalid_argument("unknown option --" + option.first + " (see --help)");
+    }
+  }
+}
+
+void
+Json::Add(const std::string & key, double value)
+{
+  std::ostringstream s;
+  if (std::isfinite(value))
+  {
+    s << std::setprecision(10) << value;
+  }
+  else
+  {
+    s << "null";
+  }
+  m_Fields.push_back({ key, s.str(), s.str() });
+}
+
+void
+Json::Add(const std::string & key, const std::string & value)
+{
+  std::string quoted = "\"";
+  for (const char c : value)
+  {
+    if (c == '"' || c == '\\')
+    {
+      quoted += '\\';
+    }
+    quoted += c;
+  }
+  m_Fields.push_back({ key, quoted + "\"", value });
+}
+
+void
+Json::AddRaw(const std::string & key, const std::string & json)
+{
+  m_Fields.push_back({ key, json, json });
+}
+
+std::string
+Json::Str() const
+{
+  std::string s = "{";
+  for (std::size_t i = 0; i < m_Fields.size(); ++i)
+  {
+    s += (i ? ", \"" : "\"") + m_Fields[i].Key + "\": " + m_Fields[i].Json;
+  }
+  return s + "}";
+}
+
+void
+Json::Print(std::ostream & os, bool asJson) const
+{
+  if (asJson)
+  {
+    os << Str() << std::endl;
+    return;
+  }
+  for (const auto & field : m_Fields)
+  {
+    os << field.Key << ": " << field.Text << "\n";
+  }
+  os << std::flush;
+}
+
+void
+WatchProgress(itk::ProcessObject * filter, const std::string & label)
+{
+  if (!isatty(STDERR_FILENO))
+  {
+    return;
+  }
+  auto command = itk::CStyleCommand::New();
+  auto text = new std::string(label);
+  command->SetClientData(text);
+  command->SetConstCallback([](const itk::Object * caller, const itk::EventObject &, void * data) {
+    const auto * process = static_cast<const itk::ProcessObject *>(caller);
+    const int    width = 30;
+    const int    done = static_cast<int>(process->GetProgress() * width + 0.5f);
+    std::cerr << "\r" << *static_cast<std::string *>(data) << " [" << std::string(done, '#')
+              << std::string(width - done, ' ') << "] " << static_cast<int>(process->GetProgress() * 100) << "%"
+              << (process->GetProgress() >= 1.0f ? "\n" : "") << std::flush;
+  });
+  command->SetClientDataDeleteCallback([](void * data) { delete static_cast<std::string *>(data); });
+  filter->AddObserver(itk::ProgressEvent(), command);
+}
+
+double
+PeakMemoryMB()
+{
+  std::ifstream status("/proc/self/status");
+  std::string   line;
+  while (std::getline(status, line))
+  {
+    if (line.compare(0, 6, "VmHWM:") == 0)
+    {
+      return std::stod(line.substr(6)) / 1024.0;
+    }
+  }
+  return 0.0;
+}
+
+void
+ResetPeakMemory()
+{
+  // Writing 5 to clear_refs resets the peak resident set size (Linux 4.0 and later).
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
+
+unsigned int
+ImageDimensionOf(const std::string & fileName)
+{
+  auto io = itk::ImageIOFactory::CreateImageIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    throw std::runtime_error("cannot read '" + fileName + "': no ITK image reader knows this file");
+  }
+  io->SetFileName(fileName);
+  io->ReadImageInformation();
+  unsigned int dimension = io->GetNumberOfDimensions();
+  // A 3D file of one slice is a 2D image.
+  while (dimension > 2 && io->GetDimensions(dimension - 1) == 1)
+  {
+    --dimension;
+  }
+  return dimension;
+}
+
+} // namespace uos

@@ -1,0 +1,142 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef uosCommon_h
+#define uosCommon_h
+
+// Shared pieces of the uos command line: arguments, JSON output, progress, timing, memory.
+
+#include "itkCommand.h"
+#include "itkImageFileReader.h"
+#include "itkImageIOFactory.h"
+#include "itkProcessObject.h"
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace uos
+{
+
+/** Command-line arguments: positionals and --name [value] options. */
+class Arguments
+{
+public:
+  /** `flags` are options without a value; every other --name takes the next word. */
+  Arguments(int argc, char ** argv, int first, const std::vector<std::string> & flags);
+
+  bool
+  Has(const std::string & name) const
+  {
+    return m_Options.count(name) != 0;
+  }
+  std::string
+  Get(const std::string & name, const std::string & fallback = "") const;
+  double
+  GetNumber(const std::string & name, double fallback) const;
+  const std::vector<std::string> &
+  Positionals() const
+  {
+    return m_Positionals;
+  }
+  /** Throws unless exactly `n` positionals were given and every option is one of `known`. */
+  void
+  Expect(std::size_t n, const std::vector<std::string> & known) const;
+
+private:
+  std::vector<std::string>           m_Positionals;
+  std::map<std::string, std::string> m_Options;
+};
+
+/** One JSON object, written in insertion order. */
+class Json
+{
+public:
+  void
+  Add(const std::string & key, double value);
+  void
+  Add(const std::string & key, const std::string & value);
+  /** A nested object or array given as JSON text. */
+  void
+  AddRaw(const std::string & key, const std::string & json);
+  std::string
+  Str() const;
+  /** The object as JSON (one line) or as `key: value` lines for people. */
+  void
+  Print(std::ostream & os, bool asJson) const;
+
+private:
+  struct Field
+  {
+    std::string Key;
+    std::string Json;
+    std::string Text;
+  };
+  std::vector<Field> m_Fields;
+};
+
+/** Seconds since construction. */
+class Stopwatch
+{
+public:
+  double
+  Seconds() const
+  {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_Start).count();
+  }
+
+private:
+  std::chrono::steady_clock::time_point m_Start{ std::chrono::steady_clock::now() };
+};
+
+/** Shows a filter's progress events as a bar on stderr when it is a terminal; silent otherwise. */
+void
+WatchProgress(itk::ProcessObject * filter, const std::string & label);
+
+/** Peak resident memory of this process in MB since the last ResetPeakMemory(). */
+double
+PeakMemoryMB();
+void
+ResetPeakMemory();
+
+/** Number of dimensions of an image file, from its header. */
+unsigned int
+ImageDimensionOf(const std::string & fileName);
+
+template <typename TImage>
+typename TImage::Pointer
+ReadImage(const std::string & fileName)
+{
+  auto reader = itk::ImageFileReader<TImage>::New();
+  reader->SetFileName(fileName);
+  reader->Update();
+  return reader->GetOutput();
+}
+
+// The subcommands.
+int
+Spheres(int argc, char ** argv);
+int
+Bench(int argc, char ** argv);
+
+} // namespace uos
+
+#endif

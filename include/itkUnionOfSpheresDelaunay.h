@@ -1,0 +1,73 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresDelaunay_h
+#define itkUnionOfSpheresDelaunay_h
+
+#include "UnionOfSpheresExport.h"
+#include "itkUnionOfSpheresIndexLists.h"
+#include <functional>
+#include <vector>
+
+namespace itk
+{
+
+/** \brief The spheres of a Delaunay triangulation, as plain arrays (see ComputeDelaunaySpheres()).
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT DelaunaySpheres
+{
+  /** 2 (circles of triangles) or 3 (spheres of tetrahedra). */
+  unsigned int Dimension{ 3 };
+  /** Dimension coordinates per sphere. */
+  std::vector<double> Centers{};
+  std::vector<double> Radii{};
+  /** Spheres whose cells share a face (edge in 2D), after merging. */
+  UnionOfSpheresIndexLists Neighbors{};
+  /** Finite Delaunay cells, and those whose centre the predicate kept (before merging). */
+  SizeValueType NumberOfCells{ 0 };
+  SizeValueType NumberOfKeptCells{ 0 };
+
+  SizeValueType
+  GetNumberOfSpheres() const
+  {
+    return Radii.size();
+  }
+};
+
+/** Decides from a circumcentre (Dimension coordinates) whether its sphere is kept. */
+using DelaunayCenterPredicate = std::function<bool(const double * center)>;
+
+/** \brief Circumspheres of the Delaunay triangulation of points in 2D or 3D.
+ *
+ * `points` holds `dimension` coordinates per point. The triangulation uses exact predicates with
+ * symbolic perturbation, so grids and co-spherical points (flat image regions) are handled
+ * without jitter. The circumsphere of every finite cell whose centre passes `keep` is kept; the
+ * co-spherical cells of a degenerate configuration all have the same sphere, so face-adjacent
+ * cells whose spheres agree to rounding (1e-9 of the point cloud's extent) are merged into one
+ * sphere. Neighbours are the merged spheres of face-adjacent kept cells. Deterministic: the same
+ * points in the same order give the same spheres in the same order. `progress`, if set, is called
+ * with a fraction in [0, 1]. Throws std::invalid_argument for a dimension other than 2 or 3 or a
+ * coordinate count that is not a multiple of it. This is the only place CGAL is used for it.
+ */
+UnionOfSpheres_EXPORT DelaunaySpheres
+ComputeDelaunaySpheres(unsigned int dimension, const std::vector<double> & points, const DelaunayCenterPredicate & keep,
+                       const std::function<void(float)> & progress = {});
+
+} // end namespace itk
+
+#endif

@@ -1,0 +1,104 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresIndexLists_h
+#define itkUnionOfSpheresIndexLists_h
+
+#include "itkIntTypes.h"
+#include <vector>
+
+namespace itk
+{
+
+/** \class UnionOfSpheresIndexLists
+ * \brief One list of indices per sphere, stored compactly (offsets into one array).
+ *
+ * List i is Items[Offsets[i] .. Offsets[i+1]). Used for sphere neighbours and provenance; a
+ * million spheres with four neighbours each take 40 MB instead of a million small vectors.
+ *
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheresIndexLists
+{
+  using IndexType = SizeValueType;
+
+  /** Offsets.size() is the number of lists + 1 (or 0 when there are none). */
+  std::vector<IndexType> Offsets{};
+  std::vector<IndexType> Items{};
+
+  /** A view of one list, usable in range-for. */
+  struct Range
+  {
+    const IndexType * first;
+    const IndexType * last;
+    const IndexType *
+    begin() const
+    {
+      return first;
+    }
+    const IndexType *
+    end() const
+    {
+      return last;
+    }
+    SizeValueType
+    size() const
+    {
+      return static_cast<SizeValueType>(last - first);
+    }
+  };
+
+  SizeValueType
+  GetNumberOfLists() const
+  {
+    return Offsets.empty() ? 0 : Offsets.size() - 1;
+  }
+
+  Range
+  operator[](SizeValueType i) const
+  {
+    return Range{ Items.data() + Offsets[i], Items.data() + Offsets[i + 1] };
+  }
+
+  /** Start a new (empty) list; items pushed with Append() go to the last list started. */
+  void
+  StartList()
+  {
+    if (Offsets.empty())
+    {
+      Offsets.push_back(0);
+    }
+    Offsets.push_back(Items.size());
+  }
+  void
+  Append(IndexType item)
+  {
+    Items.push_back(item);
+    ++Offsets.back();
+  }
+
+  void
+  Clear()
+  {
+    Offsets.clear();
+    Items.clear();
+  }
+};
+
+} // end namespace itk
+
+#endif

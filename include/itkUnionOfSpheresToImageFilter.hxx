@@ -1,0 +1,175 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresToImageFilter_hxx
+#define itkUnionOfSpheresToImageFilter_hxx
+
+#include "itkUnionOfSpheresToImageFilter.h"
+#include "itkImageRegionIterator.h"
+#include <algorithm>
+#include <cmath>
+
+namespace itk
+{
+
+template <typename TInputUnionOfSpheres, typename TOutputImage>
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::UnionOfSpheresToImageFilter()
+{
+  this->SetNumberOfRequiredInputs(1);
+  this->DynamicMultiThreadingOn();
+}
+
+template <typename TInputUnionOfSpheres, typename TOutputImage>
+void
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::SetInput(const InputType * input)
+{
+  this->ProcessObject::SetNthInput(0, const_cast<InputType *>(input));
+}
+
+template <typename TInputUnionOfSpheres, typename TOutputImage>
+auto
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::GetInput() const -> const InputType *
+{
+  return itkDynamicCastInDebugMode<const InputType *>(this->ProcessObject::GetInput(0));
+}
+
+template <typename TInputUnionOfSpheres, typename TOutputImage>
+void
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::SetOutputParametersFromImage(
+  const ImageBase<ImageDimension> * image)
+{
+  const auto region = image->GetLargestPossibleRegion();
+  this->SetSize(region.GetSize());
+  this->SetStartIndex(region.GetIndex());
+  this->SetOrigin(image->GetOrigin());
+  this->SetSpacing(image->GetSpacing());
+  this->SetDirection(image->GetDirection());
+}
+
+template <typename TInputUnionOfSpheres, typename TOutputImage>
+void
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::GenerateOutputInformation()
+{
+  OutputImageType * output = this->GetOutput();
+  output->SetLargestPossibleRegion(OutputRegionType(m_StartIndex, m_Size));
+  output->SetOrigin(m_Origin);
+  output->SetSpacing(m_Spacing);
+  output->SetDirection(m_Direction);
+}
+
+template <typename TInputUnionOfSpheres, typename TOutputImage>
+void
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::DynamicThreadedGenerateData(
+  const OutputRegionType & region)
+{
+  const InputType * input = this->GetInput();
+  OutputImageType * output = this->GetOutput();
+  for (ImageRegionIterator<OutputImageType> it(output, region); !it.IsAtEnd(); ++it)
+  {
+    it.Set(m_OutsideValue);
+  }
+  // Best height per pixel of the region (height mode); unset where no sphere covers.
+  std::vector<double> best(HeightMode ? region.GetNumberOfPixels() : 0, NumericTraits<double>::NonpositiveMin());
+  const auto          regionIndex = region.GetIndex();
+  const auto          regionSize = region.GetSize();
+
+  for (SizeValueType s = 0; s < input->GetNumberOfSpheres(); ++s)
+  {
+    const auto & center = input->GetCenter(s);
+    const double r = input->GetRadius(s);
+    PointType    planarCenter;
+    for (unsigned int d = 0; d < ImageDimension; ++d)
+    {
+      planarCenter[d] = center[d];
+    }
+    // A sphere's projection on any unit axis spans +-r, so with an orthonormal direction its
+    // footprint spans +-r / spacing in index space along every axis.
+    const auto continuous = output->template TransformPhysicalPointToContinuousIndex<double>(planarCenter);
+    IndexType  lo;
+    IndexType  hi;
+    bool       empty = false;
+    for (unsigned int d = 0; d < ImageDimension; ++d)
+    {
+      const double extent = r / m_Spacing[d];
+      lo[d] = std::max<IndexValueType>(regionIndex[d], static_cast<IndexValueType>(std::ceil(continuous[d] - extent)));
+      hi[d] = std::min<IndexValueType>(regionIndex[d] + static_cast<IndexValueType>(regionSize[d]) - 1,
+                                       static_cast<IndexValueType>(std::floor(continuous[d] + extent)));
+      empty = empty || lo[d] > hi[d];
+    }
+    if (empty)
+    {
+      continue;
+    }
+    typename OutputRegionType::SizeType boxSize;
+    for (unsigned int d = 0; d < ImageDimension; ++d)
+    {
+      boxSize[d] = static_cast<SizeValueType>(hi[d] - lo[d] + 1);
+    }
+    const double r2 = r * r * (1.0 + 1e-9);
+    for (ImageRegionIterator<OutputImageType> it(output, OutputRegionType(lo, boxSize)); !it.IsAtEnd(); ++it)
+    {
+      PointType p;
+      output->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+      const double d2 = p.SquaredEuclideanDistanceTo(planarCenter);
+      if (d2 > r2)
+      {
+        continue;
+      }
+      if constexpr (HeightMode)
+      {
+        SizeValueType offset = 0;
+        SizeValueType stride = 1;
+        for (unsigned int d = 0; d < ImageDimension; ++d)
+        {
+          offset += (it.GetIndex()[d] - regionIndex[d]) * stride;
+          stride *= regionSize[d];
+        }
+        const double top = center[ImageDimension] + std::sqrt(std::max(0.0, r * r - d2));
+        if (top > best[offset])
+        {
+          best[offset] = top;
+          it.Set(static_cast<OutputPixelType>(top));
+        }
+      }
+      else
+      {
+        it.Set(m_InsideValue);
+      }
+    }
+  }
+}
+
+template <typename TInputUnionOfSpheres, typename TOutputImage>
+void
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Mode: " << (HeightMode ? "height" : "inside") << std::endl;
+  os << indent << "Size: " << m_Size << std::endl;
+  os << indent << "StartIndex: " << m_StartIndex << std::endl;
+  os << indent << "Origin: " << m_Origin << std::endl;
+  os << indent << "Spacing: " << m_Spacing << std::endl;
+  os << indent << "Direction: " << m_Direction << std::endl;
+  os << indent << "InsideValue: " << static_cast<typename NumericTraits<OutputPixelType>::PrintType>(m_InsideValue)
+     << std::endl;
+  os << indent << "OutsideValue: " << static_cast<typename NumericTraits<OutputPixelType>::PrintType>(m_OutsideValue)
+     << std::endl;
+}
+
+} // end namespace itk
+
+#endif

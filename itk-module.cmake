@@ -1,0 +1,22 @@
+# The module's description for ITK's module system (remote module or ITKModuleExternal builds).
+get_filename_component(MY_CURRENT_DIR "${CMAKE_CURRENT_LIST_FILE}" PATH)
+file(READ "${MY_CURRENT_DIR}/README.md" DOCUMENTATION)
+
+itk_module(UnionOfSpheres
+  DEPENDS
+    ITKCommon
+    ITKMesh
+    ITKImageFunction
+  COMPILE_DEPENDS
+    ITKImageSources
+  TEST_DEPENDS
+    ITKTestKernel
+    ITKGoogleTest
+    ITKIOPNG
+    ITKIOMeta
+    ITKIONIFTI
+  DESCRIPTION
+    "${DOCUMENTATION}"
+  EXCLUDE_FROM_DEFAULT
+  ENABLE_SHARED
+)

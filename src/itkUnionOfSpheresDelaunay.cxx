@@ -1,0 +1,335 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkUnionOfSpheresDelaunay.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Triangulation_data_structure_2.h>
+#include <CGAL/Triangulation_data_structure_3.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace itk
+{
+namespace
+{
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+constexpr SizeValueType NotKept = std::numeric_limits<SizeValueType>::max();
+
+using Tds2 = CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_2<Kernel>,
+                                                  CGAL::Triangulation_face_base_with_info_2<SizeValueType, Kernel>>;
+using Delaunay2 = CGAL::Delaunay_triangulation_2<Kernel, Tds2>;
+using Tds3 = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_3<Kernel>,
+                                                  CGAL::Triangulation_cell_base_with_info_3<SizeValueType, Kernel>>;
+using Delaunay3 = CGAL::Delaunay_triangulation_3<Kernel, Tds3>;
+
+/** What differs between 2D and 3D; the rest of the algorithm is shared. */
+template <unsigned int VDimension>
+struct DelaunayTraits;
+
+template <>
+struct DelaunayTraits<2>
+{
+  using Triangulation = Delaunay2;
+  using Point = Kernel::Point_2;
+  using CellHandle = Triangulation::Face_handle;
+  static constexpr int FacesPerCell = 3;
+
+  static Point
+  MakePoint(const double * p)
+  {
+    return Point(p[0], p[1]);
+  }
+  static auto
+  Cells(const Triangulation & dt)
+  {
+    return dt.finite_face_handles();
+  }
+  static SizeValueType
+  NumberOfCells(const Triangulation & dt)
+  {
+    return dt.dimension() == 2 ? dt.number_of_faces() : 0;
+  }
+  static Point
+  Circumcenter(const CellHandle & c)
+  {
+    return CGAL::circumcenter(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point());
+  }
+  static bool
+  IsInfinite(const Triangulation & dt, const CellHandle & c)
+  {
+    return dt.is_infinite(c);
+  }
+};
+
+template <>
+struct DelaunayTraits<3>
+{
+  using Triangulation = Delaunay3;
+  using Point = Kernel::Point_3;
+  using CellHandle = Triangulation::Cell_handle;
+  static constexpr int FacesPerCell = 4;
+
+  static Point
+  MakePoint(const double * p)
+  {
+    return Point(p[0], p[1], p[2]);
+  }
+  static auto
+  Cells(const Triangulation & dt)
+  {
+    return dt.finite_cell_handles();
+  }
+  static SizeValueType
+  NumberOfCells(const Triangulation & dt)
+  {
+    return dt.dimension() == 3 ? dt.number_of_finite_cells() : 0;
+  }
+  static Point
+  Circumcenter(const CellHandle & c)
+  {
+    return CGAL::circumcenter(
+      c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
+  }
+  static bool
+  IsInfinite(const Triangulation & dt, const CellHandle & c)
+  {
+    return dt.is_infinite(c);
+  }
+};
+
+/** Union-find with path halving; the smaller index becomes the root, so merging is deterministic. */
+class DisjointSets
+{
+public:
+  explicit DisjointSets(SizeValueType n)
+    : m_Parent(n)
+  {
+    std::iota(m_Parent.begin(), m_Parent.end(), SizeValueType{ 0 });
+  }
+  SizeValueType
+  Find(SizeValueType i)
+  {
+    while (m_Parent[i] != i)
+    {
+      m_Parent[i] = m_Parent[m_Parent[i]];
+      i = m_Parent[i];
+    }
+    return i;
+  }
+  void
+  Unite(SizeValueType a, SizeValueType b)
+  {
+    a = Find(a);
+    b = Find(b);
+    if (a != b)
+    {
+      m_Parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+
+private:
+  std::vector<SizeValueType> m_Parent;
+};
+
+template <unsigned int VDimension>
+DelaunaySpheres
+ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate & keep,
+               const std::function<void(float)> & progress)
+{
+  using Traits = DelaunayTraits<VDimension>;
+  const auto report = [&progress](float f) {
+    if (progress)
+    {
+      progress(f);
+    }
+  };
+
+  const SizeValueType                 numberOfPoints = points.size() / VDimension;
+  std::vector<typename Traits::Point> cgalPoints;
+  cgalPoints.reserve(numberOfPoints);
+  double extent = 0.0;
+  for (unsigned int d = 0; d < VDimension; ++d)
+  {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (SizeValueType i = 0; i < numberOfPoints; ++i)
+    {
+      lo = std::min(lo, points[i * VDimension + d]);
+      hi = std::max(hi, points[i * VDimension + d]);
+    }
+    extent = std::max(extent, hi - lo);
+  }
+  for (SizeValueType i = 0; i < numberOfPoints; ++i)
+  {
+    cgalPoints.push_back(Traits::MakePoint(&points[i * VDimension]));
+  }
+
+  // Range insertion sorts the points spatially first (Hilbert order), which is what makes
+  // a 500k-point triangulation take seconds rather than minutes.
+  typename Traits::Triangulation dt(cgalPoints.begin(), cgalPoints.end());
+  cgalPoints = {};
+  report(0.6f);
+
+  DelaunaySpheres result;
+  result.Dimension = VDimension;
+  result.NumberOfCells = Traits::NumberOfCells(dt);
+
+  // Circumsphere of every finite cell; keep those whose centre the caller accepts.
+  std::vector<double> centers;
+  std::vector<double> radii;
+  for (auto cell : Traits::Cells(dt))
+  {
+    cell->info() = NotKept;
+    if (result.NumberOfCells == 0)
+    {
+      continue;
+    }
+    const auto c = Traits::Circumcenter(cell);
+    double     center[VDimension];
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      center[d] = c[d];
+    }
+    if (!keep(center))
+    {
+      continue;
+    }
+    cell->info() = radii.size();
+    centers.insert(centers.end(), center, center + VDimension);
+    radii.push_back(std::sqrt(CGAL::to_double(CGAL::squared_distance(c, cell->vertex(0)->point()))));
+  }
+  result.NumberOfKeptCells = radii.size();
+  report(0.8f);
+
+  // Merge face-adjacent cells with the same sphere: co-spherical points (every flat image region)
+  // make many cells of one sphere, and these always connect through shared faces.
+  const double mergeTolerance = 1e-9 * extent;
+  const auto   sameSphere = [&](SizeValueType a, SizeValueType b) {
+    double d2 = 0.0;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      const double diff = centers[a * VDimension + d] - centers[b * VDimension + d];
+      d2 += diff * diff;
+    }
+    return d2 <= mergeTolerance * mergeTolerance && std::abs(radii[a] - radii[b]) <= mergeTolerance;
+  };
+  DisjointSets sets(radii.size());
+  for (auto cell : Traits::Cells(dt))
+  {
+    const SizeValueType a = cell->info();
+    if (a == NotKept)
+    {
+      continue;
+    }
+    for (int f = 0; f < Traits::FacesPerCell; ++f)
+    {
+      const auto neighbor = cell->neighbor(f);
+      if (Traits::IsInfinite(dt, neighbor) || neighbor->info() == NotKept)
+      {
+        continue;
+      }
+      if (sameSphere(a, neighbor->info()))
+      {
+        sets.Unite(a, neighbor->info());
+      }
+    }
+  }
+
+  // Number the merged spheres in order of their first cell.
+  std::vector<SizeValueType> sphereOfCell(radii.size());
+  for (SizeValueType i = 0; i < radii.size(); ++i)
+  {
+    const SizeValueType root = sets.Find(i);
+    if (root == i)
+    {
+      sphereOfCell[i] = result.Radii.size();
+      result.Radii.push_back(radii[i]);
+      result.Centers.insert(result.Centers.end(), &centers[i * VDimension], &centers[i * VDimension] + VDimension);
+    }
+    else
+    {
+      sphereOfCell[i] = sphereOfCell[root];
+    }
+  }
+
+  // Neighbours: gather (sphere, neighbour sphere) pairs over all faces, sort, deduplicate.
+  std::vector<std::pair<SizeValueType, SizeValueType>> pairs;
+  pairs.reserve(radii.size() * Traits::FacesPerCell);
+  for (auto cell : Traits::Cells(dt))
+  {
+    if (cell->info() == NotKept)
+    {
+      continue;
+    }
+    const SizeValueType a = sphereOfCell[cell->info()];
+    for (int f = 0; f < Traits::FacesPerCell; ++f)
+    {
+      const auto neighbor = cell->neighbor(f);
+      if (Traits::IsInfinite(dt, neighbor) || neighbor->info() == NotKept)
+      {
+        continue;
+      }
+      const SizeValueType b = sphereOfCell[neighbor->info()];
+      if (a != b)
+      {
+        pairs.emplace_back(a, b);
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+
+  UnionOfSpheresIndexLists & neighbors = result.Neighbors;
+  neighbors.Offsets.assign(result.Radii.size() + 1, 0);
+  neighbors.Items.reserve(pairs.size());
+  for (const auto & p : pairs)
+  {
+    ++neighbors.Offsets[p.first + 1];
+    neighbors.Items.push_back(p.second);
+  }
+  std::partial_sum(neighbors.Offsets.begin(), neighbors.Offsets.end(), neighbors.Offsets.begin());
+  report(1.0f);
+  return result;
+}
+
+} // namespace
+
+DelaunaySpheres
+ComputeDelaunaySpheres(unsigned int dimension, const std::vector<double> & points, const DelaunayCenterPredicate & keep,
+                       const std::function<void(float)> & progress)
+{
+  if (dimension != 2 && dimension != 3)
+  {
+    throw std::invalid_argument("ComputeDelaunaySpheres: dimension must be 2 or 3");
+  }
+  if (points.size() % dimension != 0)
+  {
+    throw std::invalid_argument("ComputeDelaunaySpheres: coordinate count is not a multiple of the dimension");
+  }
+  return dimension == 2 ? ComputeSpheres<2>(points, keep, progress) : ComputeSpheres<3>(points, keep, progress);
+}
+
+} // end namespace itk

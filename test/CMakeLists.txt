@@ -1,0 +1,21 @@
+# GoogleTest suites, compiled into one executable (ITK and CGAL templates compile slowly).
+set(UnionOfSpheresTests
+  itkUnionOfSpheresImageGTest.cxx
+  itkUnionOfSpheresBinaryGTest.cxx
+)
+set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
+
+if(COMMAND itk_module_test)
+  itk_module_test()
+  creategoogletestdriver(UnionOfSpheres "${UnionOfSpheres-Test_LIBRARIES}" "${UnionOfSpheresTests}")
+  target_compile_definitions(UnionOfSpheresGTestDriver PRIVATE
+    UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
+  return()
+endif()
+
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(UnionOfSpheresGTests ${UnionOfSpheresTests})
+target_link_libraries(UnionOfSpheresGTests PRIVATE UnionOfSpheres GTest::gtest_main ${ITK_LIBRARIES})
+target_compile_definitions(UnionOfSpheresGTests PRIVATE UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
+gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
