@@ -45,6 +45,9 @@ BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json)
   json.Add("spheres", static_cast<double>(spheres->GetNumberOfSpheres()));
   json.Add("points", static_cast<double>(builder->GetNumberOfBoundaryPoints()));
   json.Add("seconds", seconds);
+  json.Add("sampling_seconds", builder->GetSamplingSeconds());
+  json.Add("triangulation_seconds", builder->GetTriangulationSeconds());
+  json.Add("sphere_seconds", builder->GetSphereSeconds());
   json.Add("height_scale", builder->GetEffectiveHeightScale());
   json.Add("height_offset", builder->GetEffectiveHeightOffset());
   json.Add("height_rmse", fidelity.HeightRMSE);

@@ -47,7 +47,7 @@ namespace itk
  *
  * Parameters:
  * - HeightScale: height, in physical units, of the whole intensity window. Default 0, which means
- *   derived from the image: AutomaticHeightScaleInSpacings (32) times the mean pixel spacing. Any
+ *   derived from the image: AutomaticHeightScaleInSpacings (16) times the mean pixel spacing. Any
  *   positive value is accepted; the union reproduces the height field to within a fraction of a
  *   spacing, so in intensity units the error falls as the scale grows, while the number of wall
  *   points and spheres grows with it.
@@ -59,6 +59,10 @@ namespace itk
  *   AutomaticIntensityWindow. A window of zero width (a constant image) maps every pixel to 0,
  *   which gives a valid flat slab of height HeightOffset.
  * - InvertIntensity: map hi to 0 and lo to 1. Default false.
+ * - BottomSampleStride: bottom points are placed under every k-th pixel along each axis (and
+ *   under every pixel of the border of the image or mask). Default 2, which quarters the bottom
+ *   points (a third fewer points in all) with no loss of coverage or height fidelity on the
+ *   module's real test images; 1 samples under every pixel. Range >= 1.
  * - WallSampling: sample steep walls and the image border. Default true.
  * - WallSampleSpacing: spacing of those samples, physical units. Default 0, meaning the smallest
  *   pixel spacing. Range > 0.
@@ -97,7 +101,7 @@ public:
   static_assert(TOutputUnionOfSpheres::PointDimension == 3, "a 2D height field gives a 3D union of spheres");
 
   /** Multiple of the mean pixel spacing used as HeightScale when it is 0. */
-  static constexpr double AutomaticHeightScaleInSpacings = 32.0;
+  static constexpr double AutomaticHeightScaleInSpacings = 16.0;
 
   itkSetMacro(HeightScale, double);
   itkGetConstMacro(HeightScale, double);
@@ -106,6 +110,8 @@ public:
   itkSetMacro(InvertIntensity, bool);
   itkGetConstMacro(InvertIntensity, bool);
   itkBooleanMacro(InvertIntensity);
+  itkSetMacro(BottomSampleStride, unsigned int);
+  itkGetConstMacro(BottomSampleStride, unsigned int);
   itkSetMacro(WallSampling, bool);
   itkGetConstMacro(WallSampling, bool);
   itkBooleanMacro(WallSampling);
@@ -132,6 +138,10 @@ public:
   itkGetConstMacro(EffectiveHeightScale, double);
   itkGetConstMacro(EffectiveHeightOffset, double);
   itkGetConstMacro(NumberOfBoundaryPoints, SizeValueType);
+  /** Seconds of the last update's stages: sampling the boundary, triangulating, extracting spheres. */
+  itkGetConstMacro(SamplingSeconds, double);
+  itkGetConstMacro(TriangulationSeconds, double);
+  itkGetConstMacro(SphereSeconds, double);
 
   /** Height of intensity `value` in the last update's mapping, and back. */
   double
@@ -157,11 +167,15 @@ private:
   double        m_IntensityWindowMaximum{ 0.0 };
   bool          m_AutomaticIntensityWindow{ true };
   bool          m_InvertIntensity{ false };
+  unsigned int  m_BottomSampleStride{ 2 };
   bool          m_WallSampling{ true };
   double        m_WallSampleSpacing{ 0.0 };
   double        m_EffectiveHeightScale{ 0.0 };
   double        m_EffectiveHeightOffset{ 0.0 };
   SizeValueType m_NumberOfBoundaryPoints{ 0 };
+  double        m_SamplingSeconds{ 0.0 };
+  double        m_TriangulationSeconds{ 0.0 };
+  double        m_SphereSeconds{ 0.0 };
 };
 
 } // end namespace itk

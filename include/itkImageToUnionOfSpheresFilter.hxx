@@ -23,6 +23,7 @@
 #include "itkUnionOfSpheresDelaunay.h"
 #include "itkUnionOfSpheresImageFrame.h"
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -93,6 +94,7 @@ template <typename TInputImage, typename TOutputUnionOfSpheres>
 void
 ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
 {
+  const auto             start = std::chrono::steady_clock::now();
   const InputImageType * input = this->GetInput();
   const MaskImageType *  mask = this->GetMaskImage();
   OutputType *           output = this->GetOutput();
@@ -148,6 +150,11 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
     m_HeightScale > 0.0 ? m_HeightScale : AutomaticHeightScaleInSpacings * frame.GetMeanSpacing();
   m_EffectiveHeightOffset = m_HeightOffset >= 0.0 ? m_HeightOffset : frame.GetMeanSpacing();
   const double wallStep = m_WallSampleSpacing > 0.0 ? m_WallSampleSpacing : frame.GetMinimumSpacing();
+  if (m_BottomSampleStride < 1)
+  {
+    itkExceptionMacro("BottomSampleStride must be at least 1");
+  }
+  const SizeValueType bottomStride = m_BottomSampleStride;
 
   std::vector<double> height(nx * ny);
   for (SizeValueType i = 0; i < height.size(); ++i)
@@ -181,8 +188,13 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
       }
       const double px = x * sx;
       const double py = y * sy;
+      const bool onBorder = x == 0 || y == 0 || x + 1 == nx || y + 1 == ny || !inMask[i - 1] || !inMask[i + 1] ||
+                            !inMask[i - nx] || !inMask[i + nx];
       addPoint(px, py, height[i]);
-      addPoint(px, py, 0.0);
+      if (onBorder || (x % bottomStride == 0 && y % bottomStride == 0))
+      {
+        addPoint(px, py, 0.0);
+      }
       if (!m_WallSampling)
       {
         continue;
@@ -195,8 +207,6 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
       {
         addWall(px, py, height[i], px, py + sy, height[i + nx]);
       }
-      const bool onBorder = x == 0 || y == 0 || x + 1 == nx || y + 1 == ny || (x > 0 && !inMask[i - 1]) ||
-                            !inMask[i + 1] || (y > 0 && !inMask[i - nx]) || !inMask[i + nx];
       if (onBorder)
       {
         addWall(px, py, height[i], px, py, 0.0);
@@ -204,6 +214,7 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
     }
   }
   m_NumberOfBoundaryPoints = points.size() / 3;
+  m_SamplingSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   this->UpdateProgress(0.1f);
 
   // A centre is inside the volume when it lies over a pixel quad of the mask and between the image
@@ -231,6 +242,8 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
   DelaunaySpheres spheres =
     ComputeDelaunaySpheres(3, points, inside, [this](float f) { this->UpdateProgress(0.1f + 0.85f * f); });
   points = {};
+  m_TriangulationSeconds = spheres.TriangulationSeconds;
+  m_SphereSeconds = spheres.SphereSeconds;
 
   output->ReserveSpheres(spheres.GetNumberOfSpheres());
   for (SizeValueType s = 0; s < spheres.GetNumberOfSpheres(); ++s)
@@ -258,11 +271,15 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::PrintSelf(std::
      << std::endl;
   os << indent << "AutomaticIntensityWindow: " << m_AutomaticIntensityWindow << std::endl;
   os << indent << "InvertIntensity: " << m_InvertIntensity << std::endl;
+  os << indent << "BottomSampleStride: " << m_BottomSampleStride << std::endl;
   os << indent << "WallSampling: " << m_WallSampling << std::endl;
   os << indent << "WallSampleSpacing: " << m_WallSampleSpacing << " (0 = smallest pixel spacing)" << std::endl;
   os << indent << "EffectiveHeightScale: " << m_EffectiveHeightScale << std::endl;
   os << indent << "EffectiveHeightOffset: " << m_EffectiveHeightOffset << std::endl;
   os << indent << "NumberOfBoundaryPoints: " << m_NumberOfBoundaryPoints << std::endl;
+  os << indent << "SamplingSeconds: " << m_SamplingSeconds << std::endl;
+  os << indent << "TriangulationSeconds: " << m_TriangulationSeconds << std::endl;
+  os << indent << "SphereSeconds: " << m_SphereSeconds << std::endl;
 }
 
 } // end namespace itk

@@ -41,6 +41,9 @@ struct UnionOfSpheres_EXPORT DelaunaySpheres
   /** Finite Delaunay cells, and those whose centre the predicate kept (before merging). */
   SizeValueType NumberOfCells{ 0 };
   SizeValueType NumberOfKeptCells{ 0 };
+  /** Seconds spent triangulating, and extracting, merging and linking the spheres. */
+  double TriangulationSeconds{ 0.0 };
+  double SphereSeconds{ 0.0 };
 
   SizeValueType
   GetNumberOfSpheres() const

@@ -26,6 +26,7 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -187,6 +188,8 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
     cgalPoints.push_back(Traits::MakePoint(&points[i * VDimension]));
   }
 
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
   // Range insertion sorts the points spatially first (Hilbert order), which is what makes
   // a 500k-point triangulation take seconds rather than minutes.
   typename Traits::Triangulation dt(cgalPoints.begin(), cgalPoints.end());
@@ -195,6 +198,8 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
 
   DelaunaySpheres result;
   result.Dimension = VDimension;
+  const auto triangulated = Clock::now();
+  result.TriangulationSeconds = std::chrono::duration<double>(triangulated - start).count();
   result.NumberOfCells = Traits::NumberOfCells(dt);
 
   // Circumsphere of every finite cell; keep those whose centre the caller accepts.
@@ -311,6 +316,7 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
     neighbors.Items.push_back(p.second);
   }
   std::partial_sum(neighbors.Offsets.begin(), neighbors.Offsets.end(), neighbors.Offsets.begin());
+  result.SphereSeconds = std::chrono::duration<double>(Clock::now() - triangulated).count();
   report(1.0f);
   return result;
 }
