@@ -96,17 +96,22 @@ RealImage(const GreyImage * real, unsigned int nx, unsigned int ny)
 int
 Bench(int argc, char ** argv)
 {
-  const Arguments args(argc, argv, 2, { "json", "help", "quick", "invert" });
+  Arguments args(argc, argv, 2, { "json", "help", "quick", "invert" });
   if (args.Has("help") || args.Positionals().empty())
   {
-    std::cout << "usage: uos bench spheres [--real IMAGE] [--quick] [--height-scale S] [--json]\n"
+    std::cout << "usage: uos bench spheres [--real IMAGE] [--quick] [--height-scale S] [--sphericity S] [--json]\n"
                  "Times image to union of spheres on a smooth synthetic image, a noisy one and a real one\n"
                  "(default: the bundled BrainProtonDensitySliceBorder20.png) resampled to 72x66, 256x256\n"
                  "and 512x512 (--quick: the two smaller sizes), one case at a time, and prints points,\n"
-                 "spheres, seconds, peak memory and fidelity per case. --json: one JSON object.\n";
+                 "spheres, seconds, peak memory and fidelity per case, and the simplification stage\n"
+                 "(default sphericity 0.65). --json: one JSON object.\n";
     return args.Has("help") ? 0 : 2;
   }
-  args.Expect(1, { "json", "quick", "real", "height-scale", "height-offset", "invert" });
+  args.Expect(1, { "json", "quick", "real", "height-scale", "height-offset", "invert", "sphericity", "target" });
+  if (!args.Has("target"))
+  {
+    args.SetDefault("sphericity", "0.65");
+  }
   if (args.Positionals()[0] != "spheres")
   {
     throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] + "' (known: spheres)");

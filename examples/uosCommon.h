@@ -57,6 +57,12 @@ public:
   {
     return m_Positionals;
   }
+  /** Give option `name` the value `value` unless the command line set it. */
+  void
+  SetDefault(const std::string & name, const std::string & value)
+  {
+    m_Options.emplace(name, value);
+  }
   /** Throws unless exactly `n` positionals were given and every option is one of `known`. */
   void
   Expect(std::size_t n, const std::vector<std::string> & known) const;

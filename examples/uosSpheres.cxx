@@ -19,12 +19,46 @@
 
 #include "itkBinaryImageToUnionOfSpheresFilter.h"
 #include "itkUnionOfSpheresFidelity.h"
+#include "itkUnionOfSpheresSimplifyFilter.h"
 #include "itkUnionOfSpheresVTKWriter.h"
 
+#include <cmath>
 #include <iostream>
 
 namespace uos
 {
+
+template <typename TSpheres>
+typename TSpheres::Pointer
+SimplifyIfAsked(TSpheres * spheres, const Arguments & args, Json & json)
+{
+  if (!args.Has("sphericity") && !args.Has("target"))
+  {
+    return spheres;
+  }
+  if (args.Has("sphericity") && args.Has("target"))
+  {
+    throw std::invalid_argument("give --sphericity or --target, not both");
+  }
+  auto simplifier = itk::UnionOfSpheresSimplifyFilter<TSpheres>::New();
+  simplifier->SetInput(spheres);
+  simplifier->SetSphericity(args.GetNumber("sphericity", 0.65));
+  const double target = args.GetNumber("target", 0.0);
+  if (target < 0.0 || target != std::floor(target))
+  {
+    throw std::invalid_argument("--target takes a whole number of spheres");
+  }
+  simplifier->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(target));
+  WatchProgress(simplifier, "simplify");
+  Stopwatch watch;
+  simplifier->Update();
+  json.Add("simplified_spheres", static_cast<double>(simplifier->GetOutput()->GetNumberOfSpheres()));
+  json.Add("simplify_seconds", watch.Seconds());
+  json.Add("sphericity", simplifier->GetEffectiveSphericity());
+  typename TSpheres::Pointer simplified = simplifier->GetOutput();
+  simplified->DisconnectPipeline();
+  return simplified;
+}
 
 GreySpheres::Pointer
 BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json)
@@ -52,7 +86,7 @@ BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json)
   json.Add("height_offset", builder->GetEffectiveHeightOffset());
   json.Add("height_rmse", fidelity.HeightRMSE);
   json.Add("coverage", fidelity.Coverage);
-  return spheres;
+  return SimplifyIfAsked(spheres.GetPointer(), args, json);
 }
 
 namespace
@@ -87,16 +121,17 @@ BinarySpheres(const Arguments & args, Json & json)
   const double seconds = watch.Seconds();
   const auto   fidelity = itk::MeasureBinaryFidelity(image.GetPointer(), foreground, builder->GetOutput());
 
-  auto writer = itk::UnionOfSpheresVTKWriter<Spheres>::New();
-  writer->SetInput(builder->GetOutput());
-  writer->SetFileName(args.Positionals()[1]);
-  writer->Write();
-
   json.Add("spheres", static_cast<double>(builder->GetOutput()->GetNumberOfSpheres()));
   json.Add("points", static_cast<double>(builder->GetNumberOfBoundaryPoints()));
   json.Add("seconds", seconds);
   json.Add("coverage", fidelity.Coverage);
   json.Add("area_ratio", fidelity.AreaRatio);
+  const auto spheres = SimplifyIfAsked(builder->GetOutput(), args, json);
+
+  auto writer = itk::UnionOfSpheresVTKWriter<Spheres>::New();
+  writer->SetInput(spheres);
+  writer->SetFileName(args.Positionals()[1]);
+  writer->Write();
   return 0;
 }
 
@@ -109,7 +144,7 @@ Spheres(int argc, char ** argv)
   if (args.Has("help"))
   {
     std::cout << "usage: uos spheres INPUT OUTPUT.vtk [--binary] [--label V] [--height-scale S]\n"
-                 "                   [--height-offset O] [--invert] [--json]\n"
+                 "                   [--height-offset O] [--invert] [--sphericity S | --target N] [--json]\n"
                  "Builds the union of spheres of an image and writes it as VTK polydata (a 'radius'\n"
                  "point array; in ParaView, Glyph with a sphere scaled by radius shows it).\n"
                  "  grey (default): a 2D image as a height field; --height-scale is the height of the\n"
@@ -118,11 +153,14 @@ Spheres(int argc, char ** argv)
                  "      --invert makes dark features peaks.\n"
                  "  --binary: the object of a 2D or 3D binary image (non-zero pixels, or those equal\n"
                  "      to --label V) as a union of circles or spheres.\n"
+                 "  --sphericity S: simplify by clustering at sphericity S in (0, 1] (0.65 is usual);\n"
+                 "  --target N: simplify to about N spheres (the sphericity is searched).\n"
                  "  --json: one JSON object on stdout: spheres, points, seconds (building only),\n"
-                 "      coverage, and height_rmse (grey, intensity units) or area_ratio (binary).\n";
+                 "      coverage, and height_rmse (grey, intensity units) or area_ratio (binary);\n"
+                 "      with simplification also simplified_spheres, simplify_seconds, sphericity.\n";
     return 0;
   }
-  args.Expect(2, { "binary", "label", "height-scale", "height-offset", "invert", "json" });
+  args.Expect(2, { "binary", "label", "height-scale", "height-offset", "invert", "sphericity", "target", "json" });
   Json json;
   json.Add("input", args.Positionals()[0]);
   const unsigned int dimension = ImageDimensionOf(args.Positionals()[0]);

@@ -188,7 +188,7 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
       }
       const double px = x * sx;
       const double py = y * sy;
-      const bool onBorder = x == 0 || y == 0 || x + 1 == nx || y + 1 == ny || !inMask[i - 1] || !inMask[i + 1] ||
+      const bool   onBorder = x == 0 || y == 0 || x + 1 == nx || y + 1 == ny || !inMask[i - 1] || !inMask[i + 1] ||
                             !inMask[i - nx] || !inMask[i + nx];
       addPoint(px, py, height[i]);
       if (onBorder || (x % bottomStride == 0 && y % bottomStride == 0))

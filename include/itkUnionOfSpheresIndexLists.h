@@ -19,6 +19,7 @@
 #define itkUnionOfSpheresIndexLists_h
 
 #include "itkIntTypes.h"
+#include <utility>
 #include <vector>
 
 namespace itk
@@ -89,6 +90,25 @@ struct UnionOfSpheresIndexLists
   {
     Items.push_back(item);
     ++Offsets.back();
+  }
+
+  /** Lists from (list, item) pairs sorted by list; within a list, items keep their order. */
+  static UnionOfSpheresIndexLists
+  FromSortedPairs(SizeValueType numberOfLists, const std::vector<std::pair<IndexType, IndexType>> & pairs)
+  {
+    UnionOfSpheresIndexLists lists;
+    lists.Offsets.assign(numberOfLists + 1, 0);
+    lists.Items.reserve(pairs.size());
+    for (const auto & p : pairs)
+    {
+      ++lists.Offsets[p.first + 1];
+      lists.Items.push_back(p.second);
+    }
+    for (SizeValueType i = 0; i < numberOfLists; ++i)
+    {
+      lists.Offsets[i + 1] += lists.Offsets[i];
+    }
+    return lists;
   }
 
   void

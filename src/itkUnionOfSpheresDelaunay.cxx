@@ -307,15 +307,7 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
 
-  UnionOfSpheresIndexLists & neighbors = result.Neighbors;
-  neighbors.Offsets.assign(result.Radii.size() + 1, 0);
-  neighbors.Items.reserve(pairs.size());
-  for (const auto & p : pairs)
-  {
-    ++neighbors.Offsets[p.first + 1];
-    neighbors.Items.push_back(p.second);
-  }
-  std::partial_sum(neighbors.Offsets.begin(), neighbors.Offsets.end(), neighbors.Offsets.begin());
+  result.Neighbors = UnionOfSpheresIndexLists::FromSortedPairs(result.Radii.size(), pairs);
   result.SphereSeconds = std::chrono::duration<double>(Clock::now() - triangulated).count();
   report(1.0f);
   return result;

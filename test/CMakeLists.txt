@@ -2,6 +2,7 @@
 set(UnionOfSpheresTests
   itkUnionOfSpheresImageGTest.cxx
   itkUnionOfSpheresBinaryGTest.cxx
+  itkUnionOfSpheresSimplifyGTest.cxx
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 

@@ -1,0 +1,78 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresClustering_h
+#define itkUnionOfSpheresClustering_h
+
+#include "UnionOfSpheresExport.h"
+#include "itkUnionOfSpheresIndexLists.h"
+#include <functional>
+#include <vector>
+
+namespace itk
+{
+
+/** \brief Spheres as plain arrays: `Dimension` coordinates per centre, one radius each.
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT SphereArrays
+{
+  unsigned int        Dimension{ 3 };
+  std::vector<double> Centers{};
+  std::vector<double> Radii{};
+
+  SizeValueType
+  GetNumberOfSpheres() const
+  {
+    return Radii.size();
+  }
+};
+
+/** \brief The result of ClusterSpheres(): the enclosing spheres, their members and neighbours.
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT SphereClusters
+{
+  SphereArrays Spheres{};
+  /** Input spheres of each cluster, the seed (its largest) first. */
+  UnionOfSpheresIndexLists Members{};
+  /** Overlapping output spheres of each one, largest first. */
+  UnionOfSpheresIndexLists Neighbors{};
+  /** Enclosing balls CGAL returned that missed a member and were enlarged. */
+  SizeValueType NumberOfEnlargedBalls{ 0 };
+};
+
+/** \brief Simplifies spheres by clustering (Tam & Fournier; DESIGN section 2).
+ *
+ * Spheres are taken in order of decreasing radius (ties by index). The largest unclustered sphere
+ * seeds a cluster and gathers unclustered spheres, nearest centre first, while the cluster's
+ * sphericity (its largest radius / the radius of the smallest ball enclosing all its members)
+ * stays >= `sphericity`; the cluster becomes that ball. A candidate already inside the current
+ * ball joins without recomputation; otherwise the smallest enclosing ball of the members and the
+ * candidate is computed (CGAL Min_sphere_of_spheres_d) and checked to contain every member, and
+ * enlarged if rounding made it miss one. Candidates come from a uniform grid over the centres,
+ * within the distance a member of an admissible ball can have from the seed.
+ *
+ * `sphericity` must be in (0, 1]; throws std::invalid_argument otherwise or for bad arrays.
+ * Deterministic and single-threaded.
+ */
+UnionOfSpheres_EXPORT SphereClusters
+ClusterSpheres(const SphereArrays & spheres, double sphericity, const std::function<void(float)> & progress = {});
+
+} // end namespace itk
+
+#endif

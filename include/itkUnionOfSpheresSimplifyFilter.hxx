@@ -1,0 +1,140 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresSimplifyFilter_hxx
+#define itkUnionOfSpheresSimplifyFilter_hxx
+
+#include "itkUnionOfSpheresSimplifyFilter.h"
+#include "itkUnionOfSpheresClustering.h"
+#include <cmath>
+
+namespace itk
+{
+
+template <typename TInputUnionOfSpheres, typename TOutputUnionOfSpheres>
+void
+UnionOfSpheresSimplifyFilter<TInputUnionOfSpheres, TOutputUnionOfSpheres>::GenerateData()
+{
+  const InputType * input = this->GetInput();
+  OutputType *      output = this->GetOutput();
+  output->Initialize();
+  const SizeValueType n = input->GetNumberOfSpheres();
+  if (m_TargetNumberOfSpheres == 0 && !(m_Sphericity > 0.0 && m_Sphericity <= 1.0))
+  {
+    itkExceptionMacro("Sphericity " << m_Sphericity << " is outside (0, 1]");
+  }
+  if (m_TargetNumberOfSpheres > n)
+  {
+    itkExceptionMacro("TargetNumberOfSpheres " << m_TargetNumberOfSpheres << " exceeds the " << n << " input spheres");
+  }
+  if (m_MaximumNumberOfSearchSteps < 1)
+  {
+    itkExceptionMacro("MaximumNumberOfSearchSteps must be at least 1");
+  }
+
+  SphereArrays spheres;
+  spheres.Dimension = Dimension;
+  spheres.Centers.reserve(n * Dimension);
+  spheres.Radii.reserve(n);
+  for (SizeValueType s = 0; s < n; ++s)
+  {
+    const double radius = input->GetRadius(s);
+    for (unsigned int d = 0; d < Dimension; ++d)
+    {
+      spheres.Centers.push_back(input->GetCenter(s)[d]);
+      if (!std::isfinite(spheres.Centers.back()))
+      {
+        itkExceptionMacro("sphere " << s << " has a non-finite centre");
+      }
+    }
+    if (!(radius >= 0.0) || !std::isfinite(radius))
+    {
+      itkExceptionMacro("sphere " << s << " has radius " << radius);
+    }
+    spheres.Radii.push_back(radius);
+  }
+
+  SphereClusters clusters;
+  if (m_TargetNumberOfSpheres == 0)
+  {
+    m_EffectiveSphericity = m_Sphericity;
+    clusters = ClusterSpheres(spheres, m_Sphericity, [this](float f) { this->UpdateProgress(f); });
+  }
+  else
+  {
+    // The count grows with the threshold: bisect, keeping the result nearest the target.
+    double        lo = 0.0;
+    double        hi = 1.0;
+    SizeValueType bestError = NumericTraits<SizeValueType>::max();
+    for (unsigned int step = 0; step < m_MaximumNumberOfSearchSteps; ++step)
+    {
+      const double        threshold = 0.5 * (lo + hi);
+      SphereClusters      trial = ClusterSpheres(spheres, threshold);
+      const SizeValueType count = trial.Spheres.GetNumberOfSpheres();
+      const SizeValueType error =
+        count > m_TargetNumberOfSpheres ? count - m_TargetNumberOfSpheres : m_TargetNumberOfSpheres - count;
+      if (error < bestError)
+      {
+        bestError = error;
+        m_EffectiveSphericity = threshold;
+        clusters = std::move(trial);
+      }
+      this->UpdateProgress(static_cast<float>(step + 1) / m_MaximumNumberOfSearchSteps);
+      if (100 * bestError <= m_TargetNumberOfSpheres)
+      {
+        break;
+      }
+      (count > m_TargetNumberOfSpheres ? hi : lo) = threshold;
+    }
+  }
+  m_NumberOfEnlargedBalls = clusters.NumberOfEnlargedBalls;
+
+  const SizeValueType m = clusters.Spheres.GetNumberOfSpheres();
+  output->ReserveSpheres(m);
+  for (SizeValueType s = 0; s < m; ++s)
+  {
+    typename OutputType::PointType center;
+    for (unsigned int d = 0; d < Dimension; ++d)
+    {
+      center[d] = clusters.Spheres.Centers[s * Dimension + d];
+    }
+    output->AddSphere(center, clusters.Spheres.Radii[s]);
+  }
+  if (m > 0)
+  {
+    output->SetNeighbors(std::move(clusters.Neighbors));
+    output->SetProvenance(std::move(clusters.Members));
+  }
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TInputUnionOfSpheres, typename TOutputUnionOfSpheres>
+void
+UnionOfSpheresSimplifyFilter<TInputUnionOfSpheres, TOutputUnionOfSpheres>::PrintSelf(std::ostream & os,
+                                                                                     Indent         indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Sphericity: " << m_Sphericity << std::endl;
+  os << indent << "TargetNumberOfSpheres: " << m_TargetNumberOfSpheres << " (0 = off)" << std::endl;
+  os << indent << "MaximumNumberOfSearchSteps: " << m_MaximumNumberOfSearchSteps << std::endl;
+  os << indent << "EffectiveSphericity: " << m_EffectiveSphericity << std::endl;
+  os << indent << "NumberOfEnlargedBalls: " << m_NumberOfEnlargedBalls << std::endl;
+}
+
+} // end namespace itk
+
+#endif

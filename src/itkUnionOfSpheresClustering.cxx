@@ -1,0 +1,415 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkUnionOfSpheresClustering.h"
+
+#include <CGAL/Cartesian.h>
+#include <CGAL/Min_sphere_of_spheres_d.h>
+#include <CGAL/Min_sphere_of_spheres_d_traits_2.h>
+#include <CGAL/Min_sphere_of_spheres_d_traits_3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace itk
+{
+namespace
+{
+using Kernel = CGAL::Cartesian<double>;
+
+template <unsigned int VDimension>
+struct MinSphereTraits;
+template <>
+struct MinSphereTraits<2>
+{
+  using Type = CGAL::Min_sphere_of_spheres_d_traits_2<Kernel, double, CGAL::Tag_true>;
+  static Type::Point
+  MakePoint(const double * c)
+  {
+    return Type::Point(c[0], c[1]);
+  }
+};
+template <>
+struct MinSphereTraits<3>
+{
+  using Type = CGAL::Min_sphere_of_spheres_d_traits_3<Kernel, double, CGAL::Tag_true>;
+  static Type::Point
+  MakePoint(const double * c)
+  {
+    return Type::Point(c[0], c[1], c[2]);
+  }
+};
+
+/** Centres bucketed in a uniform grid, each cell's members in increasing index order. */
+template <unsigned int VDimension>
+class CenterGrid
+{
+public:
+  CenterGrid(const std::vector<double> & centers, double cellSize)
+    : m_CellSize(cellSize)
+  {
+    const SizeValueType n = centers.size() / VDimension;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      m_Lower[d] = std::numeric_limits<double>::infinity();
+      double upper = -m_Lower[d];
+      for (SizeValueType i = 0; i < n; ++i)
+      {
+        m_Lower[d] = std::min(m_Lower[d], centers[i * VDimension + d]);
+        upper = std::max(upper, centers[i * VDimension + d]);
+      }
+      m_Cells[d] = static_cast<SizeValueType>((upper - m_Lower[d]) / cellSize) + 1;
+    }
+    SizeValueType numberOfCells = 1;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      numberOfCells *= m_Cells[d];
+    }
+    m_Offsets.assign(numberOfCells + 1, 0);
+    std::vector<SizeValueType> cellOf(n);
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      cellOf[i] = CellOf(&centers[i * VDimension]);
+      ++m_Offsets[cellOf[i] + 1];
+    }
+    std::partial_sum(m_Offsets.begin(), m_Offsets.end(), m_Offsets.begin());
+    m_Items.resize(n);
+    std::vector<SizeValueType> fill(m_Offsets.begin(), m_Offsets.end() - 1);
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      m_Items[fill[cellOf[i]]++] = i;
+    }
+  }
+
+  /** Calls visit(i) for every centre within `radius` of `c` (and possibly a few more). */
+  template <typename TVisitor>
+  void
+  VisitNear(const double * c, double radius, TVisitor visit) const
+  {
+    SizeValueType lo[VDimension];
+    SizeValueType hi[VDimension];
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      lo[d] = Clamp((c[d] - radius - m_Lower[d]) / m_CellSize, d);
+      hi[d] = Clamp((c[d] + radius - m_Lower[d]) / m_CellSize, d);
+    }
+    SizeValueType cell[VDimension];
+    std::copy(lo, lo + VDimension, cell);
+    while (true)
+    {
+      SizeValueType index = 0;
+      SizeValueType stride = 1;
+      for (unsigned int d = 0; d < VDimension; ++d)
+      {
+        index += cell[d] * stride;
+        stride *= m_Cells[d];
+      }
+      for (SizeValueType k = m_Offsets[index]; k < m_Offsets[index + 1]; ++k)
+      {
+        visit(m_Items[k]);
+      }
+      unsigned int d = 0;
+      while (d < VDimension && cell[d] == hi[d])
+      {
+        cell[d] = lo[d];
+        ++d;
+      }
+      if (d == VDimension)
+      {
+        return;
+      }
+      ++cell[d];
+    }
+  }
+
+private:
+  SizeValueType
+  Clamp(double u, unsigned int d) const
+  {
+    if (!(u > 0.0))
+    {
+      return 0;
+    }
+    return std::min(static_cast<SizeValueType>(u), m_Cells[d] - 1);
+  }
+  SizeValueType
+  CellOf(const double * c) const
+  {
+    SizeValueType index = 0;
+    SizeValueType stride = 1;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      index += Clamp((c[d] - m_Lower[d]) / m_CellSize, d) * stride;
+      stride *= m_Cells[d];
+    }
+    return index;
+  }
+
+  double                     m_CellSize;
+  double                     m_Lower[VDimension];
+  SizeValueType              m_Cells[VDimension];
+  std::vector<SizeValueType> m_Offsets;
+  std::vector<SizeValueType> m_Items;
+};
+
+template <unsigned int VDimension>
+double
+Distance(const double * a, const double * b)
+{
+  double d2 = 0.0;
+  for (unsigned int d = 0; d < VDimension; ++d)
+  {
+    d2 += (a[d] - b[d]) * (a[d] - b[d]);
+  }
+  return std::sqrt(d2);
+}
+
+template <unsigned int VDimension>
+SphereClusters
+Cluster(const SphereArrays & input, double sphericity, const std::function<void(float)> & progress)
+{
+  using Traits = MinSphereTraits<VDimension>;
+  using MinSphere = CGAL::Min_sphere_of_spheres_d<typename Traits::Type>;
+  using CgalSphere = typename Traits::Type::Sphere;
+  const SizeValueType n = input.GetNumberOfSpheres();
+  const double *      centers = input.Centers.data();
+  const double *      radii = input.Radii.data();
+
+  SphereClusters result;
+  result.Spheres.Dimension = VDimension;
+  if (n == 0)
+  {
+    return result;
+  }
+  std::vector<SizeValueType> order(n);
+  std::iota(order.begin(), order.end(), SizeValueType{ 0 });
+  std::stable_sort(
+    order.begin(), order.end(), [radii](SizeValueType a, SizeValueType b) { return radii[a] > radii[b]; });
+
+  // Cells of about the median diameter: small spheres are the many, large ones query wide.
+  const double                 cellSize = std::max(2.0 * radii[order[n / 2]], 1e-12);
+  const CenterGrid<VDimension> grid(input.Centers, cellSize);
+
+  std::vector<bool>                             clustered(n, false);
+  std::vector<std::pair<double, SizeValueType>> candidates;
+  std::vector<CgalSphere>                       support;
+  std::vector<CgalSphere>                       basis;
+  std::vector<SizeValueType>                    supportIds;
+  std::vector<SizeValueType>                    basisIds;
+  std::vector<SizeValueType>                    memberIds;
+  SizeValueType                                 done = 0;
+  for (const SizeValueType seed : order)
+  {
+    if (clustered[seed])
+    {
+      continue;
+    }
+    const double * a = centers + seed * VDimension;
+    const double   ra = radii[seed];
+    clustered[seed] = true;
+    memberIds.assign(1, seed);
+    support.assign(1, CgalSphere(Traits::MakePoint(a), ra));
+    supportIds.assign(1, seed);
+    double ballCenter[VDimension];
+    std::copy(a, a + VDimension, ballCenter);
+    double ballRadius = ra;
+
+    // A member s of an admissible ball (radius R <= ra / sphericity, containing the seed) has
+    // |c_s - c_a| <= 2R - ra - r_s.
+    const double reach = 2.0 * ra / sphericity - ra;
+    candidates.clear();
+    grid.VisitNear(a, reach, [&](SizeValueType s) {
+      if (!clustered[s])
+      {
+        const double d = Distance<VDimension>(centers + s * VDimension, a);
+        if (d + radii[s] <= reach)
+        {
+          candidates.emplace_back(d, s);
+        }
+      }
+    });
+    std::sort(candidates.begin(), candidates.end());
+
+    const double maximumRadius = ra / sphericity;
+    for (const auto & candidate : candidates)
+    {
+      const SizeValueType s = candidate.second;
+      const double *      c = centers + s * VDimension;
+      if (Distance<VDimension>(c, ballCenter) + radii[s] <= ballRadius)
+      {
+        memberIds.push_back(s);
+        continue;
+      }
+      // Any ball holding the seed and s is at least this large.
+      if (0.5 * (candidate.first + ra + radii[s]) > maximumRadius)
+      {
+        continue;
+      }
+      // The smallest ball of the members and s is that of a few of them (at most D + 1 support
+      // spheres): start from the current support and s, add the member that sticks out most
+      // until none does.
+      basis.assign(support.begin(), support.end());
+      basis.emplace_back(Traits::MakePoint(c), radii[s]);
+      basisIds.assign(supportIds.begin(), supportIds.end());
+      basisIds.push_back(s);
+      memberIds.push_back(s);
+      double trialCenter[VDimension];
+      double trialRadius = 0.0;
+      bool   enlarged = false;
+      while (true)
+      {
+        MinSphere ball(basis.begin(), basis.end());
+        auto      it = ball.center_cartesian_begin();
+        for (unsigned int d = 0; d < VDimension; ++d, ++it)
+        {
+          trialCenter[d] = *it;
+        }
+        trialRadius = ball.radius();
+        if (trialRadius > maximumRadius)
+        {
+          break;
+        }
+        double        worstExcess = 0.0;
+        SizeValueType worst = 0;
+        for (const SizeValueType member : memberIds)
+        {
+          const double excess =
+            Distance<VDimension>(centers + member * VDimension, trialCenter) + radii[member] - trialRadius;
+          if (excess > worstExcess)
+          {
+            worstExcess = excess;
+            worst = member;
+          }
+        }
+        // A basis member still outside means CGAL's doubles rounded (tied inputs): enlarge.
+        const bool inBasis = std::find(basisIds.begin(), basisIds.end(), worst) != basisIds.end();
+        if (worstExcess <= 1e-9 * trialRadius || inBasis)
+        {
+          enlarged = worstExcess > 0.0;
+          trialRadius += worstExcess;
+          // Keep the basis spheres CGAL names as the support (copies of them, so equal exactly).
+          support.clear();
+          supportIds.clear();
+          for (SizeValueType k = 0; k < basis.size(); ++k)
+          {
+            for (auto sit = ball.support_begin(); sit != ball.support_end(); ++sit)
+            {
+              if ((*sit).first == basis[k].first && (*sit).second == basis[k].second)
+              {
+                support.push_back(basis[k]);
+                supportIds.push_back(basisIds[k]);
+                break;
+              }
+            }
+          }
+          break;
+        }
+        basis.emplace_back(Traits::MakePoint(centers + worst * VDimension), radii[worst]);
+        basisIds.push_back(worst);
+      }
+      if (ra / trialRadius >= sphericity)
+      {
+        std::copy(trialCenter, trialCenter + VDimension, ballCenter);
+        ballRadius = trialRadius;
+        result.NumberOfEnlargedBalls += enlarged;
+      }
+      else
+      {
+        memberIds.pop_back();
+      }
+    }
+    for (const SizeValueType s : memberIds)
+    {
+      clustered[s] = true;
+    }
+    done += memberIds.size();
+    result.Spheres.Centers.insert(result.Spheres.Centers.end(), ballCenter, ballCenter + VDimension);
+    result.Spheres.Radii.push_back(ballRadius);
+    result.Members.StartList();
+    for (const SizeValueType s : memberIds)
+    {
+      result.Members.Append(s);
+    }
+    if (progress && (result.Spheres.Radii.size() % 4096) == 0)
+    {
+      progress(0.9f * static_cast<float>(done) / static_cast<float>(n));
+    }
+  }
+
+  // Neighbours: overlapping output spheres, largest first. Of an overlapping pair the larger
+  // sphere i (ties: the smaller index) has the other within 2 r_i, so each sphere only looks that
+  // far, on a grid of cells of the median diameter.
+  const SphereArrays & out = result.Spheres;
+  const SizeValueType  m = out.GetNumberOfSpheres();
+  const double *       oc = out.Centers.data();
+  const double *       orad = out.Radii.data();
+  std::vector<double>  sortedRadii(out.Radii);
+  std::nth_element(sortedRadii.begin(), sortedRadii.begin() + m / 2, sortedRadii.end());
+  const CenterGrid<VDimension> outGrid(out.Centers, std::max(2.0 * sortedRadii[m / 2], 1e-12));
+  const auto                   larger = [orad](SizeValueType a, SizeValueType b) {
+    return orad[a] > orad[b] || (orad[a] == orad[b] && a < b);
+  };
+  std::vector<std::pair<SizeValueType, SizeValueType>> pairs;
+  for (SizeValueType i = 0; i < m; ++i)
+  {
+    outGrid.VisitNear(oc + i * VDimension, 2.0 * orad[i], [&](SizeValueType j) {
+      if (j != i && larger(i, j) && Distance<VDimension>(oc + i * VDimension, oc + j * VDimension) < orad[i] + orad[j])
+      {
+        pairs.emplace_back(i, j);
+        pairs.emplace_back(j, i);
+      }
+    });
+  }
+  std::sort(pairs.begin(), pairs.end(), [&larger](const auto & p, const auto & q) {
+    return p.first < q.first || (p.first == q.first && larger(p.second, q.second));
+  });
+  result.Neighbors = UnionOfSpheresIndexLists::FromSortedPairs(m, pairs);
+  if (progress)
+  {
+    progress(1.0f);
+  }
+  return result;
+}
+
+} // namespace
+
+SphereClusters
+ClusterSpheres(const SphereArrays & spheres, double sphericity, const std::function<void(float)> & progress)
+{
+  if (!(sphericity > 0.0 && sphericity <= 1.0))
+  {
+    throw std::invalid_argument("ClusterSpheres: sphericity must be in (0, 1]");
+  }
+  if (spheres.Centers.size() != spheres.Radii.size() * spheres.Dimension)
+  {
+    throw std::invalid_argument("ClusterSpheres: centre and radius counts do not match");
+  }
+  switch (spheres.Dimension)
+  {
+    case 2:
+      return Cluster<2>(spheres, sphericity, progress);
+    case 3:
+      return Cluster<3>(spheres, sphericity, progress);
+    default:
+      throw std::invalid_argument("ClusterSpheres: dimension must be 2 or 3");
+  }
+}
+
+} // end namespace itk
