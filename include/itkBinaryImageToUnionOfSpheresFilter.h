@@ -28,13 +28,15 @@ namespace itk
  * \brief Turns the object of a 2D or 3D binary or label image into a union of circles or spheres.
  *
  * The object is the set of pixels equal to ForegroundValue, taken as the union of their pixel
- * squares (voxel boxes) in physical space. Its boundary is sampled at the corners of the pixel
- * faces between the object and the rest (the image border counts as outside). The corners are
- * triangulated (Delaunay, 2D or 3D, exact predicates) and the circumsphere of every cell whose
- * centre lies inside the object is kept (a centre on a pixel face is inside only if the pixels on
- * both sides are); co-spherical cells give one sphere. These are the maximal empty spheres of the
- * boundary samples, so the union approximates the object from inside and their centres trace its
- * medial axis. Neighbours are spheres of cells that share a face.
+ * squares (voxel boxes) in physical space. Its boundary is sampled on the faces between the object
+ * and the rest (the image border counts as outside): at the pixel corners, and, where spacing is
+ * anisotropic, at extra nodes that keep samples at most the smallest spacing apart (corners alone
+ * leave long voxel faces unsampled, and spheres bulge through them). The samples are triangulated
+ * (Delaunay, 2D or 3D, exact predicates) and the circumsphere of every cell whose centre lies
+ * inside the object is kept (a centre on a pixel face is inside only if the pixels on both sides
+ * are); co-spherical cells give one sphere. These are the maximal empty spheres of the boundary
+ * samples, so the union approximates the object and their centres trace its medial axis.
+ * Neighbours are spheres of cells that share a face.
  *
  * As in ImageToUnionOfSpheresFilter, spheres are computed in the image's own frame and placed by
  * its origin and direction (orthonormal directions only).

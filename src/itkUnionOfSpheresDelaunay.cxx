@@ -280,34 +280,44 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
     }
   }
 
-  // Neighbours: gather (sphere, neighbour sphere) pairs over all faces, sort, deduplicate.
-  std::vector<std::pair<SizeValueType, SizeValueType>> pairs;
-  pairs.reserve(radii.size() * Traits::FacesPerCell);
-  for (auto cell : Traits::Cells(dt))
-  {
-    if (cell->info() == NotKept)
+  // Neighbours: the spheres of face-adjacent cells. Count, fill, then sort and deduplicate each
+  // (short) list: linear in the number of faces, unlike sorting all pairs.
+  const SizeValueType numberOfSpheres = result.Radii.size();
+  const auto          forEachNeighborPair = [&](auto visit) {
+    for (auto cell : Traits::Cells(dt))
     {
-      continue;
-    }
-    const SizeValueType a = sphereOfCell[cell->info()];
-    for (int f = 0; f < Traits::FacesPerCell; ++f)
-    {
-      const auto neighbor = cell->neighbor(f);
-      if (Traits::IsInfinite(dt, neighbor) || neighbor->info() == NotKept)
+      if (cell->info() == NotKept)
       {
         continue;
       }
-      const SizeValueType b = sphereOfCell[neighbor->info()];
-      if (a != b)
+      const SizeValueType a = sphereOfCell[cell->info()];
+      for (int f = 0; f < Traits::FacesPerCell; ++f)
       {
-        pairs.emplace_back(a, b);
+        const auto neighbor = cell->neighbor(f);
+        if (!Traits::IsInfinite(dt, neighbor) && neighbor->info() != NotKept && sphereOfCell[neighbor->info()] != a)
+        {
+          visit(a, sphereOfCell[neighbor->info()]);
+        }
       }
     }
+  };
+  std::vector<SizeValueType> fill(numberOfSpheres + 1, 0);
+  forEachNeighborPair([&fill](SizeValueType a, SizeValueType) { ++fill[a + 1]; });
+  std::partial_sum(fill.begin(), fill.end(), fill.begin());
+  std::vector<SizeValueType>       items(fill.back());
+  const std::vector<SizeValueType> offsets(fill);
+  forEachNeighborPair([&](SizeValueType a, SizeValueType b) { items[fill[a]++] = b; });
+  UnionOfSpheresIndexLists & neighbors = result.Neighbors;
+  neighbors.Offsets.assign(1, 0);
+  neighbors.Items.reserve(items.size());
+  for (SizeValueType s = 0; s < numberOfSpheres; ++s)
+  {
+    const auto first = items.begin() + offsets[s];
+    const auto last = items.begin() + offsets[s + 1];
+    std::sort(first, last);
+    neighbors.Items.insert(neighbors.Items.end(), first, std::unique(first, last));
+    neighbors.Offsets.push_back(neighbors.Items.size());
   }
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-
-  result.Neighbors = UnionOfSpheresIndexLists::FromSortedPairs(result.Radii.size(), pairs);
   result.SphereSeconds = std::chrono::duration<double>(Clock::now() - triangulated).count();
   report(1.0f);
   return result;

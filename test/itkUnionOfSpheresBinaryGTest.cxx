@@ -22,6 +22,7 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkUnionOfSpheresFidelity.h"
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cmath>
 
 namespace
@@ -145,4 +146,30 @@ TEST(BinaryImageToUnionOfSpheres, EmptyRegionThrows)
   image->SetRegions(LabelImage<2>::SizeType{ { 0, 0 } });
   image->Allocate();
   EXPECT_THROW(BuildSpheres<2>(image, 1), itk::ExceptionObject);
+}
+
+TEST(UnionOfSpheresToImage, SameRasterForAnyThreadCount)
+{
+  LabelImage<3>::SpacingType spacing;
+  spacing.Fill(1.0);
+  unsigned int size[3] = { 30, 30, 30 };
+  const auto   ball = MakeBall(12.0, spacing, size);
+  const auto   spheres = BuildSpheres<3>(ball, 1);
+  using Rasteriser = itk::UnionOfSpheresToImageFilter<itk::UnionOfSpheres<double, 3>, LabelImage<3>>;
+  std::vector<LabelImage<3>::Pointer> rasters;
+  for (const unsigned int threads : { 1u, 2u, 7u })
+  {
+    auto rasteriser = Rasteriser::New();
+    rasteriser->SetInput(spheres);
+    rasteriser->SetOutputParametersFromImage(ball);
+    rasteriser->SetNumberOfWorkUnits(threads);
+    rasteriser->Update();
+    rasters.push_back(rasteriser->GetOutput());
+  }
+  const auto pixels = ball->GetLargestPossibleRegion().GetNumberOfPixels();
+  for (std::size_t k = 1; k < rasters.size(); ++k)
+  {
+    EXPECT_TRUE(std::equal(
+      rasters[0]->GetBufferPointer(), rasters[0]->GetBufferPointer() + pixels, rasters[k]->GetBufferPointer()));
+  }
 }
