@@ -34,7 +34,7 @@ struct Subcommand
 
 const Subcommand subcommands[] = {
   { "spheres", uos::Spheres, "build the union of spheres of an image and write it as VTK" },
-  { "bench", uos::Bench, "time the stages on synthetic and real images (bench spheres)" },
+  { "bench", uos::Bench, "benchmarks: bench spheres (image to spheres), bench assign (exact assignment)" },
 };
 
 void

@@ -20,6 +20,8 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
+#include "itkUnionOfSpheresAssignment.h"
+#include "vnl/vnl_hungarian_algorithm.h"
 
 #include <cmath>
 #include <iostream>
@@ -91,21 +93,84 @@ RealImage(const GreyImage * real, unsigned int nx, unsigned int ny)
   return out;
 }
 
+/** Dense assignment on squared distances between two random point sets in the unit square. */
+int
+BenchAssign(const Arguments & args)
+{
+  const double n = args.GetNumber("n", 1000);
+  if (n < 1 || n != std::floor(n) || n > 20000)
+  {
+    throw std::invalid_argument("--n takes a whole number from 1 to 20000 (a dense n x n matrix)");
+  }
+  const auto                             size = static_cast<itk::SizeValueType>(n);
+  std::mt19937                           random(2024);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<double>                    a(2 * size);
+  std::vector<double>                    b(2 * size);
+  for (auto & x : a)
+  {
+    x = uniform(random);
+  }
+  for (auto & x : b)
+  {
+    x = uniform(random);
+  }
+  std::vector<double> cost(size * size);
+  for (itk::SizeValueType i = 0; i < size; ++i)
+  {
+    for (itk::SizeValueType j = 0; j < size; ++j)
+    {
+      const double dx = a[2 * i] - b[2 * j];
+      const double dy = a[2 * i + 1] - b[2 * j + 1];
+      cost[i * size + j] = dx * dx + dy * dy;
+    }
+  }
+  Json json;
+  json.Add("benchmark", "assign");
+  json.Add("n", n);
+  ResetPeakMemory();
+  Stopwatch  watch;
+  const auto assignment = itk::SolveDenseAssignment(size, size, cost);
+  json.Add("seconds", watch.Seconds());
+  json.Add("total_cost", assignment.TotalCost);
+  json.Add("peak_mb", PeakMemoryMB());
+  if (args.Has("vnl"))
+  {
+    vnl_matrix<double>              matrix(cost.data(), size, size);
+    Stopwatch                       vnlWatch;
+    vnl_hungarian_algorithm<double> hungarian;
+    hungarian.SetCostMatrix(matrix);
+    hungarian.StartAssignment();
+    json.Add("vnl_seconds", vnlWatch.Seconds());
+    json.Add("vnl_total_cost", hungarian.GetTotalCost());
+  }
+  json.Print(std::cout, args.Has("json"));
+  return 0;
+}
+
 } // namespace
 
 int
 Bench(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "json", "help", "quick", "invert" });
+  Arguments args(argc, argv, 2, { "json", "help", "quick", "invert", "vnl" });
   if (args.Has("help") || args.Positionals().empty())
   {
-    std::cout << "usage: uos bench spheres [--real IMAGE] [--quick] [--height-scale S] [--sphericity S] [--json]\n"
+    std::cout << "usage: uos bench assign [--n N] [--vnl] [--json]\n"
+                 "Times the exact dense assignment solver on an N x N matrix (default 1000) of squared\n"
+                 "distances between two random point sets; --vnl also times ITK's vnl_hungarian_algorithm.\n\n"
+                 "usage: uos bench spheres [--real IMAGE] [--quick] [--height-scale S] [--sphericity S] [--json]\n"
                  "Times image to union of spheres on a smooth synthetic image, a noisy one and a real one\n"
                  "(default: the bundled BrainProtonDensitySliceBorder20.png) resampled to 72x66, 256x256\n"
                  "and 512x512 (--quick: the two smaller sizes), one case at a time, and prints points,\n"
                  "spheres, seconds, peak memory and fidelity per case, and the simplification stage\n"
                  "(default sphericity 0.65). --json: one JSON object.\n";
     return args.Has("help") ? 0 : 2;
+  }
+  if (!args.Positionals().empty() && args.Positionals()[0] == "assign")
+  {
+    args.Expect(1, { "json", "n", "vnl" });
+    return BenchAssign(args);
   }
   args.Expect(1, { "json", "quick", "real", "height-scale", "height-offset", "invert", "sphericity", "target" });
   if (!args.Has("target"))
@@ -114,7 +179,7 @@ Bench(int argc, char ** argv)
   }
   if (args.Positionals()[0] != "spheres")
   {
-    throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] + "' (known: spheres)");
+    throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] + "' (known: spheres, assign)");
   }
   const auto real =
     ReadImage<GreyImage>(args.Get("real", UnionOfSpheres_DATA_DIR "/BrainProtonDensitySliceBorder20.png"));

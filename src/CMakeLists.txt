@@ -2,6 +2,7 @@
 find_package(CGAL REQUIRED)
 
 set(UnionOfSpheres_SRCS
+  itkUnionOfSpheresAssignment.cxx
   itkUnionOfSpheresClustering.cxx
   itkUnionOfSpheresDelaunay.cxx
 )

@@ -3,6 +3,7 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresImageGTest.cxx
   itkUnionOfSpheresBinaryGTest.cxx
   itkUnionOfSpheresSimplifyGTest.cxx
+  itkUnionOfSpheresAssignmentGTest.cxx
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 

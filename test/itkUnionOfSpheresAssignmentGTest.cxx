@@ -1,0 +1,150 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+// Exact assignment: brute force on small problems, ITK's vnl_hungarian_algorithm on larger ones.
+
+#include "itkUnionOfSpheresAssignment.h"
+#include "vnl/vnl_hungarian_algorithm.h"
+#include <gtest/gtest.h>
+#include <algorithm>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+namespace
+{
+std::vector<double>
+RandomCosts(std::size_t rows, std::size_t columns, unsigned seed)
+{
+  std::mt19937                           random(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 100.0);
+  std::vector<double>                    cost(rows * columns);
+  for (auto & c : cost)
+  {
+    c = uniform(random);
+  }
+  return cost;
+}
+
+/** Least total cost over all injective row-to-column maps. */
+double
+BruteForce(std::size_t rows, std::size_t columns, const std::vector<double> & cost)
+{
+  std::vector<std::size_t> order(columns);
+  std::iota(order.begin(), order.end(), 0);
+  double best = std::numeric_limits<double>::infinity();
+  do
+  {
+    double total = 0.0;
+    for (std::size_t i = 0; i < rows; ++i)
+    {
+      total += cost[i * columns + order[i]];
+    }
+    best = std::min(best, total);
+  } while (std::next_permutation(order.begin(), order.end()));
+  return best;
+}
+
+void
+ExpectValid(const itk::Assignment & a, std::size_t rows, std::size_t columns, const std::vector<double> & cost)
+{
+  ASSERT_EQ(a.ColumnOfRow.size(), rows);
+  std::vector<bool> used(columns, false);
+  double            total = 0.0;
+  for (std::size_t i = 0; i < rows; ++i)
+  {
+    ASSERT_LT(a.ColumnOfRow[i], columns);
+    ASSERT_FALSE(used[a.ColumnOfRow[i]]) << "column used twice";
+    used[a.ColumnOfRow[i]] = true;
+    total += cost[i * columns + a.ColumnOfRow[i]];
+  }
+  EXPECT_NEAR(total, a.TotalCost, 1e-9 * std::max(1.0, total));
+}
+} // namespace
+
+TEST(DenseAssignment, EqualsBruteForceOnSmallProblems)
+{
+  for (unsigned seed = 0; seed < 60; ++seed)
+  {
+    const std::size_t rows = 1 + seed % 6;
+    const std::size_t columns = rows + seed % 3;
+    auto              cost = RandomCosts(rows, columns, seed);
+    if (seed % 4 == 0)
+    {
+      for (auto & c : cost)
+      {
+        c = std::floor(c / 25.0); // many ties
+      }
+    }
+    const auto a = itk::SolveDenseAssignment(rows, columns, cost);
+    ExpectValid(a, rows, columns, cost);
+    EXPECT_NEAR(a.TotalCost, BruteForce(rows, columns, cost), 1e-9) << "seed " << seed;
+  }
+}
+
+TEST(DenseAssignment, EqualsVnlHungarianOn200x200)
+{
+  for (unsigned seed = 100; seed < 103; ++seed)
+  {
+    const std::size_t  n = 200;
+    const auto         cost = RandomCosts(n, n, seed);
+    vnl_matrix<double> matrix(n, n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      for (std::size_t j = 0; j < n; ++j)
+      {
+        matrix(i, j) = cost[i * n + j];
+      }
+    }
+    vnl_hungarian_algorithm<double> hungarian;
+    hungarian.SetCostMatrix(matrix);
+    hungarian.StartAssignment();
+    const auto a = itk::SolveDenseAssignment(n, n, cost);
+    ExpectValid(a, n, n, cost);
+    EXPECT_NEAR(a.TotalCost, hungarian.GetTotalCost(), 1e-7);
+  }
+}
+
+TEST(DenseAssignment, KnownPermutationIsRecovered)
+{
+  // Zero cost on a shuffled diagonal, positive elsewhere: the shuffle is the only optimum.
+  const std::size_t        n = 50;
+  std::vector<std::size_t> shuffle(n);
+  std::iota(shuffle.begin(), shuffle.end(), 0);
+  std::shuffle(shuffle.begin(), shuffle.end(), std::mt19937(7));
+  auto cost = RandomCosts(n, n + 5, 3);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    cost[i * (n + 5) + shuffle[i]] = -1.0;
+  }
+  const auto a = itk::SolveDenseAssignment(n, n + 5, cost);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    EXPECT_EQ(a.ColumnOfRow[i], shuffle[i]);
+  }
+}
+
+TEST(DenseAssignment, BadInput)
+{
+  EXPECT_THROW(itk::SolveDenseAssignment(3, 2, std::vector<double>(6, 1.0)), std::invalid_argument);
+  EXPECT_THROW(itk::SolveDenseAssignment(2, 2, std::vector<double>(3, 1.0)), std::invalid_argument);
+  std::vector<double> nan(4, 1.0);
+  nan[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(itk::SolveDenseAssignment(2, 2, nan), std::invalid_argument);
+  EXPECT_EQ(itk::SolveDenseAssignment(0, 3, {}).ColumnOfRow.size(), 0u);
+}
