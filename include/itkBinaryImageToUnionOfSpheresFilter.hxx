@@ -196,16 +196,16 @@ BinaryImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateD
     ComputeDelaunaySpheres(D, points, inside, [this](float f) { this->UpdateProgress(0.1f + 0.85f * f); });
   points = {};
 
-  output->ReserveSpheres(spheres.GetNumberOfSpheres());
-  for (SizeValueType s = 0; s < spheres.GetNumberOfSpheres(); ++s)
+  output->ReserveSpheres(spheres.Spheres.GetNumberOfSpheres());
+  for (SizeValueType s = 0; s < spheres.Spheres.GetNumberOfSpheres(); ++s)
   {
-    const auto                     p = frame.LocalToPhysical(&spheres.Centers[D * s]);
+    const auto                     p = frame.LocalToPhysical(&spheres.Spheres.Centers[D * s]);
     typename OutputType::PointType center;
     for (unsigned int d = 0; d < D; ++d)
     {
       center[d] = p[d];
     }
-    output->AddSphere(center, spheres.Radii[s]);
+    output->AddSphere(center, spheres.Spheres.Radii[s]);
   }
   output->SetNeighbors(std::move(spheres.Neighbors));
   this->UpdateProgress(1.0f);

@@ -245,16 +245,16 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
   m_TriangulationSeconds = spheres.TriangulationSeconds;
   m_SphereSeconds = spheres.SphereSeconds;
 
-  output->ReserveSpheres(spheres.GetNumberOfSpheres());
-  for (SizeValueType s = 0; s < spheres.GetNumberOfSpheres(); ++s)
+  output->ReserveSpheres(spheres.Spheres.GetNumberOfSpheres());
+  for (SizeValueType s = 0; s < spheres.Spheres.GetNumberOfSpheres(); ++s)
   {
-    const double *                 c = &spheres.Centers[3 * s];
+    const double *                 c = &spheres.Spheres.Centers[3 * s];
     const auto                     planar = frame.LocalToPhysical(c);
     typename OutputType::PointType center;
     center[0] = planar[0];
     center[1] = planar[1];
     center[2] = c[2];
-    output->AddSphere(center, spheres.Radii[s]);
+    output->AddSphere(center, spheres.Spheres.Radii[s]);
   }
   output->SetNeighbors(std::move(spheres.Neighbors));
   this->UpdateProgress(1.0f);

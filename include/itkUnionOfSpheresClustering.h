@@ -20,27 +20,12 @@
 
 #include "UnionOfSpheresExport.h"
 #include "itkUnionOfSpheresIndexLists.h"
+#include "itkUnionOfSpheresSphereArrays.h"
 #include <functional>
 #include <vector>
 
 namespace itk
 {
-
-/** \brief Spheres as plain arrays: `Dimension` coordinates per centre, one radius each.
- * \ingroup UnionOfSpheres
- */
-struct UnionOfSpheres_EXPORT SphereArrays
-{
-  unsigned int        Dimension{ 3 };
-  std::vector<double> Centers{};
-  std::vector<double> Radii{};
-
-  SizeValueType
-  GetNumberOfSpheres() const
-  {
-    return Radii.size();
-  }
-};
 
 /** \brief The result of ClusterSpheres(): the enclosing spheres, their members and neighbours.
  * \ingroup UnionOfSpheres

@@ -20,6 +20,7 @@
 
 #include "UnionOfSpheresExport.h"
 #include "itkUnionOfSpheresIndexLists.h"
+#include "itkUnionOfSpheresSphereArrays.h"
 #include <functional>
 #include <vector>
 
@@ -31,11 +32,8 @@ namespace itk
  */
 struct UnionOfSpheres_EXPORT DelaunaySpheres
 {
-  /** 2 (circles of triangles) or 3 (spheres of tetrahedra). */
-  unsigned int Dimension{ 3 };
-  /** Dimension coordinates per sphere. */
-  std::vector<double> Centers{};
-  std::vector<double> Radii{};
+  /** The spheres: circles of triangles in 2D, spheres of tetrahedra in 3D. */
+  SphereArrays Spheres{};
   /** Spheres whose cells share a face (edge in 2D), after merging. */
   UnionOfSpheresIndexLists Neighbors{};
   /** Finite Delaunay cells, and those whose centre the predicate kept (before merging). */
@@ -44,12 +42,6 @@ struct UnionOfSpheres_EXPORT DelaunaySpheres
   /** Seconds spent triangulating, and extracting, merging and linking the spheres. */
   double TriangulationSeconds{ 0.0 };
   double SphereSeconds{ 0.0 };
-
-  SizeValueType
-  GetNumberOfSpheres() const
-  {
-    return Radii.size();
-  }
 };
 
 /** Decides from a circumcentre (Dimension coordinates) whether its sphere is kept. */

@@ -197,7 +197,7 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   report(0.6f);
 
   DelaunaySpheres result;
-  result.Dimension = VDimension;
+  result.Spheres.Dimension = VDimension;
   const auto triangulated = Clock::now();
   result.TriangulationSeconds = std::chrono::duration<double>(triangulated - start).count();
   result.NumberOfCells = Traits::NumberOfCells(dt);
@@ -270,9 +270,10 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
     const SizeValueType root = sets.Find(i);
     if (root == i)
     {
-      sphereOfCell[i] = result.Radii.size();
-      result.Radii.push_back(radii[i]);
-      result.Centers.insert(result.Centers.end(), &centers[i * VDimension], &centers[i * VDimension] + VDimension);
+      sphereOfCell[i] = result.Spheres.Radii.size();
+      result.Spheres.Radii.push_back(radii[i]);
+      result.Spheres.Centers.insert(
+        result.Spheres.Centers.end(), &centers[i * VDimension], &centers[i * VDimension] + VDimension);
     }
     else
     {
@@ -282,7 +283,7 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
 
   // Neighbours: the spheres of face-adjacent cells. Count, fill, then sort and deduplicate each
   // (short) list: linear in the number of faces, unlike sorting all pairs.
-  const SizeValueType numberOfSpheres = result.Radii.size();
+  const SizeValueType numberOfSpheres = result.Spheres.Radii.size();
   const auto          forEachNeighborPair = [&](auto visit) {
     for (auto cell : Traits::Cells(dt))
     {
