@@ -57,7 +57,9 @@ struct MinSphereTraits<3>
   }
 };
 
-/** Centres bucketed in a uniform grid, each cell's members in increasing index order. */
+/** Centres bucketed in a uniform grid, each cell's members in increasing index order. The cells
+ * are at least `cellSize` wide, and wider where needed to keep their number within a few per
+ * centre (memory stays linear in the number of spheres). */
 template <unsigned int VDimension>
 class CenterGrid
 {
@@ -66,6 +68,7 @@ public:
     : m_CellSize(cellSize)
   {
     const SizeValueType n = centers.size() / VDimension;
+    double              extent[VDimension];
     for (unsigned int d = 0; d < VDimension; ++d)
     {
       m_Lower[d] = std::numeric_limits<double>::infinity();
@@ -75,12 +78,26 @@ public:
         m_Lower[d] = std::min(m_Lower[d], centers[i * VDimension + d]);
         upper = std::max(upper, centers[i * VDimension + d]);
       }
-      m_Cells[d] = static_cast<SizeValueType>((upper - m_Lower[d]) / cellSize) + 1;
+      extent[d] = upper - m_Lower[d];
     }
-    SizeValueType numberOfCells = 1;
+    SizeValueType numberOfCells = 0;
+    while (true)
+    {
+      double cells = 1.0;
+      for (unsigned int d = 0; d < VDimension; ++d)
+      {
+        cells *= std::floor(extent[d] / m_CellSize) + 1.0;
+      }
+      if (cells <= 4.0 * static_cast<double>(n) + 64.0)
+      {
+        numberOfCells = static_cast<SizeValueType>(cells);
+        break;
+      }
+      m_CellSize *= 1.5;
+    }
     for (unsigned int d = 0; d < VDimension; ++d)
     {
-      numberOfCells *= m_Cells[d];
+      m_Cells[d] = static_cast<SizeValueType>(extent[d] / m_CellSize) + 1;
     }
     m_Offsets.assign(numberOfCells + 1, 0);
     std::vector<SizeValueType> cellOf(n);
