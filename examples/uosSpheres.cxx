@@ -44,9 +44,9 @@ SimplifyIfAsked(TSpheres * spheres, const Arguments & args, Json & json)
   simplifier->SetInput(spheres);
   simplifier->SetSphericity(args.GetNumber("sphericity", 0.65));
   const double target = args.GetNumber("target", 0.0);
-  if (target < 0.0 || target != std::floor(target))
+  if (args.Has("target") && (target < 1.0 || target != std::floor(target)))
   {
-    throw std::invalid_argument("--target takes a whole number of spheres");
+    throw std::invalid_argument("--target takes a whole number of spheres, at least 1");
   }
   simplifier->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(target));
   WatchProgress(simplifier, "simplify");

@@ -204,6 +204,9 @@ TEST(UnionOfSpheresSimplify, BadInput)
   EXPECT_THROW(Simplify(input, -0.2), itk::ExceptionObject);
   EXPECT_THROW(Simplify(input, std::numeric_limits<double>::quiet_NaN()), itk::ExceptionObject);
   EXPECT_THROW(Simplify(input, 0.65, input->GetNumberOfSpheres() + 1), itk::ExceptionObject);
+  // A target of 0 is documented as "no target": the Sphericity threshold decides.
+  EXPECT_EQ(Simplify(input, 0.8, 0)->GetNumberOfSpheres(), Simplify(input, 0.8)->GetNumberOfSpheres());
+  EXPECT_NE(Simplify(input, 0.8, 0)->GetNumberOfSpheres(), Simplify(input, 0.5)->GetNumberOfSpheres());
   auto                   bad = SpheresType::New();
   SpheresType::PointType c;
   c.Fill(std::numeric_limits<double>::quiet_NaN());
