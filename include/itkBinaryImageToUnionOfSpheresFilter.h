@@ -89,6 +89,7 @@ protected:
   ~BinaryImageToUnionOfSpheresFilter() override = default;
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** The default would copy the input image's information onto the point set, which refuses it. */
   void
   GenerateOutputInformation() override
   {}

@@ -108,9 +108,6 @@ protected:
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
   void
-  GenerateOutputInformation() override
-  {}
-  void
   GenerateData() override;
 
 private:
