@@ -23,7 +23,10 @@
 #include "itkUnionOfSpheresAssignment.h"
 #include "vnl/vnl_hungarian_algorithm.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <numeric>
 #include <iostream>
 #include <random>
 
@@ -93,14 +96,141 @@ RealImage(const GreyImage * real, unsigned int nx, unsigned int ny)
   return out;
 }
 
+/** The k columns nearest each row (points in the unit square, 2 coordinates each), by a grid. */
+itk::SparseCosts
+NearestCandidates(const std::vector<double> & a, const std::vector<double> & b, itk::SizeValueType k)
+{
+  const itk::SizeValueType n = b.size() / 2;
+  const auto               cells = static_cast<itk::SizeValueType>(std::max(1.0, std::sqrt(n / 2.0)));
+  std::vector<std::vector<itk::SizeValueType>> grid(cells * cells);
+  const auto                                   cellOf = [cells](double x) {
+    return std::min(cells - 1, static_cast<itk::SizeValueType>(std::max(0.0, x) * cells));
+  };
+  for (itk::SizeValueType j = 0; j < n; ++j)
+  {
+    grid[cellOf(b[2 * j]) + cells * cellOf(b[2 * j + 1])].push_back(j);
+  }
+  // Z-order (Morton) keys of the unit square at 2^16 x 2^16: nearby ranks are mostly nearby points.
+  const auto mortonKey = [](double x, double y) {
+    std::uint64_t key = 0;
+    const auto    ix = static_cast<std::uint32_t>(std::min(65535.0, std::max(0.0, x * 65536.0)));
+    const auto    iy = static_cast<std::uint32_t>(std::min(65535.0, std::max(0.0, y * 65536.0)));
+    for (unsigned int bit = 0; bit < 16; ++bit)
+    {
+      key |= static_cast<std::uint64_t>((ix >> bit) & 1u) << (2 * bit);
+      key |= static_cast<std::uint64_t>((iy >> bit) & 1u) << (2 * bit + 1);
+    }
+    return key;
+  };
+  const auto rankOrder = [&mortonKey](const std::vector<double> & p) {
+    std::vector<std::pair<std::uint64_t, itk::SizeValueType>> keyed(p.size() / 2);
+    for (itk::SizeValueType s = 0; s < keyed.size(); ++s)
+    {
+      keyed[s] = { mortonKey(p[2 * s], p[2 * s + 1]), s };
+    }
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<itk::SizeValueType> order(keyed.size());
+    for (itk::SizeValueType r = 0; r < keyed.size(); ++r)
+    {
+      order[r] = keyed[r].second;
+    }
+    return order;
+  };
+  const auto                      rowOrder = rankOrder(a);
+  const auto                      columnOrder = rankOrder(b);
+  std::vector<itk::SizeValueType> rankPartner(a.size() / 2);
+  for (itk::SizeValueType r = 0; r < rowOrder.size(); ++r)
+  {
+    rankPartner[rowOrder[r]] = columnOrder[r];
+  }
+  itk::SparseCosts                                   sparse;
+  std::vector<std::pair<double, itk::SizeValueType>> found;
+  sparse.Offsets.push_back(0);
+  for (itk::SizeValueType i = 0; i < a.size() / 2; ++i)
+  {
+    const auto cx = static_cast<long>(cellOf(a[2 * i]));
+    const auto cy = static_cast<long>(cellOf(a[2 * i + 1]));
+    found.clear();
+    // Grow square rings of cells until k points are found and the next ring is farther away.
+    for (long ring = 0; ring <= static_cast<long>(cells); ++ring)
+    {
+      for (long y = cy - ring; y <= cy + ring; ++y)
+      {
+        for (long x = cx - ring; x <= cx + ring; ++x)
+        {
+          if (std::max(std::abs(x - cx), std::abs(y - cy)) != ring || x < 0 || y < 0 || x >= static_cast<long>(cells) ||
+              y >= static_cast<long>(cells))
+          {
+            continue;
+          }
+          for (const auto j : grid[x + cells * y])
+          {
+            const double dx = a[2 * i] - b[2 * j];
+            const double dy = a[2 * i + 1] - b[2 * j + 1];
+            found.emplace_back(dx * dx + dy * dy, j);
+          }
+        }
+      }
+      const double reach = static_cast<double>(ring) / cells;
+      if (found.size() >= k)
+      {
+        std::nth_element(found.begin(), found.begin() + (k - 1), found.end());
+        if (found[k - 1].first <= reach * reach)
+        {
+          break;
+        }
+      }
+    }
+    const auto kept = std::min<itk::SizeValueType>(k, found.size());
+    std::partial_sort(found.begin(), found.begin() + kept, found.end());
+    for (itk::SizeValueType e = 0; e < kept; ++e)
+    {
+      sparse.Columns.push_back(found[e].second);
+      sparse.Costs.push_back(found[e].first);
+    }
+    // One more edge, to the column of the same rank in Z order: these edges alone form an
+    // assignment, so one always exists, and they are mostly short.
+    const itk::SizeValueType j = rankPartner[i];
+    const double             dx = a[2 * i] - b[2 * j];
+    const double             dy = a[2 * i + 1] - b[2 * j + 1];
+    sparse.Columns.push_back(j);
+    sparse.Costs.push_back(dx * dx + dy * dy);
+    sparse.Offsets.push_back(sparse.Columns.size());
+  }
+  return sparse;
+}
+
+/** Sparse assignment over the k nearest columns plus one edge that guarantees an assignment. */
+int
+BenchSparseAssign(const std::vector<double> & a, const std::vector<double> & b, const Arguments & args, Json & json)
+{
+  const double k = args.GetNumber("sparse", 16);
+  if (k < 1 || k != std::floor(k))
+  {
+    throw std::invalid_argument("--sparse takes a whole number of candidates per row");
+  }
+  const itk::SizeValueType n = a.size() / 2;
+  ResetPeakMemory();
+  Stopwatch  watch;
+  const auto sparse = NearestCandidates(a, b, std::min(static_cast<itk::SizeValueType>(k), n));
+  json.Add("candidate_seconds", watch.Seconds());
+  const auto assignment = itk::SolveSparseAssignment(n, n, sparse);
+  json.Add("seconds", watch.Seconds());
+  json.Add("edges", static_cast<double>(sparse.Columns.size()));
+  json.Add("total_cost", assignment.TotalCost);
+  json.Add("peak_mb", PeakMemoryMB());
+  json.Print(std::cout, args.Has("json"));
+  return 0;
+}
+
 /** Dense assignment on squared distances between two random point sets in the unit square. */
 int
 BenchAssign(const Arguments & args)
 {
   const double n = args.GetNumber("n", 1000);
-  if (n < 1 || n != std::floor(n) || n > 20000)
+  if (n < 1 || n != std::floor(n) || n > (args.Has("sparse") ? 1e7 : 20000))
   {
-    throw std::invalid_argument("--n takes a whole number from 1 to 20000 (a dense n x n matrix)");
+    throw std::invalid_argument("--n takes a whole number from 1 to 20000 (dense) or 10,000,000 (--sparse)");
   }
   const auto                             size = static_cast<itk::SizeValueType>(n);
   std::mt19937                           random(2024);
@@ -115,6 +245,13 @@ BenchAssign(const Arguments & args)
   {
     x = uniform(random);
   }
+  Json json;
+  json.Add("benchmark", "assign");
+  json.Add("n", n);
+  if (args.Has("sparse"))
+  {
+    return BenchSparseAssign(a, b, args, json);
+  }
   std::vector<double> cost(size * size);
   for (itk::SizeValueType i = 0; i < size; ++i)
   {
@@ -125,9 +262,6 @@ BenchAssign(const Arguments & args)
       cost[i * size + j] = dx * dx + dy * dy;
     }
   }
-  Json json;
-  json.Add("benchmark", "assign");
-  json.Add("n", n);
   ResetPeakMemory();
   Stopwatch  watch;
   const auto assignment = itk::SolveDenseAssignment(size, size, cost);
@@ -156,9 +290,11 @@ Bench(int argc, char ** argv)
   Arguments args(argc, argv, 2, { "json", "help", "quick", "invert", "vnl" });
   if (args.Has("help") || args.Positionals().empty())
   {
-    std::cout << "usage: uos bench assign [--n N] [--vnl] [--json]\n"
+    std::cout << "usage: uos bench assign [--n N] [--sparse K] [--vnl] [--json]\n"
                  "Times the exact dense assignment solver on an N x N matrix (default 1000) of squared\n"
-                 "distances between two random point sets; --vnl also times ITK's vnl_hungarian_algorithm.\n\n"
+                 "distances between two random point sets; --vnl also times ITK's vnl_hungarian_algorithm;\n"
+                 "--sparse K the sparse solver over each row's K nearest columns, plus one edge per row\n"
+                 "to the column of the same rank in Z order, so that an assignment always exists.\n\n"
                  "usage: uos bench spheres [--real IMAGE] [--quick] [--height-scale S] [--sphericity S] [--json]\n"
                  "Times image to union of spheres on a smooth synthetic image, a noisy one and a real one\n"
                  "(default: the bundled BrainProtonDensitySliceBorder20.png) resampled to 72x66, 256x256\n"
@@ -169,7 +305,7 @@ Bench(int argc, char ** argv)
   }
   if (!args.Positionals().empty() && args.Positionals()[0] == "assign")
   {
-    args.Expect(1, { "json", "n", "vnl" });
+    args.Expect(1, { "json", "n", "vnl", "sparse" });
     return BenchAssign(args);
   }
   args.Expect(1, { "json", "quick", "real", "height-scale", "height-offset", "invert", "sphericity", "target" });

@@ -46,6 +46,33 @@ struct UnionOfSpheres_EXPORT Assignment
 UnionOfSpheres_EXPORT Assignment
 SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vector<double> & cost);
 
+/** \brief Candidate edges of a sparse assignment problem, row by row.
+ *
+ * The edges of row i are Columns[Offsets[i] .. Offsets[i+1]) with the same range of Costs.
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT SparseCosts
+{
+  std::vector<SizeValueType> Offsets{};
+  std::vector<SizeValueType> Columns{};
+  std::vector<double>        Costs{};
+};
+
+/** \brief Exact minimum-cost assignment of every row to a distinct column over candidate edges.
+ *
+ * The optimum among assignments that use only the given edges (rows <= columns). Successive
+ * shortest augmenting paths with column potentials, each a Dijkstra search with a binary heap over
+ * the edges it reaches; rows start at their cheapest free column. Memory is linear in the number of
+ * edges: 50,000 x 50,000 with 16 candidates each takes seconds and tens of MB. Ties are broken by
+ * the lowest index, so the result is deterministic.
+ *
+ * Throws std::domain_error when the edges admit no assignment of every row (give more candidates,
+ * for example twice as many nearest neighbours, and call again), and std::invalid_argument for
+ * rows > columns, malformed offsets, a column index out of range or a non-finite cost.
+ */
+UnionOfSpheres_EXPORT Assignment
+SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCosts & costs);
+
 } // end namespace itk
 
 #endif

@@ -21,6 +21,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <queue>
+#include <string>
 #include <stdexcept>
 
 namespace itk
@@ -57,11 +59,24 @@ SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vecto
   std::vector<SizeValueType> scannedColumns;
   scannedColumns.reserve(columns);
 
-  // Square problems: column reduction (v = column minima) and assignment of each column to its
-  // minimising row where that row is still free; reduced costs stay >= 0 and are 0 on these
-  // pairs. It assigns most rows before any search. (Not for rows < columns: an unassigned
-  // column's potential must stay 0.)
-  if (rows == columns)
+  // A start that places most rows before any search, keeping reduced costs >= 0 and 0 on the
+  // placed pairs. Square problems: column reduction (v = column minima), each column to its
+  // minimising row where that row is free. With rows < columns an unassigned column's potential
+  // must stay 0, so instead each row takes its cheapest column where that is free (v = 0).
+  if (rows < columns)
+  {
+    for (SizeValueType i = 0; i < rows; ++i)
+    {
+      const auto          first = cost.begin() + i * columns;
+      const SizeValueType j = std::min_element(first, first + columns) - first;
+      if (rowOfColumn[j] == none)
+      {
+        columnOfRow[i] = j;
+        rowOfColumn[j] = i;
+      }
+    }
+  }
+  else
   {
     for (SizeValueType j = 0; j < columns; ++j)
     {
@@ -157,6 +172,236 @@ SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vecto
   for (SizeValueType i = 0; i < rows; ++i)
   {
     result.TotalCost += cost[i * columns + result.ColumnOfRow[i]];
+  }
+  return result;
+}
+
+Assignment
+SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCosts & costs)
+{
+  if (rows > columns)
+  {
+    throw std::invalid_argument("SolveSparseAssignment: more rows than columns");
+  }
+  if (costs.Offsets.size() != rows + 1 || costs.Offsets.front() != 0 || costs.Offsets.back() != costs.Columns.size() ||
+      costs.Columns.size() != costs.Costs.size() || !std::is_sorted(costs.Offsets.begin(), costs.Offsets.end()))
+  {
+    throw std::invalid_argument("SolveSparseAssignment: malformed edge lists");
+  }
+  for (SizeValueType e = 0; e < costs.Columns.size(); ++e)
+  {
+    if (costs.Columns[e] >= columns || !std::isfinite(costs.Costs[e]))
+    {
+      throw std::invalid_argument("SolveSparseAssignment: column index out of range or non-finite cost");
+    }
+  }
+  constexpr SizeValueType none = std::numeric_limits<SizeValueType>::max();
+  constexpr double        infinity = std::numeric_limits<double>::infinity();
+
+  std::vector<double>        v(columns, 0.0);
+  std::vector<SizeValueType> rowOfColumn(columns, none);
+  std::vector<SizeValueType> columnOfRow(rows, none);
+  std::vector<double>        assignedCost(rows, 0.0);
+
+  // Rows take their cheapest column where it is free: with v = 0, row minima keep every reduced
+  // cost >= 0, and most rows are placed before any search.
+  for (SizeValueType i = 0; i < rows; ++i)
+  {
+    SizeValueType best = none;
+    for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
+    {
+      if (best == none || costs.Costs[e] < costs.Costs[best] ||
+          (costs.Costs[e] == costs.Costs[best] && costs.Columns[e] < costs.Columns[best]))
+      {
+        best = e;
+      }
+    }
+    if (best != none && rowOfColumn[costs.Columns[best]] == none)
+    {
+      columnOfRow[i] = costs.Columns[best];
+      rowOfColumn[costs.Columns[best]] = i;
+      assignedCost[i] = costs.Costs[best];
+    }
+  }
+
+  // Augmenting row reduction (Jonker & Volgenant, 1987), two passes: a free row takes the column
+  // of its least reduced cost and lowers that column's potential by the gap to its second least,
+  // displacing the row that held it. Reduced costs stay >= 0 (the row's own potential becomes the
+  // second least), only assigned columns' potentials move, and most rows are placed cheaply.
+  std::vector<SizeValueType> freeRows;
+  for (SizeValueType i = 0; i < rows; ++i)
+  {
+    if (columnOfRow[i] == none)
+    {
+      freeRows.push_back(i);
+    }
+  }
+  for (int pass = 0; pass < 2 && !freeRows.empty(); ++pass)
+  {
+    std::vector<SizeValueType> nextFree;
+    SizeValueType              k = 0;
+    SizeValueType              budget = 8 * (freeRows.size() + 16); // guards against float cycling
+    while (k < freeRows.size() && budget-- > 0)
+    {
+      const SizeValueType i = freeRows[k++];
+      double              u1 = infinity;
+      double              u2 = infinity;
+      SizeValueType       e1 = none;
+      SizeValueType       e2 = none;
+      for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
+      {
+        const SizeValueType j = costs.Columns[e];
+        const double        h = costs.Costs[e] - v[j];
+        if (h < u1 || (h == u1 && j < costs.Columns[e1]))
+        {
+          if (e1 == none || costs.Columns[e1] != j)
+          {
+            u2 = u1;
+            e2 = e1;
+          }
+          u1 = h;
+          e1 = e;
+        }
+        else if ((h < u2 || (h == u2 && e2 != none && j < costs.Columns[e2])) && j != costs.Columns[e1])
+        {
+          u2 = h;
+          e2 = e;
+        }
+      }
+      if (e2 == none)
+      {
+        nextFree.push_back(i); // one column only: leave it to the shortest-path search
+        continue;
+      }
+      SizeValueType j1 = costs.Columns[e1];
+      SizeValueType chosen = e1;
+      SizeValueType displaced = rowOfColumn[j1];
+      if (u1 < u2)
+      {
+        v[j1] -= u2 - u1;
+      }
+      else if (displaced != none)
+      {
+        chosen = e2;
+        j1 = costs.Columns[e2];
+        displaced = rowOfColumn[j1];
+      }
+      if (displaced != none)
+      {
+        columnOfRow[displaced] = none;
+      }
+      columnOfRow[i] = j1;
+      rowOfColumn[j1] = i;
+      assignedCost[i] = costs.Costs[chosen];
+      if (displaced != none)
+      {
+        if (u1 < u2 && k > 0)
+        {
+          freeRows[--k] = displaced;
+        }
+        else
+        {
+          nextFree.push_back(displaced);
+        }
+      }
+    }
+    nextFree.insert(nextFree.end(), freeRows.begin() + k, freeRows.end());
+    std::sort(nextFree.begin(), nextFree.end());
+    freeRows = std::move(nextFree);
+  }
+
+  // Per-search state, reset only where a search touched it.
+  std::vector<double>        distance(columns, infinity);
+  std::vector<SizeValueType> predecessorRow(columns, none);
+  std::vector<bool>          done(columns, false);
+  std::vector<SizeValueType> touched;
+  std::vector<SizeValueType> scannedColumns;
+  using Entry = std::pair<double, SizeValueType>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+
+  for (const SizeValueType start : freeRows)
+  {
+    const auto relax = [&](SizeValueType row, double base) {
+      for (SizeValueType e = costs.Offsets[row]; e < costs.Offsets[row + 1]; ++e)
+      {
+        const SizeValueType j = costs.Columns[e];
+        const double        d = base + costs.Costs[e] - v[j];
+        if (!done[j] && d < distance[j])
+        {
+          if (distance[j] == infinity)
+          {
+            touched.push_back(j);
+          }
+          distance[j] = d;
+          predecessorRow[j] = row;
+          heap.emplace(d, j);
+        }
+      }
+    };
+    relax(start, 0.0);
+    SizeValueType freeColumn = none;
+    while (!heap.empty())
+    {
+      const auto [d, j] = heap.top();
+      heap.pop();
+      if (done[j] || d > distance[j])
+      {
+        continue;
+      }
+      done[j] = true;
+      scannedColumns.push_back(j);
+      if (rowOfColumn[j] == none)
+      {
+        freeColumn = j;
+        break;
+      }
+      const SizeValueType i = rowOfColumn[j];
+      relax(i, d - (assignedCost[i] - v[j]));
+    }
+    if (freeColumn == none)
+    {
+      throw std::domain_error("SolveSparseAssignment: the candidate edges admit no assignment of row " +
+                              std::to_string(start) + " (and every row before it)");
+    }
+    const double pathLength = distance[freeColumn];
+    for (const SizeValueType j : scannedColumns)
+    {
+      v[j] += distance[j] - pathLength;
+    }
+    // Augment, keeping each moved row's cost on its new column.
+    SizeValueType j = freeColumn;
+    SizeValueType i = none;
+    do
+    {
+      i = predecessorRow[j];
+      rowOfColumn[j] = i;
+      assignedCost[i] = infinity;
+      for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
+      {
+        if (costs.Columns[e] == j)
+        {
+          assignedCost[i] = std::min(assignedCost[i], costs.Costs[e]);
+        }
+      }
+      std::swap(j, columnOfRow[i]);
+    } while (i != start);
+
+    for (const SizeValueType t : touched)
+    {
+      distance[t] = infinity;
+      predecessorRow[t] = none;
+      done[t] = false;
+    }
+    touched.clear();
+    scannedColumns.clear();
+    heap = {};
+  }
+
+  Assignment result;
+  result.ColumnOfRow = std::move(columnOfRow);
+  for (SizeValueType r = 0; r < rows; ++r)
+  {
+    result.TotalCost += assignedCost[r];
   }
   return result;
 }

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 
@@ -147,4 +148,119 @@ TEST(DenseAssignment, BadInput)
   nan[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(itk::SolveDenseAssignment(2, 2, nan), std::invalid_argument);
   EXPECT_EQ(itk::SolveDenseAssignment(0, 3, {}).ColumnOfRow.size(), 0u);
+}
+
+namespace
+{
+/** All rows x columns edges as sparse candidates. */
+itk::SparseCosts
+AllEdges(std::size_t rows, std::size_t columns, const std::vector<double> & cost)
+{
+  itk::SparseCosts sparse;
+  sparse.Offsets.push_back(0);
+  for (std::size_t i = 0; i < rows; ++i)
+  {
+    for (std::size_t j = 0; j < columns; ++j)
+    {
+      sparse.Columns.push_back(j);
+      sparse.Costs.push_back(cost[i * columns + j]);
+    }
+    sparse.Offsets.push_back(sparse.Columns.size());
+  }
+  return sparse;
+}
+} // namespace
+
+TEST(SparseAssignment, EqualsDenseWithAllEdges)
+{
+  for (unsigned seed = 0; seed < 40; ++seed)
+  {
+    const std::size_t rows = 1 + seed % 6;
+    const std::size_t columns = rows + seed % 3;
+    auto              cost = RandomCosts(rows, columns, seed + 1000);
+    if (seed % 3 == 0)
+    {
+      for (auto & c : cost)
+      {
+        c = std::floor(c / 30.0);
+      }
+    }
+    const auto sparse = itk::SolveSparseAssignment(rows, columns, AllEdges(rows, columns, cost));
+    ExpectValid(sparse, rows, columns, cost);
+    EXPECT_NEAR(sparse.TotalCost, BruteForce(rows, columns, cost), 1e-9) << "seed " << seed;
+  }
+  const auto cost = RandomCosts(300, 320, 5);
+  EXPECT_NEAR(itk::SolveSparseAssignment(300, 320, AllEdges(300, 320, cost)).TotalCost,
+              itk::SolveDenseAssignment(300, 320, cost).TotalCost,
+              1e-7);
+}
+
+TEST(SparseAssignment, OptimalOverCandidateEdges)
+{
+  // Geometric costs restricted to the 8 nearest columns and column i (so that an assignment of
+  // every row exists): the optimum equals the dense optimum of the same matrix with every other
+  // edge priced out.
+  const std::size_t                      n = 400;
+  std::mt19937                           random(11);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<double>                    a(2 * n), b(2 * n);
+  for (auto & x : a)
+  {
+    x = uniform(random);
+  }
+  for (auto & x : b)
+  {
+    x = uniform(random);
+  }
+  std::vector<double> full(n * n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (std::size_t j = 0; j < n; ++j)
+    {
+      full[i * n + j] = std::pow(a[2 * i] - b[2 * j], 2) + std::pow(a[2 * i + 1] - b[2 * j + 1], 2);
+    }
+  }
+  itk::SparseCosts    sparse;
+  std::vector<double> priced(n * n, 1e6);
+  sparse.Offsets.push_back(0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::partial_sort(order.begin(), order.begin() + 8, order.end(), [&](std::size_t p, std::size_t q) {
+      return full[i * n + p] < full[i * n + q];
+    });
+    order[8] = i;
+    for (std::size_t k = 0; k < 9; ++k)
+    {
+      sparse.Columns.push_back(order[k]);
+      sparse.Costs.push_back(full[i * n + order[k]]);
+      priced[i * n + order[k]] = full[i * n + order[k]];
+    }
+    sparse.Offsets.push_back(sparse.Columns.size());
+  }
+  const auto s = itk::SolveSparseAssignment(n, n, sparse);
+  ExpectValid(s, n, n, full);
+  EXPECT_NEAR(s.TotalCost, itk::SolveDenseAssignment(n, n, priced).TotalCost, 1e-9);
+  EXPECT_GE(s.TotalCost, itk::SolveDenseAssignment(n, n, full).TotalCost - 1e-12);
+}
+
+TEST(SparseAssignment, BadInput)
+{
+  itk::SparseCosts blocked; // two rows that both only reach column 0
+  blocked.Offsets = { 0, 1, 2 };
+  blocked.Columns = { 0, 0 };
+  blocked.Costs = { 1.0, 2.0 };
+  EXPECT_THROW(itk::SolveSparseAssignment(2, 3, blocked), std::domain_error);
+  itk::SparseCosts outOfRange;
+  outOfRange.Offsets = { 0, 1 };
+  outOfRange.Columns = { 5 };
+  outOfRange.Costs = { 1.0 };
+  EXPECT_THROW(itk::SolveSparseAssignment(1, 2, outOfRange), std::invalid_argument);
+  itk::SparseCosts malformed;
+  malformed.Offsets = { 0, 2 };
+  malformed.Columns = { 0 };
+  malformed.Costs = { 1.0 };
+  EXPECT_THROW(itk::SolveSparseAssignment(1, 2, malformed), std::invalid_argument);
+  EXPECT_THROW(itk::SolveSparseAssignment(3, 2, malformed), std::invalid_argument);
 }
