@@ -21,6 +21,7 @@
 #include "itkPointSet.h"
 #include "itkDefaultStaticMeshTraits.h"
 #include "itkUnionOfSpheresIndexLists.h"
+#include "itkUnionOfSpheresSphereArrays.h"
 
 namespace itk
 {
@@ -113,6 +114,10 @@ public:
   }
   void
   SetProvenance(UnionOfSpheresIndexLists provenance);
+
+  /** The centres and radii as plain arrays, the form the compiled core takes. */
+  SphereArrays
+  GetSphereArrays() const;
 
   /** Remove all spheres, neighbours and provenance. */
   void

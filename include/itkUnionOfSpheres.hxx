@@ -49,6 +49,25 @@ UnionOfSpheres<TCoordinate, VDimension>::ReserveSpheres(PointIdentifier n)
 }
 
 template <typename TCoordinate, unsigned int VDimension>
+SphereArrays
+UnionOfSpheres<TCoordinate, VDimension>::GetSphereArrays() const
+{
+  SphereArrays arrays;
+  arrays.Dimension = VDimension;
+  arrays.Centers.reserve(this->GetNumberOfSpheres() * VDimension);
+  arrays.Radii.reserve(this->GetNumberOfSpheres());
+  for (PointIdentifier s = 0; s < this->GetNumberOfSpheres(); ++s)
+  {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      arrays.Centers.push_back(this->GetCenter(s)[d]);
+    }
+    arrays.Radii.push_back(this->GetRadius(s));
+  }
+  return arrays;
+}
+
+template <typename TCoordinate, unsigned int VDimension>
 void
 UnionOfSpheres<TCoordinate, VDimension>::SetNeighbors(UnionOfSpheresIndexLists neighbors)
 {

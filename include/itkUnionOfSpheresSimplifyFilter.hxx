@@ -46,26 +46,20 @@ UnionOfSpheresSimplifyFilter<TInputUnionOfSpheres, TOutputUnionOfSpheres>::Gener
     itkExceptionMacro("MaximumNumberOfSearchSteps must be at least 1");
   }
 
-  SphereArrays spheres;
-  spheres.Dimension = Dimension;
-  spheres.Centers.reserve(n * Dimension);
-  spheres.Radii.reserve(n);
+  const SphereArrays spheres = input->GetSphereArrays();
   for (SizeValueType s = 0; s < n; ++s)
   {
-    const double radius = input->GetRadius(s);
     for (unsigned int d = 0; d < Dimension; ++d)
     {
-      spheres.Centers.push_back(input->GetCenter(s)[d]);
-      if (!std::isfinite(spheres.Centers.back()))
+      if (!std::isfinite(spheres.Centers[s * Dimension + d]))
       {
         itkExceptionMacro("sphere " << s << " has a non-finite centre");
       }
     }
-    if (!(radius >= 0.0) || !std::isfinite(radius))
+    if (!(spheres.Radii[s] >= 0.0) || !std::isfinite(spheres.Radii[s]))
     {
-      itkExceptionMacro("sphere " << s << " has radius " << radius);
+      itkExceptionMacro("sphere " << s << " has radius " << spheres.Radii[s]);
     }
-    spheres.Radii.push_back(radius);
   }
 
   SphereClusters clusters;

@@ -5,6 +5,7 @@ set(UnionOfSpheres_SRCS
   itkUnionOfSpheresAssignment.cxx
   itkUnionOfSpheresClustering.cxx
   itkUnionOfSpheresDelaunay.cxx
+  itkUnionOfSpheresMatching.cxx
 )
 
 if(COMMAND itk_module_add_library)

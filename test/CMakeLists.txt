@@ -4,6 +4,7 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresBinaryGTest.cxx
   itkUnionOfSpheresSimplifyGTest.cxx
   itkUnionOfSpheresAssignmentGTest.cxx
+  itkUnionOfSpheresMatchingGTest.cxx
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 

@@ -1,0 +1,594 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkUnionOfSpheresMatching.h"
+
+#include "itk_eigen.h"
+#include ITK_EIGEN(Dense)
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace itk
+{
+namespace
+{
+using Matrix = Eigen::MatrixXd;
+using Vector = Eigen::VectorXd;
+
+Eigen::Map<const Vector>
+CenterOf(const SphereArrays & s, SizeValueType i)
+{
+  return Eigen::Map<const Vector>(s.Centers.data() + i * s.Dimension, s.Dimension);
+}
+
+void
+CheckSpheres(const SphereArrays & s, const char * name)
+{
+  if (s.Dimension != 2 && s.Dimension != 3)
+  {
+    throw std::invalid_argument(std::string(name) + ": dimension must be 2 or 3");
+  }
+  if (s.Centers.size() != s.Radii.size() * s.Dimension)
+  {
+    throw std::invalid_argument(std::string(name) + ": centre and radius counts do not match");
+  }
+  if (s.Radii.empty())
+  {
+    throw std::invalid_argument(std::string(name) + ": the union of spheres is empty");
+  }
+  for (const double c : s.Centers)
+  {
+    if (!std::isfinite(c))
+    {
+      throw std::invalid_argument(std::string(name) + ": a centre is not finite");
+    }
+  }
+  for (const double r : s.Radii)
+  {
+    if (!(r >= 0.0) || !std::isfinite(r))
+    {
+      throw std::invalid_argument(std::string(name) + ": a radius is negative or not finite");
+    }
+  }
+}
+
+/** Z-order key of a point quantised to 20 bits per axis over the box [lower, lower + extent]. */
+std::uint64_t
+MortonKey(unsigned int dimension, const double * p, const double * lower, const double * extent)
+{
+  std::uint64_t key = 0;
+  for (unsigned int d = 0; d < dimension; ++d)
+  {
+    const double u = extent[d] > 0.0 ? (p[d] - lower[d]) / extent[d] : 0.0;
+    const auto   q = static_cast<std::uint64_t>(std::min(1048575.0, std::max(0.0, u * 1048576.0)));
+    for (unsigned int bit = 0; bit < 20; ++bit)
+    {
+      key |= ((q >> bit) & 1u) << (dimension * bit + d);
+    }
+  }
+  return key;
+}
+
+std::vector<SizeValueType>
+MortonOrder(unsigned int dimension, const std::vector<double> & p, const double * lower, const double * extent)
+{
+  const SizeValueType                                  n = p.size() / dimension;
+  std::vector<std::pair<std::uint64_t, SizeValueType>> keyed(n);
+  for (SizeValueType i = 0; i < n; ++i)
+  {
+    keyed[i] = { MortonKey(dimension, &p[i * dimension], lower, extent), i };
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<SizeValueType> order(n);
+  for (SizeValueType r = 0; r < n; ++r)
+  {
+    order[r] = keyed[r].second;
+  }
+  return order;
+}
+
+/** Maps A by the alignment: centres by the affine map, radii by its scale. */
+SphereArrays
+Transformed(const SphereArrays & a, const SphereAlignment & t)
+{
+  const unsigned int D = a.Dimension;
+  SphereArrays       out = a;
+  for (SizeValueType i = 0; i < a.GetNumberOfSpheres(); ++i)
+  {
+    for (unsigned int r = 0; r < D; ++r)
+    {
+      double x = t.Offset[r];
+      for (unsigned int c = 0; c < D; ++c)
+      {
+        x += t.Matrix[r * D + c] * a.Centers[i * D + c];
+      }
+      out.Centers[i * D + r] = x;
+    }
+    out.Radii[i] = a.Radii[i] * t.Scale;
+  }
+  return out;
+}
+
+} // namespace
+
+std::vector<double>
+ComputeSphereFeatures(const SphereArrays & spheres, const UnionOfSpheresIndexLists & neighbors)
+{
+  const unsigned int  D = spheres.Dimension;
+  const SizeValueType n = spheres.GetNumberOfSpheres();
+  if (neighbors.GetNumberOfLists() != n)
+  {
+    throw std::invalid_argument("ComputeSphereFeatures: one neighbour list per sphere is needed");
+  }
+  constexpr unsigned int     B = UnionOfSpheresFeatureBranches;
+  std::vector<double>        tips(n * B * D, 0.0);
+  std::vector<SizeValueType> largest;
+  const double               twoOverPi = 2.0 / std::acos(-1.0);
+  for (SizeValueType s = 0; s < n; ++s)
+  {
+    largest.assign(neighbors[s].begin(), neighbors[s].end());
+    const auto count = std::min<SizeValueType>(B, largest.size());
+    std::partial_sort(largest.begin(), largest.begin() + count, largest.end(), [&](SizeValueType p, SizeValueType q) {
+      return spheres.Radii[p] > spheres.Radii[q] || (spheres.Radii[p] == spheres.Radii[q] && p < q);
+    });
+    for (SizeValueType k = 0; k < count; ++k)
+    {
+      const SizeValueType t = largest[k];
+      const Vector        direction = CenterOf(spheres, t) - CenterOf(spheres, s);
+      const double        distance = direction.norm();
+      if (distance == 0.0)
+      {
+        continue; // concentric: no direction, a branch of length 0
+      }
+      const double gradient = (spheres.Radii[t] - spheres.Radii[s]) / distance;
+      const double length = 1.0 + twoOverPi * std::atan(gradient);
+      for (unsigned int d = 0; d < D; ++d)
+      {
+        tips[(s * B + k) * D + d] = length * direction[d] / distance;
+      }
+    }
+  }
+  return tips;
+}
+
+double
+FeatureDistance(unsigned int dimension, const double * tipsA, const double * tipsB, double * rotation)
+{
+  constexpr unsigned int B = UnionOfSpheresFeatureBranches;
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> a(tipsA, B, dimension);
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> b(tipsB, B, dimension);
+  // Kabsch: R minimises sum |R a_k - b_k|^2 over proper rotations.
+  const Matrix             h = a.transpose() * b;
+  Eigen::JacobiSVD<Matrix> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Matrix                   correction = Matrix::Identity(dimension, dimension);
+  correction(dimension - 1, dimension - 1) =
+    (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+  const Matrix r = svd.matrixV() * correction * svd.matrixU().transpose();
+  double       distance = 0.0;
+  for (unsigned int k = 0; k < B; ++k)
+  {
+    distance += (r * a.row(k).transpose() - b.row(k).transpose()).norm();
+  }
+  if (rotation)
+  {
+    for (unsigned int i = 0; i < dimension; ++i)
+    {
+      for (unsigned int j = 0; j < dimension; ++j)
+      {
+        rotation[i * dimension + j] = r(i, j);
+      }
+    }
+  }
+  return distance;
+}
+
+SparseCosts
+NearestCandidates(unsigned int dimension, const std::vector<double> & queries, const std::vector<double> & points,
+                  SizeValueType k, bool guaranteeAssignment)
+{
+  const unsigned int D = dimension;
+  if ((D != 2 && D != 3) || queries.size() % D != 0 || points.size() % D != 0 || points.empty() || k == 0)
+  {
+    throw std::invalid_argument("NearestCandidates: bad dimension, arrays or k");
+  }
+  const SizeValueType nq = queries.size() / D;
+  const SizeValueType np = points.size() / D;
+  if (guaranteeAssignment && nq > np)
+  {
+    throw std::invalid_argument("NearestCandidates: more queries than points cannot all be assigned");
+  }
+  k = std::min(k, np);
+  double lower[3];
+  double extent[3];
+  double upper[3];
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    lower[d] = std::numeric_limits<double>::infinity();
+    upper[d] = -lower[d];
+    for (const auto * set : { &queries, &points })
+    {
+      for (SizeValueType i = 0; i < set->size() / D; ++i)
+      {
+        lower[d] = std::min(lower[d], (*set)[i * D + d]);
+        upper[d] = std::max(upper[d], (*set)[i * D + d]);
+      }
+    }
+    extent[d] = upper[d] - lower[d];
+  }
+  // A grid of about one point per cell over the box of both sets.
+  double volume = 1.0;
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    volume *= std::max(extent[d], 1e-12);
+  }
+  const double  cellSize = std::max(std::pow(volume / static_cast<double>(np), 1.0 / D), 1e-12);
+  SizeValueType cells[3] = { 1, 1, 1 };
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    cells[d] = static_cast<SizeValueType>(extent[d] / cellSize) + 1;
+  }
+  const auto cellIndex = [&](const double * p, unsigned int d) {
+    return std::min(cells[d] - 1, static_cast<SizeValueType>(std::max(0.0, (p[d] - lower[d]) / cellSize)));
+  };
+  std::vector<SizeValueType> offsets(cells[0] * cells[1] * cells[2] + 1, 0);
+  std::vector<SizeValueType> cellOf(np);
+  for (SizeValueType j = 0; j < np; ++j)
+  {
+    cellOf[j] = cellIndex(&points[j * D], 0) +
+                cells[0] * (cellIndex(&points[j * D], 1) + (D == 3 ? cells[1] * cellIndex(&points[j * D], 2) : 0));
+    ++offsets[cellOf[j] + 1];
+  }
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  std::vector<SizeValueType> items(np);
+  {
+    std::vector<SizeValueType> fill(offsets.begin(), offsets.end() - 1);
+    for (SizeValueType j = 0; j < np; ++j)
+    {
+      items[fill[cellOf[j]]++] = j;
+    }
+  }
+
+  std::vector<SizeValueType> partner;
+  if (guaranteeAssignment)
+  {
+    const auto queryOrder = MortonOrder(D, queries, lower, extent);
+    const auto pointOrder = MortonOrder(D, points, lower, extent);
+    partner.resize(nq);
+    for (SizeValueType r = 0; r < nq; ++r)
+    {
+      partner[queryOrder[r]] = pointOrder[r * np / nq];
+    }
+  }
+
+  SparseCosts                                   result;
+  std::vector<std::pair<double, SizeValueType>> found;
+  result.Offsets.push_back(0);
+  const long maximumRing = static_cast<long>(std::max({ cells[0], cells[1], cells[2] }));
+  for (SizeValueType i = 0; i < nq; ++i)
+  {
+    const double * q = &queries[i * D];
+    long           c[3] = { 0, 0, 0 };
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      c[d] = static_cast<long>(cellIndex(q, d));
+    }
+    found.clear();
+    // Shells of cells at growing Chebyshev distance, until k points are found and none of a
+    // farther shell can be nearer.
+    for (long ring = 0; ring <= maximumRing; ++ring)
+    {
+      const long zRange = D == 3 ? ring : 0;
+      for (long dz = -zRange; dz <= zRange; ++dz)
+      {
+        for (long dy = -ring; dy <= ring; ++dy)
+        {
+          for (long dx = -ring; dx <= ring; ++dx)
+          {
+            if (std::max({ std::abs(dx), std::abs(dy), std::abs(dz) }) != ring)
+            {
+              continue;
+            }
+            const long x = c[0] + dx;
+            const long y = c[1] + dy;
+            const long z = c[2] + dz;
+            if (x < 0 || y < 0 || z < 0 || x >= static_cast<long>(cells[0]) || y >= static_cast<long>(cells[1]) ||
+                z >= static_cast<long>(cells[2]))
+            {
+              continue;
+            }
+            const SizeValueType cell = x + cells[0] * (y + cells[1] * z);
+            for (SizeValueType e = offsets[cell]; e < offsets[cell + 1]; ++e)
+            {
+              const SizeValueType j = items[e];
+              double              d2 = 0.0;
+              for (unsigned int d = 0; d < D; ++d)
+              {
+                d2 += (q[d] - points[j * D + d]) * (q[d] - points[j * D + d]);
+              }
+              found.emplace_back(d2, j);
+            }
+          }
+        }
+      }
+      if (found.size() >= k)
+      {
+        std::nth_element(found.begin(), found.begin() + (k - 1), found.end());
+        const double reach = static_cast<double>(ring) * cellSize;
+        if (found[k - 1].first <= reach * reach)
+        {
+          break;
+        }
+      }
+    }
+    std::partial_sort(found.begin(), found.begin() + k, found.end());
+    for (SizeValueType e = 0; e < k; ++e)
+    {
+      result.Columns.push_back(found[e].second);
+      result.Costs.push_back(found[e].first);
+    }
+    if (guaranteeAssignment)
+    {
+      double d2 = 0.0;
+      for (unsigned int d = 0; d < D; ++d)
+      {
+        d2 += (q[d] - points[partner[i] * D + d]) * (q[d] - points[partner[i] * D + d]);
+      }
+      result.Columns.push_back(partner[i]);
+      result.Costs.push_back(d2);
+    }
+    result.Offsets.push_back(result.Columns.size());
+  }
+  return result;
+}
+
+SphereAlignment
+AlignByMoments(const SphereArrays & a, const SphereArrays & b)
+{
+  CheckSpheres(a, "AlignByMoments");
+  CheckSpheres(b, "AlignByMoments");
+  if (a.Dimension != b.Dimension)
+  {
+    throw std::invalid_argument("AlignByMoments: the models have different dimensions");
+  }
+  const unsigned int D = a.Dimension;
+  struct Moments
+  {
+    double mass{ 0.0 };
+    Vector center;
+    Matrix axes;
+  };
+  const auto moments = [D](const SphereArrays & s) {
+    Moments m;
+    m.center = Vector::Zero(D);
+    for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+    {
+      const double w = std::pow(s.Radii[i], D);
+      m.mass += w;
+      m.center += w * CenterOf(s, i);
+    }
+    if (!(m.mass > 0.0))
+    {
+      throw std::invalid_argument("AlignByMoments: the spheres have no volume");
+    }
+    m.center /= m.mass;
+    Matrix covariance = Matrix::Zero(D, D);
+    for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+    {
+      const Vector x = CenterOf(s, i) - m.center;
+      covariance += std::pow(s.Radii[i], D) * x * x.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Matrix> eigen(covariance / m.mass);
+    m.axes = Matrix(D, D);
+    for (unsigned int k = 0; k < D; ++k)
+    {
+      m.axes.col(k) = eigen.eigenvectors().col(D - 1 - k); // largest eigenvalue first
+    }
+    // Each axis points where the third moment is positive; the frame is right-handed.
+    for (unsigned int k = 0; k < D; ++k)
+    {
+      double third = 0.0;
+      for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+      {
+        third += std::pow(s.Radii[i], D) * std::pow((CenterOf(s, i) - m.center).dot(m.axes.col(k)), 3);
+      }
+      if (third < 0.0)
+      {
+        m.axes.col(k) *= -1.0;
+      }
+    }
+    if (m.axes.determinant() < 0.0)
+    {
+      m.axes.col(D - 1) *= -1.0;
+    }
+    return m;
+  };
+  const Moments   ma = moments(a);
+  const Moments   mb = moments(b);
+  SphereAlignment t;
+  t.Dimension = D;
+  t.Scale = std::pow(mb.mass / ma.mass, 1.0 / D); // volumes scale as s^D
+  const Matrix m = t.Scale * mb.axes * ma.axes.transpose();
+  const Vector o = mb.center - m * ma.center;
+  for (unsigned int r = 0; r < D; ++r)
+  {
+    for (unsigned int c = 0; c < D; ++c)
+    {
+      t.Matrix[r * D + c] = m(r, c);
+    }
+    t.Offset[r] = o[r];
+  }
+  return t;
+}
+
+SphereMatching
+MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA, const SphereArrays & b,
+             const UnionOfSpheresIndexLists & neighborsB, const SphereAlignment & alignment,
+             const MatchingOptions & options)
+{
+  CheckSpheres(a, "MatchSpheres");
+  CheckSpheres(b, "MatchSpheres");
+  if (a.Dimension != b.Dimension || alignment.Dimension != a.Dimension)
+  {
+    throw std::invalid_argument("MatchSpheres: the models (and the alignment) have different dimensions");
+  }
+  const double weights[] = {
+    options.PositionWeight, options.RadiusWeight, options.FeatureWeight, options.HeightWeight
+  };
+  bool anyWeight = false;
+  for (const double w : weights)
+  {
+    if (!(w >= 0.0) || !std::isfinite(w))
+    {
+      throw std::invalid_argument("MatchSpheres: weights must be finite and >= 0");
+    }
+    anyWeight = anyWeight || w > 0.0;
+  }
+  if (!anyWeight)
+  {
+    throw std::invalid_argument("MatchSpheres: all weights are 0");
+  }
+  const unsigned int D = a.Dimension;
+  const SphereArrays aligned = Transformed(a, alignment);
+  const auto         featuresA = ComputeSphereFeatures(aligned, neighborsA);
+  const auto         featuresB = ComputeSphereFeatures(b, neighborsB);
+  double             unit = 1.0;
+  if (options.NormalizeLengths)
+  {
+    const double sum = std::accumulate(aligned.Radii.begin(), aligned.Radii.end(), 0.0) +
+                       std::accumulate(b.Radii.begin(), b.Radii.end(), 0.0);
+    unit = sum > 0.0 ? sum / static_cast<double>(aligned.Radii.size() + b.Radii.size()) : 1.0;
+  }
+  const double           inverseUnit2 = 1.0 / (unit * unit);
+  constexpr unsigned int F = UnionOfSpheresFeatureBranches;
+  const auto             cost = [&](SizeValueType i, SizeValueType j, double * rotation) {
+    double position = 0.0;
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      const double diff = aligned.Centers[i * D + d] - b.Centers[j * D + d];
+      position += (D == 3 && d == 2 ? options.HeightWeight : 1.0) * diff * diff;
+    }
+    const double dr = aligned.Radii[i] - b.Radii[j];
+    const double feature = options.FeatureWeight > 0.0 || rotation
+                                         ? FeatureDistance(D, &featuresA[i * F * D], &featuresB[j * F * D], rotation)
+                                         : 0.0;
+    return options.PositionWeight * position * inverseUnit2 + options.RadiusWeight * dr * dr * inverseUnit2 +
+           options.FeatureWeight * feature;
+  };
+
+  // Rows are the smaller model.
+  const bool          aIsRows = a.GetNumberOfSpheres() <= b.GetNumberOfSpheres();
+  const SizeValueType rows = aIsRows ? a.GetNumberOfSpheres() : b.GetNumberOfSpheres();
+  const SizeValueType columns = aIsRows ? b.GetNumberOfSpheres() : a.GetNumberOfSpheres();
+  const auto          pairCost = [&](SizeValueType row, SizeValueType column, double * rotation) {
+    return aIsRows ? cost(row, column, rotation) : cost(column, row, rotation);
+  };
+  Assignment assignment;
+  if (options.CandidatesPerSphere == 0)
+  {
+    std::vector<double> dense(rows * columns);
+    for (SizeValueType i = 0; i < rows; ++i)
+    {
+      for (SizeValueType j = 0; j < columns; ++j)
+      {
+        dense[i * columns + j] = pairCost(i, j, nullptr);
+      }
+    }
+    assignment = SolveDenseAssignment(rows, columns, dense);
+  }
+  else
+  {
+    SparseCosts edges = NearestCandidates(D,
+                                          aIsRows ? aligned.Centers : b.Centers,
+                                          aIsRows ? b.Centers : aligned.Centers,
+                                          options.CandidatesPerSphere,
+                                          true);
+    for (SizeValueType i = 0; i < rows; ++i)
+    {
+      for (SizeValueType e = edges.Offsets[i]; e < edges.Offsets[i + 1]; ++e)
+      {
+        edges.Costs[e] = pairCost(i, edges.Columns[e], nullptr);
+      }
+    }
+    assignment = SolveSparseAssignment(rows, columns, edges);
+  }
+
+  SphereMatching result;
+  result.Alignment = alignment;
+  const auto makePair = [&](SizeValueType row, SizeValueType column, bool extra) {
+    SpherePair pair;
+    pair.A = aIsRows ? row : column;
+    pair.B = aIsRows ? column : row;
+    pair.Extra = extra;
+    pair.Cost = pairCost(row, column, pair.Rotation.data());
+    return pair;
+  };
+  std::vector<bool> columnUsed(columns, false);
+  for (SizeValueType i = 0; i < rows; ++i)
+  {
+    const SizeValueType j = assignment.ColumnOfRow[i];
+    columnUsed[j] = true;
+    result.Pairs.push_back(makePair(i, j, false));
+    result.TotalCost += result.Pairs.back().Cost;
+    result.MeanDisplacement += (CenterOf(a, result.Pairs.back().A) - CenterOf(b, result.Pairs.back().B)).norm();
+  }
+  result.MeanDisplacement /= static_cast<double>(rows);
+
+  // Extra spheres of the larger model: the partner of their nearest matched neighbour, or none.
+  const SphereArrays &       larger = aIsRows ? b : aligned;
+  std::vector<double>        extraCenters;
+  std::vector<double>        matchedCenters;
+  std::vector<SizeValueType> extraColumns;
+  std::vector<SizeValueType> matchedColumns;
+  for (SizeValueType j = 0; j < columns; ++j)
+  {
+    auto & centers = columnUsed[j] ? matchedCenters : extraCenters;
+    (columnUsed[j] ? matchedColumns : extraColumns).push_back(j);
+    centers.insert(centers.end(), &larger.Centers[j * D], &larger.Centers[j * D] + D);
+  }
+  if (!extraColumns.empty())
+  {
+    std::vector<SizeValueType> rowOfColumn(columns, SpherePair::None);
+    for (SizeValueType i = 0; i < rows; ++i)
+    {
+      rowOfColumn[assignment.ColumnOfRow[i]] = i;
+    }
+    const SparseCosts nearest = NearestCandidates(D, extraCenters, matchedCenters, 1, false);
+    for (SizeValueType e = 0; e < extraColumns.size(); ++e)
+    {
+      const SizeValueType column = extraColumns[e];
+      if (options.ExtraSpheresGrow)
+      {
+        result.Pairs.push_back(makePair(rowOfColumn[matchedColumns[nearest.Columns[e]]], column, true));
+      }
+      else
+      {
+        SpherePair pair;
+        (aIsRows ? pair.B : pair.A) = column;
+        pair.Extra = true;
+        result.Pairs.push_back(pair);
+      }
+    }
+  }
+  return result;
+}
+
+} // end namespace itk
