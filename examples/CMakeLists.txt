@@ -3,6 +3,7 @@ add_executable(uos
   uos.cxx
   uosCommon.cxx
   uosSpheres.cxx
+  uosMatch.cxx
   uosBench.cxx
 )
 target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES})

@@ -21,6 +21,7 @@
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
 #include "itkUnionOfSpheresAssignment.h"
+#include "itkUnionOfSpheresMatching.h"
 #include "vnl/vnl_hungarian_algorithm.h"
 
 #include <algorithm>
@@ -96,110 +97,6 @@ RealImage(const GreyImage * real, unsigned int nx, unsigned int ny)
   return out;
 }
 
-/** The k columns nearest each row (points in the unit square, 2 coordinates each), by a grid. */
-itk::SparseCosts
-NearestCandidates(const std::vector<double> & a, const std::vector<double> & b, itk::SizeValueType k)
-{
-  const itk::SizeValueType n = b.size() / 2;
-  const auto               cells = static_cast<itk::SizeValueType>(std::max(1.0, std::sqrt(n / 2.0)));
-  std::vector<std::vector<itk::SizeValueType>> grid(cells * cells);
-  const auto                                   cellOf = [cells](double x) {
-    return std::min(cells - 1, static_cast<itk::SizeValueType>(std::max(0.0, x) * cells));
-  };
-  for (itk::SizeValueType j = 0; j < n; ++j)
-  {
-    grid[cellOf(b[2 * j]) + cells * cellOf(b[2 * j + 1])].push_back(j);
-  }
-  // Z-order (Morton) keys of the unit square at 2^16 x 2^16: nearby ranks are mostly nearby points.
-  const auto mortonKey = [](double x, double y) {
-    std::uint64_t key = 0;
-    const auto    ix = static_cast<std::uint32_t>(std::min(65535.0, std::max(0.0, x * 65536.0)));
-    const auto    iy = static_cast<std::uint32_t>(std::min(65535.0, std::max(0.0, y * 65536.0)));
-    for (unsigned int bit = 0; bit < 16; ++bit)
-    {
-      key |= static_cast<std::uint64_t>((ix >> bit) & 1u) << (2 * bit);
-      key |= static_cast<std::uint64_t>((iy >> bit) & 1u) << (2 * bit + 1);
-    }
-    return key;
-  };
-  const auto rankOrder = [&mortonKey](const std::vector<double> & p) {
-    std::vector<std::pair<std::uint64_t, itk::SizeValueType>> keyed(p.size() / 2);
-    for (itk::SizeValueType s = 0; s < keyed.size(); ++s)
-    {
-      keyed[s] = { mortonKey(p[2 * s], p[2 * s + 1]), s };
-    }
-    std::sort(keyed.begin(), keyed.end());
-    std::vector<itk::SizeValueType> order(keyed.size());
-    for (itk::SizeValueType r = 0; r < keyed.size(); ++r)
-    {
-      order[r] = keyed[r].second;
-    }
-    return order;
-  };
-  const auto                      rowOrder = rankOrder(a);
-  const auto                      columnOrder = rankOrder(b);
-  std::vector<itk::SizeValueType> rankPartner(a.size() / 2);
-  for (itk::SizeValueType r = 0; r < rowOrder.size(); ++r)
-  {
-    rankPartner[rowOrder[r]] = columnOrder[r];
-  }
-  itk::SparseCosts                                   sparse;
-  std::vector<std::pair<double, itk::SizeValueType>> found;
-  sparse.Offsets.push_back(0);
-  for (itk::SizeValueType i = 0; i < a.size() / 2; ++i)
-  {
-    const auto cx = static_cast<long>(cellOf(a[2 * i]));
-    const auto cy = static_cast<long>(cellOf(a[2 * i + 1]));
-    found.clear();
-    // Grow square rings of cells until k points are found and the next ring is farther away.
-    for (long ring = 0; ring <= static_cast<long>(cells); ++ring)
-    {
-      for (long y = cy - ring; y <= cy + ring; ++y)
-      {
-        for (long x = cx - ring; x <= cx + ring; ++x)
-        {
-          if (std::max(std::abs(x - cx), std::abs(y - cy)) != ring || x < 0 || y < 0 || x >= static_cast<long>(cells) ||
-              y >= static_cast<long>(cells))
-          {
-            continue;
-          }
-          for (const auto j : grid[x + cells * y])
-          {
-            const double dx = a[2 * i] - b[2 * j];
-            const double dy = a[2 * i + 1] - b[2 * j + 1];
-            found.emplace_back(dx * dx + dy * dy, j);
-          }
-        }
-      }
-      const double reach = static_cast<double>(ring) / cells;
-      if (found.size() >= k)
-      {
-        std::nth_element(found.begin(), found.begin() + (k - 1), found.end());
-        if (found[k - 1].first <= reach * reach)
-        {
-          break;
-        }
-      }
-    }
-    const auto kept = std::min<itk::SizeValueType>(k, found.size());
-    std::partial_sort(found.begin(), found.begin() + kept, found.end());
-    for (itk::SizeValueType e = 0; e < kept; ++e)
-    {
-      sparse.Columns.push_back(found[e].second);
-      sparse.Costs.push_back(found[e].first);
-    }
-    // One more edge, to the column of the same rank in Z order: these edges alone form an
-    // assignment, so one always exists, and they are mostly short.
-    const itk::SizeValueType j = rankPartner[i];
-    const double             dx = a[2 * i] - b[2 * j];
-    const double             dy = a[2 * i + 1] - b[2 * j + 1];
-    sparse.Columns.push_back(j);
-    sparse.Costs.push_back(dx * dx + dy * dy);
-    sparse.Offsets.push_back(sparse.Columns.size());
-  }
-  return sparse;
-}
-
 /** Sparse assignment over the k nearest columns plus one edge that guarantees an assignment. */
 int
 BenchSparseAssign(const std::vector<double> & a, const std::vector<double> & b, const Arguments & args, Json & json)
@@ -212,7 +109,7 @@ BenchSparseAssign(const std::vector<double> & a, const std::vector<double> & b, 
   const itk::SizeValueType n = a.size() / 2;
   ResetPeakMemory();
   Stopwatch  watch;
-  const auto sparse = NearestCandidates(a, b, std::min(static_cast<itk::SizeValueType>(k), n));
+  const auto sparse = itk::NearestCandidates(2, a, b, static_cast<itk::SizeValueType>(k), true);
   json.Add("candidate_seconds", watch.Seconds());
   const auto assignment = itk::SolveSparseAssignment(n, n, sparse);
   json.Add("seconds", watch.Seconds());

@@ -141,6 +141,8 @@ ReadImage(const std::string & fileName)
 int
 Spheres(int argc, char ** argv);
 int
+Match(int argc, char ** argv);
+int
 Bench(int argc, char ** argv);
 
 } // namespace uos

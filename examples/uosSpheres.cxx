@@ -17,48 +17,12 @@
  *=========================================================================*/
 #include "uosSpheres.h"
 
-#include "itkBinaryImageToUnionOfSpheresFilter.h"
-#include "itkUnionOfSpheresFidelity.h"
-#include "itkUnionOfSpheresSimplifyFilter.h"
-#include "itkUnionOfSpheresVTKWriter.h"
 
 #include <cmath>
 #include <iostream>
 
 namespace uos
 {
-
-template <typename TSpheres>
-typename TSpheres::Pointer
-SimplifyIfAsked(TSpheres * spheres, const Arguments & args, Json & json)
-{
-  if (!args.Has("sphericity") && !args.Has("target"))
-  {
-    return spheres;
-  }
-  if (args.Has("sphericity") && args.Has("target"))
-  {
-    throw std::invalid_argument("give --sphericity or --target, not both");
-  }
-  auto simplifier = itk::UnionOfSpheresSimplifyFilter<TSpheres>::New();
-  simplifier->SetInput(spheres);
-  simplifier->SetSphericity(args.GetNumber("sphericity", 0.65));
-  const double target = args.GetNumber("target", 0.0);
-  if (args.Has("target") && (target < 1.0 || target != std::floor(target)))
-  {
-    throw std::invalid_argument("--target takes a whole number of spheres, at least 1");
-  }
-  simplifier->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(target));
-  WatchProgress(simplifier, "simplify");
-  Stopwatch watch;
-  simplifier->Update();
-  json.Add("simplified_spheres", static_cast<double>(simplifier->GetOutput()->GetNumberOfSpheres()));
-  json.Add("simplify_seconds", watch.Seconds());
-  json.Add("sphericity", simplifier->GetEffectiveSphericity());
-  typename TSpheres::Pointer simplified = simplifier->GetOutput();
-  simplified->DisconnectPipeline();
-  return simplified;
-}
 
 GreySpheres::Pointer
 BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json)
@@ -88,54 +52,6 @@ BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json)
   json.Add("coverage", fidelity.Coverage);
   return SimplifyIfAsked(spheres.GetPointer(), args, json);
 }
-
-namespace
-{
-
-template <unsigned int VDimension>
-int
-BinarySpheres(const Arguments & args, Json & json)
-{
-  using LabelImage = itk::Image<int, VDimension>;
-  using Spheres = itk::UnionOfSpheres<double, VDimension>;
-  auto image = ReadImage<LabelImage>(args.Positionals()[0]);
-  int  foreground = 1;
-  if (args.Has("label"))
-  {
-    foreground = static_cast<int>(args.GetNumber("label", 1));
-  }
-  else
-  {
-    // Without --label every non-zero pixel is the object.
-    for (itk::ImageRegionIterator<LabelImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
-    {
-      it.Set(it.Get() != 0);
-    }
-  }
-  auto builder = itk::BinaryImageToUnionOfSpheresFilter<LabelImage, Spheres>::New();
-  builder->SetInput(image);
-  builder->SetForegroundValue(foreground);
-  WatchProgress(builder, "spheres");
-  Stopwatch watch;
-  builder->Update();
-  const double seconds = watch.Seconds();
-  const auto   fidelity = itk::MeasureBinaryFidelity(image.GetPointer(), foreground, builder->GetOutput());
-
-  json.Add("spheres", static_cast<double>(builder->GetOutput()->GetNumberOfSpheres()));
-  json.Add("points", static_cast<double>(builder->GetNumberOfBoundaryPoints()));
-  json.Add("seconds", seconds);
-  json.Add("coverage", fidelity.Coverage);
-  json.Add("area_ratio", fidelity.AreaRatio);
-  const auto spheres = SimplifyIfAsked(builder->GetOutput(), args, json);
-
-  auto writer = itk::UnionOfSpheresVTKWriter<Spheres>::New();
-  writer->SetInput(spheres);
-  writer->SetFileName(args.Positionals()[1]);
-  writer->Write();
-  return 0;
-}
-
-} // namespace
 
 int
 Spheres(int argc, char ** argv)
@@ -168,11 +84,11 @@ Spheres(int argc, char ** argv)
   {
     if (dimension == 2)
     {
-      BinarySpheres<2>(args, json);
+      WriteSpheres(BuildBinarySpheres<2>(args.Positionals()[0], args, json).GetPointer(), args.Positionals()[1]);
     }
     else if (dimension == 3)
     {
-      BinarySpheres<3>(args, json);
+      WriteSpheres(BuildBinarySpheres<3>(args.Positionals()[0], args, json).GetPointer(), args.Positionals()[1]);
     }
     else
     {
@@ -187,11 +103,7 @@ Spheres(int argc, char ** argv)
                                   "D (use --binary for 3D shapes)");
     }
     auto image = ReadImage<GreyImage>(args.Positionals()[0]);
-    auto spheres = BuildGreySpheres(image, args, json);
-    auto writer = itk::UnionOfSpheresVTKWriter<GreySpheres>::New();
-    writer->SetInput(spheres);
-    writer->SetFileName(args.Positionals()[1]);
-    writer->Write();
+    WriteSpheres(BuildGreySpheres(image, args, json).GetPointer(), args.Positionals()[1]);
   }
   json.Print(std::cout, args.Has("json"));
   return 0;

@@ -18,8 +18,15 @@
 #ifndef uosSpheres_h
 #define uosSpheres_h
 
+#include "itkBinaryImageToUnionOfSpheresFilter.h"
 #include "itkImage.h"
+#include "itkImageRegionIterator.h"
+#include "itkUnionOfSpheresFidelity.h"
+#include "itkUnionOfSpheresSimplifyFilter.h"
+#include <cmath>
+#include <string>
 #include "itkImageToUnionOfSpheresFilter.h"
+#include "itkUnionOfSpheresVTKWriter.h"
 #include "uosCommon.h"
 
 namespace uos
@@ -29,10 +36,92 @@ using GreyImage = itk::Image<float, 2>;
 using GreySpheres = itk::UnionOfSpheres<double, 3>;
 using GreyBuilder = itk::ImageToUnionOfSpheresFilter<GreyImage, GreySpheres>;
 
+/** Simplifies by clustering when --sphericity or --target is given (else returns the input). */
+template <typename TSpheres>
+typename TSpheres::Pointer
+SimplifyIfAsked(TSpheres * spheres, const Arguments & args, Json & json)
+{
+  if (!args.Has("sphericity") && !args.Has("target"))
+  {
+    return spheres;
+  }
+  if (args.Has("sphericity") && args.Has("target"))
+  {
+    throw std::invalid_argument("give --sphericity or --target, not both");
+  }
+  auto simplifier = itk::UnionOfSpheresSimplifyFilter<TSpheres>::New();
+  simplifier->SetInput(spheres);
+  simplifier->SetSphericity(args.GetNumber("sphericity", 0.65));
+  const double target = args.GetNumber("target", 0.0);
+  if (args.Has("target") && (target < 1.0 || target != std::floor(target)))
+  {
+    throw std::invalid_argument("--target takes a whole number of spheres, at least 1");
+  }
+  simplifier->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(target));
+  WatchProgress(simplifier, "simplify");
+  Stopwatch watch;
+  simplifier->Update();
+  json.Add("simplified_spheres", static_cast<double>(simplifier->GetOutput()->GetNumberOfSpheres()));
+  json.Add("simplify_seconds", watch.Seconds());
+  json.Add("sphericity", simplifier->GetEffectiveSphericity());
+  typename TSpheres::Pointer simplified = simplifier->GetOutput();
+  simplified->DisconnectPipeline();
+  return simplified;
+}
+
+/** Builds the union of the object of a 2D or 3D binary image file (non-zero pixels, or those equal
+ * to --label), measures it, simplifies it if asked, and adds the figures to `json`. */
+template <unsigned int VDimension>
+typename itk::UnionOfSpheres<double, VDimension>::Pointer
+BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & json)
+{
+  using LabelImage = itk::Image<int, VDimension>;
+  using Spheres = itk::UnionOfSpheres<double, VDimension>;
+  auto image = ReadImage<LabelImage>(fileName);
+  int  foreground = 1;
+  if (args.Has("label"))
+  {
+    foreground = static_cast<int>(args.GetNumber("label", 1));
+  }
+  else
+  {
+    // Without --label every non-zero pixel is the object.
+    for (itk::ImageRegionIterator<LabelImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+    {
+      it.Set(it.Get() != 0);
+    }
+  }
+  auto builder = itk::BinaryImageToUnionOfSpheresFilter<LabelImage, Spheres>::New();
+  builder->SetInput(image);
+  builder->SetForegroundValue(foreground);
+  WatchProgress(builder, "spheres");
+  Stopwatch watch;
+  builder->Update();
+  const double seconds = watch.Seconds();
+  const auto   fidelity = itk::MeasureBinaryFidelity(image.GetPointer(), foreground, builder->GetOutput());
+  json.Add("spheres", static_cast<double>(builder->GetOutput()->GetNumberOfSpheres()));
+  json.Add("points", static_cast<double>(builder->GetNumberOfBoundaryPoints()));
+  json.Add("seconds", seconds);
+  json.Add("coverage", fidelity.Coverage);
+  json.Add("area_ratio", fidelity.AreaRatio);
+  return SimplifyIfAsked(builder->GetOutput(), args, json);
+}
+
 /** Builds the union of a grey image with the height options of `args` (--height-scale,
  * --height-offset, --invert), measures it, and adds the figures to `json`. */
 GreySpheres::Pointer
 BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json);
+
+/** Writes a union of spheres as VTK polydata. */
+template <typename TSpheres>
+void
+WriteSpheres(const TSpheres * spheres, const std::string & fileName)
+{
+  auto writer = itk::UnionOfSpheresVTKWriter<TSpheres>::New();
+  writer->SetInput(spheres);
+  writer->SetFileName(fileName);
+  writer->Write();
+}
 
 } // namespace uos
 
