@@ -28,6 +28,116 @@
 namespace itk
 {
 
+namespace
+{
+constexpr SizeValueType none = std::numeric_limits<SizeValueType>::max();
+constexpr double        infinity = std::numeric_limits<double>::infinity();
+
+/** Augmenting row reduction (Jonker & Volgenant, 1987), two passes, shared by both solvers: a free
+ * row takes the column of its least reduced cost and lowers that column's potential by the gap to
+ * its second least, displacing the row that held it. Reduced costs stay >= 0 (the row's own
+ * potential becomes the second least), only assigned columns' potentials move, and most rows are
+ * placed without a search. `forEachEdge(i, visit)` calls visit(column, cost) for row i's edges.
+ * Returns the rows still free, in increasing order. */
+template <typename TForEachEdge>
+std::vector<SizeValueType>
+ReduceRows(SizeValueType rows, TForEachEdge forEachEdge, std::vector<double> & v,
+           std::vector<SizeValueType> & rowOfColumn, std::vector<SizeValueType> & columnOfRow,
+           std::vector<double> & assignedCost)
+{
+  std::vector<SizeValueType> freeRows;
+  for (SizeValueType i = 0; i < rows; ++i)
+  {
+    if (columnOfRow[i] == none)
+    {
+      freeRows.push_back(i);
+    }
+  }
+  for (int pass = 0; pass < 2 && !freeRows.empty(); ++pass)
+  {
+    std::vector<SizeValueType> nextFree;
+    SizeValueType              k = 0;
+    SizeValueType              budget = 8 * (freeRows.size() + 16); // guards against float cycling
+    while (k < freeRows.size() && budget-- > 0)
+    {
+      const SizeValueType i = freeRows[k++];
+      // The least and second least reduced costs, on distinct columns (lowest index on ties).
+      double        u1 = infinity;
+      double        u2 = infinity;
+      SizeValueType j1 = none;
+      SizeValueType j2 = none;
+      double        c1 = 0.0;
+      double        c2 = 0.0;
+      forEachEdge(i, [&](SizeValueType j, double c) {
+        const double h = c - v[j];
+        if (j == j1)
+        {
+          if (h < u1)
+          {
+            u1 = h;
+            c1 = c;
+          }
+        }
+        else if (h < u1 || (h == u1 && j < j1))
+        {
+          u2 = u1;
+          j2 = j1;
+          c2 = c1;
+          u1 = h;
+          j1 = j;
+          c1 = c;
+        }
+        else if (h < u2 || (h == u2 && j < j2))
+        {
+          u2 = h;
+          j2 = j;
+          c2 = c;
+        }
+      });
+      if (j2 == none)
+      {
+        nextFree.push_back(i); // one column only: leave it to the shortest-path search
+        continue;
+      }
+      SizeValueType displaced = rowOfColumn[j1];
+      if (u1 < u2)
+      {
+        v[j1] -= u2 - u1;
+      }
+      else if (displaced != none)
+      {
+        j1 = j2;
+        c1 = c2;
+        displaced = rowOfColumn[j1];
+      }
+      if (displaced != none)
+      {
+        columnOfRow[displaced] = none;
+      }
+      columnOfRow[i] = j1;
+      rowOfColumn[j1] = i;
+      assignedCost[i] = c1;
+      if (displaced != none)
+      {
+        if (u1 < u2 && k > 0)
+        {
+          freeRows[--k] = displaced;
+        }
+        else
+        {
+          nextFree.push_back(displaced);
+        }
+      }
+    }
+    nextFree.insert(nextFree.end(), freeRows.begin() + k, freeRows.end());
+    std::sort(nextFree.begin(), nextFree.end());
+    freeRows = std::move(nextFree);
+  }
+  return freeRows;
+}
+
+} // namespace
+
 Assignment
 SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vector<double> & cost)
 {
@@ -46,14 +156,12 @@ SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vecto
       throw std::invalid_argument("SolveDenseAssignment: costs must be finite");
     }
   }
-  constexpr SizeValueType none = std::numeric_limits<SizeValueType>::max();
-  constexpr double        infinity = std::numeric_limits<double>::infinity();
-
   // Column potentials v; a row's potential is implicit: cost to its column minus that column's v.
   // Reduced costs cost(i, j) - u(i) - v(j) stay >= 0, so each search is a Dijkstra.
   std::vector<double>        v(columns, 0.0);
   std::vector<SizeValueType> rowOfColumn(columns, none);
   std::vector<SizeValueType> columnOfRow(rows, none);
+  std::vector<double>        assignedCost(rows, 0.0);
   std::vector<double>        distance(columns);
   std::vector<SizeValueType> predecessorRow(columns);
   std::vector<SizeValueType> scannedColumns;
@@ -97,38 +205,49 @@ SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vecto
     }
   }
 
-  std::vector<SizeValueType> unscanned(columns);
-  for (SizeValueType start = 0; start < rows; ++start)
+  for (SizeValueType i = 0; i < rows; ++i)
   {
-    if (columnOfRow[start] != none)
+    if (columnOfRow[i] != none)
     {
-      continue;
+      assignedCost[i] = cost[i * columns + columnOfRow[i]];
     }
+  }
+  const std::vector<SizeValueType> freeRows = ReduceRows(
+    rows,
+    [&cost, columns](SizeValueType i, auto visit) {
+      const double * c = cost.data() + i * columns;
+      for (SizeValueType j = 0; j < columns; ++j)
+      {
+        visit(j, c[j]);
+      }
+    },
+    v,
+    rowOfColumn,
+    columnOfRow,
+    assignedCost);
+
+  std::vector<char> scanned(columns);
+  for (const SizeValueType start : freeRows)
+  {
     scannedColumns.clear();
+    // One sequential pass per step both relaxes through the last row reached and finds the
+    // nearest unscanned column (lowest index on ties).
     const double * c = cost.data() + start * columns;
+    SizeValueType  nearest = 0;
     for (SizeValueType j = 0; j < columns; ++j)
     {
       distance[j] = c[j] - v[j];
       predecessorRow[j] = start;
+      scanned[j] = 0;
+      if (distance[j] < distance[nearest])
+      {
+        nearest = j;
+      }
     }
-    std::iota(unscanned.begin(), unscanned.end(), SizeValueType{ 0 });
-    SizeValueType numberOfUnscanned = columns;
     SizeValueType freeColumn = none;
     while (freeColumn == none)
     {
-      // The nearest unscanned column (lowest index on ties), removed from the unscanned list.
-      SizeValueType at = 0;
-      for (SizeValueType k = 1; k < numberOfUnscanned; ++k)
-      {
-        const SizeValueType j = unscanned[k];
-        const SizeValueType b = unscanned[at];
-        if (distance[j] < distance[b] || (distance[j] == distance[b] && j < b))
-        {
-          at = k;
-        }
-      }
-      const SizeValueType nearest = unscanned[at];
-      unscanned[at] = unscanned[--numberOfUnscanned];
+      scanned[nearest] = 1;
       scannedColumns.push_back(nearest);
       if (rowOfColumn[nearest] == none)
       {
@@ -139,14 +258,23 @@ SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vecto
       const SizeValueType i = rowOfColumn[nearest];
       const double *      ci = cost.data() + i * columns;
       const double        base = distance[nearest] - (ci[nearest] - v[nearest]);
-      for (SizeValueType k = 0; k < numberOfUnscanned; ++k)
+      double              best = infinity;
+      for (SizeValueType j = 0; j < columns; ++j)
       {
-        const SizeValueType j = unscanned[k];
-        const double        d = base + ci[j] - v[j];
+        if (scanned[j])
+        {
+          continue;
+        }
+        const double d = base + ci[j] - v[j];
         if (d < distance[j])
         {
           distance[j] = d;
           predecessorRow[j] = i;
+        }
+        if (distance[j] < best)
+        {
+          best = distance[j];
+          nearest = j;
         }
       }
     }
@@ -195,9 +323,6 @@ SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCos
       throw std::invalid_argument("SolveSparseAssignment: column index out of range or non-finite cost");
     }
   }
-  constexpr SizeValueType none = std::numeric_limits<SizeValueType>::max();
-  constexpr double        infinity = std::numeric_limits<double>::infinity();
-
   std::vector<double>        v(columns, 0.0);
   std::vector<SizeValueType> rowOfColumn(columns, none);
   std::vector<SizeValueType> columnOfRow(rows, none);
@@ -224,91 +349,18 @@ SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCos
     }
   }
 
-  // Augmenting row reduction (Jonker & Volgenant, 1987), two passes: a free row takes the column
-  // of its least reduced cost and lowers that column's potential by the gap to its second least,
-  // displacing the row that held it. Reduced costs stay >= 0 (the row's own potential becomes the
-  // second least), only assigned columns' potentials move, and most rows are placed cheaply.
-  std::vector<SizeValueType> freeRows;
-  for (SizeValueType i = 0; i < rows; ++i)
-  {
-    if (columnOfRow[i] == none)
-    {
-      freeRows.push_back(i);
-    }
-  }
-  for (int pass = 0; pass < 2 && !freeRows.empty(); ++pass)
-  {
-    std::vector<SizeValueType> nextFree;
-    SizeValueType              k = 0;
-    SizeValueType              budget = 8 * (freeRows.size() + 16); // guards against float cycling
-    while (k < freeRows.size() && budget-- > 0)
-    {
-      const SizeValueType i = freeRows[k++];
-      double              u1 = infinity;
-      double              u2 = infinity;
-      SizeValueType       e1 = none;
-      SizeValueType       e2 = none;
+  const std::vector<SizeValueType> freeRows = ReduceRows(
+    rows,
+    [&costs](SizeValueType i, auto visit) {
       for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
       {
-        const SizeValueType j = costs.Columns[e];
-        const double        h = costs.Costs[e] - v[j];
-        if (h < u1 || (h == u1 && j < costs.Columns[e1]))
-        {
-          if (e1 == none || costs.Columns[e1] != j)
-          {
-            u2 = u1;
-            e2 = e1;
-          }
-          u1 = h;
-          e1 = e;
-        }
-        else if ((h < u2 || (h == u2 && e2 != none && j < costs.Columns[e2])) && j != costs.Columns[e1])
-        {
-          u2 = h;
-          e2 = e;
-        }
+        visit(costs.Columns[e], costs.Costs[e]);
       }
-      if (e2 == none)
-      {
-        nextFree.push_back(i); // one column only: leave it to the shortest-path search
-        continue;
-      }
-      SizeValueType j1 = costs.Columns[e1];
-      SizeValueType chosen = e1;
-      SizeValueType displaced = rowOfColumn[j1];
-      if (u1 < u2)
-      {
-        v[j1] -= u2 - u1;
-      }
-      else if (displaced != none)
-      {
-        chosen = e2;
-        j1 = costs.Columns[e2];
-        displaced = rowOfColumn[j1];
-      }
-      if (displaced != none)
-      {
-        columnOfRow[displaced] = none;
-      }
-      columnOfRow[i] = j1;
-      rowOfColumn[j1] = i;
-      assignedCost[i] = costs.Costs[chosen];
-      if (displaced != none)
-      {
-        if (u1 < u2 && k > 0)
-        {
-          freeRows[--k] = displaced;
-        }
-        else
-        {
-          nextFree.push_back(displaced);
-        }
-      }
-    }
-    nextFree.insert(nextFree.end(), freeRows.begin() + k, freeRows.end());
-    std::sort(nextFree.begin(), nextFree.end());
-    freeRows = std::move(nextFree);
-  }
+    },
+    v,
+    rowOfColumn,
+    columnOfRow,
+    assignedCost);
 
   // Per-search state, reset only where a search touched it.
   std::vector<double>        distance(columns, infinity);
