@@ -136,6 +136,32 @@ ReduceRows(SizeValueType rows, TForEachEdge forEachEdge, std::vector<double> & v
   return freeRows;
 }
 
+/** The end of a shortest-path search from free row `start` that reached free column `freeColumn`:
+ * potentials of the scanned columns move so reduced costs stay >= 0 and are 0 along the path, then
+ * every row on the path moves to the next column (`onMove(row, column)` is told of each move). */
+template <typename TOnMove>
+void
+AugmentAlongPath(SizeValueType start, SizeValueType freeColumn, const std::vector<double> & distance,
+                 const std::vector<SizeValueType> & scannedColumns, const std::vector<SizeValueType> & predecessorRow,
+                 std::vector<double> & v, std::vector<SizeValueType> & rowOfColumn,
+                 std::vector<SizeValueType> & columnOfRow, TOnMove onMove)
+{
+  const double pathLength = distance[freeColumn];
+  for (const SizeValueType j : scannedColumns)
+  {
+    v[j] += distance[j] - pathLength;
+  }
+  SizeValueType j = freeColumn;
+  SizeValueType i = none;
+  do
+  {
+    i = predecessorRow[j];
+    rowOfColumn[j] = i;
+    onMove(i, j);
+    std::swap(j, columnOfRow[i]);
+  } while (i != start);
+}
+
 } // namespace
 
 Assignment
@@ -278,21 +304,15 @@ SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vecto
         }
       }
     }
-    // Keep reduced costs >= 0 and make them 0 along the path.
-    const double pathLength = distance[freeColumn];
-    for (const SizeValueType j : scannedColumns)
-    {
-      v[j] += distance[j] - pathLength;
-    }
-    // Augment: every row on the path moves to the next column.
-    SizeValueType j = freeColumn;
-    SizeValueType i = none;
-    do
-    {
-      i = predecessorRow[j];
-      rowOfColumn[j] = i;
-      std::swap(j, columnOfRow[i]);
-    } while (i != start);
+    AugmentAlongPath(start,
+                     freeColumn,
+                     distance,
+                     scannedColumns,
+                     predecessorRow,
+                     v,
+                     rowOfColumn,
+                     columnOfRow,
+                     [](SizeValueType, SizeValueType) {});
   }
 
   Assignment result;
@@ -415,28 +435,25 @@ SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCos
       throw std::domain_error("SolveSparseAssignment: the candidate edges admit no assignment of row " +
                               std::to_string(start) + " (and every row before it)");
     }
-    const double pathLength = distance[freeColumn];
-    for (const SizeValueType j : scannedColumns)
-    {
-      v[j] += distance[j] - pathLength;
-    }
-    // Augment, keeping each moved row's cost on its new column.
-    SizeValueType j = freeColumn;
-    SizeValueType i = none;
-    do
-    {
-      i = predecessorRow[j];
-      rowOfColumn[j] = i;
-      assignedCost[i] = infinity;
-      for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
-      {
-        if (costs.Columns[e] == j)
-        {
-          assignedCost[i] = std::min(assignedCost[i], costs.Costs[e]);
-        }
-      }
-      std::swap(j, columnOfRow[i]);
-    } while (i != start);
+    // Each moved row keeps the cost of its new column (the cheapest edge to it).
+    AugmentAlongPath(start,
+                     freeColumn,
+                     distance,
+                     scannedColumns,
+                     predecessorRow,
+                     v,
+                     rowOfColumn,
+                     columnOfRow,
+                     [&](SizeValueType i, SizeValueType j) {
+                       assignedCost[i] = infinity;
+                       for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
+                       {
+                         if (costs.Columns[e] == j)
+                         {
+                           assignedCost[i] = std::min(assignedCost[i], costs.Costs[e]);
+                         }
+                       }
+                     });
 
     for (const SizeValueType t : touched)
     {
