@@ -32,16 +32,21 @@ struct UnionOfSpheres_EXPORT Assignment
 {
   std::vector<SizeValueType> ColumnOfRow{};
   double                     TotalCost{ 0.0 };
+  /** Dual potentials v of the columns: cost(i, j) - u(i) - v(j) >= 0 on every edge, with
+   * u(i) = cost(i, ColumnOfRow[i]) - v(ColumnOfRow[i]). */
+  std::vector<double> ColumnPotentials{};
 };
 
 /** \brief Exact minimum-cost assignment of every row to a distinct column (rows <= columns).
  *
  * `cost` is row-major, rows x columns, finite. Shortest augmenting paths with dual potentials
- * (the Jonker-Volgenant family): square problems start from column reduction with a greedy
- * assignment, then every free row gets one Dijkstra search over the columns; O(rows^2 columns)
- * in the worst case and far less on geometric costs (n = 1000 in about 0.06 s here). Ties are broken by the lowest
- * index, so the result is deterministic. Throws std::invalid_argument for rows > columns, a cost array of the wrong
- * size, or a non-finite cost. No ITK types are needed to call it.
+ * (the Jonker-Volgenant family): a greedy start and augmenting row reduction, then one Dijkstra
+ * search over the columns per free row. Square problems above 128 x 128 are solved by pricing
+ * first: the sparse solver over each row's 64 cheapest columns, then every entry is priced with
+ * the duals; rows with a negative reduced cost get those entries and are solved again from the
+ * previous state, until no entry is negative, which proves the result optimal for the matrix. Ties are broken by the
+ * lowest index, so the result is deterministic. Throws std::invalid_argument for rows > columns, a cost array of the
+ * wrong size, or a non-finite cost. No ITK types are needed to call it.
  */
 UnionOfSpheres_EXPORT Assignment
 SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vector<double> & cost);

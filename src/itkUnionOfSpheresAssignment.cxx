@@ -162,26 +162,11 @@ AugmentAlongPath(SizeValueType start, SizeValueType freeColumn, const std::vecto
   } while (i != start);
 }
 
-} // namespace
 
+/** Dense shortest augmenting paths (see SolveDenseAssignment()). */
 Assignment
-SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vector<double> & cost)
+SolveDenseByShortestPaths(SizeValueType rows, SizeValueType columns, const std::vector<double> & cost)
 {
-  if (rows > columns)
-  {
-    throw std::invalid_argument("SolveDenseAssignment: more rows than columns");
-  }
-  if (cost.size() != rows * columns)
-  {
-    throw std::invalid_argument("SolveDenseAssignment: cost array is not rows x columns");
-  }
-  for (const double c : cost)
-  {
-    if (!std::isfinite(c))
-    {
-      throw std::invalid_argument("SolveDenseAssignment: costs must be finite");
-    }
-  }
   // Column potentials v; a row's potential is implicit: cost to its column minus that column's v.
   // Reduced costs cost(i, j) - u(i) - v(j) stay >= 0, so each search is a Dijkstra.
   std::vector<double>        v(columns, 0.0);
@@ -317,6 +302,7 @@ SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vecto
 
   Assignment result;
   result.ColumnOfRow = std::move(columnOfRow);
+  result.ColumnPotentials = std::move(v);
   for (SizeValueType i = 0; i < rows; ++i)
   {
     result.TotalCost += cost[i * columns + result.ColumnOfRow[i]];
@@ -325,7 +311,7 @@ SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vecto
 }
 
 Assignment
-SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCosts & costs)
+SolveSparse(SizeValueType rows, SizeValueType columns, const SparseCosts & costs, const Assignment * previous)
 {
   if (rows > columns)
   {
@@ -348,24 +334,57 @@ SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCos
   std::vector<SizeValueType> columnOfRow(rows, none);
   std::vector<double>        assignedCost(rows, 0.0);
 
-  // Rows take their cheapest column where it is free: with v = 0, row minima keep every reduced
-  // cost >= 0, and most rows are placed before any search.
-  for (SizeValueType i = 0; i < rows; ++i)
+  if (previous)
   {
-    SizeValueType best = none;
-    for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
+    if (rows != columns || previous->ColumnOfRow.size() != rows || previous->ColumnPotentials.size() != columns)
     {
-      if (best == none || costs.Costs[e] < costs.Costs[best] ||
-          (costs.Costs[e] == costs.Costs[best] && costs.Columns[e] < costs.Columns[best]))
-      {
-        best = e;
-      }
+      throw std::invalid_argument("SolveSparseAssignment: the previous state does not fit this square problem");
     }
-    if (best != none && rowOfColumn[costs.Columns[best]] == none)
+    v = previous->ColumnPotentials;
+    for (SizeValueType i = 0; i < rows; ++i)
     {
-      columnOfRow[i] = costs.Columns[best];
-      rowOfColumn[costs.Columns[best]] = i;
-      assignedCost[i] = costs.Costs[best];
+      const SizeValueType j = previous->ColumnOfRow[i];
+      if (j == none)
+      {
+        continue;
+      }
+      assignedCost[i] = infinity;
+      for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
+      {
+        if (costs.Columns[e] == j)
+        {
+          assignedCost[i] = std::min(assignedCost[i], costs.Costs[e]);
+        }
+      }
+      if (j >= columns || rowOfColumn[j] != none || assignedCost[i] == infinity)
+      {
+        throw std::invalid_argument("SolveSparseAssignment: the previous assignment is not one of these edges");
+      }
+      columnOfRow[i] = j;
+      rowOfColumn[j] = i;
+    }
+  }
+  else
+  {
+    // Rows take their cheapest column where it is free: with v = 0, row minima keep every reduced
+    // cost >= 0, and most rows are placed before any search.
+    for (SizeValueType i = 0; i < rows; ++i)
+    {
+      SizeValueType best = none;
+      for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
+      {
+        if (best == none || costs.Costs[e] < costs.Costs[best] ||
+            (costs.Costs[e] == costs.Costs[best] && costs.Columns[e] < costs.Columns[best]))
+        {
+          best = e;
+        }
+      }
+      if (best != none && rowOfColumn[costs.Columns[best]] == none)
+      {
+        columnOfRow[i] = costs.Columns[best];
+        rowOfColumn[costs.Columns[best]] = i;
+        assignedCost[i] = costs.Costs[best];
+      }
     }
   }
 
@@ -468,11 +487,122 @@ SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCos
 
   Assignment result;
   result.ColumnOfRow = std::move(columnOfRow);
+  result.ColumnPotentials = std::move(v);
   for (SizeValueType r = 0; r < rows; ++r)
   {
     result.TotalCost += assignedCost[r];
   }
   return result;
+}
+} // namespace
+
+Assignment
+SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCosts & costs)
+{
+  return SolveSparse(rows, columns, costs, nullptr);
+}
+
+Assignment
+SolveSparseAssignment(SizeValueType rows, SizeValueType columns, const SparseCosts & costs, const Assignment & previous)
+{
+  return SolveSparse(rows, columns, costs, &previous);
+}
+
+Assignment
+SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vector<double> & cost)
+{
+  if (rows > columns)
+  {
+    throw std::invalid_argument("SolveDenseAssignment: more rows than columns");
+  }
+  if (cost.size() != rows * columns)
+  {
+    throw std::invalid_argument("SolveDenseAssignment: cost array is not rows x columns");
+  }
+  double largest = 0.0;
+  for (const double c : cost)
+  {
+    if (!std::isfinite(c))
+    {
+      throw std::invalid_argument("SolveDenseAssignment: costs must be finite");
+    }
+    largest = std::max(largest, std::abs(c));
+  }
+  // 64 candidates leave almost no row to reprice on geometric costs (16 left 78% at n = 5000).
+  constexpr SizeValueType candidatesPerRow = 64;
+  if (rows != columns || columns <= 2 * candidatesPerRow)
+  {
+    return SolveDenseByShortestPaths(rows, columns, cost);
+  }
+
+  // Pricing: start from each row's cheapest columns and column i (so an assignment exists).
+  std::vector<std::vector<SizeValueType>> candidates(rows);
+  std::vector<SizeValueType>              order(columns);
+  for (SizeValueType i = 0; i < rows; ++i)
+  {
+    const double * c = cost.data() + i * columns;
+    std::iota(order.begin(), order.end(), SizeValueType{ 0 });
+    std::nth_element(order.begin(),
+                     order.begin() + candidatesPerRow,
+                     order.end(),
+                     [c](SizeValueType p, SizeValueType q) { return c[p] < c[q] || (c[p] == c[q] && p < q); });
+    candidates[i].assign(order.begin(), order.begin() + candidatesPerRow);
+    candidates[i].push_back(i);
+  }
+  // Reduced costs above -tolerance are rounding, not a better assignment.
+  const double tolerance = 1e-12 * std::max(1.0, largest);
+  Assignment   result;
+  bool         solved = false;
+  for (int round = 0; round < 16; ++round)
+  {
+    SparseCosts edges;
+    edges.Offsets.push_back(0);
+    for (SizeValueType i = 0; i < rows; ++i)
+    {
+      std::sort(candidates[i].begin(), candidates[i].end());
+      candidates[i].erase(std::unique(candidates[i].begin(), candidates[i].end()), candidates[i].end());
+      for (const SizeValueType j : candidates[i])
+      {
+        edges.Columns.push_back(j);
+        edges.Costs.push_back(cost[i * columns + j]);
+      }
+      edges.Offsets.push_back(edges.Columns.size());
+    }
+    result = solved ? SolveSparse(rows, columns, edges, &result) : SolveSparse(rows, columns, edges, nullptr);
+    solved = true;
+    // Price every entry; a row with a negative reduced cost gets those entries and starts free.
+    const auto & v = result.ColumnPotentials;
+    bool         optimal = true;
+    for (SizeValueType i = 0; i < rows; ++i)
+    {
+      const double * c = cost.data() + i * columns;
+      const double   u = c[result.ColumnOfRow[i]] - v[result.ColumnOfRow[i]];
+      bool           violated = false;
+      for (SizeValueType j = 0; j < columns; ++j)
+      {
+        if (c[j] - u - v[j] < -tolerance)
+        {
+          candidates[i].push_back(j);
+          violated = true;
+        }
+      }
+      if (violated)
+      {
+        result.ColumnOfRow[i] = none;
+        optimal = false;
+      }
+    }
+    if (optimal)
+    {
+      result.TotalCost = 0.0;
+      for (SizeValueType i = 0; i < rows; ++i)
+      {
+        result.TotalCost += cost[i * columns + result.ColumnOfRow[i]];
+      }
+      return result;
+    }
+  }
+  return SolveDenseByShortestPaths(rows, columns, cost);
 }
 
 } // end namespace itk

@@ -189,10 +189,15 @@ TEST(SparseAssignment, EqualsDenseWithAllEdges)
     ExpectValid(sparse, rows, columns, cost);
     EXPECT_NEAR(sparse.TotalCost, BruteForce(rows, columns, cost), 1e-9) << "seed " << seed;
   }
-  const auto cost = RandomCosts(300, 320, 5);
-  EXPECT_NEAR(itk::SolveSparseAssignment(300, 320, AllEdges(300, 320, cost)).TotalCost,
-              itk::SolveDenseAssignment(300, 320, cost).TotalCost,
-              1e-7);
+  // Rectangular (dense shortest paths) and square (dense by pricing) problems.
+  for (const std::size_t columns : { 320u, 300u })
+  {
+    const auto cost = RandomCosts(300, columns, 5);
+    const auto dense = itk::SolveDenseAssignment(300, columns, cost);
+    ExpectValid(dense, 300, columns, cost);
+    EXPECT_NEAR(
+      itk::SolveSparseAssignment(300, columns, AllEdges(300, columns, cost)).TotalCost, dense.TotalCost, 1e-7);
+  }
 }
 
 TEST(SparseAssignment, OptimalOverCandidateEdges)
