@@ -404,7 +404,7 @@ SolveSparse(SizeValueType rows, SizeValueType columns, const SparseCosts & costs
   // Per-search state, reset only where a search touched it.
   std::vector<double>        distance(columns, infinity);
   std::vector<SizeValueType> predecessorRow(columns, none);
-  std::vector<bool>          done(columns, false);
+  std::vector<char>          done(columns, 0);
   std::vector<SizeValueType> touched;
   std::vector<SizeValueType> scannedColumns;
   using Entry = std::pair<double, SizeValueType>;
@@ -439,7 +439,7 @@ SolveSparse(SizeValueType rows, SizeValueType columns, const SparseCosts & costs
       {
         continue;
       }
-      done[j] = true;
+      done[j] = 1;
       scannedColumns.push_back(j);
       if (rowOfColumn[j] == none)
       {
@@ -478,7 +478,7 @@ SolveSparse(SizeValueType rows, SizeValueType columns, const SparseCosts & costs
     {
       distance[t] = infinity;
       predecessorRow[t] = none;
-      done[t] = false;
+      done[t] = 0;
     }
     touched.clear();
     scannedColumns.clear();
