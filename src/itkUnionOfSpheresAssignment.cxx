@@ -119,7 +119,7 @@ ReduceRows(SizeValueType rows, TForEachEdge forEachEdge, std::vector<double> & v
       assignedCost[i] = c1;
       if (displaced != none)
       {
-        if (u1 < u2 && k > 0)
+        if (u1 < u2)
         {
           freeRows[--k] = displaced;
         }
@@ -310,6 +310,21 @@ SolveDenseByShortestPaths(SizeValueType rows, SizeValueType columns, const std::
   return result;
 }
 
+/** The cheapest of row i's edges to column j (infinity if there is none). */
+double
+CheapestEdge(const SparseCosts & costs, SizeValueType i, SizeValueType j)
+{
+  double cheapest = infinity;
+  for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
+  {
+    if (costs.Columns[e] == j)
+    {
+      cheapest = std::min(cheapest, costs.Costs[e]);
+    }
+  }
+  return cheapest;
+}
+
 Assignment
 SolveSparse(SizeValueType rows, SizeValueType columns, const SparseCosts & costs, const Assignment * previous)
 {
@@ -348,14 +363,7 @@ SolveSparse(SizeValueType rows, SizeValueType columns, const SparseCosts & costs
       {
         continue;
       }
-      assignedCost[i] = infinity;
-      for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
-      {
-        if (costs.Columns[e] == j)
-        {
-          assignedCost[i] = std::min(assignedCost[i], costs.Costs[e]);
-        }
-      }
+      assignedCost[i] = CheapestEdge(costs, i, j);
       if (j >= columns || rowOfColumn[j] != none || assignedCost[i] == infinity)
       {
         throw std::invalid_argument("SolveSparseAssignment: the previous assignment is not one of these edges");
@@ -463,16 +471,7 @@ SolveSparse(SizeValueType rows, SizeValueType columns, const SparseCosts & costs
                      v,
                      rowOfColumn,
                      columnOfRow,
-                     [&](SizeValueType i, SizeValueType j) {
-                       assignedCost[i] = infinity;
-                       for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
-                       {
-                         if (costs.Columns[e] == j)
-                         {
-                           assignedCost[i] = std::min(assignedCost[i], costs.Costs[e]);
-                         }
-                       }
-                     });
+                     [&](SizeValueType i, SizeValueType j) { assignedCost[i] = CheapestEdge(costs, i, j); });
 
     for (const SizeValueType t : touched)
     {

@@ -208,10 +208,6 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   for (auto cell : Traits::Cells(dt))
   {
     cell->info() = NotKept;
-    if (result.NumberOfCells == 0)
-    {
-      continue;
-    }
     const auto c = Traits::Circumcenter(cell);
     double     center[VDimension];
     for (unsigned int d = 0; d < VDimension; ++d)
