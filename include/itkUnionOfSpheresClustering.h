@@ -27,7 +27,7 @@
 namespace itk
 {
 
-/** \brief The result of ClusterSpheres(): the enclosing spheres, their members and neighbours.
+/** \brief The result of ClusterSpheres(): the enclosing spheres and their members.
  * \ingroup UnionOfSpheres
  */
 struct UnionOfSpheres_EXPORT SphereClusters
@@ -35,8 +35,6 @@ struct UnionOfSpheres_EXPORT SphereClusters
   SphereArrays Spheres{};
   /** Input spheres of each cluster, the seed (its largest) first. */
   UnionOfSpheresIndexLists Members{};
-  /** Overlapping output spheres of each one, largest first. */
-  UnionOfSpheresIndexLists Neighbors{};
   /** Enclosing balls CGAL returned that missed a member and were enlarged. */
   SizeValueType NumberOfEnlargedBalls{ 0 };
 };
@@ -57,6 +55,12 @@ struct UnionOfSpheres_EXPORT SphereClusters
  */
 UnionOfSpheres_EXPORT SphereClusters
 ClusterSpheres(const SphereArrays & spheres, double sphericity, const std::function<void(float)> & progress = {});
+
+/** \brief For every sphere, the spheres it overlaps (centre distance < sum of radii), largest
+ * first (ties by index). Linear in the number of overlapping pairs (a grid over the centres).
+ * Throws std::invalid_argument for bad arrays. */
+UnionOfSpheres_EXPORT UnionOfSpheresIndexLists
+ComputeOverlappingNeighbors(const SphereArrays & spheres);
 
 } // end namespace itk
 

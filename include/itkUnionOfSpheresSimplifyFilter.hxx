@@ -110,7 +110,8 @@ UnionOfSpheresSimplifyFilter<TInputUnionOfSpheres, TOutputUnionOfSpheres>::Gener
   }
   if (m > 0)
   {
-    output->SetNeighbors(std::move(clusters.Neighbors));
+    // Neighbours only for the clustering kept (the target search tries several).
+    output->SetNeighbors(ComputeOverlappingNeighbors(clusters.Spheres));
     output->SetProvenance(std::move(clusters.Members));
   }
   this->UpdateProgress(1.0f);

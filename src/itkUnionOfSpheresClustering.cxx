@@ -370,14 +370,24 @@ Cluster(const SphereArrays & input, double sphericity, const std::function<void(
     }
   }
 
-  // Neighbours: overlapping output spheres, largest first. Of an overlapping pair the larger
-  // sphere i (ties: the smaller index) has the other within 2 r_i, so each sphere only looks that
-  // far, on a grid of cells of the median diameter.
-  const SphereArrays & out = result.Spheres;
-  const SizeValueType  m = out.GetNumberOfSpheres();
-  const double *       oc = out.Centers.data();
-  const double *       orad = out.Radii.data();
-  std::vector<double>  sortedRadii(out.Radii);
+  if (progress)
+  {
+    progress(1.0f);
+  }
+  return result;
+}
+
+/** Overlapping spheres, largest first. Of an overlapping pair the larger sphere i (ties: the
+ * smaller index) has the other within 2 r_i, so each sphere only looks that far, on a grid of
+ * cells of the median diameter. */
+template <unsigned int VDimension>
+UnionOfSpheresIndexLists
+OverlapNeighbors(const SphereArrays & out)
+{
+  const SizeValueType m = out.GetNumberOfSpheres();
+  const double *      oc = out.Centers.data();
+  const double *      orad = out.Radii.data();
+  std::vector<double> sortedRadii(out.Radii);
   std::nth_element(sortedRadii.begin(), sortedRadii.begin() + m / 2, sortedRadii.end());
   const CenterGrid<VDimension> outGrid(out.Centers, std::max(2.0 * sortedRadii[m / 2], 1e-12));
   const auto                   larger = [orad](SizeValueType a, SizeValueType b) {
@@ -397,12 +407,7 @@ Cluster(const SphereArrays & input, double sphericity, const std::function<void(
   std::sort(pairs.begin(), pairs.end(), [&larger](const auto & p, const auto & q) {
     return p.first < q.first || (p.first == q.first && larger(p.second, q.second));
   });
-  result.Neighbors = UnionOfSpheresIndexLists::FromSortedPairs(m, pairs);
-  if (progress)
-  {
-    progress(1.0f);
-  }
-  return result;
+  return UnionOfSpheresIndexLists::FromSortedPairs(m, pairs);
 }
 
 } // namespace
@@ -426,6 +431,28 @@ ClusterSpheres(const SphereArrays & spheres, double sphericity, const std::funct
       return Cluster<3>(spheres, sphericity, progress);
     default:
       throw std::invalid_argument("ClusterSpheres: dimension must be 2 or 3");
+  }
+}
+
+UnionOfSpheresIndexLists
+ComputeOverlappingNeighbors(const SphereArrays & spheres)
+{
+  if (spheres.Centers.size() != spheres.Radii.size() * spheres.Dimension)
+  {
+    throw std::invalid_argument("ComputeOverlappingNeighbors: centre and radius counts do not match");
+  }
+  if (spheres.GetNumberOfSpheres() == 0)
+  {
+    return {};
+  }
+  switch (spheres.Dimension)
+  {
+    case 2:
+      return OverlapNeighbors<2>(spheres);
+    case 3:
+      return OverlapNeighbors<3>(spheres);
+    default:
+      throw std::invalid_argument("ComputeOverlappingNeighbors: dimension must be 2 or 3");
   }
 }
 
