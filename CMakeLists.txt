@@ -20,7 +20,8 @@ endif()
 # The ITK modules the library, the tests and the command line use.
 set(UnionOfSpheres_ITK_COMPONENTS
   ITKCommon ITKEigen3 ITKMesh ITKImageFunction ITKImageSources ITKImageGrid ITKImageIntensity
-  ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG ITKIOTIFF)
+  ITKConnectedComponents ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG
+  ITKIOTIFF)
 find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_ITK_COMPONENTS})
 
 # (b) Standalone against an ITK that ships ITKModuleExternal.cmake.

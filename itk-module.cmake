@@ -7,11 +7,14 @@ itk_module(UnionOfSpheres
     ITKCommon
     ITKMesh
     ITKImageFunction
+    ITKImageGrid
+    ITKEigen3
   COMPILE_DEPENDS
     ITKImageSources
   TEST_DEPENDS
     ITKTestKernel
     ITKGoogleTest
+    ITKConnectedComponents
     ITKIOPNG
     ITKIOMeta
     ITKIONIFTI

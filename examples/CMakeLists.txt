@@ -5,6 +5,7 @@ add_executable(uos
   uosSpheres.cxx
   uosMatch.cxx
   uosBench.cxx
+  uosMorph.cxx
 )
 target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES})
 target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${PROJECT_SOURCE_DIR}/test/Input")

@@ -35,6 +35,7 @@ struct Subcommand
 const Subcommand subcommands[] = {
   { "spheres", uos::Spheres, "build the union of spheres of an image and write it as VTK" },
   { "match", uos::Match, "match the spheres of two images optimally (pairs, cost, displacement)" },
+  { "morph", uos::Morph, "morph one 2D image into another: frames, montage" },
   { "bench", uos::Bench, "benchmarks: bench spheres (image to spheres), bench assign (exact assignment)" },
 };
 

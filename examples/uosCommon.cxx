@@ -16,6 +16,9 @@
  *
  *=========================================================================*/
 #include "uosCommon.h"
+#include "itkImageFileWriter.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
 
 #include <cmath>
 #include <fstream>
@@ -236,6 +239,76 @@ ImageDimensionOf(const std::string & fileName)
     --dimension;
   }
   return dimension;
+}
+
+MatchingWeights
+ParseMatchingWeights(const Arguments & args)
+{
+  MatchingWeights weights;
+  if (args.Has("weights"))
+  {
+    std::istringstream  words(args.Get("weights"));
+    std::vector<double> w;
+    std::string         word;
+    while (std::getline(words, word, ','))
+    {
+      w.push_back(std::stod(word));
+    }
+    if (w.size() != 4)
+    {
+      throw std::invalid_argument("--weights takes four numbers wp,ws,wf,wz");
+    }
+    weights.Position = w[0];
+    weights.Radius = w[1];
+    weights.Feature = w[2];
+    weights.Height = w[3];
+  }
+  const double candidates = args.GetNumber("candidates", 16);
+  if (candidates < 0 || candidates != std::floor(candidates))
+  {
+    throw std::invalid_argument("--candidates takes a whole number (0: all, dense)");
+  }
+  weights.Candidates = static_cast<itk::SizeValueType>(candidates);
+  return weights;
+}
+
+void
+WriteMontage(const std::vector<itk::Image<float, 2>::ConstPointer> & frames, const std::string & fileName)
+{
+  using Frame = itk::Image<float, 2>;
+  using Montage = itk::Image<unsigned char, 2>;
+  if (frames.empty())
+  {
+    throw std::invalid_argument("no frames for the montage");
+  }
+  const auto size = frames[0]->GetLargestPossibleRegion().GetSize();
+  float      lo = itk::NumericTraits<float>::max();
+  float      hi = itk::NumericTraits<float>::NonpositiveMin();
+  for (const auto & frame : frames)
+  {
+    for (itk::ImageRegionConstIterator<Frame> it(frame, frame->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+    {
+      lo = std::min(lo, it.Get());
+      hi = std::max(hi, it.Get());
+    }
+  }
+  const double scale = hi > lo ? 255.0 / (hi - lo) : 0.0;
+  auto         montage = Montage::New();
+  montage->SetRegions(Montage::SizeType{ { size[0] * frames.size(), size[1] } });
+  montage->Allocate();
+  for (std::size_t f = 0; f < frames.size(); ++f)
+  {
+    for (itk::ImageRegionConstIterator<Frame> it(frames[f], frames[f]->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+    {
+      const auto         index = it.GetIndex() - frames[f]->GetLargestPossibleRegion().GetIndex();
+      Montage::IndexType at{ { static_cast<itk::IndexValueType>(f * size[0]) + index[0], index[1] } };
+      montage->SetPixel(at, static_cast<unsigned char>(std::lround((it.Get() - lo) * scale)));
+    }
+  }
+  auto writer = itk::ImageFileWriter<Montage>::New();
+  writer->SetInput(montage);
+  writer->SetFileName(fileName);
+  writer->Update();
 }
 
 } // namespace uos

@@ -21,6 +21,7 @@
 // Shared pieces of the uos command line: arguments, JSON output, progress, timing, memory.
 
 #include "itkCommand.h"
+#include "itkImage.h"
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
 #include "itkProcessObject.h"
@@ -137,6 +138,23 @@ ReadImage(const std::string & fileName)
   return reader->GetOutput();
 }
 
+/** --weights wp,ws,wf,wz (default 1,1,0.5,1) and --candidates K (default 16) of the matching. */
+struct MatchingWeights
+{
+  double             Position{ 1.0 };
+  double             Radius{ 1.0 };
+  double             Feature{ 0.5 };
+  double             Height{ 1.0 };
+  itk::SizeValueType Candidates{ 16 };
+};
+MatchingWeights
+ParseMatchingWeights(const Arguments & args);
+
+/** Writes frames (all the same size) side by side as one 8-bit PNG, the joint range mapped to
+ * 0..255. */
+void
+WriteMontage(const std::vector<itk::Image<float, 2>::ConstPointer> & frames, const std::string & fileName);
+
 // The subcommands.
 int
 Spheres(int argc, char ** argv);
@@ -144,6 +162,8 @@ int
 Match(int argc, char ** argv);
 int
 Bench(int argc, char ** argv);
+int
+Morph(int argc, char ** argv);
 
 } // namespace uos
 

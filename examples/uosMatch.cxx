@@ -34,30 +34,12 @@ MatchAndReport(const TSpheres * a, const TSpheres * b, const Arguments & args, J
   auto matcher = Matcher::New();
   matcher->SetSpheresA(a);
   matcher->SetSpheresB(b);
-  if (args.Has("weights"))
-  {
-    std::istringstream  words(args.Get("weights"));
-    std::vector<double> w;
-    std::string         word;
-    while (std::getline(words, word, ','))
-    {
-      w.push_back(std::stod(word));
-    }
-    if (w.size() != 4)
-    {
-      throw std::invalid_argument("--weights takes four numbers wp,ws,wf,wz");
-    }
-    matcher->SetPositionWeight(w[0]);
-    matcher->SetRadiusWeight(w[1]);
-    matcher->SetFeatureWeight(w[2]);
-    matcher->SetHeightWeight(w[3]);
-  }
-  const double candidates = args.GetNumber("candidates", 16);
-  if (candidates < 0 || candidates != std::floor(candidates))
-  {
-    throw std::invalid_argument("--candidates takes a whole number (0: all, dense)");
-  }
-  matcher->SetCandidatesPerSphere(static_cast<itk::SizeValueType>(candidates));
+  const MatchingWeights weights = ParseMatchingWeights(args);
+  matcher->SetPositionWeight(weights.Position);
+  matcher->SetRadiusWeight(weights.Radius);
+  matcher->SetFeatureWeight(weights.Feature);
+  matcher->SetHeightWeight(weights.Height);
+  matcher->SetCandidatesPerSphere(weights.Candidates);
   if (args.Has("align"))
   {
     matcher->SetAlignment(Matcher::AlignmentMode::Moments);

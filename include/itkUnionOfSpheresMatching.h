@@ -50,8 +50,8 @@ UnionOfSpheres_EXPORT std::vector<double>
 UnionOfSpheres_EXPORT double
 FeatureDistance(unsigned int dimension, const double * tipsA, const double * tipsB, double * rotation);
 
-/** \brief Candidate edges from `queries` to `points` (Dimension coordinates each): the `k`
- * nearest points of every query (squared distances as costs, nearest first). With
+/** \brief Candidate edges from `queries` to `points` (`dimension` coordinates each, 1 to 4): the
+ * `k` nearest points of every query (squared distances as costs, nearest first). With
  * `guaranteeAssignment` (queries <= points), one more edge per query goes to the point of the same
  * rank in Z order (ranks spread evenly when there are more points), so the edges always admit an
  * assignment of every query. Deterministic. Throws std::invalid_argument for bad arrays. */
@@ -87,8 +87,9 @@ struct UnionOfSpheres_EXPORT MatchingOptions
   /** When on (default), lengths are measured in units of the mean radius of both models, so the
    * weights mean the same on any image; when off, in physical units (df is unitless, in [0, 8]). */
   bool NormalizeLengths{ true };
-  /** Candidate partners per sphere for the sparse exact solver (plus the guarantee edge); 0 means
-   * all, solved dense (fine up to a few thousand spheres). */
+  /** Candidate partners per sphere for the sparse exact solver (plus the guarantee edge): the
+   * cheapest by the position, height and radius terms of d (the nearest in the space of centres and
+   * radii scaled by the weights); 0 means all, solved dense (fine up to a few thousand spheres). */
   SizeValueType CandidatesPerSphere{ 16 };
   /** Extra spheres of the larger model go to the partner of their nearest matched neighbour
    * (true, default: they grow out of it) or get no partner (false: they fade in place). */

@@ -5,6 +5,7 @@ set(UnionOfSpheres_SRCS
   itkUnionOfSpheresAssignment.cxx
   itkUnionOfSpheresClustering.cxx
   itkUnionOfSpheresDelaunay.cxx
+  itkUnionOfSpheresInterpolation.cxx
   itkUnionOfSpheresMatching.cxx
 )
 

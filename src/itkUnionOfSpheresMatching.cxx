@@ -71,16 +71,18 @@ CheckSpheres(const SphereArrays & s, const char * name)
   }
 }
 
-/** Z-order key of a point quantised to 20 bits per axis over the box [lower, lower + extent]. */
+/** Z-order key of a point quantised to 20 bits per axis (16 in 4D) over [lower, lower + extent]. */
 std::uint64_t
 MortonKey(unsigned int dimension, const double * p, const double * lower, const double * extent)
 {
-  std::uint64_t key = 0;
+  const unsigned int bits = dimension == 4 ? 16 : 20;
+  const double       levels = static_cast<double>(std::uint64_t{ 1 } << bits);
+  std::uint64_t      key = 0;
   for (unsigned int d = 0; d < dimension; ++d)
   {
     const double u = extent[d] > 0.0 ? (p[d] - lower[d]) / extent[d] : 0.0;
-    const auto   q = static_cast<std::uint64_t>(std::min(1048575.0, std::max(0.0, u * 1048576.0)));
-    for (unsigned int bit = 0; bit < 20; ++bit)
+    const auto   q = static_cast<std::uint64_t>(std::min(levels - 1.0, std::max(0.0, u * levels)));
+    for (unsigned int bit = 0; bit < bits; ++bit)
     {
       key |= ((q >> bit) & 1u) << (dimension * bit + d);
     }
@@ -205,8 +207,9 @@ SparseCosts
 NearestCandidates(unsigned int dimension, const std::vector<double> & queries, const std::vector<double> & points,
                   SizeValueType k, bool guaranteeAssignment)
 {
-  const unsigned int D = dimension;
-  if ((D != 2 && D != 3) || queries.size() % D != 0 || points.size() % D != 0 || points.empty() || k == 0)
+  constexpr unsigned int MaximumDimension = 4;
+  const unsigned int     D = dimension;
+  if (D < 1 || D > MaximumDimension || queries.size() % D != 0 || points.size() % D != 0 || points.empty() || k == 0)
   {
     throw std::invalid_argument("NearestCandidates: bad dimension, arrays or k");
   }
@@ -217,44 +220,59 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
     throw std::invalid_argument("NearestCandidates: more queries than points cannot all be assigned");
   }
   k = std::min(k, np);
-  double lower[3];
-  double extent[3];
-  double upper[3];
+  double lower[MaximumDimension];
+  double extent[MaximumDimension];
   for (unsigned int d = 0; d < D; ++d)
   {
     lower[d] = std::numeric_limits<double>::infinity();
-    upper[d] = -lower[d];
+    double upper = -lower[d];
     for (const auto * set : { &queries, &points })
     {
       for (SizeValueType i = 0; i < set->size() / D; ++i)
       {
         lower[d] = std::min(lower[d], (*set)[i * D + d]);
-        upper[d] = std::max(upper[d], (*set)[i * D + d]);
+        upper = std::max(upper, (*set)[i * D + d]);
       }
     }
-    extent[d] = upper[d] - lower[d];
+    extent[d] = upper - lower[d];
   }
-  // A grid of about one point per cell over the box of both sets.
-  double volume = 1.0;
+  // A grid of about one point per cell over the box of both sets (flat axes count as one cell).
+  double       volume = 1.0;
+  unsigned int spread = 0;
+  double       largest = 0.0;
   for (unsigned int d = 0; d < D; ++d)
   {
-    volume *= std::max(extent[d], 1e-12);
+    largest = std::max(largest, extent[d]);
   }
-  const double  cellSize = std::max(std::pow(volume / static_cast<double>(np), 1.0 / D), 1e-12);
-  SizeValueType cells[3] = { 1, 1, 1 };
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    if (extent[d] > 1e-9 * largest)
+    {
+      volume *= extent[d];
+      ++spread;
+    }
+  }
+  const double  cellSize = std::max(spread ? std::pow(volume / static_cast<double>(np), 1.0 / spread) : 1.0, 1e-12);
+  SizeValueType cells[MaximumDimension];
+  SizeValueType stride[MaximumDimension];
+  SizeValueType numberOfCells = 1;
   for (unsigned int d = 0; d < D; ++d)
   {
     cells[d] = static_cast<SizeValueType>(extent[d] / cellSize) + 1;
+    stride[d] = numberOfCells;
+    numberOfCells *= cells[d];
   }
   const auto cellIndex = [&](const double * p, unsigned int d) {
     return std::min(cells[d] - 1, static_cast<SizeValueType>(std::max(0.0, (p[d] - lower[d]) / cellSize)));
   };
-  std::vector<SizeValueType> offsets(cells[0] * cells[1] * cells[2] + 1, 0);
-  std::vector<SizeValueType> cellOf(np);
+  std::vector<SizeValueType> offsets(numberOfCells + 1, 0);
+  std::vector<SizeValueType> cellOf(np, 0);
   for (SizeValueType j = 0; j < np; ++j)
   {
-    cellOf[j] = cellIndex(&points[j * D], 0) +
-                cells[0] * (cellIndex(&points[j * D], 1) + (D == 3 ? cells[1] * cellIndex(&points[j * D], 2) : 0));
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      cellOf[j] += stride[d] * cellIndex(&points[j * D], d);
+    }
     ++offsets[cellOf[j] + 1];
   }
   std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
@@ -279,14 +297,26 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
     }
   }
 
+  const auto squaredDistance = [&](const double * q, SizeValueType j) {
+    double d2 = 0.0;
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      d2 += (q[d] - points[j * D + d]) * (q[d] - points[j * D + d]);
+    }
+    return d2;
+  };
   SparseCosts                                   result;
   std::vector<std::pair<double, SizeValueType>> found;
   result.Offsets.push_back(0);
-  const long maximumRing = static_cast<long>(std::max({ cells[0], cells[1], cells[2] }));
+  long maximumRing = 0;
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    maximumRing = std::max(maximumRing, static_cast<long>(cells[d]));
+  }
   for (SizeValueType i = 0; i < nq; ++i)
   {
     const double * q = &queries[i * D];
-    long           c[3] = { 0, 0, 0 };
+    long           c[MaximumDimension];
     for (unsigned int d = 0; d < D; ++d)
     {
       c[d] = static_cast<long>(cellIndex(q, d));
@@ -296,36 +326,39 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
     // farther shell can be nearer.
     for (long ring = 0; ring <= maximumRing; ++ring)
     {
-      const long zRange = D == 3 ? ring : 0;
-      for (long dz = -zRange; dz <= zRange; ++dz)
+      long offset[MaximumDimension];
+      std::fill(offset, offset + D, -ring);
+      for (bool more = true; more;)
       {
-        for (long dy = -ring; dy <= ring; ++dy)
+        bool          onShell = false;
+        bool          inside = true;
+        SizeValueType cell = 0;
+        for (unsigned int d = 0; d < D; ++d)
         {
-          for (long dx = -ring; dx <= ring; ++dx)
+          onShell = onShell || std::abs(offset[d]) == ring;
+          const long x = c[d] + offset[d];
+          inside = inside && x >= 0 && x < static_cast<long>(cells[d]);
+          cell += inside ? stride[d] * static_cast<SizeValueType>(x) : 0;
+        }
+        if (onShell && inside)
+        {
+          for (SizeValueType e = offsets[cell]; e < offsets[cell + 1]; ++e)
           {
-            if (std::max({ std::abs(dx), std::abs(dy), std::abs(dz) }) != ring)
-            {
-              continue;
-            }
-            const long x = c[0] + dx;
-            const long y = c[1] + dy;
-            const long z = c[2] + dz;
-            if (x < 0 || y < 0 || z < 0 || x >= static_cast<long>(cells[0]) || y >= static_cast<long>(cells[1]) ||
-                z >= static_cast<long>(cells[2]))
-            {
-              continue;
-            }
-            const SizeValueType cell = x + cells[0] * (y + cells[1] * z);
-            for (SizeValueType e = offsets[cell]; e < offsets[cell + 1]; ++e)
-            {
-              const SizeValueType j = items[e];
-              double              d2 = 0.0;
-              for (unsigned int d = 0; d < D; ++d)
-              {
-                d2 += (q[d] - points[j * D + d]) * (q[d] - points[j * D + d]);
-              }
-              found.emplace_back(d2, j);
-            }
+            found.emplace_back(squaredDistance(q, items[e]), items[e]);
+          }
+        }
+        // Next offset in [-ring, ring]^D, the first axis fastest.
+        more = false;
+        for (unsigned int d = 0; d < D && !more; ++d)
+        {
+          if (offset[d] < ring)
+          {
+            ++offset[d];
+            more = true;
+          }
+          else
+          {
+            offset[d] = -ring;
           }
         }
       }
@@ -347,13 +380,8 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
     }
     if (guaranteeAssignment)
     {
-      double d2 = 0.0;
-      for (unsigned int d = 0; d < D; ++d)
-      {
-        d2 += (q[d] - points[partner[i] * D + d]) * (q[d] - points[partner[i] * D + d]);
-      }
       result.Columns.push_back(partner[i]);
-      result.Costs.push_back(d2);
+      result.Costs.push_back(squaredDistance(q, partner[i]));
     }
     result.Offsets.push_back(result.Columns.size());
   }
@@ -516,11 +544,26 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
   }
   else
   {
-    SparseCosts edges = NearestCandidates(D,
-                                          aIsRows ? aligned.Centers : b.Centers,
-                                          aIsRows ? b.Centers : aligned.Centers,
-                                          options.CandidatesPerSphere,
-                                          true);
+    // d without the feature term is a squared distance between centres and radii scaled by the
+    // weights: the nearest there are the cheapest partners, however far the centres lie apart.
+    const auto embedded = [&](const SphereArrays & s) {
+      std::vector<double> points;
+      points.reserve(s.GetNumberOfSpheres() * (D + 1));
+      const double position = std::sqrt(options.PositionWeight * inverseUnit2);
+      const double height = position * std::sqrt(options.HeightWeight);
+      const double radius = std::sqrt(options.RadiusWeight * inverseUnit2);
+      for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+      {
+        for (unsigned int d = 0; d < D; ++d)
+        {
+          points.push_back((D == 3 && d == 2 ? height : position) * s.Centers[i * D + d]);
+        }
+        points.push_back(radius * s.Radii[i]);
+      }
+      return points;
+    };
+    SparseCosts edges = NearestCandidates(
+      D + 1, embedded(aIsRows ? aligned : b), embedded(aIsRows ? b : aligned), options.CandidatesPerSphere, true);
     for (SizeValueType i = 0; i < rows; ++i)
     {
       for (SizeValueType e = edges.Offsets[i]; e < edges.Offsets[i + 1]; ++e)

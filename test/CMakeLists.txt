@@ -5,6 +5,7 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresSimplifyGTest.cxx
   itkUnionOfSpheresAssignmentGTest.cxx
   itkUnionOfSpheresMatchingGTest.cxx
+  itkUnionOfSpheresMorphGTest.cxx
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 

@@ -1,0 +1,189 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkCastImageFilter.h"
+#include "itkImageFileWriter.h"
+#include "itkUnionOfSpheresMorphImageFilter.h"
+#include "uosCommon.h"
+
+#include <iostream>
+#include <regex>
+
+namespace uos
+{
+namespace
+{
+
+/** The file name of frame i from a printf pattern with one integer conversion (%d, %03d, ...). */
+std::string
+FrameFileName(const std::string & pattern, unsigned int i)
+{
+  static const std::regex oneInteger("^([^%]|%%)*%[0-9]*d([^%]|%%)*$");
+  if (!std::regex_match(pattern, oneInteger))
+  {
+    throw std::invalid_argument("OUT_PATTERN must hold one integer conversion such as %03d: '" + pattern + "'");
+  }
+  std::vector<char> name(pattern.size() + 32);
+  std::snprintf(name.data(), name.size(), pattern.c_str(), i);
+  return name.data();
+}
+
+template <typename TPixel>
+void
+MorphFrames(const Arguments & args, Json & json)
+{
+  using Image = itk::Image<TPixel, 2>;
+  using Filter = itk::UnionOfSpheresMorphImageFilter<Image>;
+  const auto frames = static_cast<unsigned int>(args.GetNumber("frames", 0));
+  if (frames < 2 || args.GetNumber("frames", 0) != frames)
+  {
+    throw std::invalid_argument("--frames takes a whole number, at least 2");
+  }
+  const std::string pattern = args.Positionals()[2];
+  FrameFileName(pattern, 0);
+
+  auto morph = Filter::New();
+  morph->SetInput1(ReadImage<Image>(args.Positionals()[0]));
+  morph->SetInput2(ReadImage<Image>(args.Positionals()[1]));
+  morph->SetHeightScale(args.GetNumber("height-scale", 0.0));
+  morph->SetHeightOffset(args.GetNumber("height-offset", -1.0));
+  morph->SetInvertIntensity(args.Has("invert"));
+  morph->SetSphericity(args.GetNumber("sphericity", 0.65));
+  const double target = args.GetNumber("target", 0.0);
+  if (target < 0 || target != std::floor(target))
+  {
+    throw std::invalid_argument("--target takes a whole number of spheres");
+  }
+  morph->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(target));
+  const MatchingWeights weights = ParseMatchingWeights(args);
+  morph->SetPositionWeight(weights.Position);
+  morph->SetRadiusWeight(weights.Radius);
+  morph->SetFeatureWeight(weights.Feature);
+  morph->SetHeightWeight(weights.Height);
+  morph->SetCandidatesPerSphere(weights.Candidates);
+  morph->SetExtraSpheresGrow(!args.Has("fade"));
+  morph->SetRadiusInterpolation(args.Has("volume") ? itk::UnionOfSpheresRadiusInterpolation::Volume
+                                                   : itk::UnionOfSpheresRadiusInterpolation::Linear);
+  morph->SetUseFeatureRotations(!args.Has("no-rotations"));
+  morph->SetResampleInput2(args.Has("resample"));
+  WatchProgress(morph, "morph");
+
+  std::vector<itk::Image<float, 2>::ConstPointer> montage;
+  double                                          renderSeconds = 0.0;
+  Stopwatch                                       total;
+  for (unsigned int i = 0; i < frames; ++i)
+  {
+    morph->SetT(static_cast<double>(i) / (frames - 1));
+    morph->Update();
+    renderSeconds += morph->GetRenderSeconds();
+    auto writer = itk::ImageFileWriter<Image>::New();
+    writer->SetInput(morph->GetOutput());
+    writer->SetFileName(FrameFileName(pattern, i));
+    writer->Update();
+    if (args.Has("montage"))
+    {
+      auto cast = itk::CastImageFilter<Image, itk::Image<float, 2>>::New();
+      cast->SetInput(morph->GetOutput());
+      cast->Update();
+      montage.push_back(cast->GetOutput());
+    }
+  }
+  if (args.Has("montage"))
+  {
+    WriteMontage(montage, args.Get("montage"));
+  }
+  json.Add("frames", frames);
+  json.Add("spheres_a", static_cast<double>(morph->GetSpheresA()->GetNumberOfSpheres()));
+  json.Add("spheres_b", static_cast<double>(morph->GetSpheresB()->GetNumberOfSpheres()));
+  json.Add("model_builds", static_cast<double>(morph->GetNumberOfModelBuilds()));
+  json.Add("build_seconds", morph->GetBuildSeconds());
+  json.Add("simplify_seconds", morph->GetSimplifySeconds());
+  json.Add("match_seconds", morph->GetMatchSeconds());
+  json.Add("render_seconds", renderSeconds);
+  json.Add("total_seconds", total.Seconds());
+}
+
+} // namespace
+
+int
+Morph(int argc, char ** argv)
+{
+  Arguments args(argc, argv, 2, { "invert", "fade", "volume", "no-rotations", "resample", "json", "help" });
+  if (args.Has("help"))
+  {
+    std::cout << "usage: uos morph A B OUT_PATTERN --frames N [--montage FILE.png] [--json]\n"
+                 "                [--height-scale H] [--height-offset O] [--invert] [--sphericity S | --target N]\n"
+                 "                [--weights wp,ws,wf,wz] [--candidates K] [--fade] [--volume] [--no-rotations]\n"
+                 "                [--resample]\n"
+                 "Morphs 2D image A into B through matched unions of spheres and writes frames 0..N-1\n"
+                 "(t = i / (N - 1)) to OUT_PATTERN, a printf pattern such as out/frame%02d.png, in the pixel\n"
+                 "type of A. The models are built once; each frame renders by pixel tracking.\n"
+                 "  --montage FILE.png  all frames side by side, scaled to 8 bits\n"
+                 "  --height-scale/--height-offset/--invert  the height field (defaults: 16 and 1 spacings)\n"
+                 "  --sphericity S (default 0.65) | --target N  simplification\n"
+                 "  --weights, --candidates  matching, as in uos match\n"
+                 "  --fade  extra spheres fade in place instead of growing out of a partner\n"
+                 "  --volume  radii interpolated so that sphere volumes change linearly\n"
+                 "  --no-rotations  spheres do not turn with their feature rotations\n"
+                 "  --resample  resample B onto A's grid when the grids differ (else an error)\n"
+                 "  --json  frames, spheres_a, spheres_b, model_builds, seconds per stage\n";
+    return 0;
+  }
+  args.Expect(3,
+              { "frames",
+                "montage",
+                "height-scale",
+                "height-offset",
+                "invert",
+                "sphericity",
+                "target",
+                "weights",
+                "candidates",
+                "fade",
+                "volume",
+                "no-rotations",
+                "resample",
+                "json" });
+  if (ImageDimensionOf(args.Positionals()[0]) != 2 || ImageDimensionOf(args.Positionals()[1]) != 2)
+  {
+    throw std::invalid_argument("uos morph takes two 2D images");
+  }
+  Json json;
+  json.Add("a_input", args.Positionals()[0]);
+  json.Add("b_input", args.Positionals()[1]);
+  auto io = itk::ImageIOFactory::CreateImageIO(args.Positionals()[0].c_str(), itk::IOFileModeEnum::ReadMode);
+  io->SetFileName(args.Positionals()[0]);
+  io->ReadImageInformation();
+  switch (io->GetComponentType())
+  {
+    case itk::IOComponentEnum::UCHAR:
+      MorphFrames<unsigned char>(args, json);
+      break;
+    case itk::IOComponentEnum::USHORT:
+      MorphFrames<unsigned short>(args, json);
+      break;
+    case itk::IOComponentEnum::SHORT:
+      MorphFrames<short>(args, json);
+      break;
+    default:
+      MorphFrames<float>(args, json);
+  }
+  json.Print(std::cout, args.Has("json"));
+  return 0;
+}
+
+} // namespace uos

@@ -1,0 +1,109 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresInterpolation_h
+#define itkUnionOfSpheresInterpolation_h
+
+#include "UnionOfSpheresExport.h"
+#include "itkUnionOfSpheresMatching.h"
+#include <memory>
+#include <vector>
+
+namespace itk
+{
+
+/** How the radius of a sphere goes from its radius in A to its partner's in B. */
+enum class UnionOfSpheresRadiusInterpolation
+{
+  /** r(t) = (1 - t) rA + t rB. */
+  Linear,
+  /** r(t)^D = (1 - t) rA^D + t rB^D: the sphere's volume (area in 2D) changes linearly. */
+  Volume
+};
+
+/** \brief Options of InterpolateSpheres(). */
+struct UnionOfSpheres_EXPORT InterpolationOptions
+{
+  UnionOfSpheresRadiusInterpolation RadiusInterpolation{ UnionOfSpheresRadiusInterpolation::Linear };
+  /** Turn each sphere from the identity (t = 0) to its pair's feature rotation (t = 1) by slerp;
+   * off: spheres do not turn. */
+  bool UseFeatureRotations{ true };
+};
+
+/** \brief The union of spheres at one t: sphere k comes from pair Pair[k] of the matching and has
+ * turned by Rotations[k * D * D ...] (row-major) since t = 0. Spheres of radius 0 (a fading sphere
+ * at t = 1, a growing one at t = 0) are left out.
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT InterpolatedSpheres
+{
+  double                     T{ 0.0 };
+  SphereArrays               Spheres{};
+  std::vector<SizeValueType> Pair{};
+  std::vector<double>        Rotations{};
+  /** Whether the rotations are the slerped feature rotations (else all identity). */
+  bool UseFeatureRotations{ true };
+};
+
+/** \brief The model at t in [0, 1] from two matched models (Tam & Fournier; DESIGN section 4):
+ * centres linear, radii linear or volume-linear, rotations slerped from the identity to the feature
+ * rotation. A pair without a B partner fades in place (its radius goes to 0), one without an A
+ * partner grows from a point at its B centre. Throws std::invalid_argument for t outside [0, 1] or
+ * a matching that does not belong to the two models. */
+UnionOfSpheres_EXPORT InterpolatedSpheres
+InterpolateSpheres(const SphereArrays & a, const SphereArrays & b, const SphereMatching & matching, double t,
+                   const InterpolationOptions & options);
+
+/** \brief Rendering by pixel tracking (Tam & Fournier, Fig. 12) for height-field models (3D
+ * spheres over a 2D image plane, the last coordinate the height).
+ *
+ * For an image-plane point p, the sphere of the model at t whose upper surface is highest above p
+ * is found through a grid over the spheres' footprints; the surface point, written in that sphere's
+ * frame (centre, radius, rotation), is carried to its partners in A and B, whose image-plane
+ * positions are where A and B are to be sampled. Thread-safe after construction; the cost of a
+ * query does not grow with the number of spheres.
+ * \ingroup UnionOfSpheres
+ */
+class UnionOfSpheres_EXPORT SurfaceTracker
+{
+public:
+  /** `at` must come from InterpolateSpheres(a, b, matching, ...); all three-dimensional. */
+  SurfaceTracker(const SphereArrays & a, const SphereArrays & b, const SphereMatching & matching,
+                 const InterpolatedSpheres & at);
+  ~SurfaceTracker();
+  SurfaceTracker(const SurfaceTracker &) = delete;
+  SurfaceTracker &
+  operator=(const SurfaceTracker &) = delete;
+
+  /** Where the surface point above (x, y) comes from in A and goes to in B (image-plane
+   * coordinates). A side whose partner is missing gets p itself. Returns false, leaving the outputs
+   * alone, when no sphere covers p. */
+  bool
+  Track(const double p[2], double inA[2], double inB[2]) const;
+
+private:
+  struct Grid;
+  const SphereArrays &        m_A;
+  const SphereArrays &        m_B;
+  const SphereMatching &      m_Matching;
+  const InterpolatedSpheres & m_At;
+  std::unique_ptr<Grid>       m_Grid;
+};
+
+} // end namespace itk
+
+#endif

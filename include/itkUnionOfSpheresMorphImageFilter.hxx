@@ -1,0 +1,412 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresMorphImageFilter_hxx
+#define itkUnionOfSpheresMorphImageFilter_hxx
+
+#include "itkUnionOfSpheresMorphImageFilter.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkImageToUnionOfSpheresFilter.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkMinimumMaximumImageCalculator.h"
+#include "itkResampleImageFilter.h"
+#include "itkUnionOfSpheresMatcher.h"
+#include "itkUnionOfSpheresSimplifyFilter.h"
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+namespace itk
+{
+
+namespace UnionOfSpheresMorph
+{
+inline double
+SecondsSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/** A blended value as a pixel: integer types rounded and clamped to their range. */
+template <typename TPixel>
+TPixel
+ToPixel(double value)
+{
+  if constexpr (std::is_integral<TPixel>::value)
+  {
+    const double lo = static_cast<double>(NumericTraits<TPixel>::NonpositiveMin());
+    const double hi = static_cast<double>(NumericTraits<TPixel>::max());
+    return static_cast<TPixel>(std::min(hi, std::max(lo, std::round(value))));
+  }
+  else
+  {
+    return static_cast<TPixel>(value);
+  }
+}
+} // namespace UnionOfSpheresMorph
+
+template <typename TImage>
+UnionOfSpheresMorphImageFilter<TImage>::UnionOfSpheresMorphImageFilter()
+  : m_Interpolator(LinearInterpolateImageFunction<ImageType, double>::New())
+  , m_SphereInterpolator(UnionOfSpheresInterpolator<UnionOfSpheresType>::New())
+{
+  this->SetNumberOfRequiredInputs(2);
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::SetInput1(const ImageType * image)
+{
+  this->SetNthInput(0, const_cast<ImageType *>(image));
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::SetInput2(const ImageType * image)
+{
+  this->SetNthInput(1, const_cast<ImageType *>(image));
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::VerifyInputInformation() ITKv5_CONST
+{
+  const ImageType * a = this->GetInput(0);
+  const ImageType * b = this->GetInput(1);
+  if (m_ResampleInput2)
+  {
+    return;
+  }
+  const double tolerance = 1e-6 * a->GetSpacing()[0];
+  bool         same = a->GetLargestPossibleRegion() == b->GetLargestPossibleRegion();
+  for (unsigned int d = 0; d < ImageType::ImageDimension; ++d)
+  {
+    same = same && std::abs(a->GetOrigin()[d] - b->GetOrigin()[d]) <= tolerance &&
+           std::abs(a->GetSpacing()[d] - b->GetSpacing()[d]) <= tolerance;
+    for (unsigned int e = 0; e < ImageType::ImageDimension; ++e)
+    {
+      same = same && std::abs(a->GetDirection()[d][e] - b->GetDirection()[d][e]) <= 1e-6;
+    }
+  }
+  if (!same)
+  {
+    itkExceptionMacro("inputs 1 and 2 lie on different grids (input 1: region "
+                      << a->GetLargestPossibleRegion() << " origin " << a->GetOrigin() << " spacing " << a->GetSpacing()
+                      << "; input 2: region " << b->GetLargestPossibleRegion() << " origin " << b->GetOrigin()
+                      << " spacing " << b->GetSpacing()
+                      << "; directions compared too): resample input 2 onto input 1's grid, or turn "
+                         "ResampleInput2 on");
+  }
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::GenerateInputRequestedRegion()
+{
+  // Tracked surface points may fall anywhere in either image.
+  for (unsigned int i = 0; i < 2; ++i)
+  {
+    auto * input = const_cast<ImageType *>(this->GetInput(i));
+    if (input)
+    {
+      input->SetRequestedRegionToLargestPossibleRegion();
+    }
+  }
+}
+
+template <typename TImage>
+auto
+UnionOfSpheresMorphImageFilter<TImage>::GetModelParameters() const -> ModelParameters
+{
+  return ModelParameters(m_HeightScale,
+                         m_HeightOffset,
+                         m_InvertIntensity,
+                         m_Sphericity,
+                         m_TargetNumberOfSpheres,
+                         m_PositionWeight,
+                         m_RadiusWeight,
+                         m_FeatureWeight,
+                         m_HeightWeight,
+                         m_CandidatesPerSphere,
+                         m_ExtraSpheresGrow,
+                         m_ResampleInput2);
+}
+
+template <typename TImage>
+bool
+UnionOfSpheresMorphImageFilter<TImage>::ModelsAreOutOfDate() const
+{
+  if (m_NumberOfModelBuilds == 0 || m_BuiltWith != this->GetModelParameters())
+  {
+    return true;
+  }
+  for (unsigned int i = 0; i < 2; ++i)
+  {
+    const ImageType * input = this->GetInput(i);
+    if (std::max(input->GetMTime(), input->GetUpdateMTime()) > m_BuildTime.GetMTime())
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+template <typename TImage>
+auto
+UnionOfSpheresMorphImageFilter<TImage>::BuildModel(const ImageType * image, double lo, double hi) ->
+  typename UnionOfSpheresType::Pointer
+{
+  auto       start = std::chrono::steady_clock::now();
+  const auto builder = ImageToUnionOfSpheresFilter<ImageType, UnionOfSpheresType>::New();
+  builder->SetInput(image);
+  builder->SetHeightScale(m_HeightScale);
+  builder->SetHeightOffset(m_HeightOffset);
+  builder->SetInvertIntensity(m_InvertIntensity);
+  builder->SetIntensityWindow(lo, hi);
+  builder->Update();
+  m_BuildSeconds += UnionOfSpheresMorph::SecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  const auto simplifier = UnionOfSpheresSimplifyFilter<UnionOfSpheresType>::New();
+  simplifier->SetInput(builder->GetOutput());
+  simplifier->SetSphericity(m_Sphericity);
+  simplifier->SetTargetNumberOfSpheres(m_TargetNumberOfSpheres);
+  simplifier->Update();
+  m_SimplifySeconds += UnionOfSpheresMorph::SecondsSince(start);
+  typename UnionOfSpheresType::Pointer spheres = simplifier->GetOutput();
+  spheres->DisconnectPipeline();
+  return spheres;
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const ImageType * b)
+{
+  m_BuildSeconds = 0.0;
+  m_SimplifySeconds = 0.0;
+  m_ImageB = b;
+  if (m_ResampleInput2)
+  {
+    const auto resampler = ResampleImageFilter<ImageType, ImageType>::New();
+    resampler->SetInput(b);
+    resampler->SetOutputParametersFromImage(a);
+    resampler->Update();
+    m_ImageB = resampler->GetOutput();
+  }
+
+  // One window for both: equal intensities must give equal heights.
+  double lo = NumericTraits<double>::max();
+  double hi = NumericTraits<double>::NonpositiveMin();
+  for (const ImageType * image : { a, m_ImageB.GetPointer() })
+  {
+    const auto range = MinimumMaximumImageCalculator<ImageType>::New();
+    range->SetImage(image);
+    range->Compute();
+    lo = std::min(lo, static_cast<double>(range->GetMinimum()));
+    hi = std::max(hi, static_cast<double>(range->GetMaximum()));
+  }
+  m_SpheresA = this->BuildModel(a, lo, hi);
+  this->UpdateProgress(0.4f);
+  m_SpheresB = this->BuildModel(m_ImageB, lo, hi);
+  this->UpdateProgress(0.8f);
+
+  const auto start = std::chrono::steady_clock::now();
+  const auto matcher = UnionOfSpheresMatcher<UnionOfSpheresType>::New();
+  matcher->SetSpheresA(m_SpheresA);
+  matcher->SetSpheresB(m_SpheresB);
+  matcher->SetPositionWeight(m_PositionWeight);
+  matcher->SetRadiusWeight(m_RadiusWeight);
+  matcher->SetFeatureWeight(m_FeatureWeight);
+  matcher->SetHeightWeight(m_HeightWeight);
+  matcher->SetCandidatesPerSphere(m_CandidatesPerSphere);
+  matcher->SetExtraSpheresGrow(m_ExtraSpheresGrow);
+  matcher->Compute();
+  m_MatchSeconds = UnionOfSpheresMorph::SecondsSince(start);
+
+  m_SphereInterpolator->SetSpheresA(m_SpheresA);
+  m_SphereInterpolator->SetSpheresB(m_SpheresB);
+  m_SphereInterpolator->SetMatching(matcher->GetMatching());
+  m_ArraysA = m_SpheresA->GetSphereArrays();
+  m_ArraysB = m_SpheresB->GetSphereArrays();
+  m_BuiltWith = this->GetModelParameters();
+  m_BuildTime.Modified();
+  ++m_NumberOfModelBuilds;
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
+{
+  if (!m_Interpolator)
+  {
+    itkExceptionMacro("no Interpolator set");
+  }
+  const ImageType * a = this->GetInput(0);
+  this->UpdateProgress(0.0f);
+  if (this->ModelsAreOutOfDate())
+  {
+    this->BuildModels(a, this->GetInput(1));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  this->AllocateOutputs();
+  ImageType *       output = this->GetOutput();
+  const ImageType * b = m_ImageB;
+
+  m_SphereInterpolator->SetRadiusInterpolation(m_RadiusInterpolation);
+  m_SphereInterpolator->SetUseFeatureRotations(m_UseFeatureRotations);
+  const InterpolatedSpheres  at = m_SphereInterpolator->Evaluate(m_T);
+  const SurfaceTracker       tracker(m_ArraysA, m_ArraysB, m_SphereInterpolator->GetMatching(), at);
+  InterpolatorType * const   interpolatorA = m_Interpolator;
+  const LightObject::Pointer anotherInterpolator = m_Interpolator->CreateAnother();
+  auto * const               interpolatorB = dynamic_cast<InterpolatorType *>(anotherInterpolator.GetPointer());
+  interpolatorA->SetInputImage(a);
+  interpolatorB->SetInputImage(b);
+  const double t = m_T;
+
+  using PointType = typename InterpolatorType::PointType;
+  using RegionType = typename ImageType::RegionType;
+  const auto medianRadius = static_cast<IndexValueType>(m_DisplacementMedianRadius);
+  RegionType field = output->GetRequestedRegion();
+  field.PadByRadius(medianRadius);
+  field.Crop(output->GetLargestPossibleRegion());
+  // Pass 1: the tracked displacements to A and B of every pixel of the requested region and the
+  // median window around it (NaN where no sphere covers). Pass 2: filter them and sample.
+  std::vector<double> moves(4 * field.GetNumberOfPixels(), std::numeric_limits<double>::quiet_NaN());
+  const auto          offsetOf = [&field](const typename ImageType::IndexType & index) {
+    return static_cast<SizeValueType>(index[0] - field.GetIndex(0)) +
+           field.GetSize(0) * static_cast<SizeValueType>(index[1] - field.GetIndex(1));
+  };
+  this->GetMultiThreader()->template ParallelizeImageRegion<ImageType::ImageDimension>(
+    field,
+    [&](const RegionType & region) {
+      for (ImageRegionIteratorWithIndex<ImageType> it(output, region); !it.IsAtEnd(); ++it)
+      {
+        PointType p;
+        output->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+        const double plane[2] = { p[0], p[1] };
+        double       inA[2];
+        double       inB[2];
+        if (tracker.Track(plane, inA, inB))
+        {
+          double * move = &moves[4 * offsetOf(it.GetIndex())];
+          move[0] = inA[0] - p[0];
+          move[1] = inA[1] - p[1];
+          move[2] = inB[0] - p[0];
+          move[3] = inB[1] - p[1];
+        }
+      }
+    },
+    nullptr);
+  this->GetMultiThreader()->template ParallelizeImageRegion<ImageType::ImageDimension>(
+    output->GetRequestedRegion(),
+    [&](const RegionType & region) {
+      std::vector<double> window[4];
+      for (ImageRegionIteratorWithIndex<ImageType> it(output, region); !it.IsAtEnd(); ++it)
+      {
+        const auto &   index = it.GetIndex();
+        double         valueA = static_cast<double>(a->GetPixel(index));
+        double         valueB = static_cast<double>(b->GetPixel(index));
+        const double * own = &moves[4 * offsetOf(index)];
+        if (!std::isnan(own[0]))
+        {
+          double move[4] = { own[0], own[1], own[2], own[3] };
+          if (medianRadius > 0)
+          {
+            // The median of the window's tracked displacements, per component: one wrong match
+            // among good ones does not move the sample.
+            for (auto & values : window)
+            {
+              values.clear();
+            }
+            typename ImageType::IndexType neighbor;
+            for (neighbor[1] = index[1] - medianRadius; neighbor[1] <= index[1] + medianRadius; ++neighbor[1])
+            {
+              for (neighbor[0] = index[0] - medianRadius; neighbor[0] <= index[0] + medianRadius; ++neighbor[0])
+              {
+                const double * m = field.IsInside(neighbor) ? &moves[4 * offsetOf(neighbor)] : nullptr;
+                for (unsigned int c = 0; m && !std::isnan(m[0]) && c < 4; ++c)
+                {
+                  window[c].push_back(m[c]);
+                }
+              }
+            }
+            for (unsigned int c = 0; c < 4; ++c)
+            {
+              const auto middle = window[c].begin() + window[c].size() / 2;
+              std::nth_element(window[c].begin(), middle, window[c].end());
+              move[c] = *middle;
+            }
+          }
+          PointType p;
+          output->TransformIndexToPhysicalPoint(index, p);
+          PointType pA = p;
+          PointType pB = p;
+          pA[0] += move[0];
+          pA[1] += move[1];
+          pB[0] += move[2];
+          pB[1] += move[3];
+          if (interpolatorA->IsInsideBuffer(pA) && interpolatorB->IsInsideBuffer(pB))
+          {
+            const double trackedA = interpolatorA->Evaluate(pA);
+            const double trackedB = interpolatorB->Evaluate(pB);
+            if (!m_ConsistencyFallback || std::abs(trackedA - trackedB) <= std::abs(valueA - valueB))
+            {
+              valueA = trackedA;
+              valueB = trackedB;
+            }
+          }
+        }
+        it.Set(UnionOfSpheresMorph::ToPixel<PixelType>((1.0 - t) * valueA + t * valueB));
+      }
+    },
+    this);
+  m_RenderSeconds = UnionOfSpheresMorph::SecondsSince(start);
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "T: " << m_T << std::endl;
+  os << indent << "HeightScale: " << m_HeightScale << " (0 = automatic)" << std::endl;
+  os << indent << "HeightOffset: " << m_HeightOffset << " (-1 = automatic)" << std::endl;
+  os << indent << "InvertIntensity: " << m_InvertIntensity << std::endl;
+  os << indent << "Sphericity: " << m_Sphericity << std::endl;
+  os << indent << "TargetNumberOfSpheres: " << m_TargetNumberOfSpheres << " (0 = off)" << std::endl;
+  os << indent << "PositionWeight: " << m_PositionWeight << std::endl;
+  os << indent << "RadiusWeight: " << m_RadiusWeight << std::endl;
+  os << indent << "FeatureWeight: " << m_FeatureWeight << std::endl;
+  os << indent << "HeightWeight: " << m_HeightWeight << std::endl;
+  os << indent << "CandidatesPerSphere: " << m_CandidatesPerSphere << " (0 = all, dense)" << std::endl;
+  os << indent << "ExtraSpheresGrow: " << m_ExtraSpheresGrow << std::endl;
+  os << indent << "RadiusInterpolation: "
+     << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
+  os << indent << "UseFeatureRotations: " << m_UseFeatureRotations << std::endl;
+  os << indent << "DisplacementMedianRadius: " << m_DisplacementMedianRadius << std::endl;
+  os << indent << "ConsistencyFallback: " << m_ConsistencyFallback << std::endl;
+  os << indent << "ResampleInput2: " << m_ResampleInput2 << std::endl;
+  os << indent << "Interpolator: " << m_Interpolator.GetPointer() << std::endl;
+  os << indent << "NumberOfModelBuilds: " << m_NumberOfModelBuilds << std::endl;
+}
+
+} // end namespace itk
+
+#endif

@@ -1,0 +1,383 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkConnectedComponentImageFilter.h"
+#include "itkImageFileReader.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkUnionOfSpheresInterpolator.h"
+#include "itkUnionOfSpheresMorphImageFilter.h"
+#include <gtest/gtest.h>
+#include <cmath>
+#include <limits>
+
+namespace
+{
+using Image = itk::Image<float, 2>;
+using Morph = itk::UnionOfSpheresMorphImageFilter<Image>;
+
+constexpr double Pi = 3.14159265358979323846;
+
+/** Bright discs (value `brightness`, radius, centre x, y) on a dark 128 x 64 background. */
+Image::Pointer
+MakeDiscs(const std::vector<std::array<double, 3>> & discs, float brightness = 200.0f)
+{
+  auto image = Image::New();
+  image->SetRegions(Image::SizeType{ { 128, 64 } });
+  image->Allocate();
+  for (itk::ImageRegionIterator<Image> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    float value = 0.0f;
+    for (const auto & disc : discs)
+    {
+      if (std::hypot(it.GetIndex()[0] - disc[1], it.GetIndex()[1] - disc[2]) <= disc[0])
+      {
+        value = brightness;
+      }
+    }
+    it.Set(value);
+  }
+  return image;
+}
+
+/** Blobs above `threshold`: their number, total area (pixels) and centroid. */
+struct Blobs
+{
+  unsigned long Count{ 0 };
+  double        Area{ 0 };
+  double        X{ 0 };
+  double        Y{ 0 };
+};
+
+Blobs
+FindBlobs(const Image * image, float threshold)
+{
+  using Mask = itk::Image<unsigned char, 2>;
+  using Labels = itk::Image<unsigned int, 2>;
+  auto mask = Mask::New();
+  mask->SetRegions(image->GetLargestPossibleRegion());
+  mask->Allocate();
+  Blobs                                blobs;
+  itk::ImageRegionConstIterator<Image> in(image, image->GetLargestPossibleRegion());
+  for (itk::ImageRegionIterator<Mask> out(mask, mask->GetLargestPossibleRegion()); !out.IsAtEnd(); ++in, ++out)
+  {
+    const bool above = in.Get() > threshold;
+    out.Set(above);
+    if (above)
+    {
+      blobs.Area += 1;
+      blobs.X += in.GetIndex()[0];
+      blobs.Y += in.GetIndex()[1];
+    }
+  }
+  auto components = itk::ConnectedComponentImageFilter<Mask, Labels>::New();
+  components->SetInput(mask);
+  components->FullyConnectedOn();
+  components->Update();
+  blobs.Count = components->GetObjectCount();
+  if (blobs.Area > 0)
+  {
+    blobs.X /= blobs.Area;
+    blobs.Y /= blobs.Area;
+  }
+  return blobs;
+}
+
+Image::Pointer
+Blend(const Image * a, const Image * b, double t)
+{
+  auto out = Image::New();
+  out->CopyInformation(a);
+  out->SetRegions(a->GetLargestPossibleRegion());
+  out->Allocate();
+  itk::ImageRegionConstIterator<Image> ia(a, a->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<Image> ib(b, b->GetLargestPossibleRegion());
+  for (itk::ImageRegionIterator<Image> it(out, out->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it, ++ia, ++ib)
+  {
+    it.Set(static_cast<float>((1 - t) * ia.Get() + t * ib.Get()));
+  }
+  return out;
+}
+
+double
+MaximumDifference(const Image * a, const Image * b)
+{
+  double                               worst = 0.0;
+  itk::ImageRegionConstIterator<Image> ia(a, a->GetLargestPossibleRegion());
+  for (itk::ImageRegionConstIterator<Image> ib(b, b->GetLargestPossibleRegion()); !ib.IsAtEnd(); ++ia, ++ib)
+  {
+    worst = std::max(worst, static_cast<double>(std::abs(ia.Get() - ib.Get())));
+  }
+  return worst;
+}
+
+Image::Pointer
+ReadInput(const std::string & name)
+{
+  auto reader = itk::ImageFileReader<Image>::New();
+  reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/" + name);
+  reader->Update();
+  return reader->GetOutput();
+}
+
+/** A morph with the settings the filter documents for motions larger than the objects. */
+Morph::Pointer
+LargeMotionMorph(const Image * a, const Image * b)
+{
+  auto morph = Morph::New();
+  morph->SetInput1(a);
+  morph->SetInput2(b);
+  morph->SetRadiusWeight(16);
+  morph->SetHeightWeight(16);
+  morph->SetFeatureWeight(0);
+  morph->SetCandidatesPerSphere(0);
+  morph->ConsistencyFallbackOff();
+  return morph;
+}
+
+Image::Pointer
+MorphAt(Morph * morph, double t)
+{
+  morph->SetT(t);
+  morph->Update();
+  Image::Pointer frame = morph->GetOutput();
+  frame->DisconnectPipeline();
+  return frame;
+}
+} // namespace
+
+TEST(UnionOfSpheresInterpolation, CentresRadiiAndRotationsAtT)
+{
+  itk::SphereArrays a;
+  a.Dimension = 2;
+  a.Centers = { 0, 0, 10, 0 };
+  a.Radii = { 2, 3 };
+  itk::SphereArrays b;
+  b.Dimension = 2;
+  b.Centers = { 4, 2 };
+  b.Radii = { 4 };
+  itk::SphereMatching matching;
+  matching.Pairs.resize(2);
+  matching.Pairs[0].A = 0;
+  matching.Pairs[0].B = 0;
+  matching.Pairs[0].Rotation = { { 0, -1, 1, 0 } }; // 90 degrees
+  matching.Pairs[1].A = 1;
+  matching.Pairs[1].Extra = true; // fades
+
+  itk::InterpolationOptions options;
+  const auto                half = itk::InterpolateSpheres(a, b, matching, 0.5, options);
+  ASSERT_EQ(half.Spheres.GetNumberOfSpheres(), 2u);
+  EXPECT_DOUBLE_EQ(half.Spheres.Centers[0], 2.0);
+  EXPECT_DOUBLE_EQ(half.Spheres.Centers[1], 1.0);
+  EXPECT_DOUBLE_EQ(half.Spheres.Radii[0], 3.0);
+  EXPECT_DOUBLE_EQ(half.Spheres.Radii[1], 1.5);
+  EXPECT_DOUBLE_EQ(half.Spheres.Centers[2], 10.0); // a fading sphere stays in place
+  EXPECT_NEAR(half.Rotations[0], std::cos(Pi / 4), 1e-12);
+  EXPECT_NEAR(half.Rotations[2], std::sin(Pi / 4), 1e-12);
+
+  options.RadiusInterpolation = itk::UnionOfSpheresRadiusInterpolation::Volume;
+  options.UseFeatureRotations = false;
+  const auto byArea = itk::InterpolateSpheres(a, b, matching, 0.5, options);
+  EXPECT_DOUBLE_EQ(byArea.Spheres.Radii[0], std::sqrt((4.0 + 16.0) / 2));
+  EXPECT_DOUBLE_EQ(byArea.Rotations[0], 1.0);
+  EXPECT_DOUBLE_EQ(byArea.Rotations[2], 0.0);
+
+  const auto end = itk::InterpolateSpheres(a, b, matching, 1.0, options);
+  EXPECT_EQ(end.Spheres.GetNumberOfSpheres(), 1u); // the faded sphere is gone
+  EXPECT_THROW(itk::InterpolateSpheres(a, b, matching, 1.5, options), std::invalid_argument);
+  matching.Pairs[0].B = 7;
+  EXPECT_THROW(itk::InterpolateSpheres(a, b, matching, 0.5, options), std::invalid_argument);
+}
+
+TEST(UnionOfSpheresInterpolation, SlerpsThreeDimensionalRotations)
+{
+  itk::SphereArrays a;
+  a.Centers = { 0, 0, 0 };
+  a.Radii = { 1 };
+  itk::SphereMatching matching;
+  matching.Pairs.resize(1);
+  matching.Pairs[0].A = 0;
+  matching.Pairs[0].B = 0;
+  matching.Pairs[0].Rotation = { { 1, 0, 0, 0, 0, -1, 0, 1, 0 } }; // 90 degrees about x
+  const auto at = itk::InterpolateSpheres(a, a, matching, 1.0 / 3, itk::InterpolationOptions{});
+  EXPECT_NEAR(at.Rotations[4], std::cos(Pi / 6), 1e-12);
+  EXPECT_NEAR(at.Rotations[7], std::sin(Pi / 6), 1e-12);
+  EXPECT_NEAR(at.Rotations[0], 1.0, 1e-12);
+}
+
+TEST(UnionOfSpheresInterpolation, TracksSurfacePointsToBothPartners)
+{
+  itk::SphereArrays a;
+  a.Centers = { 0, 0, 0, 30, 0, 0 };
+  a.Radii = { 5, 5 };
+  itk::SphereArrays b;
+  b.Centers = { 10, 0, 0, 30, 0, -2 };
+  b.Radii = { 5, 5 };
+  itk::SphereMatching matching;
+  matching.Pairs.resize(2);
+  for (unsigned int i = 0; i < 2; ++i)
+  {
+    matching.Pairs[i].A = i;
+    matching.Pairs[i].B = i;
+  }
+  const auto                at = itk::InterpolateSpheres(a, b, matching, 0.5, itk::InterpolationOptions{});
+  const itk::SurfaceTracker tracker(a, b, matching, at);
+  const double              p[2] = { 6, 1 };
+  double                    inA[2];
+  double                    inB[2];
+  ASSERT_TRUE(tracker.Track(p, inA, inB));
+  EXPECT_NEAR(inA[0], 1.0, 1e-12); // the sphere at t is centred at x = 5
+  EXPECT_NEAR(inA[1], 1.0, 1e-12);
+  EXPECT_NEAR(inB[0], 11.0, 1e-12);
+  EXPECT_NEAR(inB[1], 1.0, 1e-12);
+  const double outside[2] = { 15.5, 0 };
+  EXPECT_FALSE(tracker.Track(outside, inA, inB));
+}
+
+TEST(UnionOfSpheresMorph, EndsGiveBackTheInputsOnRealImages)
+{
+  auto morph = Morph::New();
+  morph->SetInput1(ReadInput("RatLungSlice1.mha"));
+  morph->SetInput2(ReadInput("RatLungSlice2.mha"));
+  const auto first = MorphAt(morph, 0.0);
+  const auto last = MorphAt(morph, 1.0);
+  EXPECT_LE(MaximumDifference(first, ReadInput("RatLungSlice1.mha")), 0.5);
+  EXPECT_LE(MaximumDifference(last, ReadInput("RatLungSlice2.mha")), 0.5);
+  const auto middle = MorphAt(morph, 0.5);
+  EXPECT_GT(MaximumDifference(middle, first), 10.0);
+  EXPECT_EQ(morph->GetNumberOfModelBuilds(), 1u); // three frames, one build
+  morph->SetSphericity(0.5);
+  MorphAt(morph, 0.5);
+  EXPECT_EQ(morph->GetNumberOfModelBuilds(), 2u);
+}
+
+TEST(UnionOfSpheresMorph, SameOutputForAnyThreadCount)
+{
+  const auto     a = ReadInput("RatLungSlice1.mha");
+  const auto     b = ReadInput("RatLungSlice2.mha");
+  Image::Pointer frames[2];
+  for (unsigned int threads = 1; threads <= 2; ++threads)
+  {
+    auto morph = Morph::New();
+    morph->SetInput1(a);
+    morph->SetInput2(b);
+    morph->SetNumberOfWorkUnits(threads);
+    frames[threads - 1] = MorphAt(morph, 0.3);
+  }
+  EXPECT_EQ(MaximumDifference(frames[0], frames[1]), 0.0);
+}
+
+TEST(UnionOfSpheresMorph, MovingDiscStaysOneDisc)
+{
+  const double radius = 15;
+  const auto   a = MakeDiscs({ { radius, 40, 32 } });
+  const auto   b = MakeDiscs({ { radius, 80, 32 } });
+  const auto   morph = LargeMotionMorph(a, b);
+  const auto   middle = MorphAt(morph, 0.5);
+  const auto   blobs = FindBlobs(middle, 100.0f);
+  EXPECT_EQ(blobs.Count, 1u);
+  EXPECT_NEAR(blobs.X, 60.0, 1.0);
+  EXPECT_NEAR(blobs.Y, 32.0, 1.0);
+  const double discArea = FindBlobs(a, 100.0f).Area;
+  EXPECT_NEAR(blobs.Area, discArea, 0.05 * discArea);
+
+  // A plain blend gives two half-bright discs instead: nothing above half, two above a quarter.
+  const auto blend = Blend(a, b, 0.5);
+  EXPECT_EQ(FindBlobs(blend, 100.0f).Count, 0u);
+  EXPECT_EQ(FindBlobs(blend, 50.0f).Count, 2u);
+}
+
+/** The part of `image` inside `region`, as an image of its own. */
+Image::Pointer
+Crop(const Image * image, const Image::RegionType & region)
+{
+  auto part = Image::New();
+  part->SetRegions(region);
+  part->Allocate();
+  for (itk::ImageRegionConstIterator<Image> it(image, region); !it.IsAtEnd(); ++it)
+  {
+    part->SetPixel(it.GetIndex(), it.Get());
+  }
+  return part;
+}
+
+TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually)
+{
+  // Two small blobs (radius 3) 30 px apart come to 12 px apart; a third one grows from radius 4
+  // to 8. A height scale about the blobs' size keeps each blob a few round spheres.
+  const auto a = MakeDiscs({ { 3, 30, 20 }, { 3, 60, 20 }, { 4, 64, 48 } });
+  const auto b = MakeDiscs({ { 3, 39, 20 }, { 3, 51, 20 }, { 8, 64, 48 } });
+  const auto morph = LargeMotionMorph(a, b);
+  morph->SetHeightScale(4);
+  const Image::RegionType pair({ { 0, 0 } }, { { 128, 32 } });
+  const Image::RegionType left({ { 0, 0 } }, { { 45, 32 } });
+  const Image::RegionType right({ { 45, 0 } }, { { 83, 32 } });
+  const Image::RegionType lower({ { 0, 32 } }, { { 128, 32 } });
+  const double            startArea = FindBlobs(Crop(a, lower), 100.0f).Area;
+  const double            endArea = FindBlobs(Crop(b, lower), 100.0f).Area;
+  double                  previousArea = startArea;
+  double                  previousLeft = 30;
+  double                  previousRight = 60;
+  for (unsigned int i = 1; i < 10; ++i)
+  {
+    const double t = i / 10.0;
+    const auto   frame = MorphAt(morph, t);
+    // Never one blob: something bright on each side of the midline, nothing bright across it.
+    const auto leftBlobs = FindBlobs(Crop(frame, left), 100.0f);
+    const auto rightBlobs = FindBlobs(Crop(frame, right), 100.0f);
+    EXPECT_GE(leftBlobs.Count, 1u) << "t = " << t;
+    EXPECT_GE(rightBlobs.Count, 1u) << "t = " << t;
+    EXPECT_EQ(FindBlobs(Crop(frame, pair), 100.0f).Count, leftBlobs.Count + rightBlobs.Count) << "t = " << t;
+    // Each side's bright mass moves steadily towards the other.
+    EXPECT_GE(leftBlobs.X, previousLeft - 0.5) << "t = " << t;
+    EXPECT_LE(rightBlobs.X, previousRight + 0.5) << "t = " << t;
+    previousLeft = leftBlobs.X;
+    previousRight = rightBlobs.X;
+    const auto growing = FindBlobs(Crop(frame, lower), 100.0f);
+    EXPECT_EQ(growing.Count, 1u) << "t = " << t;
+    EXPECT_GE(growing.Area, previousArea - 2.0) << "t = " << t;
+    previousArea = growing.Area;
+  }
+  EXPECT_GT(previousLeft, 36.0);
+  EXPECT_LT(previousRight, 54.0);
+  EXPECT_GT(previousArea, startArea + 0.8 * (endArea - startArea)); // at t = 0.9
+}
+
+TEST(UnionOfSpheresMorph, MismatchedGridsThrowUnlessResampling)
+{
+  const auto         a = MakeDiscs({ { 10, 40, 32 } });
+  const auto         b = MakeDiscs({ { 10, 50, 32 } });
+  Image::SpacingType spacing;
+  spacing[0] = 1.0;
+  spacing[1] = 1.25;
+  b->SetSpacing(spacing);
+  auto morph = Morph::New();
+  morph->SetInput1(a);
+  morph->SetInput2(b);
+  EXPECT_THROW(MorphAt(morph, 0.5), itk::ExceptionObject);
+  morph->ResampleInput2On();
+  const auto frame = MorphAt(morph, 1.0);
+  EXPECT_EQ(frame->GetSpacing(), a->GetSpacing());
+  EXPECT_EQ(frame->GetLargestPossibleRegion(), a->GetLargestPossibleRegion());
+
+  const auto nan = MakeDiscs({ { 10, 40, 32 } });
+  nan->SetPixel({ { 3, 3 } }, std::numeric_limits<float>::quiet_NaN());
+  auto bad = Morph::New();
+  bad->SetInput1(a);
+  bad->SetInput2(nan);
+  EXPECT_THROW(MorphAt(bad, 0.5), itk::ExceptionObject);
+}
