@@ -21,7 +21,8 @@ endif()
 set(UnionOfSpheres_ITK_COMPONENTS
   ITKCommon ITKEigen3 ITKMesh ITKImageFunction ITKImageSources ITKImageGrid ITKImageIntensity
   ITKConnectedComponents ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG
-  ITKIOTIFF)
+  ITKIOTIFF ITKTransform ITKIOTransformBase ITKIOTransformInsightLegacy ITKMetricsv4 ITKOptimizersv4
+  ITKRegistrationMethodsv4)
 find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_ITK_COMPONENTS})
 
 # (b) Standalone against an ITK that ships ITKModuleExternal.cmake.

@@ -6,6 +6,7 @@ add_executable(uos
   uosMatch.cxx
   uosBench.cxx
   uosMorph.cxx
+  uosRegister.cxx
 )
 target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES})
 target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${PROJECT_SOURCE_DIR}/test/Input")

@@ -36,6 +36,7 @@ const Subcommand subcommands[] = {
   { "spheres", uos::Spheres, "build the union of spheres of an image and write it as VTK" },
   { "match", uos::Match, "match the spheres of two images optimally (pairs, cost, displacement)" },
   { "morph", uos::Morph, "morph one 2D image into another: frames, montage" },
+  { "register", uos::Register, "register two images by matching their spheres: rigid, similarity, affine" },
   { "bench", uos::Bench, "benchmarks: bench spheres (image to spheres), bench assign (exact assignment)" },
 };
 

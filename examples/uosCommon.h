@@ -164,6 +164,8 @@ int
 Bench(int argc, char ** argv);
 int
 Morph(int argc, char ** argv);
+int
+Register(int argc, char ** argv);
 
 } // namespace uos
 

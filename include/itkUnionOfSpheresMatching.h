@@ -69,6 +69,10 @@ struct UnionOfSpheres_EXPORT SphereAlignment
   double Scale{ 1.0 };
 };
 
+/** \brief The spheres mapped by an alignment: centres by the map, radii times its scale. */
+UnionOfSpheres_EXPORT SphereArrays
+TransformSpheres(const SphereArrays & spheres, const SphereAlignment & alignment);
+
 /** \brief Alignment by central moments (Ranjan & Fournier, Step I): maps A's centre of mass,
  * volume and principal axes (ordered by eigenvalue, signed by the third moment, right-handed) onto
  * B's. Spheres are weighted by r^Dimension. Throws std::invalid_argument for an empty model. */
@@ -95,6 +99,13 @@ struct UnionOfSpheres_EXPORT MatchingOptions
    * (true, default: they grow out of it) or get no partner (false: they fade in place). */
   bool ExtraSpheresGrow{ true };
 };
+
+/** \brief The spheres as points of the space in which the position, height and radius terms of the
+ * matching cost are a squared distance: per sphere (Dimension + 1) coordinates, the centre scaled by
+ * sqrt(wp) (the height, last coordinate in 3D, by sqrt(wp * wz)) and the radius by sqrt(ws). Nearest
+ * neighbours there are the cheapest partners by those terms. */
+UnionOfSpheres_EXPORT std::vector<double>
+                      EmbedSpheres(const SphereArrays & spheres, const MatchingOptions & options);
 
 /** \brief One pair of the correspondence: sphere A of model A and sphere B of model B. */
 struct UnionOfSpheres_EXPORT SpherePair

@@ -7,6 +7,7 @@ set(UnionOfSpheres_SRCS
   itkUnionOfSpheresDelaunay.cxx
   itkUnionOfSpheresInterpolation.cxx
   itkUnionOfSpheresMatching.cxx
+  itkUnionOfSpheresRegistration.cxx
 )
 
 if(COMMAND itk_module_add_library)

@@ -108,28 +108,6 @@ MortonOrder(unsigned int dimension, const std::vector<double> & p, const double 
   return order;
 }
 
-/** Maps A by the alignment: centres by the affine map, radii by its scale. */
-SphereArrays
-Transformed(const SphereArrays & a, const SphereAlignment & t)
-{
-  const unsigned int D = a.Dimension;
-  SphereArrays       out = a;
-  for (SizeValueType i = 0; i < a.GetNumberOfSpheres(); ++i)
-  {
-    for (unsigned int r = 0; r < D; ++r)
-    {
-      double x = t.Offset[r];
-      for (unsigned int c = 0; c < D; ++c)
-      {
-        x += t.Matrix[r * D + c] * a.Centers[i * D + c];
-      }
-      out.Centers[i * D + r] = x;
-    }
-    out.Radii[i] = a.Radii[i] * t.Scale;
-  }
-  return out;
-}
-
 } // namespace
 
 std::vector<double>
@@ -467,6 +445,47 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b)
   return t;
 }
 
+SphereArrays
+TransformSpheres(const SphereArrays & spheres, const SphereAlignment & alignment)
+{
+  const unsigned int D = spheres.Dimension;
+  SphereArrays       out = spheres;
+  for (SizeValueType i = 0; i < spheres.GetNumberOfSpheres(); ++i)
+  {
+    for (unsigned int r = 0; r < D; ++r)
+    {
+      double x = alignment.Offset[r];
+      for (unsigned int c = 0; c < D; ++c)
+      {
+        x += alignment.Matrix[r * D + c] * spheres.Centers[i * D + c];
+      }
+      out.Centers[i * D + r] = x;
+    }
+    out.Radii[i] = spheres.Radii[i] * alignment.Scale;
+  }
+  return out;
+}
+
+std::vector<double>
+EmbedSpheres(const SphereArrays & spheres, const MatchingOptions & options)
+{
+  const unsigned int  D = spheres.Dimension;
+  const double        position = std::sqrt(options.PositionWeight);
+  const double        height = position * std::sqrt(options.HeightWeight);
+  const double        radius = std::sqrt(options.RadiusWeight);
+  std::vector<double> points;
+  points.reserve(spheres.GetNumberOfSpheres() * (D + 1));
+  for (SizeValueType i = 0; i < spheres.GetNumberOfSpheres(); ++i)
+  {
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      points.push_back((D == 3 && d == 2 ? height : position) * spheres.Centers[i * D + d]);
+    }
+    points.push_back(radius * spheres.Radii[i]);
+  }
+  return points;
+}
+
 SphereMatching
 MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA, const SphereArrays & b,
              const UnionOfSpheresIndexLists & neighborsB, const SphereAlignment & alignment,
@@ -495,7 +514,7 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
     throw std::invalid_argument("MatchSpheres: all weights are 0");
   }
   const unsigned int D = a.Dimension;
-  const SphereArrays aligned = Transformed(a, alignment);
+  const SphereArrays aligned = TransformSpheres(a, alignment);
   const auto         featuresA = ComputeSphereFeatures(aligned, neighborsA);
   const auto         featuresB = ComputeSphereFeatures(b, neighborsB);
   double             unit = 1.0;
@@ -544,26 +563,13 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
   }
   else
   {
-    // d without the feature term is a squared distance between centres and radii scaled by the
-    // weights: the nearest there are the cheapest partners, however far the centres lie apart.
-    const auto embedded = [&](const SphereArrays & s) {
-      std::vector<double> points;
-      points.reserve(s.GetNumberOfSpheres() * (D + 1));
-      const double position = std::sqrt(options.PositionWeight * inverseUnit2);
-      const double height = position * std::sqrt(options.HeightWeight);
-      const double radius = std::sqrt(options.RadiusWeight * inverseUnit2);
-      for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
-      {
-        for (unsigned int d = 0; d < D; ++d)
-        {
-          points.push_back((D == 3 && d == 2 ? height : position) * s.Centers[i * D + d]);
-        }
-        points.push_back(radius * s.Radii[i]);
-      }
-      return points;
-    };
-    SparseCosts edges = NearestCandidates(
-      D + 1, embedded(aIsRows ? aligned : b), embedded(aIsRows ? b : aligned), options.CandidatesPerSphere, true);
+    // d without the feature term is a squared distance in the embedded space (up to the unit, the
+    // same for all): the nearest there are the cheapest partners, however far the centres lie apart.
+    SparseCosts edges = NearestCandidates(D + 1,
+                                          EmbedSpheres(aIsRows ? aligned : b, options),
+                                          EmbedSpheres(aIsRows ? b : aligned, options),
+                                          options.CandidatesPerSphere,
+                                          true);
     for (SizeValueType i = 0; i < rows; ++i)
     {
       for (SizeValueType e = edges.Offsets[i]; e < edges.Offsets[i + 1]; ++e)

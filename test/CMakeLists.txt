@@ -6,6 +6,7 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresAssignmentGTest.cxx
   itkUnionOfSpheresMatchingGTest.cxx
   itkUnionOfSpheresMorphGTest.cxx
+  itkUnionOfSpheresRegistrationGTest.cxx
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 

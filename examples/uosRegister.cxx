@@ -1,0 +1,320 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkAffineTransform.h"
+#include "itkBinShrinkImageFilter.h"
+#include "itkCastImageFilter.h"
+#include "itkImageFileWriter.h"
+#include "itkMinimumMaximumImageCalculator.h"
+#include "itkResampleImageFilter.h"
+#include "itkSimilarity2DTransform.h"
+#include "itkSimilarity3DTransform.h"
+#include "itkTransformFileWriter.h"
+#include "itkUnionOfSpheresRegistrationMethod.h"
+#include "itkVersorRigid3DTransform.h"
+#include "itkEuler2DTransform.h"
+#include "uosRegister.h"
+#include "uosSpheres.h"
+
+#include <cmath>
+#include <iostream>
+
+namespace uos
+{
+
+GreySpheres::Pointer
+BuildRegistrationSpheres(const GreyImage * image, double lo, double hi, unsigned int shrink, const Arguments & args,
+                         Json & json)
+{
+  GreyImage::ConstPointer input = image;
+  Stopwatch               watch;
+  if (shrink > 1)
+  {
+    auto shrinker = itk::BinShrinkImageFilter<GreyImage, GreyImage>::New();
+    shrinker->SetInput(image);
+    shrinker->SetShrinkFactors(shrink);
+    shrinker->Update();
+    input = shrinker->GetOutput();
+  }
+  auto builder = GreyBuilder::New();
+  builder->SetInput(input);
+  builder->SetHeightScale(args.GetNumber("height-scale", 0.0));
+  builder->SetInvertIntensity(args.Has("invert"));
+  builder->SetIntensityWindow(lo, hi);
+  auto simplifier = itk::UnionOfSpheresSimplifyFilter<GreySpheres>::New();
+  simplifier->SetInput(builder->GetOutput());
+  simplifier->SetSphericity(args.GetNumber("sphericity", 0.65));
+  simplifier->Update();
+  json.Add("spheres", static_cast<double>(simplifier->GetOutput()->GetNumberOfSpheres()));
+  json.Add("seconds", watch.Seconds());
+  GreySpheres::Pointer spheres = simplifier->GetOutput();
+  spheres->DisconnectPipeline();
+  return spheres;
+}
+
+std::pair<double, double>
+JointRange(const GreyImage * a, const GreyImage * b)
+{
+  double lo = itk::NumericTraits<double>::max();
+  double hi = itk::NumericTraits<double>::NonpositiveMin();
+  for (const GreyImage * image : { a, b })
+  {
+    auto range = itk::MinimumMaximumImageCalculator<GreyImage>::New();
+    range->SetImage(image);
+    range->Compute();
+    lo = std::min(lo, static_cast<double>(range->GetMinimum()));
+    hi = std::max(hi, static_cast<double>(range->GetMaximum()));
+  }
+  return { lo, hi };
+}
+
+namespace
+{
+
+template <typename TTransform, typename TSpheres>
+typename TTransform::Pointer
+RunRegistration(const TSpheres * fixed, const TSpheres * moving, const TTransform * initial, const Arguments & args,
+                Json & json)
+{
+  using Method = itk::UnionOfSpheresRegistrationMethod<TSpheres, TSpheres, TTransform>;
+  auto                  method = Method::New();
+  const MatchingWeights weights = ParseMatchingWeights(args);
+  method->SetFixedSpheres(fixed);
+  method->SetMovingSpheres(moving);
+  method->SetInitialTransform(initial);
+  method->SetPositionWeight(weights.Position);
+  method->SetRadiusWeight(weights.Radius);
+  method->SetHeightWeight(weights.Height);
+  Stopwatch watch;
+  method->Update();
+  json.Add("register_seconds", watch.Seconds());
+  auto transform = TTransform::New();
+  transform->SetFixedParameters(method->GetTransform()->GetFixedParameters());
+  transform->SetParameters(method->GetTransform()->GetParameters());
+  json.Add("iterations", method->GetNumberOfIterations());
+  json.Add("pairs_kept", static_cast<double>(method->GetNumberOfPairsKept()));
+  json.Add("rms", method->GetRMS());
+  return transform;
+}
+
+template <typename TTransform>
+void
+ReportTransform(const TTransform * transform, const Arguments & args, Json & json)
+{
+  constexpr unsigned int D = TTransform::InputSpaceDimension;
+  const auto             matrix = transform->GetMatrix();
+  const auto             offset = transform->GetOffset();
+  std::ostringstream     m;
+  std::ostringstream     o;
+  m.precision(10);
+  o.precision(10);
+  for (unsigned int r = 0; r < D; ++r)
+  {
+    for (unsigned int c = 0; c < D; ++c)
+    {
+      m << (r + c ? ", " : "[") << matrix[r][c];
+    }
+    o << (r ? ", " : "[") << offset[r];
+  }
+  json.AddRaw("matrix", m.str() + "]");
+  json.AddRaw("offset", o.str() + "]");
+  const double scale = std::pow(std::abs(vnl_determinant(matrix.GetVnlMatrix())), 1.0 / D);
+  if (D == 2)
+  {
+    json.Add("angle_degrees", std::atan2(matrix[1][0], matrix[0][0]) * 180.0 / itk::Math::pi);
+  }
+  json.Add("scale", scale);
+  if (args.Has("out"))
+  {
+    auto writer = itk::TransformFileWriterTemplate<double>::New();
+    writer->SetInput(transform);
+    writer->SetFileName(args.Get("out"));
+    writer->Update();
+  }
+}
+
+/** Resamples `moving` onto `fixed`'s grid through `transform` and writes it (8 bits for PNG/JPEG). */
+template <typename TImage, typename TTransform>
+void
+WriteResampled(const TImage * fixed, const TImage * moving, const TTransform * transform, const std::string & file)
+{
+  auto resampler = itk::ResampleImageFilter<TImage, TImage>::New();
+  resampler->SetInput(moving);
+  resampler->SetTransform(transform);
+  resampler->SetOutputParametersFromImage(fixed);
+  const auto extension = file.substr(file.find_last_of('.') + 1);
+  if (extension == "png" || extension == "jpg" || extension == "jpeg")
+  {
+    using Byte = itk::Image<unsigned char, TImage::ImageDimension>;
+    auto cast = itk::CastImageFilter<TImage, Byte>::New();
+    cast->SetInput(resampler->GetOutput());
+    auto writer = itk::ImageFileWriter<Byte>::New();
+    writer->SetInput(cast->GetOutput());
+    writer->SetFileName(file);
+    writer->Update();
+    return;
+  }
+  auto writer = itk::ImageFileWriter<TImage>::New();
+  writer->SetInput(resampler->GetOutput());
+  writer->SetFileName(file);
+  writer->Update();
+}
+
+template <typename TTransform>
+void
+RegisterGrey(const Arguments & args, Json & json)
+{
+  const auto   fixed = ReadImage<GreyImage>(args.Positionals()[0]);
+  const auto   moving = ReadImage<GreyImage>(args.Positionals()[1]);
+  const auto   range = JointRange(fixed, moving);
+  const double shrink = args.GetNumber("shrink", 2);
+  if (shrink < 1 || shrink != std::floor(shrink))
+  {
+    throw std::invalid_argument("--shrink takes a whole factor, at least 1");
+  }
+  // Coarse to fine: every start on the binned images, then one on the full ones.
+  typename TTransform::Pointer transform;
+  std::vector<unsigned int>    levels{ static_cast<unsigned int>(shrink) };
+  if (shrink > 1)
+  {
+    levels.push_back(1);
+  }
+  std::string levelFigures;
+  for (const unsigned int level : levels)
+  {
+    Json       figures;
+    Json       a;
+    Json       b;
+    const auto spheresFixed = BuildRegistrationSpheres(fixed, range.first, range.second, level, args, a);
+    const auto spheresMoving = BuildRegistrationSpheres(moving, range.first, range.second, level, args, b);
+    figures.Add("shrink", level);
+    figures.AddRaw("fixed", a.Str());
+    figures.AddRaw("moving", b.Str());
+    transform = RunRegistration<TTransform>(
+      spheresFixed.GetPointer(), spheresMoving.GetPointer(), transform.GetPointer(), args, figures);
+    levelFigures += (levelFigures.empty() ? "[" : ", ") + figures.Str();
+  }
+  json.AddRaw("levels", levelFigures + "]");
+  ReportTransform(transform.GetPointer(), args, json);
+  if (args.Has("resampled"))
+  {
+    WriteResampled(fixed.GetPointer(), moving.GetPointer(), transform.GetPointer(), args.Get("resampled"));
+  }
+}
+
+template <unsigned int VDimension, typename TTransform>
+void
+RegisterBinary(const Arguments & args, Json & json)
+{
+  Json       a;
+  Json       b;
+  const auto spheresFixed = BuildBinarySpheres<VDimension>(args.Positionals()[0], args, a);
+  const auto spheresMoving = BuildBinarySpheres<VDimension>(args.Positionals()[1], args, b);
+  json.AddRaw("fixed", a.Str());
+  json.AddRaw("moving", b.Str());
+  const auto transform =
+    RunRegistration<TTransform>(spheresFixed.GetPointer(), spheresMoving.GetPointer(), nullptr, args, json);
+  ReportTransform(transform.GetPointer(), args, json);
+  if (args.Has("resampled"))
+  {
+    using Image = itk::Image<float, VDimension>;
+    WriteResampled(ReadImage<Image>(args.Positionals()[0]).GetPointer(),
+                   ReadImage<Image>(args.Positionals()[1]).GetPointer(),
+                   transform.GetPointer(),
+                   args.Get("resampled"));
+  }
+}
+
+} // namespace
+
+int
+Register(int argc, char ** argv)
+{
+  Arguments args(argc, argv, 2, { "binary", "invert", "json", "help" });
+  if (args.Has("help"))
+  {
+    std::cout << "usage: uos register FIXED MOVING --transform rigid|similarity|affine [--out T.tfm]\n"
+                 "                   [--resampled OUT] [--binary | --label V] [--shrink F] [--sphericity S]\n"
+                 "                   [--weights wp,ws,wf,wz] [--candidates K] [--json]\n"
+                 "Registers two images by matching their unions of spheres, with no starting guess: moments,\n"
+                 "then matching, least-squares fit and trimming repeated, from every principal-axis\n"
+                 "ambiguity. Grey 2D images (height fields; every start on the images binned F x F, --shrink F\n"
+                 "default 2, then one refinement on the full images) or, with --binary / --label V, the\n"
+                 "objects of 2D or 3D binary images.\n"
+                 "  --out T.tfm       the transform as an ITK transform file\n"
+                 "  --resampled OUT   the moving image resampled onto the fixed grid\n"
+                 "  --json            matrix (row-major) and offset (x_moving = matrix * x_fixed + offset,\n"
+                 "                    ITK's convention), angle_degrees (2D), scale, iterations, pairs_kept,\n"
+                 "                    rms (mm), seconds per stage\n";
+    return 0;
+  }
+  args.Expect(2,
+              { "transform",
+                "out",
+                "resampled",
+                "binary",
+                "label",
+                "shrink",
+                "sphericity",
+                "height-scale",
+                "invert",
+                "weights",
+                "candidates",
+                "json" });
+  args.SetDefault("sphericity", "0.65");
+  const std::string kind = args.Get("transform", "rigid");
+  if (kind != "rigid" && kind != "similarity" && kind != "affine")
+  {
+    throw std::invalid_argument("--transform takes rigid, similarity or affine");
+  }
+  const unsigned int dimension = ImageDimensionOf(args.Positionals()[0]);
+  if (dimension != ImageDimensionOf(args.Positionals()[1]))
+  {
+    throw std::invalid_argument("the fixed and the moving image have different dimensions");
+  }
+  Json      json;
+  Stopwatch total;
+  json.Add("transform", kind);
+  const bool binary = args.Has("binary") || args.Has("label");
+  if (dimension == 2 && !binary)
+  {
+    kind == "rigid"        ? RegisterGrey<itk::Euler2DTransform<double>>(args, json)
+    : kind == "similarity" ? RegisterGrey<itk::Similarity2DTransform<double>>(args, json)
+                           : RegisterGrey<itk::AffineTransform<double, 2>>(args, json);
+  }
+  else if (dimension == 2)
+  {
+    kind == "rigid"        ? RegisterBinary<2, itk::Euler2DTransform<double>>(args, json)
+    : kind == "similarity" ? RegisterBinary<2, itk::Similarity2DTransform<double>>(args, json)
+                           : RegisterBinary<2, itk::AffineTransform<double, 2>>(args, json);
+  }
+  else if (dimension == 3 && binary)
+  {
+    kind == "rigid"        ? RegisterBinary<3, itk::VersorRigid3DTransform<double>>(args, json)
+    : kind == "similarity" ? RegisterBinary<3, itk::Similarity3DTransform<double>>(args, json)
+                           : RegisterBinary<3, itk::AffineTransform<double, 3>>(args, json);
+  }
+  else
+  {
+    throw std::invalid_argument("grey images must be 2D; 3D images register as binary shapes (--binary / --label)");
+  }
+  json.Add("seconds", total.Seconds());
+  json.Print(std::cout, args.Has("json"));
+  return 0;
+}
+
+} // namespace uos

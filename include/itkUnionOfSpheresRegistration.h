@@ -1,0 +1,108 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresRegistration_h
+#define itkUnionOfSpheresRegistration_h
+
+#include "UnionOfSpheresExport.h"
+#include "itkUnionOfSpheresMatching.h"
+
+namespace itk
+{
+
+/** The family of transforms a registration fits. */
+enum class UnionOfSpheresTransformKind
+{
+  /** Rotation and translation. */
+  Rigid,
+  /** Rotation, uniform scale and translation. */
+  Similarity,
+  /** Any linear map and translation. */
+  Affine
+};
+
+/** \brief Weighted least-squares fit of x_moving ~ Matrix * x_fixed + Offset to n paired points
+ * (`dimension` 2 or 3 coordinates each; `weights` may be null for equal weights), in closed form:
+ * Umeyama's SVD solution for rigid and similarity maps (a proper rotation), the normal equations
+ * for affine ones. Throws std::invalid_argument for too few pairs for the transform's degrees of
+ * freedom (2 in 2D and 3 in 3D for rigid and similarity, dimension + 1 for affine) and for
+ * degenerate configurations (all fixed points on one line, or on one plane for a 3D affine map). */
+UnionOfSpheres_EXPORT SphereAlignment
+FitTransform(unsigned int dimension, UnionOfSpheresTransformKind kind, const double * fixed, const double * moving,
+             const double * weights, SizeValueType n);
+
+/** \brief Options of RegisterSpheres(). */
+struct UnionOfSpheres_EXPORT RegistrationOptions
+{
+  UnionOfSpheresTransformKind Kind{ UnionOfSpheresTransformKind::Rigid };
+  /** Dimension of the transform: 0 means the models' own; 2 with 3D models of 2D grey images fits
+   * in the image plane, the heights guiding only the matching. */
+  unsigned int FitDimension{ 0 };
+  /** Iteration limit per start, >= 1. */
+  unsigned int MaximumNumberOfIterations{ 30 };
+  /** Stop when no corner of the fixed model's bounding box moves by more than this fraction of the
+   * box's diagonal between two iterations. > 0. */
+  double Tolerance{ 1e-5 };
+  /** Fraction of the pairs with the largest residuals left out of each fit, [0, 0.9]. */
+  double TrimFraction{ 0.2 };
+  /** Start from every principal-axis ambiguity (sign flips; in 2D the four quarter turns) and keep
+   * the best; off, only the moments alignment with the axes as found. */
+  bool TryAxisAmbiguities{ true };
+  /** Start only from this map (fixed to moving, of the fit dimension), when set: to refine the result
+   * of a coarser registration. */
+  bool            UseInitialTransform{ false };
+  SphereAlignment InitialTransform{};
+  /** Weights of the matching cost's position, radius and height terms (UnionOfSpheresMatcher), by
+   * which each mapped fixed sphere finds its partner; >= 0, position > 0. */
+  double PositionWeight{ 1.0 };
+  double RadiusWeight{ 1.0 };
+  double HeightWeight{ 1.0 };
+};
+
+/** \brief The result of RegisterSpheres(). */
+struct UnionOfSpheres_EXPORT RegistrationResult
+{
+  /** The map of fixed points to moving points, x_moving = Matrix * x_fixed + Offset. */
+  SphereAlignment Transform{};
+  unsigned int    Iterations{ 0 };
+  /** Pairs used in the last fit (after trimming). */
+  SizeValueType PairsKept{ 0 };
+  /** Root mean square distance between the mapped fixed and the moving centres of those pairs. */
+  double RMS{ 0.0 };
+  /** Mean cost of the pairs (position, radius and height terms, physical units squared) at the last
+   * matching, weighted as the fit weighs them: what the starts are ranked by. */
+  double MeanCost{ 0.0 };
+  /** Number of starts tried. */
+  unsigned int Starts{ 0 };
+};
+
+/** \brief Registration by matched spheres (DESIGN section 5): alignment by central moments, then
+ * repeated matching (each fixed sphere, mapped, with the moving sphere nearest by the position,
+ * radius and height terms of the matching cost), weighted least-squares fit to the matched centres
+ * (weights r^D, for height fields times the relief, so the flat background counts for nothing) and
+ * trimming of the worst matches, until the map settles; from each principal-axis ambiguity, keeping
+ * the start with the lowest mean cost, so rotations of any size are found without a starting
+ * guess. (The optimal one-to-one assignment is not used here: it must also transport the
+ * background and the parts that have no counterpart, which biases the fit; nearest partners do
+ * not.) Deterministic. Throws std::invalid_argument for empty or mismatched models, bad options, or
+ * matches too few or degenerate for the transform. */
+UnionOfSpheres_EXPORT RegistrationResult
+RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options);
+
+} // end namespace itk
+
+#endif

@@ -1,0 +1,189 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresRegistrationMethod_h
+#define itkUnionOfSpheresRegistrationMethod_h
+
+#include "itkDataObjectDecorator.h"
+#include "itkProcessObject.h"
+#include "itkUnionOfSpheres.h"
+#include "itkUnionOfSpheresRegistration.h"
+
+namespace itk
+{
+
+/** \class UnionOfSpheresRegistrationMethod
+ * \brief Finds the transform between two unions of spheres by matching them: rigid, similarity or
+ * affine, in 2D or 3D, with no starting guess.
+ *
+ * Starts from the alignment of the central moments (centres of mass, principal axes; for
+ * similarity and affine transforms also the spread), from each principal-axis ambiguity (in 2D the
+ * four quarter turns, in 3D the four sign flips that keep the frame right-handed), then repeats:
+ * match the spheres (each fixed sphere, mapped by the current transform, with the moving sphere of
+ * least matching cost by position, radius and height), fit the transform to the matched centres by
+ * weighted least squares (weights: the sphere volumes, for height fields times their relief; closed
+ * form: Umeyama's SVD solution for rigid and similarity, the normal equations for affine), and
+ * leave out the worst matches, until no corner of the fixed model's bounding box
+ * moves by more than Tolerance of its diagonal. The start with the lowest mean matching cost wins,
+ * so rotations of any size are found.
+ *
+ * The transform type chooses the fit: Euler2DTransform / Rigid2DTransform, Euler3DTransform and
+ * VersorRigid3DTransform fit rigid maps, Similarity2DTransform and Similarity3DTransform similarity
+ * maps, AffineTransform affine ones. A 2D transform with 3D unions (the height fields of 2D grey
+ * images, ImageToUnionOfSpheresFilter) fits in the image plane; the heights guide only the
+ * matching. The output transform follows ITK's convention: it maps points of the fixed space to
+ * the moving space (x_moving = matrix * x_fixed + offset), as ResampleImageFilter takes it to
+ * resample the moving image onto the fixed grid; its centre is the origin.
+ *
+ * Inputs: FixedSpheres (input 0) and MovingSpheres (input 1); simplify them first, a few thousand
+ * spheres each is plenty.
+ * Parameters (defaults, ranges):
+ * - MaximumNumberOfIterations (30, >= 1) per start.
+ * - Tolerance (1e-5, > 0): the convergence threshold, a fraction of the bounding box's diagonal.
+ * - TrimFraction (0.2, [0, 0.9]): share of the matches with the largest residuals left out of each
+ *   fit.
+ * - TryAxisAmbiguities (on): off starts only from the principal axes as computed.
+ * - InitialTransform (none): if set, the only start; refine a registration of coarse unions (binned
+ *   images) on finer ones this way: the coarse one finds the rotation, the fine one the last tenth
+ *   of a degree.
+ * - PositionWeight (1), RadiusWeight (1), HeightWeight (1): the matching cost's terms, as in
+ *   UnionOfSpheresMatcher, by which each mapped fixed sphere finds its partner.
+ * Results: GetTransform() (the output), GetNumberOfIterations(), GetNumberOfPairsKept(), GetRMS()
+ * (root mean square distance of the kept matched centres after the fit, physical units) and
+ * GetMeanCost().
+ *
+ * Throws itk::ExceptionObject for missing or empty inputs, too few spheres or matches for the
+ * transform's degrees of freedom, and degenerate (collinear) matches. Deterministic.
+ *
+ * \par References
+ * S. K. Tam and A. Fournier, "Image interpolation using unions of spheres", The Visual Computer,
+ * 1998. V. Ranjan and A. Fournier, "Shape interpolations with unions of spheres" (alignment by
+ * moments, optimal matching).
+ *
+ * \ingroup UnionOfSpheres
+ */
+template <typename TFixedSpheres, typename TMovingSpheres, typename TTransform>
+class ITK_TEMPLATE_EXPORT UnionOfSpheresRegistrationMethod : public ProcessObject
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresRegistrationMethod);
+
+  using Self = UnionOfSpheresRegistrationMethod;
+  using Superclass = ProcessObject;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(UnionOfSpheresRegistrationMethod, ProcessObject);
+
+  using FixedSpheresType = TFixedSpheres;
+  using MovingSpheresType = TMovingSpheres;
+  using TransformType = TTransform;
+  using DecoratedTransformType = DataObjectDecorator<TransformType>;
+
+  static constexpr unsigned int SpheresDimension = TFixedSpheres::PointDimension;
+  static constexpr unsigned int TransformDimension = TTransform::InputSpaceDimension;
+  static_assert(TMovingSpheres::PointDimension == SpheresDimension, "the unions must have the same dimension");
+  static_assert(TransformDimension == SpheresDimension || (TransformDimension == 2 && SpheresDimension == 3),
+                "the transform must have the unions' dimension, or be 2D for the 3D unions of 2D grey images");
+  static_assert(TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1) ||
+                  TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1) / 2 ||
+                  TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1) / 2 + 1,
+                "the transform must be rigid (Euler, VersorRigid), a similarity or affine");
+  /** The fit the transform type stands for. */
+  static constexpr UnionOfSpheresTransformKind Kind =
+    TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1)
+      ? UnionOfSpheresTransformKind::Affine
+    : TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1) / 2
+      ? UnionOfSpheresTransformKind::Rigid
+      : UnionOfSpheresTransformKind::Similarity;
+
+  void
+  SetFixedSpheres(const FixedSpheresType * spheres);
+  const FixedSpheresType *
+  GetFixedSpheres() const;
+  void
+  SetMovingSpheres(const MovingSpheresType * spheres);
+  const MovingSpheresType *
+  GetMovingSpheres() const;
+
+  /** Optional: start only from this transform (for example the result of a registration of coarser
+   * unions), instead of from the moments and their ambiguities. */
+  itkSetConstObjectMacro(InitialTransform, TransformType);
+  itkGetConstObjectMacro(InitialTransform, TransformType);
+  itkSetMacro(MaximumNumberOfIterations, unsigned int);
+  itkGetConstMacro(MaximumNumberOfIterations, unsigned int);
+  itkSetMacro(Tolerance, double);
+  itkGetConstMacro(Tolerance, double);
+  itkSetMacro(TrimFraction, double);
+  itkGetConstMacro(TrimFraction, double);
+  itkSetMacro(TryAxisAmbiguities, bool);
+  itkGetConstMacro(TryAxisAmbiguities, bool);
+  itkBooleanMacro(TryAxisAmbiguities);
+  itkSetMacro(PositionWeight, double);
+  itkGetConstMacro(PositionWeight, double);
+  itkSetMacro(RadiusWeight, double);
+  itkGetConstMacro(RadiusWeight, double);
+  itkSetMacro(HeightWeight, double);
+  itkGetConstMacro(HeightWeight, double);
+
+  /** The transform found (fixed to moving), after Update(). */
+  const TransformType *
+  GetTransform() const;
+  DecoratedTransformType *
+  GetTransformOutput();
+
+  itkGetConstMacro(NumberOfIterations, unsigned int);
+  itkGetConstMacro(NumberOfPairsKept, SizeValueType);
+  itkGetConstMacro(RMS, double);
+  itkGetConstMacro(MeanCost, double);
+
+  using DataObjectPointerArraySizeType = ProcessObject::DataObjectPointerArraySizeType;
+  using Superclass::MakeOutput;
+  DataObject::Pointer
+  MakeOutput(DataObjectPointerArraySizeType index) override;
+
+protected:
+  UnionOfSpheresRegistrationMethod();
+  ~UnionOfSpheresRegistrationMethod() override = default;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+  void
+  GenerateData() override;
+
+private:
+  typename TransformType::ConstPointer m_InitialTransform{};
+  unsigned int                         m_MaximumNumberOfIterations{ 30 };
+  double                               m_Tolerance{ 1e-5 };
+  double                               m_TrimFraction{ 0.2 };
+  bool                                 m_TryAxisAmbiguities{ true };
+  double                               m_PositionWeight{ 1.0 };
+  double                               m_RadiusWeight{ 1.0 };
+  double                               m_HeightWeight{ 1.0 };
+  unsigned int                         m_NumberOfIterations{ 0 };
+  SizeValueType                        m_NumberOfPairsKept{ 0 };
+  double                               m_RMS{ 0.0 };
+  double                               m_MeanCost{ 0.0 };
+};
+
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkUnionOfSpheresRegistrationMethod.hxx"
+#endif
+
+#endif

@@ -1,0 +1,413 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkUnionOfSpheresRegistration.h"
+
+#include "itk_eigen.h"
+#include ITK_EIGEN(Dense)
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace itk
+{
+namespace
+{
+using Matrix = Eigen::MatrixXd;
+using Vector = Eigen::VectorXd;
+
+/** A map x -> M x + o of the fit dimension. */
+struct Affine
+{
+  Matrix M;
+  Vector o;
+};
+
+SphereAlignment
+ToAlignment(const Affine & map, UnionOfSpheresTransformKind kind, unsigned int modelDimension)
+{
+  const auto      fd = static_cast<unsigned int>(map.o.size());
+  SphereAlignment alignment;
+  alignment.Dimension = modelDimension;
+  alignment.Matrix.fill(0.0);
+  alignment.Offset.fill(0.0);
+  for (unsigned int r = 0; r < modelDimension; ++r)
+  {
+    for (unsigned int c = 0; c < modelDimension; ++c)
+    {
+      // A planar map leaves the height (the last model coordinate) as it is.
+      alignment.Matrix[r * modelDimension + c] = r < fd && c < fd ? map.M(r, c) : (r == c ? 1.0 : 0.0);
+    }
+    alignment.Offset[r] = r < fd ? map.o[r] : 0.0;
+  }
+  const double determinant = std::abs(map.M.determinant());
+  alignment.Scale = kind == UnionOfSpheresTransformKind::Rigid ? 1.0 : std::pow(determinant, 1.0 / fd);
+  return alignment;
+}
+
+struct Moments
+{
+  Vector center;
+  Matrix covariance;
+  Matrix axes; // eigenvectors by decreasing eigenvalue, right-handed
+};
+
+/** Weight of each sphere in the moments: its volume; for height-field models (fit dimension below
+ * the models') also its top's rise above the lowest top, so the flat background counts for nothing
+ * and the moments are those of the image's intensity. */
+std::vector<double>
+MomentWeights(const SphereArrays & s, unsigned int fd)
+{
+  const unsigned int  D = s.Dimension;
+  std::vector<double> weights(s.GetNumberOfSpheres());
+  double              lowestTop = std::numeric_limits<double>::infinity();
+  for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+  {
+    lowestTop = std::min(lowestTop, s.Centers[i * D + D - 1] + s.Radii[i]);
+  }
+  for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+  {
+    weights[i] = std::pow(s.Radii[i], D) * (fd < D ? s.Centers[i * D + D - 1] + s.Radii[i] - lowestTop : 1.0);
+  }
+  return weights;
+}
+
+Moments
+ComputeMoments(const SphereArrays & s, unsigned int fd)
+{
+  const unsigned int        D = s.Dimension;
+  const std::vector<double> weights = MomentWeights(s, fd);
+  Moments                   m;
+  m.center = Vector::Zero(fd);
+  m.covariance = Matrix::Zero(fd, fd);
+  const double mass = std::accumulate(weights.begin(), weights.end(), 0.0);
+  if (!(mass > 0.0))
+  {
+    throw std::invalid_argument("RegisterSpheres: a model has no volume (or, as a height field, no relief)");
+  }
+  for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+  {
+    m.center += weights[i] / mass * Eigen::Map<const Vector>(&s.Centers[i * D], fd);
+  }
+  for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+  {
+    const Vector d = Eigen::Map<const Vector>(&s.Centers[i * D], fd) - m.center;
+    m.covariance += weights[i] / mass * d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Matrix> eigen(m.covariance);
+  m.axes = eigen.eigenvectors().rowwise().reverse();
+  if (m.axes.determinant() < 0.0)
+  {
+    m.axes.col(fd - 1) *= -1.0;
+  }
+  return m;
+}
+
+/** The proper rotations between the principal frames that the axes' signs (and in 2D their order)
+ * leave open. */
+std::vector<Matrix>
+AxisAmbiguities(unsigned int fd, bool all)
+{
+  std::vector<Matrix> result;
+  if (fd == 2)
+  {
+    for (int quarter = 0; quarter < (all ? 4 : 1); ++quarter)
+    {
+      const double c = std::round(std::cos(quarter * 1.5707963267948966));
+      const double s = std::round(std::sin(quarter * 1.5707963267948966));
+      Matrix       q(2, 2);
+      q << c, -s, s, c;
+      result.push_back(q);
+    }
+    return result;
+  }
+  const double signs[4][3] = { { 1, 1, 1 }, { 1, -1, -1 }, { -1, 1, -1 }, { -1, -1, 1 } };
+  for (int k = 0; k < (all ? 4 : 1); ++k)
+  {
+    result.push_back(Eigen::Vector3d(signs[k][0], signs[k][1], signs[k][2]).asDiagonal());
+  }
+  return result;
+}
+
+/** Largest displacement between two maps over the corners of a box, relative to its diagonal. */
+double
+Change(const Affine & a, const Affine & b, const Vector & lower, const Vector & upper)
+{
+  const auto fd = static_cast<unsigned int>(lower.size());
+  double     largest = 0.0;
+  for (unsigned int corner = 0; corner < (1u << fd); ++corner)
+  {
+    Vector x(fd);
+    for (unsigned int d = 0; d < fd; ++d)
+    {
+      x[d] = (corner >> d) & 1u ? upper[d] : lower[d];
+    }
+    largest = std::max(largest, (a.M * x + a.o - b.M * x - b.o).norm());
+  }
+  return largest / std::max((upper - lower).norm(), std::numeric_limits<double>::min());
+}
+
+} // namespace
+
+SphereAlignment
+FitTransform(unsigned int dimension, UnionOfSpheresTransformKind kind, const double * fixed, const double * moving,
+             const double * weights, SizeValueType n)
+{
+  const unsigned int D = dimension;
+  if (D != 2 && D != 3)
+  {
+    throw std::invalid_argument("FitTransform: dimension must be 2 or 3");
+  }
+  const SizeValueType needed = kind == UnionOfSpheresTransformKind::Affine ? D + 1 : D;
+  if (n < needed)
+  {
+    throw std::invalid_argument("FitTransform: " + std::to_string(n) + " pairs are too few for this transform (" +
+                                std::to_string(needed) + " needed)");
+  }
+  double total = 0.0;
+  Vector cf = Vector::Zero(D);
+  Vector cm = Vector::Zero(D);
+  for (SizeValueType i = 0; i < n; ++i)
+  {
+    const double w = weights ? weights[i] : 1.0;
+    if (!(w >= 0.0) || !std::isfinite(w))
+    {
+      throw std::invalid_argument("FitTransform: weights must be finite and >= 0");
+    }
+    total += w;
+    cf += w * Eigen::Map<const Vector>(fixed + i * D, D);
+    cm += w * Eigen::Map<const Vector>(moving + i * D, D);
+  }
+  if (!(total > 0.0))
+  {
+    throw std::invalid_argument("FitTransform: all weights are 0");
+  }
+  cf /= total;
+  cm /= total;
+  Matrix covariance = Matrix::Zero(D, D); // of the fixed points
+  Matrix cross = Matrix::Zero(D, D);      // moving x fixed
+  for (SizeValueType i = 0; i < n; ++i)
+  {
+    const double w = (weights ? weights[i] : 1.0) / total;
+    const Vector f = Eigen::Map<const Vector>(fixed + i * D, D) - cf;
+    const Vector m = Eigen::Map<const Vector>(moving + i * D, D) - cm;
+    covariance += w * f * f.transpose();
+    cross += w * m * f.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Matrix> spread(covariance);
+  const double                                largest = spread.eigenvalues().maxCoeff();
+  const unsigned int                          neededRank = kind == UnionOfSpheresTransformKind::Affine ? D : D - 1;
+  unsigned int                                rank = 0;
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    rank += spread.eigenvalues()[d] > 1e-10 * largest && largest > 0.0;
+  }
+  if (rank < neededRank)
+  {
+    throw std::invalid_argument(std::string("FitTransform: the fixed points are degenerate (all ") +
+                                (rank == 0   ? "at one point"
+                                 : rank == 1 ? "on one line"
+                                             : "on one plane") +
+                                "): the transform is not determined");
+  }
+  Matrix M;
+  if (kind == UnionOfSpheresTransformKind::Affine)
+  {
+    M = cross * covariance.inverse();
+  }
+  else
+  {
+    const Eigen::JacobiSVD<Matrix> svd(cross, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Vector                         sign = Vector::Ones(D);
+    sign[D - 1] = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+    M = svd.matrixU() * sign.asDiagonal() * svd.matrixV().transpose();
+    if (kind == UnionOfSpheresTransformKind::Similarity)
+    {
+      M *= svd.singularValues().dot(sign) / covariance.trace();
+    }
+  }
+  Affine map{ M, cm - M * cf };
+  return ToAlignment(map, kind, D);
+}
+
+RegistrationResult
+RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options)
+{
+  const unsigned int D = fixed.Dimension;
+  if (moving.Dimension != D || (D != 2 && D != 3))
+  {
+    throw std::invalid_argument("RegisterSpheres: the models must have the same dimension, 2 or 3");
+  }
+  if (fixed.GetNumberOfSpheres() == 0 || moving.GetNumberOfSpheres() == 0)
+  {
+    throw std::invalid_argument("RegisterSpheres: a model is empty");
+  }
+  const unsigned int fd = options.FitDimension == 0 ? D : options.FitDimension;
+  if (fd != D && !(fd == 2 && D == 3))
+  {
+    throw std::invalid_argument("RegisterSpheres: the fit dimension must be the models' (or 2 for 3D height-field "
+                                "models)");
+  }
+  if (options.MaximumNumberOfIterations < 1 || !(options.Tolerance > 0.0) ||
+      !(options.TrimFraction >= 0.0 && options.TrimFraction <= 0.9))
+  {
+    throw std::invalid_argument("RegisterSpheres: bad options (iterations >= 1, tolerance > 0, trim in [0, 0.9])");
+  }
+  const SizeValueType needed = options.Kind == UnionOfSpheresTransformKind::Affine ? fd + 1 : fd;
+  if (std::min(fixed.GetNumberOfSpheres(), moving.GetNumberOfSpheres()) < needed)
+  {
+    throw std::invalid_argument("RegisterSpheres: too few spheres for the transform's degrees of freedom");
+  }
+
+  Vector lower = Vector::Constant(fd, std::numeric_limits<double>::infinity());
+  Vector upper = -lower;
+  for (SizeValueType i = 0; i < fixed.GetNumberOfSpheres(); ++i)
+  {
+    lower = lower.cwiseMin(Eigen::Map<const Vector>(&fixed.Centers[i * D], fd));
+    upper = upper.cwiseMax(Eigen::Map<const Vector>(&fixed.Centers[i * D], fd));
+  }
+  const Moments mf = ComputeMoments(fixed, fd);
+  const Moments mm = ComputeMoments(moving, fd);
+  const double  startScale =
+    options.Kind == UnionOfSpheresTransformKind::Rigid ? 1.0 : std::sqrt(mm.covariance.trace() / mf.covariance.trace());
+
+  // The fit weighs the matches as the moments weigh the spheres: by volume, and for height fields by
+  // relief, so the flat background, which matches itself under any transform, does not hold the
+  // transform where it is.
+  const std::vector<double> fitWeights = MomentWeights(fixed, fd);
+  const double              totalWeight = std::accumulate(fitWeights.begin(), fitWeights.end(), 0.0);
+  MatchingOptions           weights;
+  weights.PositionWeight = options.PositionWeight;
+  weights.RadiusWeight = options.RadiusWeight;
+  weights.HeightWeight = options.HeightWeight;
+  const std::vector<double> embeddedMoving = EmbedSpheres(moving, weights);
+  RegistrationResult        best;
+  best.MeanCost = std::numeric_limits<double>::infinity();
+  std::vector<Affine> starts;
+  if (options.UseInitialTransform)
+  {
+    if (options.InitialTransform.Dimension != fd)
+    {
+      throw std::invalid_argument("RegisterSpheres: the initial transform has the wrong dimension");
+    }
+    Affine map{ Matrix(fd, fd), Vector(fd) };
+    for (unsigned int r = 0; r < fd; ++r)
+    {
+      for (unsigned int c = 0; c < fd; ++c)
+      {
+        map.M(r, c) = options.InitialTransform.Matrix[r * fd + c];
+      }
+      map.o[r] = options.InitialTransform.Offset[r];
+    }
+    starts.push_back(map);
+  }
+  else
+  {
+    for (const Matrix & ambiguity : AxisAmbiguities(fd, options.TryAxisAmbiguities))
+    {
+      Affine map;
+      map.M = startScale * mm.axes * ambiguity * mf.axes.transpose();
+      map.o = mm.center - map.M * mf.center;
+      starts.push_back(map);
+    }
+  }
+  for (Affine map : starts)
+  {
+    RegistrationResult  result;
+    std::vector<double> f;
+    std::vector<double> m;
+    std::vector<double> w;
+    for (result.Iterations = 1; result.Iterations <= options.MaximumNumberOfIterations; ++result.Iterations)
+    {
+      // Each fixed sphere, mapped, with its cheapest moving sphere by the matching cost's position,
+      // height and radius terms.
+      const SparseCosts nearest =
+        NearestCandidates(D + 1,
+                          EmbedSpheres(TransformSpheres(fixed, ToAlignment(map, options.Kind, D)), weights),
+                          embeddedMoving,
+                          1,
+                          false);
+      // The pairs by residual under the current map; the worst are trimmed.
+      std::vector<std::pair<double, SizeValueType>> residuals;
+      double                                        totalCost = 0.0;
+      for (SizeValueType i = 0; i < fixed.GetNumberOfSpheres(); ++i)
+      {
+        const Vector x = Eigen::Map<const Vector>(&fixed.Centers[i * D], fd);
+        const Vector y = Eigen::Map<const Vector>(&moving.Centers[nearest.Columns[i] * D], fd);
+        residuals.emplace_back((map.M * x + map.o - y).squaredNorm(), i);
+        totalCost += fitWeights[i] * nearest.Costs[i];
+      }
+      const auto kept = std::max<SizeValueType>(
+        needed, static_cast<SizeValueType>(std::ceil((1.0 - options.TrimFraction) * residuals.size())));
+      if (kept > residuals.size())
+      {
+        throw std::invalid_argument("RegisterSpheres: too few matched spheres for the transform");
+      }
+      std::sort(residuals.begin(), residuals.end());
+      residuals.resize(kept);
+      f.clear();
+      m.clear();
+      w.clear();
+      for (const auto & residual : residuals)
+      {
+        const SizeValueType i = residual.second;
+        const SizeValueType j = nearest.Columns[i];
+        f.insert(f.end(), &fixed.Centers[i * D], &fixed.Centers[i * D] + fd);
+        m.insert(m.end(), &moving.Centers[j * D], &moving.Centers[j * D] + fd);
+        w.push_back(fitWeights[i]);
+      }
+      const SphereAlignment fitted = FitTransform(fd, options.Kind, f.data(), m.data(), w.data(), kept);
+      Affine                next{ Matrix(fd, fd), Vector(fd) };
+      for (unsigned int r = 0; r < fd; ++r)
+      {
+        for (unsigned int c = 0; c < fd; ++c)
+        {
+          next.M(r, c) = fitted.Matrix[r * fd + c];
+        }
+        next.o[r] = fitted.Offset[r];
+      }
+      const double change = Change(map, next, lower, upper);
+      map = next;
+      result.MeanCost = totalCost / totalWeight;
+      result.PairsKept = kept;
+      if (change < options.Tolerance)
+      {
+        break;
+      }
+    }
+    result.Iterations = std::min(result.Iterations, options.MaximumNumberOfIterations);
+    double sum = 0.0;
+    for (SizeValueType i = 0; i < result.PairsKept; ++i)
+    {
+      sum += (map.M * Eigen::Map<const Vector>(&f[i * fd], fd) + map.o - Eigen::Map<const Vector>(&m[i * fd], fd))
+               .squaredNorm();
+    }
+    result.RMS = std::sqrt(sum / static_cast<double>(result.PairsKept));
+    result.Transform = ToAlignment(map, options.Kind, fd);
+    if (result.MeanCost < best.MeanCost)
+    {
+      best = result;
+    }
+  }
+  best.Starts = static_cast<unsigned int>(starts.size());
+  return best;
+}
+
+} // end namespace itk
