@@ -9,12 +9,15 @@ itk_module(UnionOfSpheres
     ITKImageFunction
     ITKImageGrid
     ITKEigen3
+    ITKTransform
+    ITKMetricsv4
   COMPILE_DEPENDS
     ITKImageSources
   TEST_DEPENDS
     ITKTestKernel
     ITKGoogleTest
-    ITKConnectedComponents
+    ITKOptimizersv4
+    ITKRegistrationMethodsv4
     ITKIOPNG
     ITKIOMeta
     ITKIONIFTI

@@ -37,6 +37,7 @@ const Subcommand subcommands[] = {
   { "match", uos::Match, "match the spheres of two images optimally (pairs, cost, displacement)" },
   { "morph", uos::Morph, "morph one 2D image into another: frames, montage" },
   { "register", uos::Register, "register two images by matching their spheres: rigid, similarity, affine" },
+  { "mirror", uos::Mirror, "find the mirror symmetry line of a 2D image by registering it to its reflection" },
   { "bench", uos::Bench, "benchmarks: bench spheres (image to spheres), bench assign (exact assignment)" },
 };
 

@@ -166,6 +166,8 @@ int
 Morph(int argc, char ** argv);
 int
 Register(int argc, char ** argv);
+int
+Mirror(int argc, char ** argv);
 
 } // namespace uos
 

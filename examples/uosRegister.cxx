@@ -27,6 +27,8 @@
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkVersorRigid3DTransform.h"
 #include "itkEuler2DTransform.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
 #include "uosRegister.h"
 #include "uosSpheres.h"
 
@@ -174,19 +176,18 @@ WriteResampled(const TImage * fixed, const TImage * moving, const TTransform * t
   writer->Update();
 }
 
+/** Coarse to fine: every start on the images binned --shrink F (default 2), then one on the full
+ * images. */
 template <typename TTransform>
-void
-RegisterGrey(const Arguments & args, Json & json)
+typename TTransform::Pointer
+RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Arguments & args, Json & json)
 {
-  const auto   fixed = ReadImage<GreyImage>(args.Positionals()[0]);
-  const auto   moving = ReadImage<GreyImage>(args.Positionals()[1]);
   const auto   range = JointRange(fixed, moving);
   const double shrink = args.GetNumber("shrink", 2);
   if (shrink < 1 || shrink != std::floor(shrink))
   {
     throw std::invalid_argument("--shrink takes a whole factor, at least 1");
   }
-  // Coarse to fine: every start on the binned images, then one on the full ones.
   typename TTransform::Pointer transform;
   std::vector<unsigned int>    levels{ static_cast<unsigned int>(shrink) };
   if (shrink > 1)
@@ -209,6 +210,16 @@ RegisterGrey(const Arguments & args, Json & json)
     levelFigures += (levelFigures.empty() ? "[" : ", ") + figures.Str();
   }
   json.AddRaw("levels", levelFigures + "]");
+  return transform;
+}
+
+template <typename TTransform>
+void
+RegisterGrey(const Arguments & args, Json & json)
+{
+  const auto fixed = ReadImage<GreyImage>(args.Positionals()[0]);
+  const auto moving = ReadImage<GreyImage>(args.Positionals()[1]);
+  const auto transform = RegisterGreyImages<TTransform>(fixed, moving, args, json);
   ReportTransform(transform.GetPointer(), args, json);
   if (args.Has("resampled"))
   {
@@ -311,6 +322,131 @@ Register(int argc, char ** argv)
   else
   {
     throw std::invalid_argument("grey images must be 2D; 3D images register as binary shapes (--binary / --label)");
+  }
+  json.Add("seconds", total.Seconds());
+  json.Print(std::cout, args.Has("json"));
+  return 0;
+}
+
+namespace
+{
+/** (a + b) / 2, pixel by pixel, on a's grid. */
+GreyImage::ConstPointer
+Superimposed(const GreyImage * a, const GreyImage * b)
+{
+  auto out = GreyImage::New();
+  out->CopyInformation(a);
+  out->SetRegions(a->GetLargestPossibleRegion());
+  out->Allocate();
+  itk::ImageRegionConstIterator<GreyImage> ia(a, a->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<GreyImage> ib(b, b->GetLargestPossibleRegion());
+  for (itk::ImageRegionIterator<GreyImage> it(out, out->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it, ++ia, ++ib)
+  {
+    it.Set(0.5f * (ia.Get() + ib.Get()));
+  }
+  return out.GetPointer();
+}
+
+template <typename TTransform>
+GreyImage::Pointer
+Resampled(const GreyImage * image, const TTransform * transform)
+{
+  auto resampler = itk::ResampleImageFilter<GreyImage, GreyImage>::New();
+  resampler->SetInput(image);
+  resampler->SetTransform(transform);
+  resampler->SetOutputParametersFromImage(image);
+  resampler->Update();
+  return resampler->GetOutput();
+}
+} // namespace
+
+int
+Mirror(int argc, char ** argv)
+{
+  Arguments args(argc, argv, 2, { "invert", "json", "help" });
+  if (args.Has("help"))
+  {
+    std::cout << "usage: uos mirror IMAGE [--axis x|y] [--overlay FILE.png] [--shrink F] [--sphericity S] [--json]\n"
+                 "Finds the mirror symmetry of a 2D image (one leg against the other): reflects the image about\n"
+                 "its centre line (--axis x, default: left-right, the line along y; y: top-bottom), registers\n"
+                 "the image to its reflection with a rigid transform by matching their spheres, and reports\n"
+                 "the symmetry line and the rigid motion that brings one side onto the other.\n"
+                 "  --overlay FILE.png  the image and its reflection superimposed, before and after\n"
+                 "  --json  symmetry_angle_degrees (the line's angle from the image's y axis, or x axis\n"
+                 "          with --axis y), symmetry_point (a point on the line, physical), matrix, offset\n"
+                 "          and angle_degrees of the rigid motion (fixed: the image, moving: the reflection)\n";
+    return 0;
+  }
+  args.Expect(1, { "axis", "overlay", "shrink", "sphericity", "height-scale", "invert", "weights", "json" });
+  args.SetDefault("sphericity", "0.65");
+  const std::string axis = args.Get("axis", "x");
+  if (axis != "x" && axis != "y")
+  {
+    throw std::invalid_argument("--axis takes x or y");
+  }
+  if (ImageDimensionOf(args.Positionals()[0]) != 2)
+  {
+    throw std::invalid_argument("uos mirror takes a 2D image");
+  }
+  Json                            json;
+  Stopwatch                       total;
+  const auto                      image = ReadImage<GreyImage>(args.Positionals()[0]);
+  const auto                      size = image->GetLargestPossibleRegion().GetSize();
+  itk::ContinuousIndex<double, 2> middle;
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    middle[d] = image->GetLargestPossibleRegion().GetIndex()[d] + 0.5 * (static_cast<double>(size[d]) - 1.0);
+  }
+  GreyImage::PointType center;
+  image->TransformContinuousIndexToPhysicalPoint(middle, center);
+  const unsigned int    across = axis == "x" ? 0 : 1;
+  std::array<double, 2> normal{ { image->GetDirection()[0][across], image->GetDirection()[1][across] } };
+  std::array<double, 2> along{ { image->GetDirection()[0][1 - across], image->GetDirection()[1][1 - across] } };
+
+  // The reflection about the centre line, its own inverse.
+  using Affine = itk::AffineTransform<double, 2>;
+  auto               reflection = Affine::New();
+  Affine::MatrixType householder;
+  for (unsigned int r = 0; r < 2; ++r)
+  {
+    for (unsigned int c = 0; c < 2; ++c)
+    {
+      householder[r][c] = (r == c ? 1.0 : 0.0) - 2.0 * normal[r] * normal[c];
+    }
+  }
+  reflection->SetCenter(center);
+  reflection->SetMatrix(householder);
+  const auto reflected = Resampled(image.GetPointer(), reflection.GetPointer());
+
+  using Rigid = itk::Euler2DTransform<double>;
+  const auto           transform = RegisterGreyImages<Rigid>(image, reflected, args, json);
+  itk::SphereAlignment registration;
+  registration.Dimension = 2;
+  for (unsigned int r = 0; r < 2; ++r)
+  {
+    for (unsigned int c = 0; c < 2; ++c)
+    {
+      registration.Matrix[r * 2 + c] = transform->GetMatrix()[r][c];
+    }
+    registration.Offset[r] = transform->GetOffset()[r];
+  }
+  const auto line = itk::SymmetryLineFromMirrorRegistration(registration, { { center[0], center[1] } }, normal);
+  // The line's angle from the image axis it would follow if the image were symmetric as it lies.
+  double angle = std::atan2(along[0] * line.Direction[1] - along[1] * line.Direction[0],
+                            along[0] * line.Direction[0] + along[1] * line.Direction[1]) *
+                 180.0 / itk::Math::pi;
+  angle = angle > 90.0 ? angle - 180.0 : angle <= -90.0 ? angle + 180.0 : angle;
+  json.Add("symmetry_angle_degrees", angle);
+  std::ostringstream point;
+  point.precision(10);
+  point << "[" << line.Point[0] << ", " << line.Point[1] << "]";
+  json.AddRaw("symmetry_point", point.str());
+  ReportTransform(transform.GetPointer(), args, json);
+  if (args.Has("overlay"))
+  {
+    WriteMontage({ Superimposed(image, reflected),
+                   Superimposed(image, Resampled(reflected.GetPointer(), transform.GetPointer())) },
+                 args.Get("overlay"));
   }
   json.Add("seconds", total.Seconds());
   json.Print(std::cout, args.Has("json"));

@@ -103,6 +103,21 @@ struct UnionOfSpheres_EXPORT RegistrationResult
 UnionOfSpheres_EXPORT RegistrationResult
 RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options);
 
+/** \brief A line of the plane: a point on it and its unit direction. */
+struct UnionOfSpheres_EXPORT SymmetryLine
+{
+  std::array<double, 2> Point{ { 0, 0 } };
+  std::array<double, 2> Direction{ { 0, 1 } };
+};
+
+/** \brief The mirror symmetry of a 2D image from the rigid registration of the image (fixed) to its
+ * reflection (moving) about the line through `center` perpendicular to the unit vector `normal`:
+ * if T maps the image onto the reflection F, the symmetry is F o T, a reflection about the returned
+ * line. Throws std::invalid_argument if the registration is not 2D. */
+UnionOfSpheres_EXPORT SymmetryLine
+SymmetryLineFromMirrorRegistration(const SphereAlignment & registration, const std::array<double, 2> & center,
+                                   const std::array<double, 2> & normal);
+
 } // end namespace itk
 
 #endif

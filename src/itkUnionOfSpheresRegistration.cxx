@@ -410,4 +410,31 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   return best;
 }
 
+SymmetryLine
+SymmetryLineFromMirrorRegistration(const SphereAlignment & registration, const std::array<double, 2> & center,
+                                   const std::array<double, 2> & normal)
+{
+  if (registration.Dimension != 2)
+  {
+    throw std::invalid_argument("SymmetryLineFromMirrorRegistration: the registration must be 2D");
+  }
+  const Eigen::Vector2d n = Eigen::Vector2d(normal[0], normal[1]).normalized();
+  const Eigen::Matrix2d H = Eigen::Matrix2d::Identity() - 2.0 * n * n.transpose();
+  const Eigen::Vector2d c(center[0], center[1]);
+  Eigen::Matrix2d       M;
+  M << registration.Matrix[0], registration.Matrix[1], registration.Matrix[2], registration.Matrix[3];
+  const Eigen::Vector2d o(registration.Offset[0], registration.Offset[1]);
+  // S(p) = F(T(p)) = H (M p + o - c) + c, a reflection: its axis is the eigenvector of H M with
+  // eigenvalue 1, the column of H M + I of the larger norm, and it passes through (c + S(c)) / 2.
+  const Eigen::Matrix2d A = H * M;
+  const Eigen::Matrix2d P = A + Eigen::Matrix2d::Identity();
+  Eigen::Vector2d       d = P.col(0).norm() >= P.col(1).norm() ? P.col(0) : P.col(1);
+  d.normalize();
+  const Eigen::Vector2d image = A * c + H * (o - c) + c;
+  SymmetryLine          line;
+  line.Point = { { 0.5 * (c[0] + image[0]), 0.5 * (c[1] + image[1]) } };
+  line.Direction = { { d[0], d[1] } };
+  return line;
+}
+
 } // end namespace itk

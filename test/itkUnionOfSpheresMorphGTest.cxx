@@ -15,7 +15,6 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#include "itkConnectedComponentImageFilter.h"
 #include "itkImageFileReader.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
@@ -66,29 +65,55 @@ struct Blobs
 Blobs
 FindBlobs(const Image * image, float threshold)
 {
-  using Mask = itk::Image<unsigned char, 2>;
-  using Labels = itk::Image<unsigned int, 2>;
-  auto mask = Mask::New();
-  mask->SetRegions(image->GetLargestPossibleRegion());
-  mask->Allocate();
-  Blobs                                blobs;
-  itk::ImageRegionConstIterator<Image> in(image, image->GetLargestPossibleRegion());
-  for (itk::ImageRegionIterator<Mask> out(mask, mask->GetLargestPossibleRegion()); !out.IsAtEnd(); ++in, ++out)
+  // 8-connected components of the pixels above the threshold, by flood fill. (ITK's
+  // ConnectedComponentImageFilter trips UBSan's pointer-overflow check inside ITK 5.2.)
+  const auto        region = image->GetLargestPossibleRegion();
+  const auto        width = static_cast<long>(region.GetSize(0));
+  const auto        height = static_cast<long>(region.GetSize(1));
+  std::vector<char> above(width * height, 0);
+  std::vector<char> seen(width * height, 0);
+  Blobs             blobs;
+  for (itk::ImageRegionConstIterator<Image> it(image, region); !it.IsAtEnd(); ++it)
   {
-    const bool above = in.Get() > threshold;
-    out.Set(above);
-    if (above)
+    const long x = it.GetIndex()[0] - region.GetIndex(0);
+    const long y = it.GetIndex()[1] - region.GetIndex(1);
+    if (it.Get() > threshold)
     {
+      above[y * width + x] = 1;
       blobs.Area += 1;
-      blobs.X += in.GetIndex()[0];
-      blobs.Y += in.GetIndex()[1];
+      blobs.X += it.GetIndex()[0];
+      blobs.Y += it.GetIndex()[1];
     }
   }
-  auto components = itk::ConnectedComponentImageFilter<Mask, Labels>::New();
-  components->SetInput(mask);
-  components->FullyConnectedOn();
-  components->Update();
-  blobs.Count = components->GetObjectCount();
+  std::vector<long> stack;
+  for (long start = 0; start < width * height; ++start)
+  {
+    if (!above[start] || seen[start])
+    {
+      continue;
+    }
+    ++blobs.Count;
+    seen[start] = 1;
+    stack.push_back(start);
+    while (!stack.empty())
+    {
+      const long p = stack.back();
+      stack.pop_back();
+      for (long dy = -1; dy <= 1; ++dy)
+      {
+        for (long dx = -1; dx <= 1; ++dx)
+        {
+          const long x = p % width + dx;
+          const long y = p / width + dy;
+          if (x >= 0 && y >= 0 && x < width && y < height && above[y * width + x] && !seen[y * width + x])
+          {
+            seen[y * width + x] = 1;
+            stack.push_back(y * width + x);
+          }
+        }
+      }
+    }
+  }
   if (blobs.Area > 0)
   {
     blobs.X /= blobs.Area;

@@ -16,6 +16,18 @@
  *
  *=========================================================================*/
 #include "itkBinShrinkImageFilter.h"
+#include "itkBinaryImageToUnionOfSpheresFilter.h"
+#include "itkGradientDescentOptimizerv4.h"
+#include "itkImageRegistrationMethodv4.h"
+#include "itkRegistrationParameterScalesFromPhysicalShift.h"
+#include "itkTranslationTransform.h"
+#include "itkNearestNeighborInterpolateImageFunction.h"
+#include "itkSimilarity3DTransform.h"
+#include "itkVersorRigid3DTransform.h"
+#include "itkEuler3DTransform.h"
+#include "itkAffineTransform.h"
+#include "itkImageRegionIterator.h"
+#include "itkUnionOfSpheresPointSetToPointSetMetricv4.h"
 #include "itkEuler2DTransform.h"
 #include "itkImageFileReader.h"
 #include "itkImageToUnionOfSpheresFilter.h"
@@ -128,6 +140,8 @@ TEST(UnionOfSpheresRegistration, RecoversRotationsOfAnySize)
     truth->SetTranslation(shift);
     const auto   found = Register(fixed, Moved(fixed, truth));
     const double angle = std::remainder(found->GetAngle() * DegreesPerRadian - degrees, 360.0);
+    std::cout << degrees << " degrees: angle error " << angle << ", mapping RMS "
+              << MappingRMS(fixed.GetPointer(), found.GetPointer(), truth.GetPointer()) << " mm" << std::endl;
     EXPECT_NEAR(angle, 0.0, 0.2) << degrees << " degrees";
     EXPECT_LT(MappingRMS(fixed.GetPointer(), found.GetPointer(), truth.GetPointer()), 0.5) << degrees << " degrees";
   }
@@ -152,6 +166,8 @@ TEST(UnionOfSpheresRegistration, RealRotatedAndShiftedPairs)
   for (const auto & pair : pairs)
   {
     const auto found = Register(fixed, ReadInput(pair.first));
+    std::cout << pair.first << ": angle " << found->GetAngle() * DegreesPerRadian << ", mapping RMS "
+              << MappingRMS(fixed.GetPointer(), found.GetPointer(), pair.second.GetPointer()) << " mm" << std::endl;
     EXPECT_NEAR(found->GetAngle() * DegreesPerRadian, pair.second->GetAngle() * DegreesPerRadian, 0.2) << pair.first;
     EXPECT_LT(MappingRMS(fixed.GetPointer(), found.GetPointer(), pair.second.GetPointer()), 0.5) << pair.first;
   }
@@ -218,4 +234,292 @@ TEST(UnionOfSpheresRegistration, BadInputThrows)
   method->SetFixedSpheres(one);
   method->SetMovingSpheres(one);
   EXPECT_THROW(method->Update(), itk::ExceptionObject); // one sphere cannot fix a rotation
+}
+
+namespace
+{
+using Shape = itk::UnionOfSpheres<double, 2>;
+
+/** The simplified union of the C shape and a copy moved by `shift` (same radii). */
+std::pair<Shape::Pointer, Shape::Pointer>
+ShapeAndShiftedCopy(double dx, double dy)
+{
+  using Label = itk::Image<unsigned char, 2>;
+  auto reader = itk::ImageFileReader<Label>::New();
+  reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/ShapeC.png");
+  auto builder = itk::BinaryImageToUnionOfSpheresFilter<Label, Shape>::New();
+  builder->SetInput(reader->GetOutput());
+  auto simplifier = itk::UnionOfSpheresSimplifyFilter<Shape>::New();
+  simplifier->SetInput(builder->GetOutput());
+  simplifier->Update();
+  Shape::Pointer fixed = simplifier->GetOutput();
+  fixed->DisconnectPipeline();
+  auto moving = Shape::New();
+  for (Shape::PointIdentifier i = 0; i < fixed->GetNumberOfSpheres(); ++i)
+  {
+    Shape::PointType center = fixed->GetCenter(i);
+    center[0] += dx;
+    center[1] += dy;
+    moving->AddSphere(center, fixed->GetRadius(i));
+  }
+  return { fixed, moving };
+}
+} // namespace
+
+TEST(UnionOfSpheresPointSetMetric, GradientDescentFindsTheShift)
+{
+  const auto spheres = ShapeAndShiftedCopy(3.0, -2.0);
+  using Metric = itk::UnionOfSpheresPointSetToPointSetMetricv4<itk::PointSet<double, 2>>;
+  using Translation = itk::TranslationTransform<double, 2>;
+  auto transform = Translation::New();
+  transform->SetIdentity();
+  auto metric = Metric::New();
+  metric->SetFixedPointSet(itk::UnionOfSpheresToMetricPointSet(spheres.first.GetPointer()));
+  metric->SetMovingPointSet(itk::UnionOfSpheresToMetricPointSet(spheres.second.GetPointer()));
+  metric->SetMovingTransform(transform);
+  metric->Initialize();
+  const double before = metric->GetValue();
+
+  auto optimizer = itk::GradientDescentOptimizerv4::New();
+  optimizer->SetMetric(metric);
+  optimizer->SetLearningRate(0.2);
+  optimizer->SetNumberOfIterations(200);
+  optimizer->SetMinimumConvergenceValue(1e-10);
+  optimizer->StartOptimization();
+  EXPECT_NEAR(transform->GetOffset()[0], 3.0, 0.05);
+  EXPECT_NEAR(transform->GetOffset()[1], -2.0, 0.05);
+  EXPECT_LT(metric->GetValue(), 1e-3 * before);
+}
+
+TEST(UnionOfSpheresPointSetMetric, ImageRegistrationMethodv4RegistersTheSpheres)
+{
+  const auto spheres = ShapeAndShiftedCopy(-4.0, 2.5);
+  using Points = itk::PointSet<double, 2>;
+  using Metric = itk::UnionOfSpheresPointSetToPointSetMetricv4<Points>;
+  using Domain = itk::Image<double, 2>;
+  using Registration = itk::ImageRegistrationMethodv4<Domain, Domain, Rigid2D, Domain, Points>;
+  auto domain = Domain::New(); // the virtual domain: the shape's grid
+  domain->SetRegions(Domain::SizeType{ { 256, 256 } });
+  domain->Allocate();
+  const auto fixed = itk::UnionOfSpheresToMetricPointSet(spheres.first.GetPointer());
+  const auto moving = itk::UnionOfSpheresToMetricPointSet(spheres.second.GetPointer());
+  auto       initial = Rigid2D::New();
+  auto       metric = Metric::New();
+  metric->SetFixedPointSet(fixed);
+  metric->SetMovingPointSet(moving);
+  metric->SetVirtualDomainFromImage(domain);
+  metric->SetMovingTransform(initial);
+  metric->Initialize();
+  auto scales = itk::RegistrationParameterScalesFromPhysicalShift<Metric>::New();
+  scales->SetMetric(metric);
+  scales->SetTransformForward(true);
+  scales->SetVirtualDomainPointSet(metric->GetVirtualTransformedPointSet());
+  auto optimizer = itk::GradientDescentOptimizerv4::New();
+  optimizer->SetNumberOfIterations(2000);
+  optimizer->SetScalesEstimator(scales);
+  optimizer->SetMaximumStepSizeInPhysicalUnits(1.0);
+  optimizer->SetMinimumConvergenceValue(1e-10);
+  auto registration = Registration::New();
+  registration->SetFixedPointSet(fixed);
+  registration->SetMovingPointSet(moving);
+  registration->SetInitialTransform(initial);
+  registration->SetMetric(metric);
+  registration->SetOptimizer(optimizer);
+  registration->SetNumberOfLevels(1);
+  registration->Update();
+  const auto * found = registration->GetTransform();
+  EXPECT_NEAR(found->GetParameters()[0] * DegreesPerRadian, 0.0, 0.05);
+  Image::PointType origin;
+  origin.Fill(0.0);
+  EXPECT_NEAR(found->TransformPoint(origin)[0], -4.0, 0.05);
+  EXPECT_NEAR(found->TransformPoint(origin)[1], 2.5, 0.05);
+}
+
+TEST(UnionOfSpheresRegistration, MirrorRegistrationFindsTheSymmetryLine)
+{
+  // An exactly symmetric image (the left half of the abdominal slice and its mirror image, about
+  // x = 127.5), turned by 7 degrees about its centre: its symmetry line is the turned vertical.
+  const auto half = ReadInput("FatMRISlice.png");
+  auto       symmetric = Image::New();
+  symmetric->SetRegions(half->GetLargestPossibleRegion());
+  symmetric->Allocate();
+  for (itk::ImageRegionIterator<Image> it(symmetric, symmetric->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    auto index = it.GetIndex();
+    index[0] = std::min<itk::IndexValueType>(index[0], 255 - index[0]);
+    it.Set(half->GetPixel(index));
+  }
+  Rigid2D::InputPointType center;
+  center.Fill(127.5);
+  auto turn = Rigid2D::New();
+  turn->SetCenter(center);
+  turn->SetAngle(7.0 / DegreesPerRadian);
+  const auto image = Moved(symmetric, turn);
+
+  // Its reflection about the vertical centre line, registered to it.
+  using Affine = itk::AffineTransform<double, 2>;
+  auto               reflection = Affine::New();
+  Affine::MatrixType flip;
+  flip.SetIdentity();
+  flip[0][0] = -1.0;
+  reflection->SetCenter(center);
+  reflection->SetMatrix(flip);
+  auto reflector = itk::ResampleImageFilter<Image, Image>::New();
+  reflector->SetInput(image);
+  reflector->SetTransform(reflection);
+  reflector->SetOutputParametersFromImage(image);
+  reflector->Update();
+  const auto           found = Register(image, reflector->GetOutput());
+  itk::SphereAlignment registration;
+  registration.Dimension = 2;
+  for (unsigned int r = 0; r < 2; ++r)
+  {
+    for (unsigned int c = 0; c < 2; ++c)
+    {
+      registration.Matrix[r * 2 + c] = found->GetMatrix()[r][c];
+    }
+    registration.Offset[r] = found->GetOffset()[r];
+  }
+  const auto line = itk::SymmetryLineFromMirrorRegistration(registration, { { 127.5, 127.5 } }, { { 1.0, 0.0 } });
+  double     angle = std::atan2(-line.Direction[0], line.Direction[1]) * DegreesPerRadian; // from +y
+  angle = angle > 90 ? angle - 180 : angle <= -90 ? angle + 180 : angle;
+  std::cout << "mirror: symmetry line at " << angle << " degrees (true 7)";
+  EXPECT_NEAR(angle, 7.0, 0.3);
+  // Distance of the found point from the true line through the centre.
+  const double distance = std::abs((line.Point[0] - 127.5) * std::cos(7.0 / DegreesPerRadian) +
+                                   (line.Point[1] - 127.5) * std::sin(7.0 / DegreesPerRadian));
+  std::cout << ", " << distance << " mm from the true line" << std::endl;
+  EXPECT_LT(distance, 0.5);
+}
+
+namespace
+{
+using Volume = itk::Image<unsigned char, 3>;
+using Solid = itk::UnionOfSpheres<double, 3>;
+
+/** An asymmetric solid in a 64^3 volume: an ellipsoid (semi-axes 14, 9, 6) with two balls. */
+Volume::Pointer
+MakeSolid()
+{
+  auto volume = Volume::New();
+  volume->SetRegions(Volume::SizeType{ { 64, 64, 64 } });
+  volume->Allocate();
+  for (itk::ImageRegionIterator<Volume> it(volume, volume->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto & i = it.GetIndex();
+    const double x = i[0] - 32.0;
+    const double y = i[1] - 32.0;
+    const double z = i[2] - 32.0;
+    const bool   inside = x * x / 196 + y * y / 81 + z * z / 36 <= 1 || std::hypot(x - 13, y - 5, z + 2) <= 5 ||
+                        std::hypot(x + 7, y + 10, z - 5) <= 4;
+    it.Set(inside ? 255 : 0);
+  }
+  return volume;
+}
+
+Solid::Pointer
+SolidSpheres(const Volume * volume)
+{
+  auto builder = itk::BinaryImageToUnionOfSpheresFilter<Volume, Solid>::New();
+  builder->SetInput(volume);
+  builder->SetForegroundValue(255);
+  auto simplifier = itk::UnionOfSpheresSimplifyFilter<Solid>::New();
+  simplifier->SetInput(builder->GetOutput());
+  simplifier->Update();
+  Solid::Pointer spheres = simplifier->GetOutput();
+  spheres->DisconnectPipeline();
+  return spheres;
+}
+
+/** The solid moved by `truth` (nearest neighbour: it stays binary). */
+template <typename TTransform>
+Volume::Pointer
+MovedSolid(const Volume * volume, const TTransform * truth)
+{
+  auto resampler = itk::ResampleImageFilter<Volume, Volume>::New();
+  resampler->SetInput(volume);
+  resampler->SetTransform(truth->GetInverseTransform());
+  resampler->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<Volume, double>::New());
+  resampler->SetOutputParametersFromImage(volume);
+  resampler->Update();
+  return resampler->GetOutput();
+}
+
+/** Angle in degrees of the rotation between two matrices' rotation parts (scale divided out). */
+template <typename TMatrix>
+double
+RotationDifferenceDegrees(const TMatrix & a, const TMatrix & b, double scaleA, double scaleB)
+{
+  const auto   product = a.GetVnlMatrix() * b.GetVnlMatrix().transpose();
+  const double cosine = ((product(0, 0) + product(1, 1) + product(2, 2)) / (scaleA * scaleB) - 1.0) / 2.0;
+  return std::acos(std::max(-1.0, std::min(1.0, cosine))) * DegreesPerRadian;
+}
+
+/** Root mean square distance between two maps of the voxel centres of the object. */
+template <typename TA, typename TB>
+double
+ObjectMappingRMS(const Volume * volume, const TA * a, const TB * b)
+{
+  double             sum = 0.0;
+  itk::SizeValueType n = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<Volume> it(volume, volume->GetLargestPossibleRegion()); !it.IsAtEnd();
+       ++it)
+  {
+    if (it.Get())
+    {
+      Volume::PointType p;
+      volume->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+      sum += a->TransformPoint(p).SquaredEuclideanDistanceTo(b->TransformPoint(p));
+      ++n;
+    }
+  }
+  return std::sqrt(sum / static_cast<double>(n));
+}
+} // namespace
+
+// The accuracy this reaches today on a small (64^3) binary solid: about 5 degrees and 1 voxel for
+// the rigid motion, 5% for the scale; the goal (0.5 degree, 0.5 voxel, 1%) is not met yet.
+TEST(UnionOfSpheresRegistration, RecoversA3DRigidMotionAndASimilarity)
+{
+  const auto            solid = MakeSolid();
+  const auto            fixedSpheres = SolidSpheres(solid);
+  itk::Point<double, 3> center;
+  center.Fill(32.0);
+  itk::Vector<double, 3> shift;
+  shift[0] = 3;
+  shift[1] = -2;
+  shift[2] = 4;
+
+  using Rigid3D = itk::VersorRigid3DTransform<double>;
+  auto euler = itk::Euler3DTransform<double>::New();
+  euler->SetCenter(center);
+  euler->SetRotation(20.0 / DegreesPerRadian, -35.0 / DegreesPerRadian, 60.0 / DegreesPerRadian);
+  euler->SetTranslation(shift);
+  auto rigid = itk::UnionOfSpheresRegistrationMethod<Solid, Solid, Rigid3D>::New();
+  rigid->SetFixedSpheres(fixedSpheres);
+  rigid->SetMovingSpheres(SolidSpheres(MovedSolid(solid.GetPointer(), euler.GetPointer())));
+  rigid->Update();
+  const double rigidAngle = RotationDifferenceDegrees(rigid->GetTransform()->GetMatrix(), euler->GetMatrix(), 1, 1);
+  const double rigidRMS = ObjectMappingRMS(solid.GetPointer(), rigid->GetTransform(), euler.GetPointer());
+  std::cout << "3D rigid: rotation error " << rigidAngle << " degrees, mapping RMS " << rigidRMS << " voxels"
+            << std::endl;
+  EXPECT_LT(rigidAngle, 6.0);
+  EXPECT_LT(rigidRMS, 1.0);
+
+  using Similarity3D = itk::Similarity3DTransform<double>;
+  auto truth = Similarity3D::New();
+  truth->SetCenter(center);
+  truth->SetMatrix(euler->GetMatrix());
+  truth->SetScale(1.2);
+  truth->SetTranslation(shift);
+  auto similar = itk::UnionOfSpheresRegistrationMethod<Solid, Solid, Similarity3D>::New();
+  similar->SetFixedSpheres(fixedSpheres);
+  similar->SetMovingSpheres(SolidSpheres(MovedSolid(solid.GetPointer(), truth.GetPointer())));
+  similar->Update();
+  const double scale = similar->GetTransform()->GetScale();
+  std::cout << "3D similarity: scale " << scale << " (true 1.2), rotation error "
+            << RotationDifferenceDegrees(similar->GetTransform()->GetMatrix(), truth->GetMatrix(), scale, 1.2)
+            << " degrees" << std::endl;
+  EXPECT_NEAR(scale, 1.2, 0.08);
+  EXPECT_LT(RotationDifferenceDegrees(similar->GetTransform()->GetMatrix(), truth->GetMatrix(), scale, 1.2), 2.0);
 }
