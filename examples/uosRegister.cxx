@@ -24,6 +24,7 @@
 #include "itkSimilarity2DTransform.h"
 #include "itkSimilarity3DTransform.h"
 #include "itkTransformFileWriter.h"
+#include "itkUnionOfSpheresIntensityRefinement.h"
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkVersorRigid3DTransform.h"
 #include "itkEuler2DTransform.h"
@@ -113,9 +114,10 @@ RunRegistration(const TSpheres * fixed, const TSpheres * moving, const TTransfor
   return transform;
 }
 
+/** matrix, offset, angle_degrees (2D) and scale of a transform. */
 template <typename TTransform>
 void
-ReportTransform(const TTransform * transform, const Arguments & args, Json & json)
+DescribeTransform(const TTransform * transform, Json & json)
 {
   constexpr unsigned int D = TTransform::InputSpaceDimension;
   const auto             matrix = transform->GetMatrix();
@@ -140,6 +142,14 @@ ReportTransform(const TTransform * transform, const Arguments & args, Json & jso
     json.Add("angle_degrees", std::atan2(matrix[1][0], matrix[0][0]) * 180.0 / itk::Math::pi);
   }
   json.Add("scale", scale);
+}
+
+/** Describes the transform and writes it to --out if asked. */
+template <typename TTransform>
+void
+ReportTransform(const TTransform * transform, const Arguments & args, Json & json)
+{
+  DescribeTransform(transform, json);
   if (args.Has("out"))
   {
     auto writer = itk::TransformFileWriterTemplate<double>::New();
@@ -219,7 +229,17 @@ RegisterGrey(const Arguments & args, Json & json)
 {
   const auto fixed = ReadImage<GreyImage>(args.Positionals()[0]);
   const auto moving = ReadImage<GreyImage>(args.Positionals()[1]);
-  const auto transform = RegisterGreyImages<TTransform>(fixed, moving, args, json);
+  auto       transform = RegisterGreyImages<TTransform>(fixed, moving, args, json);
+  if (args.Has("refine"))
+  {
+    // The spheres' transform as the start of ITK's v4 intensity registration.
+    Json      spheres;
+    Stopwatch watch;
+    DescribeTransform(transform.GetPointer(), spheres);
+    json.AddRaw("spheres_result", spheres.Str());
+    transform = itk::RefineTransformByIntensity(fixed.GetPointer(), moving.GetPointer(), transform.GetPointer());
+    json.Add("refine_seconds", watch.Seconds());
+  }
   ReportTransform(transform.GetPointer(), args, json);
   if (args.Has("resampled"))
   {
@@ -255,19 +275,23 @@ RegisterBinary(const Arguments & args, Json & json)
 int
 Register(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "binary", "invert", "json", "help" });
+  Arguments args(argc, argv, 2, { "binary", "invert", "refine", "json", "help" });
   if (args.Has("help"))
   {
     std::cout << "usage: uos register FIXED MOVING --transform rigid|similarity|affine [--out T.tfm]\n"
-                 "                   [--resampled OUT] [--binary | --label V] [--shrink F] [--sphericity S]\n"
-                 "                   [--weights wp,ws,wf,wz] [--candidates K] [--json]\n"
+                 "                   [--resampled OUT] [--refine] [--binary | --label V] [--shrink F]\n"
+                 "                   [--sphericity S] [--weights wp,ws,wf,wz] [--json]\n"
                  "Registers two images by matching their unions of spheres, with no starting guess: moments,\n"
                  "then matching, least-squares fit and trimming repeated, from every principal-axis\n"
                  "ambiguity. Grey 2D images (height fields; every start on the images binned F x F, --shrink F\n"
                  "default 2, then one refinement on the full images) or, with --binary / --label V, the\n"
-                 "objects of 2D or 3D binary images.\n"
+                 "objects of 2D or 3D binary images. --weights as in uos match (wf does not apply: partners\n"
+                 "are the nearest by position, radius and height).\n"
                  "  --out T.tfm       the transform as an ITK transform file\n"
                  "  --resampled OUT   the moving image resampled onto the fixed grid\n"
+                 "  --refine          (grey) use the result as the start of ITK's v4 intensity registration\n"
+                 "                    (mean squares, regular-step gradient descent); spheres_result keeps the\n"
+                 "                    spheres' own transform\n"
                  "  --json            matrix (row-major) and offset (x_moving = matrix * x_fixed + offset,\n"
                  "                    ITK's convention), angle_degrees (2D), scale, iterations, pairs_kept,\n"
                  "                    rms (mm), seconds per stage\n";
@@ -276,6 +300,7 @@ Register(int argc, char ** argv)
   args.Expect(2,
               { "transform",
                 "out",
+                "refine",
                 "resampled",
                 "binary",
                 "label",
@@ -284,7 +309,6 @@ Register(int argc, char ** argv)
                 "height-scale",
                 "invert",
                 "weights",
-                "candidates",
                 "json" });
   args.SetDefault("sphericity", "0.65");
   const std::string kind = args.Get("transform", "rigid");
