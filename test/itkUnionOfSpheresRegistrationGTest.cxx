@@ -495,8 +495,9 @@ ObjectMappingRMS(const Volume * volume, const TA * a, const TB * b)
 }
 } // namespace
 
-// The accuracy this reaches today on a small (64^3) binary solid: about 5 degrees and 1 voxel for
-// the rigid motion, 5% for the scale; the goal (0.5 degree, 0.5 voxel, 1%) is not met yet.
+// The accuracy this reaches today on a small (64^3) binary solid simplified to 47 spheres: about 5
+// degrees and 1 voxel for the rigid motion, 5% for the scale; the goal (0.5 degree, 0.5 voxel, 1%)
+// is not met yet (unsimplified, 1.5 degrees and 0.5 voxel).
 TEST(UnionOfSpheresRegistration, RecoversA3DRigidMotionAndASimilarity)
 {
   const auto            solid = MakeSolid();
@@ -519,8 +520,9 @@ TEST(UnionOfSpheresRegistration, RecoversA3DRigidMotionAndASimilarity)
   rigid->Update();
   const double rigidAngle = RotationDifferenceDegrees(rigid->GetTransform()->GetMatrix(), euler->GetMatrix(), 1, 1);
   const double rigidRMS = ObjectMappingRMS(solid.GetPointer(), rigid->GetTransform(), euler.GetPointer());
-  std::cout << "3D rigid: rotation error " << rigidAngle << " degrees, mapping RMS " << rigidRMS << " voxels"
-            << std::endl;
+  std::cout << "3D rigid (" << rigid->GetNumberOfIterations() << " iterations, "
+            << rigid->GetFixedSpheres()->GetNumberOfSpheres() << " spheres, rms " << rigid->GetRMS()
+            << "): rotation error " << rigidAngle << " degrees, mapping RMS " << rigidRMS << " voxels" << std::endl;
   EXPECT_LT(rigidAngle, 6.0);
   EXPECT_LT(rigidRMS, 1.0);
 
