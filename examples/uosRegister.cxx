@@ -443,17 +443,9 @@ Mirror(int argc, char ** argv)
   const auto reflected = Resampled(image.GetPointer(), reflection.GetPointer());
 
   using Rigid = itk::Euler2DTransform<double>;
-  const auto           transform = RegisterGreyImages<Rigid>(image, reflected, args, json);
-  itk::SphereAlignment registration;
-  registration.Dimension = 2;
-  for (unsigned int r = 0; r < 2; ++r)
-  {
-    for (unsigned int c = 0; c < 2; ++c)
-    {
-      registration.Matrix[r * 2 + c] = transform->GetMatrix()[r][c];
-    }
-    registration.Offset[r] = transform->GetOffset()[r];
-  }
+  const auto transform = RegisterGreyImages<Rigid>(image, reflected, args, json);
+  const auto registration =
+    itk::UnionOfSpheresRegistrationMethod<GreySpheres, GreySpheres, Rigid>::ToAlignment(transform.GetPointer());
   const auto line = itk::SymmetryLineFromMirrorRegistration(registration, { { center[0], center[1] } }, normal);
   // The line's angle from the image axis it would follow if the image were symmetric as it lies.
   double angle = std::atan2(along[0] * line.Direction[1] - along[1] * line.Direction[0],

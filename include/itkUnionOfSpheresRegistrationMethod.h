@@ -147,6 +147,12 @@ public:
   DecoratedTransformType *
   GetTransformOutput();
 
+  /** A transform of TransformType as the plain map the compiled core takes, and back. */
+  static SphereAlignment
+  ToAlignment(const TransformType * transform);
+  static typename TransformType::Pointer
+  FromAlignment(const SphereAlignment & alignment);
+
   itkGetConstMacro(NumberOfIterations, unsigned int);
   itkGetConstMacro(NumberOfPairsKept, SizeValueType);
   itkGetConstMacro(RMS, double);

@@ -19,6 +19,8 @@
 #define itkUnionOfSpheresRegistrationMethod_hxx
 
 #include "itkUnionOfSpheresRegistrationMethod.h"
+#include "vnl/algo/vnl_determinant.h"
+#include <cmath>
 #include <stdexcept>
 
 namespace itk
@@ -90,6 +92,48 @@ UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::Get
 }
 
 template <typename TFixedSpheres, typename TMovingSpheres, typename TTransform>
+SphereAlignment
+UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::ToAlignment(
+  const TransformType * transform)
+{
+  SphereAlignment alignment;
+  alignment.Dimension = TransformDimension;
+  const auto matrix = transform->GetMatrix();
+  const auto offset = transform->GetOffset();
+  for (unsigned int r = 0; r < TransformDimension; ++r)
+  {
+    for (unsigned int c = 0; c < TransformDimension; ++c)
+    {
+      alignment.Matrix[r * TransformDimension + c] = matrix[r][c];
+    }
+    alignment.Offset[r] = offset[r];
+  }
+  alignment.Scale = std::pow(std::abs(vnl_determinant(matrix.GetVnlMatrix())), 1.0 / TransformDimension);
+  return alignment;
+}
+
+template <typename TFixedSpheres, typename TMovingSpheres, typename TTransform>
+auto
+UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::FromAlignment(
+  const SphereAlignment & alignment) -> typename TransformType::Pointer
+{
+  typename TransformType::MatrixType       matrix;
+  typename TransformType::OutputVectorType offset;
+  for (unsigned int r = 0; r < TransformDimension; ++r)
+  {
+    for (unsigned int c = 0; c < TransformDimension; ++c)
+    {
+      matrix[r][c] = alignment.Matrix[r * TransformDimension + c];
+    }
+    offset[r] = alignment.Offset[r];
+  }
+  auto transform = TransformType::New();
+  transform->SetMatrix(matrix);
+  transform->SetOffset(offset);
+  return transform;
+}
+
+template <typename TFixedSpheres, typename TMovingSpheres, typename TTransform>
 void
 UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::GenerateData()
 {
@@ -112,17 +156,7 @@ UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::Gen
   if (m_InitialTransform)
   {
     options.UseInitialTransform = true;
-    options.InitialTransform.Dimension = TransformDimension;
-    const auto matrix = m_InitialTransform->GetMatrix();
-    const auto offset = m_InitialTransform->GetOffset();
-    for (unsigned int r = 0; r < TransformDimension; ++r)
-    {
-      for (unsigned int c = 0; c < TransformDimension; ++c)
-      {
-        options.InitialTransform.Matrix[r * TransformDimension + c] = matrix[r][c];
-      }
-      options.InitialTransform.Offset[r] = offset[r];
-    }
+    options.InitialTransform = ToAlignment(m_InitialTransform);
   }
   RegistrationResult result;
   try
@@ -133,20 +167,7 @@ UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::Gen
   {
     itkExceptionMacro(<< e.what());
   }
-  typename TransformType::MatrixType       matrix;
-  typename TransformType::OutputVectorType offset;
-  for (unsigned int r = 0; r < TransformDimension; ++r)
-  {
-    for (unsigned int c = 0; c < TransformDimension; ++c)
-    {
-      matrix[r][c] = result.Transform.Matrix[r * TransformDimension + c];
-    }
-    offset[r] = result.Transform.Offset[r];
-  }
-  auto transform = TransformType::New();
-  transform->SetMatrix(matrix);
-  transform->SetOffset(offset);
-  this->GetTransformOutput()->Set(transform);
+  this->GetTransformOutput()->Set(FromAlignment(result.Transform));
   m_NumberOfIterations = result.Iterations;
   m_NumberOfPairsKept = result.PairsKept;
   m_RMS = result.RMS;

@@ -62,6 +62,22 @@ ToAlignment(const Affine & map, UnionOfSpheresTransformKind kind, unsigned int m
   return alignment;
 }
 
+Affine
+FromAlignment(const SphereAlignment & alignment)
+{
+  const unsigned int D = alignment.Dimension;
+  Affine             map{ Matrix(D, D), Vector(D) };
+  for (unsigned int r = 0; r < D; ++r)
+  {
+    for (unsigned int c = 0; c < D; ++c)
+    {
+      map.M(r, c) = alignment.Matrix[r * D + c];
+    }
+    map.o[r] = alignment.Offset[r];
+  }
+  return map;
+}
+
 struct Moments
 {
   Vector center;
@@ -307,16 +323,7 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
     {
       throw std::invalid_argument("RegisterSpheres: the initial transform has the wrong dimension");
     }
-    Affine map{ Matrix(fd, fd), Vector(fd) };
-    for (unsigned int r = 0; r < fd; ++r)
-    {
-      for (unsigned int c = 0; c < fd; ++c)
-      {
-        map.M(r, c) = options.InitialTransform.Matrix[r * fd + c];
-      }
-      map.o[r] = options.InitialTransform.Offset[r];
-    }
-    starts.push_back(map);
+    starts.push_back(FromAlignment(options.InitialTransform));
   }
   else
   {
@@ -374,16 +381,8 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
         w.push_back(fitWeights[i]);
       }
       const SphereAlignment fitted = FitTransform(fd, options.Kind, f.data(), m.data(), w.data(), kept);
-      Affine                next{ Matrix(fd, fd), Vector(fd) };
-      for (unsigned int r = 0; r < fd; ++r)
-      {
-        for (unsigned int c = 0; c < fd; ++c)
-        {
-          next.M(r, c) = fitted.Matrix[r * fd + c];
-        }
-        next.o[r] = fitted.Offset[r];
-      }
-      const double change = Change(map, next, lower, upper);
+      const Affine          next = FromAlignment(fitted);
+      const double          change = Change(map, next, lower, upper);
       map = next;
       result.MeanCost = totalCost / totalWeight;
       result.PairsKept = kept;

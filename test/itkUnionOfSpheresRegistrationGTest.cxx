@@ -387,17 +387,9 @@ TEST(UnionOfSpheresRegistration, MirrorRegistrationFindsTheSymmetryLine)
   reflector->SetTransform(reflection);
   reflector->SetOutputParametersFromImage(image);
   reflector->Update();
-  const auto           found = Register(image, reflector->GetOutput());
-  itk::SphereAlignment registration;
-  registration.Dimension = 2;
-  for (unsigned int r = 0; r < 2; ++r)
-  {
-    for (unsigned int c = 0; c < 2; ++c)
-    {
-      registration.Matrix[r * 2 + c] = found->GetMatrix()[r][c];
-    }
-    registration.Offset[r] = found->GetOffset()[r];
-  }
+  const auto found = Register(image, reflector->GetOutput());
+  const auto registration =
+    itk::UnionOfSpheresRegistrationMethod<Spheres, Spheres, Rigid2D>::ToAlignment(found.GetPointer());
   const auto line = itk::SymmetryLineFromMirrorRegistration(registration, { { 127.5, 127.5 } }, { { 1.0, 0.0 } });
   double     angle = std::atan2(-line.Direction[0], line.Direction[1]) * DegreesPerRadian; // from +y
   angle = angle > 90 ? angle - 180 : angle <= -90 ? angle + 180 : angle;
