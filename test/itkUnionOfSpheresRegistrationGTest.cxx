@@ -240,6 +240,19 @@ TEST(UnionOfSpheresRegistration, BadInputThrows)
                std::invalid_argument); // coplanar: no 3D affine map
   EXPECT_NO_THROW(itk::FitTransform(3, itk::UnionOfSpheresTransformKind::Rigid, plane, plane, nullptr, 4));
 
+  // Mismatched dimensions, and a 3D fit of height-field models, in the core.
+  itk::SphereArrays plane2D;
+  plane2D.Dimension = 2;
+  plane2D.Centers = { 0, 0, 4, 0, 0, 3 };
+  plane2D.Radii = { 1, 1, 1 };
+  itk::SphereArrays solid3D;
+  solid3D.Centers = { 0, 0, 0, 4, 0, 0, 0, 3, 0, 0, 0, 2 };
+  solid3D.Radii = { 1, 1, 1, 1 };
+  EXPECT_THROW(itk::RegisterSpheres(plane2D, solid3D, itk::RegistrationOptions{}), std::invalid_argument);
+  itk::RegistrationOptions threeInTwo;
+  threeInTwo.FitDimension = 3;
+  EXPECT_THROW(itk::RegisterSpheres(plane2D, plane2D, threeInTwo), std::invalid_argument);
+
   auto empty = Spheres::New();
   auto method = itk::UnionOfSpheresRegistrationMethod<Spheres, Spheres, Rigid2D>::New();
   method->SetFixedSpheres(empty);
