@@ -159,21 +159,31 @@ ReportTransform(const TTransform * transform, const Arguments & args, Json & jso
   }
 }
 
+/** `image` resampled onto `grid`'s grid through `transform` (linear interpolation). */
+template <typename TImage, typename TTransform>
+typename TImage::Pointer
+Resampled(const TImage * image, const TTransform * transform, const TImage * grid)
+{
+  auto resampler = itk::ResampleImageFilter<TImage, TImage>::New();
+  resampler->SetInput(image);
+  resampler->SetTransform(transform);
+  resampler->SetOutputParametersFromImage(grid);
+  resampler->Update();
+  return resampler->GetOutput();
+}
+
 /** Resamples `moving` onto `fixed`'s grid through `transform` and writes it (8 bits for PNG/JPEG). */
 template <typename TImage, typename TTransform>
 void
 WriteResampled(const TImage * fixed, const TImage * moving, const TTransform * transform, const std::string & file)
 {
-  auto resampler = itk::ResampleImageFilter<TImage, TImage>::New();
-  resampler->SetInput(moving);
-  resampler->SetTransform(transform);
-  resampler->SetOutputParametersFromImage(fixed);
+  const auto resampled = Resampled(moving, transform, fixed);
   const auto extension = file.substr(file.find_last_of('.') + 1);
   if (extension == "png" || extension == "jpg" || extension == "jpeg")
   {
     using Byte = itk::Image<unsigned char, TImage::ImageDimension>;
     auto cast = itk::CastImageFilter<TImage, Byte>::New();
-    cast->SetInput(resampler->GetOutput());
+    cast->SetInput(resampled);
     auto writer = itk::ImageFileWriter<Byte>::New();
     writer->SetInput(cast->GetOutput());
     writer->SetFileName(file);
@@ -181,7 +191,7 @@ WriteResampled(const TImage * fixed, const TImage * moving, const TTransform * t
     return;
   }
   auto writer = itk::ImageFileWriter<TImage>::New();
-  writer->SetInput(resampler->GetOutput());
+  writer->SetInput(resampled);
   writer->SetFileName(file);
   writer->Update();
 }
@@ -371,17 +381,6 @@ Superimposed(const GreyImage * a, const GreyImage * b)
   return out.GetPointer();
 }
 
-template <typename TTransform>
-GreyImage::Pointer
-Resampled(const GreyImage * image, const TTransform * transform)
-{
-  auto resampler = itk::ResampleImageFilter<GreyImage, GreyImage>::New();
-  resampler->SetInput(image);
-  resampler->SetTransform(transform);
-  resampler->SetOutputParametersFromImage(image);
-  resampler->Update();
-  return resampler->GetOutput();
-}
 } // namespace
 
 int
@@ -440,7 +439,7 @@ Mirror(int argc, char ** argv)
   }
   reflection->SetCenter(center);
   reflection->SetMatrix(householder);
-  const auto reflected = Resampled(image.GetPointer(), reflection.GetPointer());
+  const auto reflected = Resampled(image.GetPointer(), reflection.GetPointer(), image.GetPointer());
 
   using Rigid = itk::Euler2DTransform<double>;
   const auto transform = RegisterGreyImages<Rigid>(image, reflected, args, json);
@@ -461,7 +460,7 @@ Mirror(int argc, char ** argv)
   if (args.Has("overlay"))
   {
     WriteMontage({ Superimposed(image, reflected),
-                   Superimposed(image, Resampled(reflected.GetPointer(), transform.GetPointer())) },
+                   Superimposed(image, Resampled(reflected.GetPointer(), transform.GetPointer(), image.GetPointer())) },
                  args.Get("overlay"));
   }
   json.Add("seconds", total.Seconds());
