@@ -19,7 +19,7 @@
 #include "itkBinShrinkImageFilter.h"
 #include "itkCastImageFilter.h"
 #include "itkImageFileWriter.h"
-#include "itkMinimumMaximumImageCalculator.h"
+#include "itkUnionOfSpheresMorphStages.h"
 #include "itkResampleImageFilter.h"
 #include "itkSimilarity2DTransform.h"
 #include "itkSimilarity3DTransform.h"
@@ -67,22 +67,6 @@ BuildRegistrationSpheres(const GreyImage * image, double lo, double hi, unsigned
   GreySpheres::Pointer spheres = simplifier->GetOutput();
   spheres->DisconnectPipeline();
   return spheres;
-}
-
-std::pair<double, double>
-JointRange(const GreyImage * a, const GreyImage * b)
-{
-  double lo = itk::NumericTraits<double>::max();
-  double hi = itk::NumericTraits<double>::NonpositiveMin();
-  for (const GreyImage * image : { a, b })
-  {
-    auto range = itk::MinimumMaximumImageCalculator<GreyImage>::New();
-    range->SetImage(image);
-    range->Compute();
-    lo = std::min(lo, static_cast<double>(range->GetMinimum()));
-    hi = std::max(hi, static_cast<double>(range->GetMaximum()));
-  }
-  return { lo, hi };
 }
 
 namespace
@@ -202,7 +186,7 @@ template <typename TTransform>
 typename TTransform::Pointer
 RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Arguments & args, Json & json)
 {
-  const auto   range = JointRange(fixed, moving);
+  const auto   range = itk::UnionOfSpheresMorph::JointIntensityRange<GreyImage>({ fixed, moving });
   const double shrink = args.GetNumber("shrink", 2);
   if (shrink < 1 || shrink != std::floor(shrink))
   {

@@ -32,10 +32,6 @@ GreySpheres::Pointer
 BuildRegistrationSpheres(const GreyImage * image, double lo, double hi, unsigned int shrink, const Arguments & args,
                          Json & json);
 
-/** The joint intensity range of two images. */
-std::pair<double, double>
-JointRange(const GreyImage * a, const GreyImage * b);
-
 } // namespace uos
 
 #endif

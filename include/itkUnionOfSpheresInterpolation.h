@@ -19,7 +19,9 @@
 #define itkUnionOfSpheresInterpolation_h
 
 #include "UnionOfSpheresExport.h"
+#include "itkMultiThreaderBase.h"
 #include "itkUnionOfSpheresMatching.h"
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -103,6 +105,31 @@ private:
   const InterpolatedSpheres & m_At;
   std::unique_ptr<Grid>       m_Grid;
 };
+
+/** \brief A 2D image grid in physical space: pixel (i, j) lies at Origin + Direction * (Spacing[0] i,
+ * Spacing[1] j) (Direction row-major); the pixels that exist are those of the buffer region.
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT TrackingGrid
+{
+  std::array<double, 2>         Origin{ { 0.0, 0.0 } };
+  std::array<double, 2>         Spacing{ { 1.0, 1.0 } };
+  std::array<double, 4>         Direction{ { 1.0, 0.0, 0.0, 1.0 } };
+  std::array<IndexValueType, 2> BufferIndex{ { 0, 0 } };
+  std::array<SizeValueType, 2>  BufferSize{ { 0, 0 } };
+};
+
+/** \brief The tracked displacements of the pixels of a region (index `regionIndex`, size
+ * `regionSize`, inside the buffer): four values per pixel, x fastest, the moves (dx, dy) from the
+ * pixel to its point in A and then in B; NaN where no sphere covers the pixel. With
+ * `medianRadius` > 0, each component is the median over the covered pixels of the
+ * (2 medianRadius + 1)^2 window around the pixel, clipped to the buffer, so one wrong match among
+ * good ones does not move the sample (a rendering refinement, not in the paper). Rows are split
+ * over `threader` when not null; the result does not depend on the number of threads. Throws
+ * std::invalid_argument for a region outside the buffer. */
+UnionOfSpheres_EXPORT std::vector<double>
+TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, const IndexValueType regionIndex[2],
+                   const SizeValueType regionSize[2], unsigned int medianRadius, MultiThreaderBase * threader);
 
 } // end namespace itk
 

@@ -19,47 +19,15 @@
 #define itkUnionOfSpheresMorphImageFilter_hxx
 
 #include "itkUnionOfSpheresMorphImageFilter.h"
-#include "itkImageRegionIteratorWithIndex.h"
-#include "itkImageToUnionOfSpheresFilter.h"
 #include "itkLinearInterpolateImageFunction.h"
-#include "itkMinimumMaximumImageCalculator.h"
 #include "itkResampleImageFilter.h"
+#include "itkUnionOfSpheresMorphStages.h"
 #include "itkUnionOfSpheresMatcher.h"
-#include "itkUnionOfSpheresSimplifyFilter.h"
 #include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <limits>
-#include <type_traits>
 
 namespace itk
 {
-
-namespace UnionOfSpheresMorph
-{
-inline double
-SecondsSince(std::chrono::steady_clock::time_point start)
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-/** A blended value as a pixel: integer types rounded and clamped to their range. */
-template <typename TPixel>
-TPixel
-ToPixel(double value)
-{
-  if constexpr (std::is_integral<TPixel>::value)
-  {
-    const double lo = static_cast<double>(NumericTraits<TPixel>::NonpositiveMin());
-    const double hi = static_cast<double>(NumericTraits<TPixel>::max());
-    return static_cast<TPixel>(std::min(hi, std::max(lo, std::round(value))));
-  }
-  else
-  {
-    return static_cast<TPixel>(value);
-  }
-}
-} // namespace UnionOfSpheresMorph
 
 template <typename TImage>
 UnionOfSpheresMorphImageFilter<TImage>::UnionOfSpheresMorphImageFilter()
@@ -172,26 +140,13 @@ auto
 UnionOfSpheresMorphImageFilter<TImage>::BuildModel(const ImageType * image, double lo, double hi) ->
   typename UnionOfSpheresType::Pointer
 {
-  auto       start = std::chrono::steady_clock::now();
-  const auto builder = ImageToUnionOfSpheresFilter<ImageType, UnionOfSpheresType>::New();
-  builder->SetInput(image);
-  builder->SetHeightScale(m_HeightScale);
-  builder->SetHeightOffset(m_HeightOffset);
-  builder->SetInvertIntensity(m_InvertIntensity);
-  builder->SetIntensityWindow(lo, hi);
-  builder->Update();
-  m_BuildSeconds += UnionOfSpheresMorph::SecondsSince(start);
-
-  start = std::chrono::steady_clock::now();
-  const auto simplifier = UnionOfSpheresSimplifyFilter<UnionOfSpheresType>::New();
-  simplifier->SetInput(builder->GetOutput());
-  simplifier->SetSphericity(m_Sphericity);
-  simplifier->SetTargetNumberOfSpheres(m_TargetNumberOfSpheres);
-  simplifier->Update();
-  m_SimplifySeconds += UnionOfSpheresMorph::SecondsSince(start);
-  typename UnionOfSpheresType::Pointer spheres = simplifier->GetOutput();
-  spheres->DisconnectPipeline();
-  return spheres;
+  HeightFieldModelOptions options;
+  options.HeightScale = m_HeightScale;
+  options.HeightOffset = m_HeightOffset;
+  options.InvertIntensity = m_InvertIntensity;
+  options.Sphericity = m_Sphericity;
+  options.TargetNumberOfSpheres = m_TargetNumberOfSpheres;
+  return UnionOfSpheresMorph::BuildHeightFieldUnion(image, lo, hi, options, m_BuildSeconds, m_SimplifySeconds);
 }
 
 template <typename TImage>
@@ -211,16 +166,7 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const I
   }
 
   // One window for both: equal intensities must give equal heights.
-  double lo = NumericTraits<double>::max();
-  double hi = NumericTraits<double>::NonpositiveMin();
-  for (const ImageType * image : { a, m_ImageB.GetPointer() })
-  {
-    const auto range = MinimumMaximumImageCalculator<ImageType>::New();
-    range->SetImage(image);
-    range->Compute();
-    lo = std::min(lo, static_cast<double>(range->GetMinimum()));
-    hi = std::max(hi, static_cast<double>(range->GetMaximum()));
-  }
+  const auto [lo, hi] = UnionOfSpheresMorph::JointIntensityRange<ImageType>({ a, m_ImageB.GetPointer() });
   m_SpheresA = this->BuildModel(a, lo, hi);
   this->UpdateProgress(0.4f);
   m_SpheresB = this->BuildModel(m_ImageB, lo, hi);
@@ -277,103 +223,23 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
   auto * const               interpolatorB = dynamic_cast<InterpolatorType *>(anotherInterpolator.GetPointer());
   interpolatorA->SetInputImage(a);
   interpolatorB->SetInputImage(b);
-  const double t = m_T;
 
-  using PointType = typename InterpolatorType::PointType;
   using RegionType = typename ImageType::RegionType;
-  const auto medianRadius = static_cast<IndexValueType>(m_DisplacementMedianRadius);
-  RegionType field = output->GetRequestedRegion();
-  field.PadByRadius(medianRadius);
-  field.Crop(output->GetLargestPossibleRegion());
-  // Pass 1: the tracked displacements to A and B of every pixel of the requested region and the
-  // median window around it (NaN where no sphere covers). Pass 2: filter them and sample.
-  std::vector<double> moves(4 * field.GetNumberOfPixels(), std::numeric_limits<double>::quiet_NaN());
-  const auto          offsetOf = [&field](const typename ImageType::IndexType & index) {
-    return static_cast<SizeValueType>(index[0] - field.GetIndex(0)) +
-           field.GetSize(0) * static_cast<SizeValueType>(index[1] - field.GetIndex(1));
-  };
+  const RegionType & requested = output->GetRequestedRegion();
+  IndexValueType     index[2];
+  SizeValueType      size[2];
+  UnionOfSpheresMorph::RegionBounds(requested, index, size);
+  const std::vector<double> moves = TrackDisplacements(tracker,
+                                                       UnionOfSpheresMorph::TrackingGridOf(output),
+                                                       index,
+                                                       size,
+                                                       m_DisplacementMedianRadius,
+                                                       this->GetMultiThreader());
   this->GetMultiThreader()->template ParallelizeImageRegion<ImageType::ImageDimension>(
-    field,
+    requested,
     [&](const RegionType & region) {
-      for (ImageRegionIteratorWithIndex<ImageType> it(output, region); !it.IsAtEnd(); ++it)
-      {
-        PointType p;
-        output->TransformIndexToPhysicalPoint(it.GetIndex(), p);
-        const double plane[2] = { p[0], p[1] };
-        double       inA[2];
-        double       inB[2];
-        if (tracker.Track(plane, inA, inB))
-        {
-          double * move = &moves[4 * offsetOf(it.GetIndex())];
-          move[0] = inA[0] - p[0];
-          move[1] = inA[1] - p[1];
-          move[2] = inB[0] - p[0];
-          move[3] = inB[1] - p[1];
-        }
-      }
-    },
-    nullptr);
-  this->GetMultiThreader()->template ParallelizeImageRegion<ImageType::ImageDimension>(
-    output->GetRequestedRegion(),
-    [&](const RegionType & region) {
-      std::vector<double> window[4];
-      for (ImageRegionIteratorWithIndex<ImageType> it(output, region); !it.IsAtEnd(); ++it)
-      {
-        const auto &   index = it.GetIndex();
-        double         valueA = static_cast<double>(a->GetPixel(index));
-        double         valueB = static_cast<double>(b->GetPixel(index));
-        const double * own = &moves[4 * offsetOf(index)];
-        if (!std::isnan(own[0]))
-        {
-          double move[4] = { own[0], own[1], own[2], own[3] };
-          if (medianRadius > 0)
-          {
-            // The median of the window's tracked displacements, per component: one wrong match
-            // among good ones does not move the sample.
-            for (auto & values : window)
-            {
-              values.clear();
-            }
-            typename ImageType::IndexType neighbor;
-            for (neighbor[1] = index[1] - medianRadius; neighbor[1] <= index[1] + medianRadius; ++neighbor[1])
-            {
-              for (neighbor[0] = index[0] - medianRadius; neighbor[0] <= index[0] + medianRadius; ++neighbor[0])
-              {
-                const double * m = field.IsInside(neighbor) ? &moves[4 * offsetOf(neighbor)] : nullptr;
-                for (unsigned int c = 0; m && !std::isnan(m[0]) && c < 4; ++c)
-                {
-                  window[c].push_back(m[c]);
-                }
-              }
-            }
-            for (unsigned int c = 0; c < 4; ++c)
-            {
-              const auto middle = window[c].begin() + window[c].size() / 2;
-              std::nth_element(window[c].begin(), middle, window[c].end());
-              move[c] = *middle;
-            }
-          }
-          PointType p;
-          output->TransformIndexToPhysicalPoint(index, p);
-          PointType pA = p;
-          PointType pB = p;
-          pA[0] += move[0];
-          pA[1] += move[1];
-          pB[0] += move[2];
-          pB[1] += move[3];
-          if (interpolatorA->IsInsideBuffer(pA) && interpolatorB->IsInsideBuffer(pB))
-          {
-            const double trackedA = interpolatorA->Evaluate(pA);
-            const double trackedB = interpolatorB->Evaluate(pB);
-            if (!m_ConsistencyFallback || std::abs(trackedA - trackedB) <= std::abs(valueA - valueB))
-            {
-              valueA = trackedA;
-              valueB = trackedB;
-            }
-          }
-        }
-        it.Set(UnionOfSpheresMorph::ToPixel<PixelType>((1.0 - t) * valueA + t * valueB));
-      }
+      UnionOfSpheresMorph::BlendTracked(
+        a, b, *interpolatorA, *interpolatorB, moves, requested, region, m_T, m_ConsistencyFallback, output);
     },
     this);
   m_RenderSeconds = UnionOfSpheresMorph::SecondsSince(start);

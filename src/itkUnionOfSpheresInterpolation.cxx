@@ -271,4 +271,107 @@ SurfaceTracker::Track(const double p[2], double inA[2], double inB[2]) const
   return true;
 }
 
+std::vector<double>
+TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, const IndexValueType regionIndex[2],
+                   const SizeValueType regionSize[2], unsigned int medianRadius, MultiThreaderBase * threader)
+{
+  IndexValueType fieldBegin[2];
+  IndexValueType fieldEnd[2];
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    const auto bufferEnd = grid.BufferIndex[d] + static_cast<IndexValueType>(grid.BufferSize[d]);
+    const auto regionEnd = regionIndex[d] + static_cast<IndexValueType>(regionSize[d]);
+    if (regionIndex[d] < grid.BufferIndex[d] || regionEnd > bufferEnd)
+    {
+      throw std::invalid_argument("TrackDisplacements: the region is not inside the buffer");
+    }
+    fieldBegin[d] = std::max(grid.BufferIndex[d], regionIndex[d] - static_cast<IndexValueType>(medianRadius));
+    fieldEnd[d] = std::min(bufferEnd, regionEnd + static_cast<IndexValueType>(medianRadius));
+  }
+  const auto parallelRows = [threader](IndexValueType first, IndexValueType last, const auto & row) {
+    if (threader && last - first > 1)
+    {
+      threader->ParallelizeArray(
+        first, last, [&row](SizeValueType y) { row(static_cast<IndexValueType>(y)); }, nullptr);
+    }
+    else
+    {
+      for (IndexValueType y = first; y < last; ++y)
+      {
+        row(y);
+      }
+    }
+  };
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+  // Pass 1: the raw tracked moves over the region and the median window around it.
+  const auto          fieldWidth = static_cast<SizeValueType>(fieldEnd[0] - fieldBegin[0]);
+  std::vector<double> field(4 * fieldWidth * static_cast<SizeValueType>(fieldEnd[1] - fieldBegin[1]), nan);
+  const auto          fieldAt = [&](IndexValueType x, IndexValueType y) {
+    return &field[4 * (static_cast<SizeValueType>(x - fieldBegin[0]) +
+                       fieldWidth * static_cast<SizeValueType>(y - fieldBegin[1]))];
+  };
+  parallelRows(fieldBegin[1], fieldEnd[1], [&](IndexValueType y) {
+    for (IndexValueType x = fieldBegin[0]; x < fieldEnd[0]; ++x)
+    {
+      const double u = grid.Spacing[0] * static_cast<double>(x);
+      const double v = grid.Spacing[1] * static_cast<double>(y);
+      const double p[2] = { grid.Origin[0] + grid.Direction[0] * u + grid.Direction[1] * v,
+                            grid.Origin[1] + grid.Direction[2] * u + grid.Direction[3] * v };
+      double       inA[2];
+      double       inB[2];
+      if (tracker.Track(p, inA, inB))
+      {
+        double * move = fieldAt(x, y);
+        move[0] = inA[0] - p[0];
+        move[1] = inA[1] - p[1];
+        move[2] = inB[0] - p[0];
+        move[3] = inB[1] - p[1];
+      }
+    }
+  });
+  if (medianRadius == 0 && fieldBegin[0] == regionIndex[0] && fieldBegin[1] == regionIndex[1])
+  {
+    return field;
+  }
+
+  // Pass 2: per component, the median of the window's covered moves.
+  const auto          radius = static_cast<IndexValueType>(medianRadius);
+  std::vector<double> moves(4 * regionSize[0] * regionSize[1], nan);
+  parallelRows(regionIndex[1], regionIndex[1] + static_cast<IndexValueType>(regionSize[1]), [&](IndexValueType y) {
+    std::vector<double> window[4];
+    for (IndexValueType x = regionIndex[0]; x < regionIndex[0] + static_cast<IndexValueType>(regionSize[0]); ++x)
+    {
+      if (std::isnan(fieldAt(x, y)[0]))
+      {
+        continue;
+      }
+      for (auto & values : window)
+      {
+        values.clear();
+      }
+      for (IndexValueType ny = std::max(fieldBegin[1], y - radius); ny < std::min(fieldEnd[1], y + radius + 1); ++ny)
+      {
+        for (IndexValueType nx = std::max(fieldBegin[0], x - radius); nx < std::min(fieldEnd[0], x + radius + 1); ++nx)
+        {
+          const double * m = fieldAt(nx, ny);
+          for (unsigned int c = 0; !std::isnan(m[0]) && c < 4; ++c)
+          {
+            window[c].push_back(m[c]);
+          }
+        }
+      }
+      double * move = &moves[4 * (static_cast<SizeValueType>(x - regionIndex[0]) +
+                                  regionSize[0] * static_cast<SizeValueType>(y - regionIndex[1]))];
+      for (unsigned int c = 0; c < 4; ++c)
+      {
+        const auto middle = window[c].begin() + static_cast<std::ptrdiff_t>(window[c].size() / 2);
+        std::nth_element(window[c].begin(), middle, window[c].end());
+        move[c] = *middle;
+      }
+    }
+  });
+  return moves;
+}
+
 } // end namespace itk

@@ -1,0 +1,226 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresMorphStages_h
+#define itkUnionOfSpheresMorphStages_h
+
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkImageToUnionOfSpheresFilter.h"
+#include "itkInterpolateImageFunction.h"
+#include "itkMinimumMaximumImageCalculator.h"
+#include "itkUnionOfSpheresInterpolation.h"
+#include "itkUnionOfSpheresSimplifyFilter.h"
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <type_traits>
+#include <utility>
+
+namespace itk
+{
+
+/** \brief How a grey 2D image becomes the union of spheres that is matched and interpolated:
+ * the parameters of ImageToUnionOfSpheresFilter and UnionOfSpheresSimplifyFilter that morphing
+ * uses (see those classes for their meaning).
+ * \ingroup UnionOfSpheres
+ */
+struct HeightFieldModelOptions
+{
+  /** Height of the full intensity window, physical units; 0: 16 mean spacings. */
+  double HeightScale{ 0.0 };
+  /** Height of the window's minimum; -1: one mean spacing. */
+  double HeightOffset{ -1.0 };
+  bool   InvertIntensity{ false };
+  /** Simplification: minimum sphericity in (0, 1]. */
+  double Sphericity{ 0.65 };
+  /** Simplification: the number of spheres to aim for, 0 off. */
+  SizeValueType TargetNumberOfSpheres{ 0 };
+
+  bool
+  operator==(const HeightFieldModelOptions & other) const
+  {
+    return HeightScale == other.HeightScale && HeightOffset == other.HeightOffset &&
+           InvertIntensity == other.InvertIntensity && Sphericity == other.Sphericity &&
+           TargetNumberOfSpheres == other.TargetNumberOfSpheres;
+  }
+  bool
+  operator!=(const HeightFieldModelOptions & other) const
+  {
+    return !(*this == other);
+  }
+};
+
+/** The stages of morphing grey images through their height fields, shared by
+ * UnionOfSpheresMorphImageFilter and UnionOfSpheresSliceInterpolationImageFilter. */
+namespace UnionOfSpheresMorph
+{
+
+inline double
+SecondsSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/** A blended value as a pixel: integer types rounded and clamped to their range. */
+template <typename TPixel>
+TPixel
+ToPixel(double value)
+{
+  if constexpr (std::is_integral<TPixel>::value)
+  {
+    const double lo = static_cast<double>(NumericTraits<TPixel>::NonpositiveMin());
+    const double hi = static_cast<double>(NumericTraits<TPixel>::max());
+    return static_cast<TPixel>(std::min(hi, std::max(lo, std::round(value))));
+  }
+  else
+  {
+    return static_cast<TPixel>(value);
+  }
+}
+
+/** The joint intensity range (minimum, maximum) of images: one window for all of them, so equal
+ * intensities give equal heights. */
+template <typename TImage>
+std::pair<double, double>
+JointIntensityRange(std::initializer_list<const TImage *> images)
+{
+  double lo = NumericTraits<double>::max();
+  double hi = NumericTraits<double>::NonpositiveMin();
+  for (const TImage * image : images)
+  {
+    const auto range = MinimumMaximumImageCalculator<TImage>::New();
+    range->SetImage(image);
+    range->Compute();
+    lo = std::min(lo, static_cast<double>(range->GetMinimum()));
+    hi = std::max(hi, static_cast<double>(range->GetMaximum()));
+  }
+  return { lo, hi };
+}
+
+/** The simplified height-field union of a 2D grey image with the intensity window [lo, hi]; the
+ * seconds of building and of simplifying are added to the two counters. Single-threaded. */
+template <typename TImage>
+typename UnionOfSpheres<double, 3>::Pointer
+BuildHeightFieldUnion(const TImage * image, double lo, double hi, const HeightFieldModelOptions & options,
+                      double & buildSeconds, double & simplifySeconds)
+{
+  using UnionOfSpheresType = UnionOfSpheres<double, 3>;
+  auto       start = std::chrono::steady_clock::now();
+  const auto builder = ImageToUnionOfSpheresFilter<TImage, UnionOfSpheresType>::New();
+  builder->SetInput(image);
+  builder->SetHeightScale(options.HeightScale);
+  builder->SetHeightOffset(options.HeightOffset);
+  builder->SetInvertIntensity(options.InvertIntensity);
+  builder->SetIntensityWindow(lo, hi);
+  builder->Update();
+  buildSeconds += SecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  const auto simplifier = UnionOfSpheresSimplifyFilter<UnionOfSpheresType>::New();
+  simplifier->SetInput(builder->GetOutput());
+  simplifier->SetSphericity(options.Sphericity);
+  simplifier->SetTargetNumberOfSpheres(options.TargetNumberOfSpheres);
+  simplifier->Update();
+  simplifySeconds += SecondsSince(start);
+  typename UnionOfSpheresType::Pointer spheres = simplifier->GetOutput();
+  spheres->DisconnectPipeline();
+  return spheres;
+}
+
+/** The physical grid of a 2D image, as TrackDisplacements() takes it. */
+template <typename TImage>
+TrackingGrid
+TrackingGridOf(const TImage * image)
+{
+  static_assert(TImage::ImageDimension == 2, "pixel tracking renders 2D images");
+  TrackingGrid grid;
+  const auto & region = image->GetLargestPossibleRegion();
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    grid.Origin[d] = image->GetOrigin()[d];
+    grid.Spacing[d] = image->GetSpacing()[d];
+    grid.BufferIndex[d] = region.GetIndex(d);
+    grid.BufferSize[d] = region.GetSize(d);
+    for (unsigned int e = 0; e < 2; ++e)
+    {
+      grid.Direction[2 * d + e] = image->GetDirection()[d][e];
+    }
+  }
+  return grid;
+}
+
+/** The rendered pixels of `region` (inside `movesRegion`, the region `moves` was tracked over):
+ * (1 - t) A(pA) + t B(pB) at the tracked points, or the plain blend (1 - t) A(p) + t B(p) where no
+ * sphere covers the pixel, a tracked point falls outside an image, or, with `consistencyFallback`,
+ * the tracked samples disagree more than the plain ones. A, B and the output share one grid. */
+template <typename TImage>
+void
+BlendTracked(const TImage * a, const TImage * b, const InterpolateImageFunction<TImage, double> & interpolatorA,
+             const InterpolateImageFunction<TImage, double> & interpolatorB, const std::vector<double> & moves,
+             const typename TImage::RegionType & movesRegion, const typename TImage::RegionType & region, double t,
+             bool consistencyFallback, TImage * output)
+{
+  using PointType = typename InterpolateImageFunction<TImage, double>::PointType;
+  for (ImageRegionIteratorWithIndex<TImage> it(output, region); !it.IsAtEnd(); ++it)
+  {
+    const auto & index = it.GetIndex();
+    double       valueA = static_cast<double>(a->GetPixel(index));
+    double       valueB = static_cast<double>(b->GetPixel(index));
+    const auto   offset = static_cast<SizeValueType>(index[0] - movesRegion.GetIndex(0)) +
+                        movesRegion.GetSize(0) * static_cast<SizeValueType>(index[1] - movesRegion.GetIndex(1));
+    const double * move = &moves[4 * offset];
+    if (!std::isnan(move[0]))
+    {
+      PointType p;
+      output->TransformIndexToPhysicalPoint(index, p);
+      PointType pA = p;
+      PointType pB = p;
+      pA[0] += move[0];
+      pA[1] += move[1];
+      pB[0] += move[2];
+      pB[1] += move[3];
+      if (interpolatorA.IsInsideBuffer(pA) && interpolatorB.IsInsideBuffer(pB))
+      {
+        const double trackedA = interpolatorA.Evaluate(pA);
+        const double trackedB = interpolatorB.Evaluate(pB);
+        if (!consistencyFallback || std::abs(trackedA - trackedB) <= std::abs(valueA - valueB))
+        {
+          valueA = trackedA;
+          valueB = trackedB;
+        }
+      }
+    }
+    it.Set(ToPixel<typename TImage::PixelType>((1.0 - t) * valueA + t * valueB));
+  }
+}
+
+/** The region of a 2D image as TrackDisplacements() takes it. */
+template <typename TRegion>
+void
+RegionBounds(const TRegion & region, IndexValueType index[2], SizeValueType size[2])
+{
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    index[d] = region.GetIndex(d);
+    size[d] = region.GetSize(d);
+  }
+}
+
+} // namespace UnionOfSpheresMorph
+} // end namespace itk
+
+#endif
