@@ -292,7 +292,10 @@ TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, co
     if (threader && last - first > 1)
     {
       threader->ParallelizeArray(
-        first, last, [&row](SizeValueType y) { row(static_cast<IndexValueType>(y)); }, nullptr);
+        0,
+        static_cast<SizeValueType>(last - first),
+        [&row, first](SizeValueType y) { row(first + static_cast<IndexValueType>(y)); },
+        nullptr);
     }
     else
     {

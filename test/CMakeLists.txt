@@ -7,6 +7,7 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresMatchingGTest.cxx
   itkUnionOfSpheresMorphGTest.cxx
   itkUnionOfSpheresRegistrationGTest.cxx
+  itkUnionOfSpheresSlicesGTest.cxx
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 

@@ -1,0 +1,223 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresSliceInterpolationImageFilter_h
+#define itkUnionOfSpheresSliceInterpolationImageFilter_h
+
+#include "itkImageToImageFilter.h"
+#include "itkUnionOfSpheres.h"
+#include "itkUnionOfSpheresInterpolation.h"
+#include "itkUnionOfSpheresMorphStages.h"
+#include <array>
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace itk
+{
+
+namespace UnionOfSpheresSlices
+{
+template <typename TLabel>
+struct LabelMotion;
+} // namespace UnionOfSpheresSlices
+
+/** \class UnionOfSpheresSliceInterpolationImageFilter
+ * \brief New slices between the slices of a volume, each pair of neighbouring slices morphed
+ * through matched unions of spheres.
+ *
+ * Every input slice (perpendicular to SliceAxis) becomes a union of spheres once; each pair of
+ * neighbouring slices is matched and the slices between them are rendered at t = k / F,
+ * k = 1 .. F - 1, where F = NumberOfIntermediateSlices + 1 is the slice factor.
+ *
+ * - Grey mode (default): each slice's height field becomes a simplified union of spheres (one
+ *   intensity window for the whole volume), and the new slice is rendered by pixel tracking, as in
+ *   UnionOfSpheresMorphImageFilter, with feature rotations off.
+ * - Label mode (LabelMode on): each label of a slice becomes its own union of circles
+ *   (BinaryImageToUnionOfSpheresFilter); a label present in both slices is matched and interpolated
+ *   as a shape, so it may move, grow and change shape between them; one present in only one slice
+ *   shrinks to points there. A voxel takes the label of the deepest interpolated circle that
+ *   covers it (the largest radius minus distance to its centre; ties go to the smaller label
+ *   value), else BackgroundValue. Every output value is therefore the background or a label of a
+ *   bracketing slice: no label is invented, unlike a linear blend of label values.
+ *
+ * The output has the input's origin and direction; its spacing along SliceAxis is the input's
+ * divided by F, its size there (n - 1) F + 1, and output slice k F is input slice k, copied
+ * bit-exactly. The slices' in-plane geometry (spacing, also anisotropic) is used for the unions.
+ *
+ * Parameters (defaults, ranges):
+ * - SliceAxis (the last axis, 0 .. 2): the axis across the slices.
+ * - NumberOfIntermediateSlices (1, >= 0): new slices per gap.
+ * - OutputSliceSpacing (0: off; > 0): the wanted spacing along SliceAxis; it overrides
+ *   NumberOfIntermediateSlices with F = max(1, round(input spacing / OutputSliceSpacing)), so the
+ *   input slices stay on the output grid and the output spacing is input spacing / F.
+ * - LabelMode (off) and BackgroundValue (0): see above.
+ * - ModelOptions: how a grey slice becomes a union (HeightFieldModelOptions: height scale and
+ *   offset, inversion, sphericity and target count of the simplification; their defaults).
+ * - MatchingOptions: the weights and candidates of MatchSpheres() (its defaults; no alignment).
+ * - RadiusInterpolation (Linear): how radii go from A to B.
+ * - DisplacementMedianRadius (2, >= 0) and ConsistencyFallback (on), grey mode: as in
+ *   UnionOfSpheresMorphImageFilter.
+ *
+ * Pairs are processed in parallel with the filter's multithreader, in groups of as many pairs as
+ * work units, and the unions of a group's slices are released once both of their pairs are done,
+ * so memory stays bounded by the number of work units. The output is the same for any number of
+ * threads. The output requested region is honoured (only its slices and its in-plane part are
+ * rendered), so the filter streams. In grey mode the input is requested whole, because the
+ * intensity window is the whole volume's; in label mode only the slices that bracket the request.
+ * Progress is reported per group of pairs.
+ *
+ * Throws itk::ExceptionObject for fewer than two slices along SliceAxis, a SliceAxis out of range,
+ * a negative or non-finite OutputSliceSpacing, NaN pixels, and anything the stages reject.
+ *
+ * \par References
+ * S. K. Tam and A. Fournier, "Image interpolation using unions of spheres", The Visual Computer,
+ * 1998 (grey mode). V. Ranjan and A. Fournier, "Shape interpolations with unions of spheres"
+ * (label mode).
+ *
+ * \ingroup UnionOfSpheres
+ */
+template <typename TInputImage, typename TOutputImage = TInputImage>
+class ITK_TEMPLATE_EXPORT UnionOfSpheresSliceInterpolationImageFilter
+  : public ImageToImageFilter<TInputImage, TOutputImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresSliceInterpolationImageFilter);
+
+  using Self = UnionOfSpheresSliceInterpolationImageFilter;
+  using Superclass = ImageToImageFilter<TInputImage, TOutputImage>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(UnionOfSpheresSliceInterpolationImageFilter, ImageToImageFilter);
+
+  using InputImageType = TInputImage;
+  using OutputImageType = TOutputImage;
+  using InputPixelType = typename InputImageType::PixelType;
+  using OutputPixelType = typename OutputImageType::PixelType;
+  using OutputRegionType = typename OutputImageType::RegionType;
+  static constexpr unsigned int ImageDimension = TInputImage::ImageDimension;
+  static_assert(ImageDimension == 3, "UnionOfSpheresSliceInterpolationImageFilter interpolates slices of volumes");
+  static_assert(TOutputImage::ImageDimension == 3, "the output is a volume");
+
+  itkSetMacro(SliceAxis, unsigned int);
+  itkGetConstMacro(SliceAxis, unsigned int);
+  itkSetMacro(NumberOfIntermediateSlices, unsigned int);
+  itkGetConstMacro(NumberOfIntermediateSlices, unsigned int);
+  itkSetMacro(OutputSliceSpacing, double);
+  itkGetConstMacro(OutputSliceSpacing, double);
+  itkSetMacro(LabelMode, bool);
+  itkGetConstMacro(LabelMode, bool);
+  itkBooleanMacro(LabelMode);
+  itkSetMacro(BackgroundValue, InputPixelType);
+  itkGetConstMacro(BackgroundValue, InputPixelType);
+  void
+  SetModelOptions(const HeightFieldModelOptions & options);
+  itkGetConstReferenceMacro(ModelOptions, HeightFieldModelOptions);
+  void
+  SetMatchingOptions(const MatchingOptions & options);
+  itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
+  itkSetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
+  itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
+  itkSetMacro(DisplacementMedianRadius, unsigned int);
+  itkGetConstMacro(DisplacementMedianRadius, unsigned int);
+  itkSetMacro(ConsistencyFallback, bool);
+  itkGetConstMacro(ConsistencyFallback, bool);
+
+  /** The slice factor F of the last output information: output slices per input gap. */
+  itkGetConstMacro(SliceFactor, unsigned int);
+  /** Slice models built by the last update (each input slice it needed, once). */
+  itkGetConstMacro(NumberOfSliceModels, SizeValueType);
+  /** Seconds of the last update summed over threads: building (and simplifying) the slices'
+   * unions, matching them, rendering the new slices. */
+  itkGetConstMacro(ModelSeconds, double);
+  itkGetConstMacro(MatchSeconds, double);
+  itkGetConstMacro(RenderSeconds, double);
+
+protected:
+  UnionOfSpheresSliceInterpolationImageFilter() = default;
+  ~UnionOfSpheresSliceInterpolationImageFilter() override = default;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+  void
+  GenerateOutputInformation() override;
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  EnlargeOutputRequestedRegion(DataObject * output) override;
+  void
+  GenerateData() override;
+
+private:
+  using SliceImageType = Image<InputPixelType, 2>;
+  using GreyUnionType = UnionOfSpheres<double, 3>;
+  using ShapeUnionType = UnionOfSpheres<double, 2>;
+  struct SliceModel;
+  struct StageSeconds;
+
+  /** The input slices [first, last] that bracket the output slices [first, last] along the axis. */
+  std::pair<IndexValueType, IndexValueType>
+  BracketingInputSlices(IndexValueType firstOutputSlice, IndexValueType lastOutputSlice) const;
+  /** The two axes of a slice, in order. */
+  std::array<unsigned int, 2>
+  InPlaneAxes() const;
+  typename SliceImageType::RegionType
+  InPlaneRequestedRegion() const;
+  typename SliceImageType::Pointer
+  ExtractSlice(IndexValueType slice) const;
+  std::unique_ptr<SliceModel>
+  BuildSliceModel(IndexValueType slice, double lo, double hi, StageSeconds & seconds) const;
+  void
+  CopyInputSlices();
+  void
+  InterpolatePair(const SliceModel & a, const SliceModel & b, IndexValueType pair, StageSeconds & seconds);
+  void
+  RenderGrey(const SliceModel & a, const SliceModel & b, const SphereMatching & matching, IndexValueType outputSlice,
+             double t, StageSeconds & seconds);
+  void
+  RenderLabels(const std::vector<UnionOfSpheresSlices::LabelMotion<InputPixelType>> & motions,
+               const SliceImageType * frame, IndexValueType outputSlice, double t, StageSeconds & seconds);
+  /** Writes valueAt(in-plane index) over the in-plane requested region of an output slice. */
+  template <typename TValueAt>
+  void
+  WriteSlice(IndexValueType outputSlice, const TValueAt & valueAt);
+
+  unsigned int                      m_SliceAxis{ ImageDimension - 1 };
+  unsigned int                      m_NumberOfIntermediateSlices{ 1 };
+  double                            m_OutputSliceSpacing{ 0.0 };
+  bool                              m_LabelMode{ false };
+  InputPixelType                    m_BackgroundValue{};
+  HeightFieldModelOptions           m_ModelOptions{};
+  MatchingOptions                   m_MatchingOptions{};
+  UnionOfSpheresRadiusInterpolation m_RadiusInterpolation{ UnionOfSpheresRadiusInterpolation::Linear };
+  unsigned int                      m_DisplacementMedianRadius{ 2 };
+  bool                              m_ConsistencyFallback{ true };
+  unsigned int                      m_SliceFactor{ 2 };
+  SizeValueType                     m_NumberOfSliceModels{ 0 };
+  double                            m_ModelSeconds{ 0.0 };
+  double                            m_MatchSeconds{ 0.0 };
+  double                            m_RenderSeconds{ 0.0 };
+};
+
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkUnionOfSpheresSliceInterpolationImageFilter.hxx"
+#endif
+
+#endif

@@ -1,0 +1,657 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresSliceInterpolationImageFilter_hxx
+#define itkUnionOfSpheresSliceInterpolationImageFilter_hxx
+
+#include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
+#include "itkBinaryImageToUnionOfSpheresFilter.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <set>
+#include <string>
+
+namespace itk
+{
+
+namespace UnionOfSpheresSlices
+{
+/** floor(a / b) for b > 0, also for negative a. */
+inline IndexValueType
+FloorDivide(IndexValueType a, IndexValueType b)
+{
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+/** One shape's union as the core takes it. */
+struct Shape
+{
+  SphereArrays             Spheres{};
+  UnionOfSpheresIndexLists Neighbors{};
+};
+
+template <typename TUnion>
+Shape
+ShapeOf(const TUnion * spheres)
+{
+  return Shape{ spheres->GetSphereArrays(), spheres->GetNeighbors() };
+}
+
+/** A label of a pair of slices: its shapes in A and B (either may be empty) and their matching. */
+template <typename TLabel>
+struct LabelMotion
+{
+  TLabel         Label{};
+  const Shape *  A{};
+  const Shape *  B{};
+  SphereMatching Matching{};
+};
+} // namespace UnionOfSpheresSlices
+
+template <typename TInputImage, typename TOutputImage>
+struct UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SliceModel
+{
+  typename SliceImageType::Pointer Image{};
+  /** Grey mode: the height-field union. */
+  UnionOfSpheresSlices::Shape Grey{};
+  /** Label mode: one union per label of the slice, by label value. */
+  std::map<InputPixelType, UnionOfSpheresSlices::Shape> Labels{};
+};
+
+template <typename TInputImage, typename TOutputImage>
+struct UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::StageSeconds
+{
+  double Model{ 0.0 };
+  double Match{ 0.0 };
+  double Render{ 0.0 };
+};
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetModelOptions(
+  const HeightFieldModelOptions & options)
+{
+  if (options != m_ModelOptions)
+  {
+    m_ModelOptions = options;
+    this->Modified();
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetMatchingOptions(
+  const MatchingOptions & options)
+{
+  m_MatchingOptions = options;
+  this->Modified();
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::GenerateOutputInformation()
+{
+  Superclass::GenerateOutputInformation();
+  const InputImageType * input = this->GetInput();
+  OutputImageType *      output = this->GetOutput();
+  if (m_SliceAxis >= ImageDimension)
+  {
+    itkExceptionMacro("SliceAxis is " << m_SliceAxis << "; a volume has axes 0, 1 and 2");
+  }
+  const auto & inputRegion = input->GetLargestPossibleRegion();
+  const auto   slices = inputRegion.GetSize(m_SliceAxis);
+  if (slices < 2)
+  {
+    itkExceptionMacro("the input has " << slices << " slice(s) along axis " << m_SliceAxis
+                                       << "; interpolating between slices needs at least two");
+  }
+  if (!(m_OutputSliceSpacing >= 0.0) || !std::isfinite(m_OutputSliceSpacing))
+  {
+    itkExceptionMacro("OutputSliceSpacing must be 0 (off) or a positive spacing, not " << m_OutputSliceSpacing);
+  }
+  auto spacing = input->GetSpacing();
+  m_SliceFactor = m_OutputSliceSpacing > 0.0
+                    ? static_cast<unsigned int>(std::max(1.0, std::round(spacing[m_SliceAxis] / m_OutputSliceSpacing)))
+                    : m_NumberOfIntermediateSlices + 1;
+  spacing[m_SliceAxis] /= m_SliceFactor;
+  auto region = inputRegion;
+  region.SetIndex(m_SliceAxis, inputRegion.GetIndex(m_SliceAxis) * static_cast<IndexValueType>(m_SliceFactor));
+  region.SetSize(m_SliceAxis, (slices - 1) * m_SliceFactor + 1);
+  output->SetLargestPossibleRegion(region);
+  output->SetSpacing(spacing);
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BracketingInputSlices(
+  IndexValueType firstOutputSlice, IndexValueType lastOutputSlice) const -> std::pair<IndexValueType, IndexValueType>
+{
+  const auto factor = static_cast<IndexValueType>(m_SliceFactor);
+  return { UnionOfSpheresSlices::FloorDivide(firstOutputSlice, factor),
+           UnionOfSpheresSlices::FloorDivide(lastOutputSlice + factor - 1, factor) };
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
+{
+  Superclass::GenerateInputRequestedRegion();
+  auto * input = const_cast<InputImageType *>(this->GetInput());
+  if (!input)
+  {
+    return;
+  }
+  // The unions need whole slices; grey mode also needs the whole volume for its intensity window.
+  auto region = input->GetLargestPossibleRegion();
+  if (m_LabelMode)
+  {
+    const auto & requested = this->GetOutput()->GetRequestedRegion();
+    const auto   first = requested.GetIndex(m_SliceAxis);
+    const auto [firstInput, lastInput] =
+      this->BracketingInputSlices(first, first + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) - 1);
+    region.SetIndex(m_SliceAxis, firstInput);
+    region.SetSize(m_SliceAxis, static_cast<SizeValueType>(lastInput - firstInput + 1));
+  }
+  input->SetRequestedRegion(region);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::EnlargeOutputRequestedRegion(DataObject *)
+{
+  // The requested region is rendered as it is; nothing to enlarge (overridden so that no
+  // superclass forces the largest region).
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::ExtractSlice(IndexValueType slice) const ->
+  typename SliceImageType::Pointer
+{
+  // The slice in its own plane frame (in-plane spacing, origin 0, identity direction): all slices
+  // share it, so tracked positions carry over from one to the next.
+  const InputImageType *               input = this->GetInput();
+  const auto &                         inputRegion = input->GetLargestPossibleRegion();
+  const auto                           inPlane = this->InPlaneAxes();
+  typename SliceImageType::RegionType  region;
+  typename SliceImageType::SpacingType spacing;
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    region.SetIndex(d, inputRegion.GetIndex(inPlane[d]));
+    region.SetSize(d, inputRegion.GetSize(inPlane[d]));
+    spacing[d] = input->GetSpacing()[inPlane[d]];
+  }
+  auto image = SliceImageType::New();
+  image->SetRegions(region);
+  image->SetSpacing(spacing);
+  image->Allocate();
+  auto sliceRegion = inputRegion;
+  sliceRegion.SetIndex(m_SliceAxis, slice);
+  sliceRegion.SetSize(m_SliceAxis, 1);
+  for (ImageRegionConstIteratorWithIndex<InputImageType> it(input, sliceRegion); !it.IsAtEnd(); ++it)
+  {
+    const auto & index = it.GetIndex();
+    image->SetPixel({ { index[inPlane[0]], index[inPlane[1]] } }, it.Get());
+  }
+  return image;
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSliceModel(IndexValueType slice, double lo,
+                                                                                        double         hi,
+                                                                                        StageSeconds & seconds) const
+  -> std::unique_ptr<SliceModel>
+{
+  auto model = std::make_unique<SliceModel>();
+  model->Image = this->ExtractSlice(slice);
+  const auto start = std::chrono::steady_clock::now();
+  if (!m_LabelMode)
+  {
+    double     simplifySeconds = 0.0;
+    const auto spheres = UnionOfSpheresMorph::BuildHeightFieldUnion(
+      model->Image.GetPointer(), lo, hi, m_ModelOptions, seconds.Model, simplifySeconds);
+    seconds.Model += simplifySeconds;
+    model->Grey = UnionOfSpheresSlices::ShapeOf(spheres.GetPointer());
+    return model;
+  }
+  std::set<InputPixelType> labels;
+  for (ImageRegionConstIterator<SliceImageType> it(model->Image, model->Image->GetLargestPossibleRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    if (it.Get() != m_BackgroundValue)
+    {
+      labels.insert(it.Get());
+    }
+  }
+  for (const InputPixelType label : labels)
+  {
+    const auto builder = BinaryImageToUnionOfSpheresFilter<SliceImageType, ShapeUnionType>::New();
+    builder->SetInput(model->Image);
+    builder->SetForegroundValue(label);
+    builder->Update();
+    model->Labels[label] = UnionOfSpheresSlices::ShapeOf(builder->GetOutput());
+  }
+  seconds.Model += UnionOfSpheresMorph::SecondsSince(start);
+  return model;
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::CopyInputSlices()
+{
+  const InputImageType * input = this->GetInput();
+  OutputImageType *      output = this->GetOutput();
+  const auto &           requested = output->GetRequestedRegion();
+  const auto             factor = static_cast<IndexValueType>(m_SliceFactor);
+  const IndexValueType   first = requested.GetIndex(m_SliceAxis);
+  const IndexValueType   last = first + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) - 1;
+  for (IndexValueType slice = UnionOfSpheresSlices::FloorDivide(first + factor - 1, factor); slice * factor <= last;
+       ++slice)
+  {
+    auto region = requested;
+    region.SetIndex(m_SliceAxis, slice * factor);
+    region.SetSize(m_SliceAxis, 1);
+    for (ImageRegionIteratorWithIndex<OutputImageType> it(output, region); !it.IsAtEnd(); ++it)
+    {
+      auto index = it.GetIndex();
+      index[m_SliceAxis] = slice;
+      it.Set(static_cast<OutputPixelType>(input->GetPixel(index)));
+    }
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderGrey(const SliceModel &     a,
+                                                                                   const SliceModel &     b,
+                                                                                   const SphereMatching & matching,
+                                                                                   IndexValueType outputSlice, double t,
+                                                                                   StageSeconds & seconds)
+{
+  const auto           start = std::chrono::steady_clock::now();
+  InterpolationOptions options;
+  options.RadiusInterpolation = m_RadiusInterpolation;
+  options.UseFeatureRotations = false;
+  const InterpolatedSpheres at = InterpolateSpheres(a.Grey.Spheres, b.Grey.Spheres, matching, t, options);
+  const SurfaceTracker      tracker(a.Grey.Spheres, b.Grey.Spheres, matching, at);
+
+  const auto     region = this->InPlaneRequestedRegion();
+  IndexValueType index[2];
+  SizeValueType  size[2];
+  UnionOfSpheresMorph::RegionBounds(region, index, size);
+  const std::vector<double> moves = TrackDisplacements(tracker,
+                                                       UnionOfSpheresMorph::TrackingGridOf(a.Image.GetPointer()),
+                                                       index,
+                                                       size,
+                                                       m_DisplacementMedianRadius,
+                                                       nullptr);
+
+  using SliceInterpolatorType = LinearInterpolateImageFunction<SliceImageType, double>;
+  const auto interpolatorA = SliceInterpolatorType::New();
+  const auto interpolatorB = SliceInterpolatorType::New();
+  interpolatorA->SetInputImage(a.Image);
+  interpolatorB->SetInputImage(b.Image);
+  const auto rendered = SliceImageType::New();
+  rendered->CopyInformation(a.Image);
+  rendered->SetRegions(region);
+  rendered->Allocate();
+  UnionOfSpheresMorph::BlendTracked<SliceImageType>(
+    a.Image, b.Image, *interpolatorA, *interpolatorB, moves, region, region, t, m_ConsistencyFallback, rendered);
+  this->WriteSlice(outputSlice,
+                   [&rendered](const typename SliceImageType::IndexType & index) { return rendered->GetPixel(index); });
+  seconds.Render += UnionOfSpheresMorph::SecondsSince(start);
+}
+
+template <typename TInputImage, typename TOutputImage>
+std::array<unsigned int, 2>
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::InPlaneAxes() const
+{
+  return { { m_SliceAxis == 0 ? 1u : 0u, m_SliceAxis == 2 ? 1u : 2u } };
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::InPlaneRequestedRegion() const ->
+  typename SliceImageType::RegionType
+{
+  const auto &                        requested = this->GetOutput()->GetRequestedRegion();
+  const auto                          inPlane = this->InPlaneAxes();
+  typename SliceImageType::RegionType region;
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    region.SetIndex(d, requested.GetIndex(inPlane[d]));
+    region.SetSize(d, requested.GetSize(inPlane[d]));
+  }
+  return region;
+}
+
+template <typename TInputImage, typename TOutputImage>
+template <typename TValueAt>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::WriteSlice(IndexValueType   outputSlice,
+                                                                                   const TValueAt & valueAt)
+{
+  OutputImageType * output = this->GetOutput();
+  auto              region = output->GetRequestedRegion();
+  region.SetIndex(m_SliceAxis, outputSlice);
+  region.SetSize(m_SliceAxis, 1);
+  const auto inPlane = this->InPlaneAxes();
+  for (ImageRegionIteratorWithIndex<OutputImageType> it(output, region); !it.IsAtEnd(); ++it)
+  {
+    const auto & index = it.GetIndex();
+    it.Set(static_cast<OutputPixelType>(valueAt({ { index[inPlane[0]], index[inPlane[1]] } })));
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderLabels(
+  const std::vector<UnionOfSpheresSlices::LabelMotion<InputPixelType>> & motions, const SliceImageType * frame,
+  IndexValueType outputSlice, double t, StageSeconds & seconds)
+{
+  const auto start = std::chrono::steady_clock::now();
+  const auto region = this->InPlaneRequestedRegion();
+  const auto width = region.GetSize(0);
+  // Per pixel the deepest covering circle so far (radius minus distance) and its label.
+  std::vector<double>         depth(region.GetNumberOfPixels(), 0.0);
+  std::vector<InputPixelType> label(region.GetNumberOfPixels(), m_BackgroundValue);
+  InterpolationOptions        options;
+  options.RadiusInterpolation = m_RadiusInterpolation;
+  options.UseFeatureRotations = false;
+  const auto & spacing = frame->GetSpacing();
+  for (const auto & motion : motions)
+  {
+    const InterpolatedSpheres at =
+      InterpolateSpheres(motion.A->Spheres, motion.B->Spheres, motion.Matching, t, options);
+    for (SizeValueType s = 0; s < at.Spheres.GetNumberOfSpheres(); ++s)
+    {
+      const double * center = &at.Spheres.Centers[2 * s];
+      const double   radius = at.Spheres.Radii[s];
+      IndexValueType begin[2];
+      IndexValueType end[2];
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        begin[d] =
+          std::max(region.GetIndex(d), static_cast<IndexValueType>(std::ceil((center[d] - radius) / spacing[d])));
+        end[d] = std::min(region.GetIndex(d) + static_cast<IndexValueType>(region.GetSize(d)),
+                          static_cast<IndexValueType>(std::floor((center[d] + radius) / spacing[d])) + 1);
+      }
+      for (IndexValueType y = begin[1]; y < end[1]; ++y)
+      {
+        for (IndexValueType x = begin[0]; x < end[0]; ++x)
+        {
+          const double dx = spacing[0] * static_cast<double>(x) - center[0];
+          const double dy = spacing[1] * static_cast<double>(y) - center[1];
+          const double inside = radius - std::sqrt(dx * dx + dy * dy);
+          const auto   offset = static_cast<SizeValueType>(x - region.GetIndex(0)) +
+                              width * static_cast<SizeValueType>(y - region.GetIndex(1));
+          if (inside > depth[offset])
+          {
+            depth[offset] = inside;
+            label[offset] = motion.Label;
+          }
+        }
+      }
+    }
+  }
+  this->WriteSlice(outputSlice, [&](const typename SliceImageType::IndexType & index) {
+    return label[static_cast<SizeValueType>(index[0] - region.GetIndex(0)) +
+                 width * static_cast<SizeValueType>(index[1] - region.GetIndex(1))];
+  });
+  seconds.Render += UnionOfSpheresMorph::SecondsSince(start);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::InterpolatePair(const SliceModel & a,
+                                                                                        const SliceModel & b,
+                                                                                        IndexValueType     pair,
+                                                                                        StageSeconds &     seconds)
+{
+  const auto &         requested = this->GetOutput()->GetRequestedRegion();
+  const auto           factor = static_cast<IndexValueType>(m_SliceFactor);
+  const IndexValueType first = std::max(pair * factor + 1, requested.GetIndex(m_SliceAxis));
+  const IndexValueType last =
+    std::min(pair * factor + factor - 1,
+             requested.GetIndex(m_SliceAxis) + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) - 1);
+  const auto timeOf = [&](IndexValueType outputSlice) {
+    return static_cast<double>(outputSlice - pair * factor) / static_cast<double>(factor);
+  };
+
+  auto start = std::chrono::steady_clock::now();
+  if (!m_LabelMode)
+  {
+    SphereAlignment identity;
+    identity.Dimension = 3;
+    const SphereMatching matching =
+      MatchSpheres(a.Grey.Spheres, a.Grey.Neighbors, b.Grey.Spheres, b.Grey.Neighbors, identity, m_MatchingOptions);
+    seconds.Match += UnionOfSpheresMorph::SecondsSince(start);
+    for (IndexValueType outputSlice = first; outputSlice <= last; ++outputSlice)
+    {
+      this->RenderGrey(a, b, matching, outputSlice, timeOf(outputSlice), seconds);
+    }
+    return;
+  }
+
+  // Every label of either slice: matched where both have it; where one lacks it, its circles
+  // shrink to points at their own centres (or grow from them).
+  const UnionOfSpheresSlices::Shape                              none{ SphereArrays{ 2, {}, {} }, {} };
+  std::vector<UnionOfSpheresSlices::LabelMotion<InputPixelType>> motions;
+  std::set<InputPixelType>                                       labels;
+  for (const auto * model : { &a, &b })
+  {
+    for (const auto & entry : model->Labels)
+    {
+      labels.insert(entry.first);
+    }
+  }
+  SphereAlignment identity;
+  identity.Dimension = 2;
+  for (const InputPixelType value : labels)
+  {
+    UnionOfSpheresSlices::LabelMotion<InputPixelType> motion;
+    motion.Label = value;
+    const auto inA = a.Labels.find(value);
+    const auto inB = b.Labels.find(value);
+    motion.A = inA != a.Labels.end() ? &inA->second : &none;
+    motion.B = inB != b.Labels.end() ? &inB->second : &none;
+    if (motion.A != &none && motion.B != &none)
+    {
+      motion.Matching = MatchSpheres(
+        motion.A->Spheres, motion.A->Neighbors, motion.B->Spheres, motion.B->Neighbors, identity, m_MatchingOptions);
+    }
+    else
+    {
+      const bool onlyA = motion.A != &none;
+      for (SizeValueType s = 0; s < (onlyA ? motion.A : motion.B)->Spheres.GetNumberOfSpheres(); ++s)
+      {
+        SpherePair lone;
+        (onlyA ? lone.A : lone.B) = s;
+        lone.Extra = true;
+        motion.Matching.Pairs.push_back(lone);
+      }
+    }
+    motions.push_back(std::move(motion));
+  }
+  seconds.Match += UnionOfSpheresMorph::SecondsSince(start);
+  for (IndexValueType outputSlice = first; outputSlice <= last; ++outputSlice)
+  {
+    this->RenderLabels(motions, a.Image, outputSlice, timeOf(outputSlice), seconds);
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::GenerateData()
+{
+  this->AllocateOutputs();
+  this->UpdateProgress(0.0f);
+  m_NumberOfSliceModels = 0;
+  m_ModelSeconds = 0.0;
+  m_MatchSeconds = 0.0;
+  m_RenderSeconds = 0.0;
+  this->CopyInputSlices();
+
+  const InputImageType * input = this->GetInput();
+  const auto &           requested = this->GetOutput()->GetRequestedRegion();
+  const auto             factor = static_cast<IndexValueType>(m_SliceFactor);
+  const IndexValueType   firstOutput = requested.GetIndex(m_SliceAxis);
+  const IndexValueType   lastOutput = firstOutput + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) - 1;
+  // Pair p (input slices p and p + 1) renders output slices p F + 1 .. p F + F - 1.
+  const IndexValueType firstPair = UnionOfSpheresSlices::FloorDivide(firstOutput - 1, factor);
+  const IndexValueType lastPair = UnionOfSpheresSlices::FloorDivide(lastOutput - 1, factor);
+  const IndexValueType inputBegin = input->GetLargestPossibleRegion().GetIndex(m_SliceAxis);
+  const IndexValueType inputEnd =
+    inputBegin + static_cast<IndexValueType>(input->GetLargestPossibleRegion().GetSize(m_SliceAxis));
+  std::vector<IndexValueType> pairs;
+  for (IndexValueType pair = std::max(firstPair, inputBegin); pair <= lastPair && pair + 1 < inputEnd; ++pair)
+  {
+    if (factor > 1 && pair * factor + 1 <= lastOutput && pair * factor + factor - 1 >= firstOutput)
+    {
+      pairs.push_back(pair);
+    }
+  }
+  if (pairs.empty())
+  {
+    this->UpdateProgress(1.0f);
+    return;
+  }
+
+  double lo = 0.0;
+  double hi = 0.0;
+  if (!m_LabelMode)
+  {
+    std::tie(lo, hi) = UnionOfSpheresMorph::JointIntensityRange<InputImageType>({ input });
+    if (!std::isfinite(lo) || !std::isfinite(hi))
+    {
+      itkExceptionMacro("the input has non-finite pixels (NaN or infinity)");
+    }
+  }
+
+  // Groups of as many pairs as work units: the group's missing slice models are built in parallel,
+  // then its pairs are interpolated in parallel; models no later pair needs are released.
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  const auto          groupSize = static_cast<std::size_t>(std::max(1u, threader->GetNumberOfWorkUnits()));
+  std::map<IndexValueType, std::unique_ptr<SliceModel>> models;
+  std::vector<StageSeconds>                             seconds;
+  std::vector<std::string>                              errors;
+  const auto                                            runInParallel = [&](std::size_t jobs, const auto & job) {
+    seconds.assign(jobs, StageSeconds{});
+    errors.assign(jobs, std::string());
+    threader->ParallelizeArray(
+      0,
+      jobs,
+      [&](SizeValueType j) {
+        try
+        {
+          job(j, seconds[j]);
+        }
+        catch (const std::exception & e)
+        {
+          errors[j] = e.what();
+        }
+      },
+      nullptr);
+    for (std::size_t j = 0; j < jobs; ++j)
+    {
+      m_ModelSeconds += seconds[j].Model;
+      m_MatchSeconds += seconds[j].Match;
+      m_RenderSeconds += seconds[j].Render;
+      if (!errors[j].empty())
+      {
+        itkExceptionMacro(<< errors[j]);
+      }
+    }
+  };
+  for (std::size_t group = 0; group < pairs.size(); group += groupSize)
+  {
+    const std::size_t           groupEnd = std::min(pairs.size(), group + groupSize);
+    std::vector<IndexValueType> missing;
+    for (std::size_t p = group; p < groupEnd; ++p)
+    {
+      for (const IndexValueType slice : { pairs[p], pairs[p] + 1 })
+      {
+        if (models.find(slice) == models.end() && std::find(missing.begin(), missing.end(), slice) == missing.end())
+        {
+          missing.push_back(slice);
+        }
+      }
+    }
+    std::vector<std::unique_ptr<SliceModel>> built(missing.size());
+    runInParallel(missing.size(), [&](SizeValueType j, StageSeconds & stage) {
+      built[j] = this->BuildSliceModel(missing[j], lo, hi, stage);
+    });
+    for (std::size_t j = 0; j < missing.size(); ++j)
+    {
+      models[missing[j]] = std::move(built[j]);
+    }
+    m_NumberOfSliceModels += missing.size();
+    runInParallel(groupEnd - group, [&](SizeValueType j, StageSeconds & stage) {
+      const IndexValueType pair = pairs[group + j];
+      this->InterpolatePair(*models.at(pair), *models.at(pair + 1), pair, stage);
+    });
+    // Only the group's last slice can serve a later pair.
+    const IndexValueType keep = pairs[groupEnd - 1] + 1;
+    for (auto it = models.begin(); it != models.end();)
+    {
+      it = it->first == keep ? std::next(it) : models.erase(it);
+    }
+    this->UpdateProgress(static_cast<float>(groupEnd) / static_cast<float>(pairs.size()));
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os,
+                                                                                  Indent         indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "SliceAxis: " << m_SliceAxis << std::endl;
+  os << indent << "NumberOfIntermediateSlices: " << m_NumberOfIntermediateSlices << std::endl;
+  os << indent << "OutputSliceSpacing: " << m_OutputSliceSpacing << " (0 = off)" << std::endl;
+  os << indent << "SliceFactor: " << m_SliceFactor << std::endl;
+  os << indent << "LabelMode: " << m_LabelMode << std::endl;
+  os << indent
+     << "BackgroundValue: " << static_cast<typename NumericTraits<InputPixelType>::PrintType>(m_BackgroundValue)
+     << std::endl;
+  os << indent << "ModelOptions: HeightScale " << m_ModelOptions.HeightScale << " (0 = automatic), HeightOffset "
+     << m_ModelOptions.HeightOffset << " (-1 = automatic), InvertIntensity " << m_ModelOptions.InvertIntensity
+     << ", Sphericity " << m_ModelOptions.Sphericity << ", TargetNumberOfSpheres "
+     << m_ModelOptions.TargetNumberOfSpheres << " (0 = off)" << std::endl;
+  os << indent << "MatchingOptions: PositionWeight " << m_MatchingOptions.PositionWeight << ", RadiusWeight "
+     << m_MatchingOptions.RadiusWeight << ", FeatureWeight " << m_MatchingOptions.FeatureWeight << ", HeightWeight "
+     << m_MatchingOptions.HeightWeight << ", NormalizeLengths " << m_MatchingOptions.NormalizeLengths
+     << ", CandidatesPerSphere " << m_MatchingOptions.CandidatesPerSphere << " (0 = all, dense), ExtraSpheresGrow "
+     << m_MatchingOptions.ExtraSpheresGrow << std::endl;
+  os << indent << "RadiusInterpolation: "
+     << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
+  os << indent << "DisplacementMedianRadius: " << m_DisplacementMedianRadius << std::endl;
+  os << indent << "ConsistencyFallback: " << m_ConsistencyFallback << std::endl;
+  os << indent << "NumberOfSliceModels: " << m_NumberOfSliceModels << std::endl;
+  os << indent << "ModelSeconds: " << m_ModelSeconds << ", MatchSeconds: " << m_MatchSeconds
+     << ", RenderSeconds: " << m_RenderSeconds << std::endl;
+}
+
+} // end namespace itk
+
+#endif

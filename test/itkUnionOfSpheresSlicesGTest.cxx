@@ -1,0 +1,289 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkImageFileReader.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkStreamingImageFilter.h"
+#include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
+#include <gtest/gtest.h>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace
+{
+using Volume = itk::Image<float, 3>;
+using Labels = itk::Image<unsigned char, 3>;
+using GreySlices = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume>;
+using LabelSlices = itk::UnionOfSpheresSliceInterpolationImageFilter<Labels>;
+
+/** A disc per slice that moves 3 px and grows 1 px per slice (radius 6 + z, centre 14 + 3 z, 20),
+ * of value `inside` on a background ramp, 48 x 40 x `slices`, on a rotated and shifted grid. */
+template <typename TImage>
+typename TImage::Pointer
+MakeMovingDisc(unsigned int slices, typename TImage::PixelType inside, bool ramp)
+{
+  auto image = TImage::New();
+  image->SetRegions(typename TImage::SizeType{ { 48, 40, slices } });
+  image->Allocate();
+  const double spacing[3] = { 0.8, 0.9, 2.5 };
+  const double origin[3] = { -12.0, 4.0, 30.0 };
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  typename TImage::DirectionType direction;
+  const double                   angle = 0.3;
+  direction.SetIdentity();
+  direction[0][0] = std::cos(angle);
+  direction[0][1] = -std::sin(angle);
+  direction[1][0] = std::sin(angle);
+  direction[1][1] = std::cos(angle);
+  image->SetDirection(direction);
+  for (itk::ImageRegionIterator<TImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto & index = it.GetIndex();
+    const double z = static_cast<double>(index[2]);
+    const bool   inDisc = std::hypot(index[0] - (14.0 + 3.0 * z), index[1] - 20.0) <= 6.0 + z;
+    it.Set(inDisc ? inside : static_cast<typename TImage::PixelType>(ramp ? index[0] + index[1] : 0));
+  }
+  return image;
+}
+
+template <typename TImage>
+bool
+SameVoxels(const TImage * a, const TImage * b)
+{
+  if (a->GetLargestPossibleRegion() != b->GetLargestPossibleRegion())
+  {
+    return false;
+  }
+  itk::ImageRegionConstIterator<TImage> ia(a, a->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<TImage> ib(b, b->GetLargestPossibleRegion());
+  for (; !ia.IsAtEnd(); ++ia, ++ib)
+  {
+    if (ia.Get() != ib.Get())
+    {
+      std::cout << "differ at " << ia.GetIndex() << ": " << +ia.Get() << " " << +ib.Get() << std::endl;
+      return false;
+    }
+  }
+  return true;
+}
+
+/** Area (pixels) and centroid x of the voxels of slice z equal to `value` (or above it, `above`). */
+template <typename TImage>
+std::array<double, 2>
+AreaAndCentroid(const TImage * image, itk::IndexValueType z, typename TImage::PixelType value, bool above)
+{
+  auto region = image->GetLargestPossibleRegion();
+  region.SetIndex(2, z);
+  region.SetSize(2, 1);
+  double area = 0;
+  double x = 0;
+  for (itk::ImageRegionConstIterator<TImage> it(image, region); !it.IsAtEnd(); ++it)
+  {
+    if (above ? it.Get() > value : it.Get() == value)
+    {
+      ++area;
+      x += it.GetIndex()[0];
+    }
+  }
+  return { area, area > 0 ? x / area : 0.0 };
+}
+} // namespace
+
+TEST(UnionOfSpheresSliceInterpolation, OutputGridAndOriginalSlicesBitExact)
+{
+  const auto input = MakeMovingDisc<Volume>(4, 200.0f, true);
+  auto       filter = GreySlices::New();
+  filter->SetInput(input);
+  filter->SetNumberOfIntermediateSlices(2);
+  filter->Update();
+  const Volume * output = filter->GetOutput();
+  EXPECT_EQ(filter->GetSliceFactor(), 3u);
+  EXPECT_EQ(output->GetLargestPossibleRegion().GetSize(), (Volume::SizeType{ { 48, 40, 10 } }));
+  EXPECT_EQ(output->GetOrigin(), input->GetOrigin());
+  EXPECT_EQ(output->GetDirection(), input->GetDirection());
+  EXPECT_DOUBLE_EQ(output->GetSpacing()[2], 2.5 / 3.0);
+  EXPECT_DOUBLE_EQ(output->GetSpacing()[0], 0.8);
+  // Output slice 3 k is input slice k, in the same physical place.
+  for (itk::ImageRegionConstIterator<Volume> it(input, input->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    auto index = it.GetIndex();
+    index[2] *= 3;
+    ASSERT_EQ(output->GetPixel(index), it.Get());
+    Volume::PointType inputPoint;
+    Volume::PointType outputPoint;
+    input->TransformIndexToPhysicalPoint(it.GetIndex(), inputPoint);
+    output->TransformIndexToPhysicalPoint(index, outputPoint);
+    ASSERT_LT(inputPoint.EuclideanDistanceTo(outputPoint), 1e-9);
+  }
+  EXPECT_EQ(filter->GetNumberOfSliceModels(), 4u);
+}
+
+TEST(UnionOfSpheresSliceInterpolation, GreyDiscMovesAndGrowsBetweenSlices)
+{
+  // Each new slice holds one bright disc between its neighbours' in place and size.
+  const auto input = MakeMovingDisc<Volume>(3, 200.0f, false);
+  auto       filter = GreySlices::New();
+  filter->SetInput(input);
+  filter->SetNumberOfIntermediateSlices(1);
+  filter->Update();
+  for (const itk::IndexValueType z : { 1, 3 })
+  {
+    const double inputSlice = 0.5 * static_cast<double>(z);
+    const auto   disc = AreaAndCentroid<Volume>(filter->GetOutput(), z, 100.0f, true);
+    const double radius = 6.0 + inputSlice;
+    std::cout << "slice " << z << ": area " << disc[0] << " (disc " << 3.14159265 * radius * radius << "), centroid x "
+              << disc[1] << " (" << 14.0 + 3.0 * inputSlice << ")" << std::endl;
+    EXPECT_NEAR(disc[1], 14.0 + 3.0 * inputSlice, 1.0);
+    EXPECT_NEAR(disc[0], 3.14159265 * radius * radius, 0.12 * 3.14159265 * radius * radius);
+  }
+}
+
+TEST(UnionOfSpheresSliceInterpolation, SameOutputForAnyThreadCountAndWhenStreamed)
+{
+  const auto input = MakeMovingDisc<Volume>(5, 200.0f, true);
+  auto       oneThread = GreySlices::New();
+  oneThread->SetInput(input);
+  oneThread->SetNumberOfIntermediateSlices(2);
+  oneThread->SetNumberOfWorkUnits(1);
+  oneThread->Update();
+  auto twoThreads = GreySlices::New();
+  twoThreads->SetInput(input);
+  twoThreads->SetNumberOfIntermediateSlices(2);
+  twoThreads->SetNumberOfWorkUnits(2);
+  twoThreads->Update();
+  EXPECT_TRUE(SameVoxels<Volume>(oneThread->GetOutput(), twoThreads->GetOutput()));
+  EXPECT_EQ(twoThreads->GetNumberOfSliceModels(), 5u);
+
+  auto streamed = GreySlices::New();
+  streamed->SetInput(input);
+  streamed->SetNumberOfIntermediateSlices(2);
+  auto streamer = itk::StreamingImageFilter<Volume, Volume>::New();
+  streamer->SetInput(streamed->GetOutput());
+  streamer->SetNumberOfStreamDivisions(4);
+  streamer->Update();
+  EXPECT_TRUE(SameVoxels<Volume>(oneThread->GetOutput(), streamer->GetOutput()));
+
+  const auto labels = MakeMovingDisc<Labels>(5, 3, false);
+  auto       labelFilter = LabelSlices::New();
+  labelFilter->SetInput(labels);
+  labelFilter->SetLabelMode(true);
+  labelFilter->SetNumberOfIntermediateSlices(2);
+  labelFilter->Update();
+  auto streamedLabels = LabelSlices::New();
+  streamedLabels->SetInput(labels);
+  streamedLabels->SetLabelMode(true);
+  streamedLabels->SetNumberOfIntermediateSlices(2);
+  auto labelStreamer = itk::StreamingImageFilter<Labels, Labels>::New();
+  labelStreamer->SetInput(streamedLabels->GetOutput());
+  labelStreamer->SetNumberOfStreamDivisions(4);
+  labelStreamer->Update();
+  EXPECT_TRUE(SameVoxels<Labels>(labelFilter->GetOutput(), labelStreamer->GetOutput()));
+}
+
+TEST(UnionOfSpheresSliceInterpolation, LabelShapesMoveAndNoLabelIsInvented)
+{
+  // Label 3: the moving, growing disc. Label 7: a square in slice 0 only. Label 5: a bar in both
+  // slices. A linear blend of values would give 5 between 3 and 7.
+  auto input = MakeMovingDisc<Labels>(2, 3, false);
+  for (itk::IndexValueType y = 2; y < 10; ++y)
+  {
+    for (itk::IndexValueType x = 30; x < 38; ++x)
+    {
+      input->SetPixel({ { x, y, 0 } }, 7);
+    }
+    for (itk::IndexValueType x = 2; x < 46; ++x)
+    {
+      input->SetPixel({ { x, y + 28, 0 } }, 5);
+      input->SetPixel({ { x, y + 30, 1 } }, 5);
+    }
+  }
+  auto filter = LabelSlices::New();
+  filter->SetInput(input);
+  filter->SetLabelMode(true);
+  filter->SetNumberOfIntermediateSlices(1);
+  filter->Update();
+  const Labels *          output = filter->GetOutput();
+  std::set<unsigned char> values;
+  for (itk::ImageRegionConstIterator<Labels> it(output, output->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    values.insert(it.Get());
+  }
+  EXPECT_EQ(values, (std::set<unsigned char>{ 0, 3, 5, 7 }));
+  const auto disc = AreaAndCentroid<Labels>(output, 1, 3, false);
+  std::cout << "label disc at t = 0.5: area " << disc[0] << " (disc r 6.5: " << 3.14159265 * 6.5 * 6.5
+            << "), centroid x " << disc[1] << " (15.5)" << std::endl;
+  EXPECT_NEAR(disc[1], 15.5, 1.0);
+  EXPECT_NEAR(disc[0], 3.14159265 * 6.5 * 6.5, 0.15 * 3.14159265 * 6.5 * 6.5);
+  // The square of slice 0 only shrinks: smaller than in slice 0, not gone.
+  const auto square = AreaAndCentroid<Labels>(output, 1, 7, false);
+  EXPECT_GT(square[0], 0.0);
+  EXPECT_LT(square[0], 64.0);
+  const auto bar = AreaAndCentroid<Labels>(output, 1, 5, false);
+  EXPECT_NEAR(bar[0], 44.0 * 8.0, 0.1 * 44.0 * 8.0);
+}
+
+TEST(UnionOfSpheresSliceInterpolation, OutputSliceSpacingRoundsToAWholeFactor)
+{
+  auto filter = GreySlices::New();
+  filter->SetInput(MakeMovingDisc<Volume>(3, 200.0f, true));
+  filter->SetOutputSliceSpacing(0.9);
+  filter->UpdateOutputInformation();
+  EXPECT_EQ(filter->GetSliceFactor(), 3u);
+  EXPECT_EQ(filter->GetOutput()->GetLargestPossibleRegion().GetSize(2), 7u);
+  filter->SetOutputSliceSpacing(2.5);
+  filter->UpdateOutputInformation();
+  EXPECT_EQ(filter->GetSliceFactor(), 1u);
+}
+
+TEST(UnionOfSpheresSliceInterpolation, OtherSliceAxis)
+{
+  // Slicing across x: the new slices lie between input columns.
+  const auto input = MakeMovingDisc<Volume>(3, 200.0f, true);
+  auto       filter = GreySlices::New();
+  filter->SetInput(input);
+  filter->SetSliceAxis(0);
+  filter->Update();
+  const Volume * output = filter->GetOutput();
+  EXPECT_EQ(output->GetLargestPossibleRegion().GetSize(), (Volume::SizeType{ { 95, 40, 3 } }));
+  EXPECT_DOUBLE_EQ(output->GetSpacing()[0], 0.4);
+  EXPECT_EQ(output->GetPixel({ { 20, 7, 1 } }), input->GetPixel({ { 10, 7, 1 } }));
+}
+
+TEST(UnionOfSpheresSliceInterpolation, BadInputThrows)
+{
+  auto filter = GreySlices::New();
+  filter->SetInput(MakeMovingDisc<Volume>(1, 200.0f, true));
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+
+  filter->SetInput(MakeMovingDisc<Volume>(3, 200.0f, true));
+  filter->SetSliceAxis(3);
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  filter->SetSliceAxis(2);
+  filter->SetOutputSliceSpacing(-1.0);
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  filter->SetOutputSliceSpacing(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+
+  filter->SetOutputSliceSpacing(0.0);
+  auto withNaN = MakeMovingDisc<Volume>(3, 200.0f, true);
+  withNaN->SetPixel({ { 3, 3, 1 } }, std::numeric_limits<float>::quiet_NaN());
+  filter->SetInput(withNaN);
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+}
