@@ -7,6 +7,8 @@ add_executable(uos
   uosBench.cxx
   uosMorph.cxx
   uosRegister.cxx
+  uosSlices.cxx
+  uosVolumes.cxx
 )
 target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES})
 target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${PROJECT_SOURCE_DIR}/test/Input")

@@ -36,6 +36,8 @@ const Subcommand subcommands[] = {
   { "spheres", uos::Spheres, "build the union of spheres of an image and write it as VTK" },
   { "match", uos::Match, "match the spheres of two images optimally (pairs, cost, displacement)" },
   { "morph", uos::Morph, "morph one 2D image into another: frames, montage" },
+  { "slices", uos::Slices, "new slices between the slices of a volume or DICOM series (grey or labels)" },
+  { "evaluate", uos::Evaluate, "leave-out test of slice interpolation: UoS against linear, PSNR/SSIM/MAE or Dice" },
   { "register", uos::Register, "register two images by matching their spheres: rigid, similarity, affine" },
   { "mirror", uos::Mirror, "find the mirror symmetry line of a 2D image by registering it to its reflection" },
   { "bench", uos::Bench, "benchmarks: bench spheres (image to spheres), bench assign (exact assignment)" },

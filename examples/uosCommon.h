@@ -167,6 +167,10 @@ Morph(int argc, char ** argv);
 int
 Register(int argc, char ** argv);
 int
+Slices(int argc, char ** argv);
+int
+Evaluate(int argc, char ** argv);
+int
 Mirror(int argc, char ** argv);
 
 } // namespace uos

@@ -32,28 +32,31 @@ namespace itk
 
 namespace UnionOfSpheresSlices
 {
-template <typename TLabel>
-struct LabelMotion;
+struct Shape;
 } // namespace UnionOfSpheresSlices
 
 /** \class UnionOfSpheresSliceInterpolationImageFilter
  * \brief New slices between the slices of a volume, each pair of neighbouring slices morphed
  * through matched unions of spheres.
  *
- * Every input slice (perpendicular to SliceAxis) becomes a union of spheres once; each pair of
- * neighbouring slices is matched and the slices between them are rendered at t = k / F,
- * k = 1 .. F - 1, where F = NumberOfIntermediateSlices + 1 is the slice factor.
+ * Every input slice (perpendicular to SliceAxis) becomes a union of spheres once; for each pair of
+ * neighbouring slices the slices between them are rendered at t = k / F, k = 1 .. F - 1, where
+ * F = NumberOfIntermediateSlices + 1 is the slice factor.
  *
  * - Grey mode (default): each slice's height field becomes a simplified union of spheres (one
  *   intensity window for the whole volume), and the new slice is rendered by pixel tracking, as in
  *   UnionOfSpheresMorphImageFilter, with feature rotations off.
  * - Label mode (LabelMode on): each label of a slice becomes its own union of circles
- *   (BinaryImageToUnionOfSpheresFilter); a label present in both slices is matched and interpolated
- *   as a shape, so it may move, grow and change shape between them; one present in only one slice
- *   shrinks to points there. A voxel takes the label of the deepest interpolated circle that
- *   covers it (the largest radius minus distance to its centre; ties go to the smaller label
- *   value), else BackgroundValue. Every output value is therefore the background or a label of a
- *   bracketing slice: no label is invented, unlike a linear blend of label values.
+ *   (BinaryImageToUnionOfSpheresFilter), and each union gives a depth field: depth(p) = the largest
+ *   radius minus distance to the centre over its circles, positive inside the union, minus the
+ *   distance to it outside (computed within 4 in-plane spacings; beyond, that margin). Between two
+ *   slices a label's depth is blended, (1 - t) depthA + t depthB, so its shape changes and shifts
+ *   gradually; a label present in one slice only recedes from it and ends between them. A voxel takes
+ *   the label of the deepest positive blended depth (ties go to the smaller label value), else
+ *   BackgroundValue. Every output value is therefore the background or a label of a bracketing
+ *   slice: no label is invented, unlike a linear blend of label values. (Matching the circles
+ *   instead, as in grey mode, was tried: on fragmented real label maps it was slow and scored far
+ *   below a linear blend.)
  *
  * The output has the input's origin and direction; its spacing along SliceAxis is the input's
  * divided by F, its size there (n - 1) F + 1, and output slice k F is input slice k, copied
@@ -68,8 +71,9 @@ struct LabelMotion;
  * - LabelMode (off) and BackgroundValue (0): see above.
  * - ModelOptions: how a grey slice becomes a union (HeightFieldModelOptions: height scale and
  *   offset, inversion, sphericity and target count of the simplification; their defaults).
- * - MatchingOptions: the weights and candidates of MatchSpheres() (its defaults; no alignment).
- * - RadiusInterpolation (Linear): how radii go from A to B.
+ * - MatchingOptions, grey mode: the weights and candidates of MatchSpheres() (its defaults; no
+ *   alignment).
+ * - RadiusInterpolation (Linear), grey mode: how radii go from A to B.
  * - DisplacementMedianRadius (2, >= 0) and ConsistencyFallback (on), grey mode: as in
  *   UnionOfSpheresMorphImageFilter.
  *
@@ -87,7 +91,7 @@ struct LabelMotion;
  * \par References
  * S. K. Tam and A. Fournier, "Image interpolation using unions of spheres", The Visual Computer,
  * 1998 (grey mode). V. Ranjan and A. Fournier, "Shape interpolations with unions of spheres"
- * (label mode).
+ * (the unions of label mode).
  *
  * \ingroup UnionOfSpheres
  */
@@ -190,8 +194,14 @@ private:
   RenderGrey(const SliceModel & a, const SliceModel & b, const SphereMatching & matching, IndexValueType outputSlice,
              double t, StageSeconds & seconds);
   void
-  RenderLabels(const std::vector<UnionOfSpheresSlices::LabelMotion<InputPixelType>> & motions,
-               const SliceImageType * frame, IndexValueType outputSlice, double t, StageSeconds & seconds);
+  RenderLabels(const SliceModel & a, const SliceModel & b, IndexValueType outputSlice, double t,
+               StageSeconds & seconds);
+  /** Adds weight * (the depth of a shape's union) over the in-plane requested region. */
+  void
+  AddDepth(const UnionOfSpheresSlices::Shape & shape, double weight, std::vector<double> & depth) const;
+  /** How far outside a union its depth is computed (4 in-plane spacings). */
+  double
+  DepthMargin() const;
   /** Writes valueAt(in-plane index) over the in-plane requested region of an output slice. */
   template <typename TValueAt>
   void

@@ -55,15 +55,6 @@ ShapeOf(const TUnion * spheres)
   return Shape{ spheres->GetSphereArrays(), spheres->GetNeighbors() };
 }
 
-/** A label of a pair of slices: its shapes in A and B (either may be empty) and their matching. */
-template <typename TLabel>
-struct LabelMotion
-{
-  TLabel         Label{};
-  const Shape *  A{};
-  const Shape *  B{};
-  SphereMatching Matching{};
-};
 } // namespace UnionOfSpheresSlices
 
 template <typename TInputImage, typename TOutputImage>
@@ -365,58 +356,99 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::WriteSli
 
 template <typename TInputImage, typename TOutputImage>
 void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderLabels(
-  const std::vector<UnionOfSpheresSlices::LabelMotion<InputPixelType>> & motions, const SliceImageType * frame,
-  IndexValueType outputSlice, double t, StageSeconds & seconds)
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::AddDepth(
+  const UnionOfSpheresSlices::Shape & shape, double weight, std::vector<double> & depth) const
 {
-  const auto start = std::chrono::steady_clock::now();
-  const auto region = this->InPlaneRequestedRegion();
-  const auto width = region.GetSize(0);
-  // Per pixel the deepest covering circle so far (radius minus distance) and its label.
-  std::vector<double>         depth(region.GetNumberOfPixels(), 0.0);
-  std::vector<InputPixelType> label(region.GetNumberOfPixels(), m_BackgroundValue);
-  InterpolationOptions        options;
-  options.RadiusInterpolation = m_RadiusInterpolation;
-  options.UseFeatureRotations = false;
-  const auto & spacing = frame->GetSpacing();
-  for (const auto & motion : motions)
+  // depth(p) = max over circles of (radius - |p - centre|): inside the union, how deep; outside,
+  // minus the distance to it. Only the band within `margin` of the union is computed; beyond it
+  // the depth counts as -margin, so a label missing from one slice recedes from the other.
+  const auto          region = this->InPlaneRequestedRegion();
+  const auto &        spacing = this->GetInput()->GetSpacing();
+  const auto          inPlane = this->InPlaneAxes();
+  const double        step[2] = { spacing[inPlane[0]], spacing[inPlane[1]] };
+  const double        margin = this->DepthMargin();
+  std::vector<double> own(region.GetNumberOfPixels(), -margin);
+  const auto &        spheres = shape.Spheres;
+  for (SizeValueType s = 0; s < spheres.GetNumberOfSpheres(); ++s)
   {
-    const InterpolatedSpheres at =
-      InterpolateSpheres(motion.A->Spheres, motion.B->Spheres, motion.Matching, t, options);
-    for (SizeValueType s = 0; s < at.Spheres.GetNumberOfSpheres(); ++s)
+    const double * center = &spheres.Centers[2 * s];
+    const double   reach = spheres.Radii[s] + margin;
+    IndexValueType begin[2];
+    IndexValueType end[2];
+    for (unsigned int d = 0; d < 2; ++d)
     {
-      const double * center = &at.Spheres.Centers[2 * s];
-      const double   radius = at.Spheres.Radii[s];
-      IndexValueType begin[2];
-      IndexValueType end[2];
-      for (unsigned int d = 0; d < 2; ++d)
+      begin[d] = std::max(region.GetIndex(d), static_cast<IndexValueType>(std::ceil((center[d] - reach) / step[d])));
+      end[d] = std::min(region.GetIndex(d) + static_cast<IndexValueType>(region.GetSize(d)),
+                        static_cast<IndexValueType>(std::floor((center[d] + reach) / step[d])) + 1);
+    }
+    for (IndexValueType y = begin[1]; y < end[1]; ++y)
+    {
+      for (IndexValueType x = begin[0]; x < end[0]; ++x)
       {
-        begin[d] =
-          std::max(region.GetIndex(d), static_cast<IndexValueType>(std::ceil((center[d] - radius) / spacing[d])));
-        end[d] = std::min(region.GetIndex(d) + static_cast<IndexValueType>(region.GetSize(d)),
-                          static_cast<IndexValueType>(std::floor((center[d] + radius) / spacing[d])) + 1);
-      }
-      for (IndexValueType y = begin[1]; y < end[1]; ++y)
-      {
-        for (IndexValueType x = begin[0]; x < end[0]; ++x)
-        {
-          const double dx = spacing[0] * static_cast<double>(x) - center[0];
-          const double dy = spacing[1] * static_cast<double>(y) - center[1];
-          const double inside = radius - std::sqrt(dx * dx + dy * dy);
-          const auto   offset = static_cast<SizeValueType>(x - region.GetIndex(0)) +
-                              width * static_cast<SizeValueType>(y - region.GetIndex(1));
-          if (inside > depth[offset])
-          {
-            depth[offset] = inside;
-            label[offset] = motion.Label;
-          }
-        }
+        const double dx = step[0] * static_cast<double>(x) - center[0];
+        const double dy = step[1] * static_cast<double>(y) - center[1];
+        double &     value = own[static_cast<SizeValueType>(x - region.GetIndex(0)) +
+                             region.GetSize(0) * static_cast<SizeValueType>(y - region.GetIndex(1))];
+        value = std::max(value, spheres.Radii[s] - std::sqrt(dx * dx + dy * dy));
       }
     }
   }
+  for (std::size_t p = 0; p < depth.size(); ++p)
+  {
+    depth[p] += weight * std::max(own[p], -margin);
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+double
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DepthMargin() const
+{
+  const auto & spacing = this->GetInput()->GetSpacing();
+  const auto   inPlane = this->InPlaneAxes();
+  return 4.0 * std::max(spacing[inPlane[0]], spacing[inPlane[1]]);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderLabels(const SliceModel & a,
+                                                                                     const SliceModel & b,
+                                                                                     IndexValueType     outputSlice,
+                                                                                     double t, StageSeconds & seconds)
+{
+  const auto               start = std::chrono::steady_clock::now();
+  const auto               region = this->InPlaneRequestedRegion();
+  std::set<InputPixelType> labels;
+  for (const auto * model : { &a, &b })
+  {
+    for (const auto & entry : model->Labels)
+    {
+      labels.insert(entry.first);
+    }
+  }
+  const UnionOfSpheresSlices::Shape none{ SphereArrays{ 2, {}, {} }, {} };
+  std::vector<double>               best(region.GetNumberOfPixels(), 0.0);
+  std::vector<InputPixelType>       winner(region.GetNumberOfPixels(), m_BackgroundValue);
+  std::vector<double>               depth(region.GetNumberOfPixels());
+  for (const InputPixelType value : labels)
+  {
+    std::fill(depth.begin(), depth.end(), 0.0);
+    const auto inA = a.Labels.find(value);
+    const auto inB = b.Labels.find(value);
+    this->AddDepth(inA != a.Labels.end() ? inA->second : none, 1.0 - t, depth);
+    this->AddDepth(inB != b.Labels.end() ? inB->second : none, t, depth);
+    for (std::size_t p = 0; p < depth.size(); ++p)
+    {
+      if (depth[p] > best[p])
+      {
+        best[p] = depth[p];
+        winner[p] = value;
+      }
+    }
+  }
+  const auto width = region.GetSize(0);
   this->WriteSlice(outputSlice, [&](const typename SliceImageType::IndexType & index) {
-    return label[static_cast<SizeValueType>(index[0] - region.GetIndex(0)) +
-                 width * static_cast<SizeValueType>(index[1] - region.GetIndex(1))];
+    return winner[static_cast<SizeValueType>(index[0] - region.GetIndex(0)) +
+                  width * static_cast<SizeValueType>(index[1] - region.GetIndex(1))];
   });
   seconds.Render += UnionOfSpheresMorph::SecondsSince(start);
 }
@@ -438,9 +470,9 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
     return static_cast<double>(outputSlice - pair * factor) / static_cast<double>(factor);
   };
 
-  auto start = std::chrono::steady_clock::now();
   if (!m_LabelMode)
   {
+    const auto      start = std::chrono::steady_clock::now();
     SphereAlignment identity;
     identity.Dimension = 3;
     const SphereMatching matching =
@@ -453,50 +485,9 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
     return;
   }
 
-  // Every label of either slice: matched where both have it; where one lacks it, its circles
-  // shrink to points at their own centres (or grow from them).
-  const UnionOfSpheresSlices::Shape                              none{ SphereArrays{ 2, {}, {} }, {} };
-  std::vector<UnionOfSpheresSlices::LabelMotion<InputPixelType>> motions;
-  std::set<InputPixelType>                                       labels;
-  for (const auto * model : { &a, &b })
-  {
-    for (const auto & entry : model->Labels)
-    {
-      labels.insert(entry.first);
-    }
-  }
-  SphereAlignment identity;
-  identity.Dimension = 2;
-  for (const InputPixelType value : labels)
-  {
-    UnionOfSpheresSlices::LabelMotion<InputPixelType> motion;
-    motion.Label = value;
-    const auto inA = a.Labels.find(value);
-    const auto inB = b.Labels.find(value);
-    motion.A = inA != a.Labels.end() ? &inA->second : &none;
-    motion.B = inB != b.Labels.end() ? &inB->second : &none;
-    if (motion.A != &none && motion.B != &none)
-    {
-      motion.Matching = MatchSpheres(
-        motion.A->Spheres, motion.A->Neighbors, motion.B->Spheres, motion.B->Neighbors, identity, m_MatchingOptions);
-    }
-    else
-    {
-      const bool onlyA = motion.A != &none;
-      for (SizeValueType s = 0; s < (onlyA ? motion.A : motion.B)->Spheres.GetNumberOfSpheres(); ++s)
-      {
-        SpherePair lone;
-        (onlyA ? lone.A : lone.B) = s;
-        lone.Extra = true;
-        motion.Matching.Pairs.push_back(lone);
-      }
-    }
-    motions.push_back(std::move(motion));
-  }
-  seconds.Match += UnionOfSpheresMorph::SecondsSince(start);
   for (IndexValueType outputSlice = first; outputSlice <= last; ++outputSlice)
   {
-    this->RenderLabels(motions, a.Image, outputSlice, timeOf(outputSlice), seconds);
+    this->RenderLabels(a, b, outputSlice, timeOf(outputSlice), seconds);
   }
 }
 

@@ -199,8 +199,8 @@ TEST(UnionOfSpheresSliceInterpolation, SameOutputForAnyThreadCountAndWhenStreame
 
 TEST(UnionOfSpheresSliceInterpolation, LabelShapesMoveAndNoLabelIsInvented)
 {
-  // Label 3: the moving, growing disc. Label 7: a square in slice 0 only. Label 5: a bar in both
-  // slices. A linear blend of values would give 5 between 3 and 7.
+  // Label 3: the moving, growing disc. Label 7: a square in slice 0 only. Label 5: a bar that moves
+  // by 2 pixels. A linear blend of values would give 5 between 3 and 7.
   auto input = MakeMovingDisc<Labels>(2, 3, false);
   for (itk::IndexValueType y = 2; y < 10; ++y)
   {
@@ -217,7 +217,7 @@ TEST(UnionOfSpheresSliceInterpolation, LabelShapesMoveAndNoLabelIsInvented)
   auto filter = LabelSlices::New();
   filter->SetInput(input);
   filter->SetLabelMode(true);
-  filter->SetNumberOfIntermediateSlices(1);
+  filter->SetNumberOfIntermediateSlices(3);
   filter->Update();
   const Labels *          output = filter->GetOutput();
   std::set<unsigned char> values;
@@ -226,16 +226,23 @@ TEST(UnionOfSpheresSliceInterpolation, LabelShapesMoveAndNoLabelIsInvented)
     values.insert(it.Get());
   }
   EXPECT_EQ(values, (std::set<unsigned char>{ 0, 3, 5, 7 }));
-  const auto disc = AreaAndCentroid<Labels>(output, 1, 3, false);
+  // Output slice 2 is t = 0.5.
+  const auto disc = AreaAndCentroid<Labels>(output, 2, 3, false);
   std::cout << "label disc at t = 0.5: area " << disc[0] << " (disc r 6.5: " << 3.14159265 * 6.5 * 6.5
             << "), centroid x " << disc[1] << " (15.5)" << std::endl;
   EXPECT_NEAR(disc[1], 15.5, 1.0);
   EXPECT_NEAR(disc[0], 3.14159265 * 6.5 * 6.5, 0.15 * 3.14159265 * 6.5 * 6.5);
-  // The square of slice 0 only shrinks: smaller than in slice 0, not gone.
-  const auto square = AreaAndCentroid<Labels>(output, 1, 7, false);
-  EXPECT_GT(square[0], 0.0);
-  EXPECT_LT(square[0], 64.0);
-  const auto bar = AreaAndCentroid<Labels>(output, 1, 5, false);
+  // The square of slice 0 only recedes towards slice 1, steadily.
+  double squareBefore = 64.0;
+  for (itk::IndexValueType z = 1; z < 4; ++z)
+  {
+    const double square = AreaAndCentroid<Labels>(output, z, 7, false)[0];
+    std::cout << "square at t = " << 0.25 * z << ": " << square << " pixels" << std::endl;
+    EXPECT_LT(square, squareBefore);
+    squareBefore = std::max(square, 1.0);
+  }
+  EXPECT_GT(AreaAndCentroid<Labels>(output, 1, 7, false)[0], 0.0);
+  const auto bar = AreaAndCentroid<Labels>(output, 2, 5, false);
   EXPECT_NEAR(bar[0], 44.0 * 8.0, 0.1 * 44.0 * 8.0);
 }
 

@@ -1,0 +1,478 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+// uos slices (upsampling a volume or DICOM series between its slices) and uos evaluate (the
+// leave-out protocol: UoS against linear interpolation on slices whose truth is known).
+
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkResampleImageFilter.h"
+#include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
+#include "uosCommon.h"
+#include "uosVolumes.h"
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <set>
+
+namespace uos
+{
+namespace
+{
+using SliceFilter = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume>;
+
+const std::vector<std::string> sliceOptions{ "factor", "spacing", "axis", "labels", "sphericity", "median", "json" };
+
+/** The slice filter with the options of the command line (--axis, --labels, --sphericity, --median). */
+SliceFilter::Pointer
+MakeSliceFilter(const Arguments & args, const Volume * input)
+{
+  auto filter = SliceFilter::New();
+  filter->SetInput(input);
+  const double axis = args.GetNumber("axis", 2);
+  if (axis < 0 || axis > 2 || axis != std::floor(axis))
+  {
+    throw std::invalid_argument("--axis takes 0, 1 or 2");
+  }
+  filter->SetSliceAxis(static_cast<unsigned int>(axis));
+  filter->SetLabelMode(args.Has("labels"));
+  itk::HeightFieldModelOptions model;
+  model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
+  filter->SetModelOptions(model);
+  const double median = args.GetNumber("median", 2);
+  if (median < 0 || median != std::floor(median))
+  {
+    throw std::invalid_argument("--median takes a whole radius, 0 or more");
+  }
+  filter->SetDisplacementMedianRadius(static_cast<unsigned int>(median));
+  WatchProgress(filter, "slices");
+  return filter;
+}
+
+/** ITK's linear resampling of `input` onto `grid`: between slices, the linear blend. */
+Volume::Pointer
+LinearOnto(const Volume * input, const Volume * grid)
+{
+  const auto resampler = itk::ResampleImageFilter<Volume, Volume>::New();
+  resampler->SetInput(input);
+  resampler->SetOutputParametersFromImage(grid);
+  resampler->SetInterpolator(itk::LinearInterpolateImageFunction<Volume, double>::New());
+  resampler->Update();
+  return resampler->GetOutput();
+}
+
+/** Slice `index` across `axis` as a 2D image at the volume's physical scale (rows: the other axes). */
+itk::Image<float, 2>::Pointer
+SliceOf(const Volume * volume, unsigned int axis, itk::IndexValueType index)
+{
+  using Frame = itk::Image<float, 2>;
+  const unsigned int axes[2] = { axis == 0 ? 1u : 0u, axis == 2 ? 1u : 2u };
+  auto               region = volume->GetLargestPossibleRegion();
+  auto               frame = Frame::New();
+  Frame::SpacingType spacing;
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    spacing[d] = volume->GetSpacing()[axes[d]];
+  }
+  frame->SetRegions(Frame::SizeType{ { region.GetSize(axes[0]), region.GetSize(axes[1]) } });
+  frame->SetSpacing(spacing);
+  frame->Allocate();
+  region.SetIndex(axis, index);
+  region.SetSize(axis, 1);
+  const auto begin = volume->GetLargestPossibleRegion().GetIndex();
+  const auto rows = static_cast<itk::IndexValueType>(region.GetSize(axes[1]));
+  for (itk::ImageRegionConstIterator<Volume> it(volume, region); !it.IsAtEnd(); ++it)
+  {
+    // The last axis runs upwards in the picture.
+    const auto & at = it.GetIndex();
+    frame->SetPixel({ { at[axes[0]] - begin[axes[0]], rows - 1 - (at[axes[1]] - begin[axes[1]]) } }, it.Get());
+  }
+  return frame;
+}
+
+/** A frame resampled to square pixels of its finest spacing, so that the picture has the right shape. */
+itk::Image<float, 2>::ConstPointer
+SquarePixels(const itk::Image<float, 2> * frame)
+{
+  using Frame = itk::Image<float, 2>;
+  const double    finest = std::min(frame->GetSpacing()[0], frame->GetSpacing()[1]);
+  Frame::SizeType size;
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    size[d] = static_cast<itk::SizeValueType>(
+      std::lround(static_cast<double>(frame->GetLargestPossibleRegion().GetSize(d)) * frame->GetSpacing()[d] / finest));
+  }
+  const auto resampler = itk::ResampleImageFilter<Frame, Frame>::New();
+  resampler->SetInput(frame);
+  resampler->SetSize(size);
+  resampler->SetOutputSpacing(finest);
+  resampler->SetOutputOrigin(frame->GetOrigin());
+  resampler->Update();
+  return resampler->GetOutput();
+}
+
+/** Per-slice SSIM (Gaussian window sigma 1.5, 11 x 11, K1 = 0.01, K2 = 0.03, dynamic range `range`),
+ * averaged over the pixels whose window lies inside the slice (as scikit-image does). */
+double
+StructuralSimilarity(const itk::Image<float, 2> * x, const itk::Image<float, 2> * y, double range)
+{
+  const auto     size = x->GetLargestPossibleRegion().GetSize();
+  const long     width = static_cast<long>(size[0]);
+  const long     height = static_cast<long>(size[1]);
+  constexpr long radius = 5;
+  if (width <= 2 * radius || height <= 2 * radius)
+  {
+    throw std::invalid_argument("slices must be larger than 11 x 11 for SSIM");
+  }
+  double weights[2 * radius + 1];
+  double total = 0;
+  for (long k = -radius; k <= radius; ++k)
+  {
+    total += weights[k + radius] = std::exp(-0.5 * static_cast<double>(k * k) / (1.5 * 1.5));
+  }
+  for (double & w : weights)
+  {
+    w /= total;
+  }
+  const float * px = x->GetBufferPointer();
+  const float * py = y->GetBufferPointer();
+  // Separable filtering of x, y, x^2, y^2, xy: rows first, then columns over the inner pixels.
+  const auto smooth = [&](const auto & value) {
+    std::vector<double> rows(static_cast<std::size_t>(width * height), 0.0);
+    for (long j = 0; j < height; ++j)
+    {
+      for (long i = radius; i < width - radius; ++i)
+      {
+        double sum = 0;
+        for (long k = -radius; k <= radius; ++k)
+        {
+          sum += weights[k + radius] * value(j * width + i + k);
+        }
+        rows[static_cast<std::size_t>(j * width + i)] = sum;
+      }
+    }
+    std::vector<double> result(static_cast<std::size_t>(width * height), 0.0);
+    for (long j = radius; j < height - radius; ++j)
+    {
+      for (long i = radius; i < width - radius; ++i)
+      {
+        double sum = 0;
+        for (long k = -radius; k <= radius; ++k)
+        {
+          sum += weights[k + radius] * rows[static_cast<std::size_t>((j + k) * width + i)];
+        }
+        result[static_cast<std::size_t>(j * width + i)] = sum;
+      }
+    }
+    return result;
+  };
+  const auto   mx = smooth([px](long o) { return static_cast<double>(px[o]); });
+  const auto   my = smooth([py](long o) { return static_cast<double>(py[o]); });
+  const auto   xx = smooth([px](long o) { return static_cast<double>(px[o]) * px[o]; });
+  const auto   yy = smooth([py](long o) { return static_cast<double>(py[o]) * py[o]; });
+  const auto   xy = smooth([px, py](long o) { return static_cast<double>(px[o]) * py[o]; });
+  const double c1 = (0.01 * range) * (0.01 * range);
+  const double c2 = (0.03 * range) * (0.03 * range);
+  double       sum = 0;
+  for (long j = radius; j < height - radius; ++j)
+  {
+    for (long i = radius; i < width - radius; ++i)
+    {
+      const auto   o = static_cast<std::size_t>(j * width + i);
+      const double vx = xx[o] - mx[o] * mx[o];
+      const double vy = yy[o] - my[o] * my[o];
+      const double cxy = xy[o] - mx[o] * my[o];
+      sum += (2 * mx[o] * my[o] + c1) * (2 * cxy + c2) / ((mx[o] * mx[o] + my[o] * my[o] + c1) * (vx + vy + c2));
+    }
+  }
+  return sum / static_cast<double>((width - 2 * radius) * (height - 2 * radius));
+}
+
+/** Scores of rebuilt slices against the truth. */
+struct Scores
+{
+  double                               SquaredError{ 0 };
+  double                               AbsoluteError{ 0 };
+  double                               Voxels{ 0 };
+  double                               Similarity{ 0 };
+  double                               Slices{ 0 };
+  std::map<int, std::array<double, 3>> Overlap{}; // label -> (both, in truth, in result)
+  double                               InventedVoxels{ 0 };
+
+  void
+  AddSlice(const itk::Image<float, 2> * truth, const itk::Image<float, 2> * result, double range, bool labels,
+           const std::set<int> & bracketingLabels)
+  {
+    itk::ImageRegionConstIterator<itk::Image<float, 2>> t(truth, truth->GetLargestPossibleRegion());
+    itk::ImageRegionConstIterator<itk::Image<float, 2>> r(result, result->GetLargestPossibleRegion());
+    for (; !t.IsAtEnd(); ++t, ++r)
+    {
+      const double d = static_cast<double>(r.Get()) - t.Get();
+      SquaredError += d * d;
+      AbsoluteError += std::abs(d);
+      ++Voxels;
+      if (labels)
+      {
+        const int truthLabel = static_cast<int>(std::lround(t.Get()));
+        const int resultLabel = static_cast<int>(std::lround(r.Get()));
+        Overlap[truthLabel][1] += 1;
+        Overlap[resultLabel][2] += 1;
+        Overlap[truthLabel][0] += truthLabel == resultLabel ? 1 : 0;
+        InventedVoxels += resultLabel != 0 && bracketingLabels.count(resultLabel) == 0 ? 1 : 0;
+      }
+    }
+    if (!labels)
+    {
+      Similarity += StructuralSimilarity(truth, result, range);
+    }
+    ++Slices;
+  }
+
+  void
+  Report(Json & json, const std::string & prefix, double range, bool labels, double seconds) const
+  {
+    if (labels)
+    {
+      double      sum = 0;
+      int         count = 0;
+      std::string perLabel = "{";
+      for (const auto & entry : Overlap)
+      {
+        if (entry.first == 0 || entry.second[1] == 0)
+        {
+          continue;
+        }
+        const double dice = 2 * entry.second[0] / (entry.second[1] + entry.second[2]);
+        perLabel += (count ? ", \"" : "\"") + std::to_string(entry.first) + "\": " + std::to_string(dice);
+        sum += dice;
+        ++count;
+      }
+      json.AddRaw(prefix + "dice", perLabel + "}");
+      json.Add(prefix + "mean_dice", count ? sum / count : 0.0);
+      json.Add(prefix + "invented_voxels", InventedVoxels);
+    }
+    else
+    {
+      json.Add(prefix + "psnr", 10 * std::log10(range * range / (SquaredError / Voxels)));
+      json.Add(prefix + "ssim", Similarity / Slices);
+      json.Add(prefix + "mae", AbsoluteError / Voxels);
+    }
+    json.Add(prefix + "seconds", seconds);
+  }
+};
+
+std::set<int>
+LabelsOf(const itk::Image<float, 2> * slice)
+{
+  std::set<int> labels;
+  for (itk::ImageRegionConstIterator<itk::Image<float, 2>> it(slice, slice->GetLargestPossibleRegion()); !it.IsAtEnd();
+       ++it)
+  {
+    labels.insert(static_cast<int>(std::lround(it.Get())));
+  }
+  return labels;
+}
+
+} // namespace
+
+int
+Slices(int argc, char ** argv)
+{
+  Arguments args(argc, argv, 2, { "labels", "json" });
+  if (args.Has("help"))
+  {
+    std::cout << "usage: uos slices IN OUT (--factor N | --spacing S) [--axis A] [--labels] [--sagittal FILE.png]\n"
+                 "                  [--sphericity S] [--median R] [--json]\n\n"
+                 "New slices between the slices of a volume. IN: a volume file or a DICOM series directory.\n"
+                 "OUT: any ITK image file, or a directory for a DICOM series (new series, patient and study kept).\n"
+                 "--factor N: N - 1 new slices per gap. --spacing S: the nearest whole factor to that spacing.\n"
+                 "--axis A: the axis across the slices (default 2). --labels: a label volume, shapes interpolated.\n"
+                 "--sagittal FILE.png: a slice across the new slices (the middle one along axis 0, or 1 when A is 0),\n"
+                 "linear interpolation on the left, UoS on the right.\n";
+    return 0;
+  }
+  std::vector<std::string> known = sliceOptions;
+  known.push_back("sagittal");
+  args.Expect(2, known);
+  if (args.Has("factor") == args.Has("spacing"))
+  {
+    throw std::invalid_argument("give one of --factor N or --spacing S");
+  }
+  const VolumeFile input = ReadVolume(args.Positionals()[0]);
+  auto             filter = MakeSliceFilter(args, input.Image);
+  if (args.Has("factor"))
+  {
+    const double factor = args.GetNumber("factor", 0);
+    if (factor < 1 || factor != std::floor(factor))
+    {
+      throw std::invalid_argument("--factor takes a whole number, at least 1 (1 copies the volume)");
+    }
+    filter->SetNumberOfIntermediateSlices(static_cast<unsigned int>(factor) - 1);
+  }
+  else
+  {
+    const double spacing = args.GetNumber("spacing", 0);
+    if (!(spacing > 0))
+    {
+      throw std::invalid_argument("--spacing takes a positive spacing in mm");
+    }
+    filter->SetOutputSliceSpacing(spacing);
+  }
+  Stopwatch watch;
+  filter->Update();
+  const double   seconds = watch.Seconds();
+  const Volume * output = filter->GetOutput();
+  WriteVolume(output, args.Positionals()[1], input.Component, input.Tags);
+
+  Json         json;
+  const auto & inSize = input.Image->GetLargestPossibleRegion().GetSize();
+  const auto & outSize = output->GetLargestPossibleRegion().GetSize();
+  json.AddRaw("input_size",
+              "[" + std::to_string(inSize[0]) + ", " + std::to_string(inSize[1]) + ", " + std::to_string(inSize[2]) +
+                "]");
+  json.AddRaw("output_size",
+              "[" + std::to_string(outSize[0]) + ", " + std::to_string(outSize[1]) + ", " + std::to_string(outSize[2]) +
+                "]");
+  json.Add("factor", filter->GetSliceFactor());
+  json.Add("output_spacing", output->GetSpacing()[filter->GetSliceAxis()]);
+  json.Add("slice_models", static_cast<double>(filter->GetNumberOfSliceModels()));
+  json.Add("seconds", seconds);
+  json.Add("model_seconds", filter->GetModelSeconds());
+  json.Add("match_seconds", filter->GetMatchSeconds());
+  json.Add("render_seconds", filter->GetRenderSeconds());
+  if (args.Has("sagittal"))
+  {
+    const unsigned int across = filter->GetSliceAxis() == 0 ? 1 : 0;
+    const auto         linear = LinearOnto(input.Image, output);
+    const auto         middle =
+      output->GetLargestPossibleRegion().GetIndex(across) + static_cast<itk::IndexValueType>(outSize[across] / 2);
+    WriteMontage({ SquarePixels(SliceOf(linear, across, middle)), SquarePixels(SliceOf(output, across, middle)) },
+                 args.Get("sagittal"));
+    json.Add("sagittal", args.Get("sagittal"));
+  }
+  json.Print(std::cout, args.Has("json"));
+  return 0;
+}
+
+int
+Evaluate(int argc, char ** argv)
+{
+  Arguments args(argc, argv, 2, { "labels", "json" });
+  if (args.Has("help"))
+  {
+    std::cout << "usage: uos evaluate VOLUME --keep K [--axis A] [--labels] [--sphericity S] [--median R] [--json]\n\n"
+                 "Leave-out test: keeps slices 0, K, 2K, ..., rebuilds the others from their two kept neighbours\n"
+                 "with UoS and with linear interpolation, and scores only the rebuilt slices against the truth:\n"
+                 "PSNR (peak = max - min of the volume), SSIM (Gaussian 11 x 11, sigma 1.5) and MAE; with\n"
+                 "--labels, Dice per label, mean Dice and voxels of invented labels.\n";
+    return 0;
+  }
+  std::vector<std::string> known = sliceOptions;
+  known.push_back("keep");
+  args.Expect(1, known);
+  const double keep = args.GetNumber("keep", 0);
+  if (keep < 2 || keep != std::floor(keep))
+  {
+    throw std::invalid_argument("--keep takes a whole number, at least 2");
+  }
+  const auto       factor = static_cast<itk::IndexValueType>(keep);
+  const VolumeFile truthFile = ReadVolume(args.Positionals()[0]);
+  const Volume *   truth = truthFile.Image;
+  auto             filter = MakeSliceFilter(args, truth);
+  const unsigned   axis = filter->GetSliceAxis();
+  const bool       labels = filter->GetLabelMode();
+
+  // The kept slices as a volume of K times the spacing.
+  const auto & region = truth->GetLargestPossibleRegion();
+  const auto   kept = static_cast<itk::SizeValueType>((region.GetSize(axis) - 1) / keep) + 1;
+  if (kept < 2)
+  {
+    throw std::invalid_argument("the volume has too few slices along the axis to keep two at --keep " +
+                                std::to_string(factor));
+  }
+  auto sparse = Volume::New();
+  sparse->CopyInformation(truth);
+  auto sparseRegion = region;
+  sparseRegion.SetSize(axis, kept);
+  sparse->SetRegions(sparseRegion);
+  auto spacing = truth->GetSpacing();
+  spacing[axis] *= keep;
+  sparse->SetSpacing(spacing);
+  sparse->Allocate();
+  for (itk::ImageRegionIterator<Volume> it(sparse, sparseRegion); !it.IsAtEnd(); ++it)
+  {
+    auto index = it.GetIndex();
+    index[axis] = region.GetIndex(axis) + (index[axis] - region.GetIndex(axis)) * factor;
+    it.Set(truth->GetPixel(index));
+  }
+  filter->SetInput(sparse);
+  filter->SetNumberOfIntermediateSlices(static_cast<unsigned int>(factor - 1));
+  Stopwatch uosWatch;
+  filter->Update();
+  const double uosSeconds = uosWatch.Seconds();
+  Stopwatch    linearWatch;
+  auto         linear = LinearOnto(sparse, filter->GetOutput());
+  if (labels)
+  {
+    // A linear blend of label values, rounded: what label interpolation must not do.
+    for (itk::ImageRegionIterator<Volume> it(linear, linear->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+    {
+      it.Set(std::round(it.Get()));
+    }
+  }
+  const double linearSeconds = linearWatch.Seconds();
+
+  double lo = itk::NumericTraits<double>::max();
+  double hi = itk::NumericTraits<double>::NonpositiveMin();
+  for (itk::ImageRegionConstIterator<Volume> it(truth, region); !it.IsAtEnd(); ++it)
+  {
+    lo = std::min(lo, static_cast<double>(it.Get()));
+    hi = std::max(hi, static_cast<double>(it.Get()));
+  }
+  const double              range = hi - lo;
+  Scores                    uosScores;
+  Scores                    linearScores;
+  const itk::IndexValueType rebuiltStart = filter->GetOutput()->GetLargestPossibleRegion().GetIndex(axis);
+  for (itk::IndexValueType j = 0; j < static_cast<itk::IndexValueType>((kept - 1) * keep); ++j)
+  {
+    if (j % factor == 0)
+    {
+      continue;
+    }
+    const itk::IndexValueType at = region.GetIndex(axis) + j;
+    const auto                truthSlice = SliceOf(truth, axis, at);
+    std::set<int>             bracketing = LabelsOf(SliceOf(truth, axis, at - j % factor));
+    const auto                after = LabelsOf(SliceOf(truth, axis, at - j % factor + factor));
+    bracketing.insert(after.begin(), after.end());
+    uosScores.AddSlice(truthSlice, SliceOf(filter->GetOutput(), axis, rebuiltStart + j), range, labels, bracketing);
+    linearScores.AddSlice(truthSlice, SliceOf(linear, axis, rebuiltStart + j), range, labels, bracketing);
+  }
+  Json json;
+  json.Add("keep", keep);
+  json.Add("rebuilt_slices", uosScores.Slices);
+  uosScores.Report(json, "uos_", range, labels, uosSeconds);
+  linearScores.Report(json, "linear_", range, labels, linearSeconds);
+  json.Add("uos_model_seconds", filter->GetModelSeconds());
+  json.Add("uos_match_seconds", filter->GetMatchSeconds());
+  json.Add("uos_render_seconds", filter->GetRenderSeconds());
+  json.Print(std::cout, args.Has("json"));
+  return 0;
+}
+
+} // namespace uos

@@ -1,0 +1,401 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "uosVolumes.h"
+
+#include "itkGDCMImageIO.h"
+#include "itkGDCMSeriesFileNames.h"
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkImageIOFactory.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkImageSeriesReader.h"
+#include "itkImageSeriesWriter.h"
+#include "itkMetaDataObject.h"
+#include "itkUnionOfSpheresMorphStages.h"
+#include "itksys/Directory.hxx"
+#include "itksys/SystemTools.hxx"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace uos
+{
+namespace
+{
+
+std::string
+TagValue(const itk::MetaDataDictionary & tags, const std::string & key)
+{
+  std::string value;
+  itk::ExposeMetaData<std::string>(tags, key, value);
+  return value;
+}
+
+std::vector<double>
+ParseNumbers(const std::string & text)
+{
+  std::vector<double> numbers;
+  std::string         item;
+  std::istringstream  stream(text);
+  while (std::getline(stream, item, '\\'))
+  {
+    numbers.push_back(std::strtod(item.c_str(), nullptr));
+  }
+  return numbers;
+}
+
+/** Positions of the slices along their normal, from ImagePositionPatient and
+ * ImageOrientationPatient; throws for a missing slice or uneven spacing. */
+void
+CheckSlicePositions(const itk::ImageSeriesReader<Volume>::DictionaryArrayType & tags,
+                    const std::vector<std::string> &                            files)
+{
+  std::vector<double> positions;
+  for (const auto * slice : tags)
+  {
+    const auto position = ParseNumbers(TagValue(*slice, "0020|0032"));
+    const auto orientation = ParseNumbers(TagValue(*slice, "0020|0037"));
+    if (position.size() != 3 || orientation.size() != 6)
+    {
+      return; // no patient geometry (secondary capture): the reader's order stands
+    }
+    const double normal[3] = { orientation[1] * orientation[5] - orientation[2] * orientation[4],
+                               orientation[2] * orientation[3] - orientation[0] * orientation[5],
+                               orientation[0] * orientation[4] - orientation[1] * orientation[3] };
+    positions.push_back(normal[0] * position[0] + normal[1] * position[1] + normal[2] * position[2]);
+  }
+  if (positions.size() < 3)
+  {
+    return;
+  }
+  std::vector<double> gaps;
+  for (std::size_t k = 1; k < positions.size(); ++k)
+  {
+    gaps.push_back(std::abs(positions[k] - positions[k - 1]));
+  }
+  std::vector<double> sorted = gaps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double usual = sorted[sorted.size() / 2];
+  for (std::size_t k = 0; k < gaps.size(); ++k)
+  {
+    if (gaps[k] > 1.5 * usual || gaps[k] < 0.5 * usual)
+    {
+      std::ostringstream message;
+      message << "the series has " << (gaps[k] > 1.5 * usual ? "a missing slice" : "uneven slices") << " between "
+              << itksys::SystemTools::GetFilenameName(files[k]) << " and "
+              << itksys::SystemTools::GetFilenameName(files[k + 1]) << " (" << gaps[k] << " mm apart, usually " << usual
+              << " mm)";
+      throw std::runtime_error(message.str());
+    }
+  }
+}
+
+VolumeFile
+ReadDicomSeries(const std::string & directory)
+{
+  const auto names = itk::GDCMSeriesFileNames::New();
+  names->SetUseSeriesDetails(true);
+  names->SetDirectory(directory);
+  const auto & series = names->GetSeriesUIDs();
+  if (series.empty())
+  {
+    throw std::runtime_error("no DICOM series in " + directory);
+  }
+  if (series.size() > 1)
+  {
+    std::string list;
+    for (const auto & uid : series)
+    {
+      list += "\n  " + uid;
+    }
+    throw std::runtime_error(directory + " holds " + std::to_string(series.size()) +
+                             " DICOM series; give a directory with one:" + list);
+  }
+  VolumeFile result;
+  result.Files = names->GetFileNames(series.front());
+  const auto io = itk::GDCMImageIO::New();
+  const auto reader = itk::ImageSeriesReader<Volume>::New();
+  reader->SetImageIO(io);
+  reader->SetFileNames(result.Files);
+  reader->Update();
+  CheckSlicePositions(*reader->GetMetaDataDictionaryArray(), result.Files);
+  result.Image = reader->GetOutput();
+  result.Component = io->GetComponentType();
+  result.FromDicom = true;
+  result.Tags = *reader->GetMetaDataDictionaryArray()->front();
+  return result;
+}
+
+std::string
+DicomNumber(double value)
+{
+  std::ostringstream text;
+  text << std::setprecision(10) << value;
+  return text.str();
+}
+
+template <typename TPixel>
+typename itk::Image<TPixel, 3>::Pointer
+RoundedCopy(const Volume * volume)
+{
+  using Output = itk::Image<TPixel, 3>;
+  auto output = Output::New();
+  output->CopyInformation(volume);
+  output->SetRegions(volume->GetLargestPossibleRegion());
+  output->Allocate();
+  itk::ImageRegionConstIterator<Volume> in(volume, volume->GetLargestPossibleRegion());
+  itk::ImageRegionIterator<Output>      out(output, output->GetLargestPossibleRegion());
+  for (; !in.IsAtEnd(); ++in, ++out)
+  {
+    out.Set(itk::UnionOfSpheresMorph::ToPixel<TPixel>(static_cast<double>(in.Get())));
+  }
+  return output;
+}
+
+template <typename TPixel>
+void
+WriteDicomSeries(const Volume * volume, const std::string & directory, const itk::MetaDataDictionary & source)
+{
+  using Output = itk::Image<TPixel, 3>;
+  const auto   image = RoundedCopy<TPixel>(volume);
+  const auto & size = image->GetLargestPossibleRegion().GetSize();
+  const auto & spacing = image->GetSpacing();
+  const auto & direction = image->GetDirection();
+  // Tags that describe the old grid or pixel scaling, or identify the old series, go.
+  itk::MetaDataDictionary common = source;
+  for (const char * stale : { "0028|1050",
+                              "0028|1051",
+                              "0028|1052",
+                              "0028|1053",
+                              "0028|1054",
+                              "0020|1041",
+                              "0008|0018",
+                              "0002|0003",
+                              "0028|0100",
+                              "0028|0101",
+                              "0028|0102",
+                              "0028|0103" })
+  {
+    common.Erase(stale);
+  }
+  const auto setIfMissing = [&common](const std::string & key, const std::string & value) {
+    if (TagValue(common, key).empty())
+    {
+      itk::EncapsulateMetaData<std::string>(common, key, value);
+    }
+  };
+  setIfMissing("0008|0060", "OT");
+  setIfMissing("0010|0010", "Anonymous");
+  setIfMissing("0020|000d", NewDicomUid());
+  itk::EncapsulateMetaData<std::string>(common, "0020|000e", NewDicomUid());
+  itk::EncapsulateMetaData<std::string>(common, "0008|103e", "UnionOfSpheres slice interpolation");
+  itk::EncapsulateMetaData<std::string>(common, "0028|0030", DicomNumber(spacing[1]) + "\\" + DicomNumber(spacing[0]));
+  itk::EncapsulateMetaData<std::string>(common, "0018|0050", DicomNumber(spacing[2]));
+  itk::EncapsulateMetaData<std::string>(common, "0018|0088", DicomNumber(spacing[2]));
+  itk::EncapsulateMetaData<std::string>(common,
+                                        "0020|0037",
+                                        DicomNumber(direction[0][0]) + "\\" + DicomNumber(direction[1][0]) + "\\" +
+                                          DicomNumber(direction[2][0]) + "\\" + DicomNumber(direction[0][1]) + "\\" +
+                                          DicomNumber(direction[1][1]) + "\\" + DicomNumber(direction[2][1]));
+
+  std::vector<itk::MetaDataDictionary>   slices(size[2], common);
+  std::vector<itk::MetaDataDictionary *> slicePointers;
+  std::vector<std::string>               files;
+  for (itk::SizeValueType k = 0; k < size[2]; ++k)
+  {
+    Volume::PointType position;
+    image->TransformIndexToPhysicalPoint({ { 0, 0, static_cast<itk::IndexValueType>(k) } }, position);
+    itk::EncapsulateMetaData<std::string>(slices[k],
+                                          "0020|0032",
+                                          DicomNumber(position[0]) + "\\" + DicomNumber(position[1]) + "\\" +
+                                            DicomNumber(position[2]));
+    itk::EncapsulateMetaData<std::string>(slices[k], "0020|0013", std::to_string(k + 1));
+    itk::EncapsulateMetaData<std::string>(slices[k], "0008|0018", NewDicomUid());
+    slicePointers.push_back(&slices[k]);
+    char name[32];
+    std::snprintf(name, sizeof(name), "IM%05lu.dcm", static_cast<unsigned long>(k + 1));
+    files.push_back(directory + "/" + name);
+  }
+  const auto io = itk::GDCMImageIO::New();
+  io->KeepOriginalUIDOn();
+  const auto writer = itk::ImageSeriesWriter<Output, itk::Image<TPixel, 2>>::New();
+  writer->SetInput(image);
+  writer->SetImageIO(io);
+  writer->SetFileNames(files);
+  writer->SetMetaDataDictionaryArray(&slicePointers);
+  writer->Update();
+}
+
+template <typename TPixel>
+void
+WriteImageFile(const Volume * volume, const std::string & path)
+{
+  const auto writer = itk::ImageFileWriter<itk::Image<TPixel, 3>>::New();
+  writer->SetInput(RoundedCopy<TPixel>(volume));
+  writer->SetFileName(path);
+  writer->UseCompressionOn();
+  writer->Update();
+}
+
+} // namespace
+
+bool
+IsDicomDirectoryPath(const std::string & path)
+{
+  return !path.empty() && (path.back() == '/' || itksys::SystemTools::FileIsDirectory(path) ||
+                           itksys::SystemTools::GetFilenameLastExtension(path).empty());
+}
+
+std::string
+NewDicomUid()
+{
+  // 2.25.<decimal integer> (ISO/IEC 9834-8 form) from 126 random bits: 38 digits, no leading zero.
+  static std::mt19937_64 generator{ std::random_device{}() };
+  std::ostringstream     uid;
+  uid << "2.25." << (generator() % 9000000000000000000ull + 1000000000000000000ull) << std::setw(19)
+      << std::setfill('0') << generator() % 10000000000000000000ull;
+  return uid.str();
+}
+
+VolumeFile
+ReadVolume(const std::string & path)
+{
+  if (itksys::SystemTools::FileIsDirectory(path))
+  {
+    return ReadDicomSeries(path);
+  }
+  const auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    throw std::runtime_error("cannot read " + path + " (no such file, or a format ITK does not know)");
+  }
+  io->SetFileName(path);
+  io->ReadImageInformation();
+  if (io->GetNumberOfDimensions() < 3 || (io->GetNumberOfDimensions() == 3 && io->GetDimensions(2) < 2))
+  {
+    throw std::runtime_error(path + " is a 2D image (one slice); slice interpolation needs a volume");
+  }
+  const auto reader = itk::ImageFileReader<Volume>::New();
+  reader->SetFileName(path);
+  reader->Update();
+  VolumeFile result;
+  result.Image = reader->GetOutput();
+  result.Component = io->GetComponentType();
+  return result;
+}
+
+void
+WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnum component,
+            const itk::MetaDataDictionary & tags)
+{
+  using Component = itk::IOComponentEnum;
+  if (IsDicomDirectoryPath(path))
+  {
+    std::string directory = path;
+    while (directory.size() > 1 && directory.back() == '/')
+    {
+      directory.pop_back();
+    }
+    if (itksys::SystemTools::FileIsDirectory(directory))
+    {
+      itksys::Directory listing;
+      listing.Load(directory);
+      if (listing.GetNumberOfFiles() > 2)
+      {
+        throw std::runtime_error(directory + " exists and is not empty; give a new directory for the series");
+      }
+    }
+    const std::string partial = directory + ".uos-partial";
+    itksys::SystemTools::RemoveADirectory(partial);
+    if (!itksys::SystemTools::MakeDirectory(partial))
+    {
+      throw std::runtime_error("cannot create " + partial);
+    }
+    try
+    {
+      if (component == Component::UCHAR)
+      {
+        WriteDicomSeries<unsigned char>(volume, partial, tags);
+      }
+      else if (component == Component::USHORT)
+      {
+        WriteDicomSeries<unsigned short>(volume, partial, tags);
+      }
+      else
+      {
+        WriteDicomSeries<short>(volume, partial, tags);
+      }
+    }
+    catch (...)
+    {
+      itksys::SystemTools::RemoveADirectory(partial);
+      throw;
+    }
+    itksys::SystemTools::RemoveADirectory(directory);
+    if (std::rename(partial.c_str(), directory.c_str()) != 0)
+    {
+      throw std::runtime_error("cannot rename " + partial + " to " + directory);
+    }
+    return;
+  }
+  // Single-file formats go under a temporary name first; header + data pairs are written in place.
+  const std::string extension = itksys::SystemTools::GetFilenameLastExtension(path);
+  const bool        twoFiles = extension == ".mhd" || extension == ".hdr";
+  const std::string target = twoFiles ? path
+                                      : itksys::SystemTools::GetFilenamePath(path) +
+                                          (itksys::SystemTools::GetFilenamePath(path).empty() ? "" : "/") +
+                                          ".uos-partial-" + itksys::SystemTools::GetFilenameName(path);
+  try
+  {
+    switch (component)
+    {
+      case Component::UCHAR:
+        WriteImageFile<unsigned char>(volume, target);
+        break;
+      case Component::SHORT:
+        WriteImageFile<short>(volume, target);
+        break;
+      case Component::USHORT:
+        WriteImageFile<unsigned short>(volume, target);
+        break;
+      default:
+        WriteImageFile<float>(volume, target);
+    }
+  }
+  catch (...)
+  {
+    if (!twoFiles)
+    {
+      std::remove(target.c_str());
+    }
+    throw;
+  }
+  if (!twoFiles && std::rename(target.c_str(), path.c_str()) != 0)
+  {
+    std::remove(target.c_str());
+    throw std::runtime_error("cannot rename " + target + " to " + path);
+  }
+}
+
+} // namespace uos
