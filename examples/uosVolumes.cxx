@@ -25,7 +25,7 @@
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkImageSeriesReader.h"
-#include "itkImageSeriesWriter.h"
+#include "itkExtractImageFilter.h"
 #include "itkMetaDataObject.h"
 #include "itkUnionOfSpheresMorphStages.h"
 #include "itksys/Directory.hxx"
@@ -205,6 +205,9 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
       itk::EncapsulateMetaData<std::string>(common, key, value);
     }
   };
+  // A source without DICOM tags is written as MR image storage: secondary capture, GDCM's default,
+  // carries no patient geometry.
+  setIfMissing("0008|0016", "1.2.840.10008.5.1.4.1.1.4");
   setIfMissing("0008|0060", "OT");
   setIfMissing("0010|0010", "Anonymous");
   setIfMissing("0020|000d", NewDicomUid());
@@ -219,9 +222,8 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
                                           DicomNumber(direction[2][0]) + "\\" + DicomNumber(direction[0][1]) + "\\" +
                                           DicomNumber(direction[1][1]) + "\\" + DicomNumber(direction[2][1]));
 
-  std::vector<itk::MetaDataDictionary>   slices(size[2], common);
-  std::vector<itk::MetaDataDictionary *> slicePointers;
-  std::vector<std::string>               files;
+  std::vector<itk::MetaDataDictionary> slices(size[2], common);
+  std::vector<std::string>             files;
   for (itk::SizeValueType k = 0; k < size[2]; ++k)
   {
     Volume::PointType position;
@@ -232,19 +234,31 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
                                             DicomNumber(position[2]));
     itk::EncapsulateMetaData<std::string>(slices[k], "0020|0013", std::to_string(k + 1));
     itk::EncapsulateMetaData<std::string>(slices[k], "0008|0018", NewDicomUid());
-    slicePointers.push_back(&slices[k]);
     char name[32];
     std::snprintf(name, sizeof(name), "IM%05lu.dcm", static_cast<unsigned long>(k + 1));
     files.push_back(directory + "/" + name);
   }
-  const auto io = itk::GDCMImageIO::New();
-  io->KeepOriginalUIDOn();
-  const auto writer = itk::ImageSeriesWriter<Output, itk::Image<TPixel, 2>>::New();
-  writer->SetInput(image);
-  writer->SetImageIO(io);
-  writer->SetFileNames(files);
-  writer->SetMetaDataDictionaryArray(&slicePointers);
-  writer->Update();
+  // Each slice is written as a one-slice volume, so that GDCM takes SpacingBetweenSlices from its
+  // spacing (ImageSeriesWriter hands it 2D slices of spacing 1 along the normal).
+  for (itk::SizeValueType k = 0; k < size[2]; ++k)
+  {
+    auto region = image->GetLargestPossibleRegion();
+    region.SetIndex(2, region.GetIndex(2) + static_cast<itk::IndexValueType>(k));
+    region.SetSize(2, 1);
+    const auto slice = itk::ExtractImageFilter<Output, Output>::New();
+    slice->SetInput(image);
+    slice->SetExtractionRegion(region);
+    slice->SetDirectionCollapseToIdentity();
+    const auto io = itk::GDCMImageIO::New();
+    io->KeepOriginalUIDOn();
+    io->SetMetaDataDictionary(slices[k]);
+    const auto writer = itk::ImageFileWriter<Output>::New();
+    writer->SetInput(slice->GetOutput());
+    writer->SetImageIO(io);
+    writer->SetFileName(files[k]);
+    writer->UseInputMetaDataDictionaryOff();
+    writer->Update();
+  }
 }
 
 template <typename TPixel>

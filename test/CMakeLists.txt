@@ -8,6 +8,9 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresMorphGTest.cxx
   itkUnionOfSpheresRegistrationGTest.cxx
   itkUnionOfSpheresSlicesGTest.cxx
+  itkUnionOfSpheresVolumesGTest.cxx
+  # The volume and DICOM series I/O of uos slices, tested here.
+  ${PROJECT_SOURCE_DIR}/examples/uosVolumes.cxx
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 
@@ -16,6 +19,7 @@ if(COMMAND itk_module_test)
   creategoogletestdriver(UnionOfSpheres "${UnionOfSpheres-Test_LIBRARIES}" "${UnionOfSpheresTests}")
   target_compile_definitions(UnionOfSpheresGTestDriver PRIVATE
     UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
+  target_include_directories(UnionOfSpheresGTestDriver PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   return()
 endif()
 
@@ -24,4 +28,5 @@ include(GoogleTest)
 add_executable(UnionOfSpheresGTests ${UnionOfSpheresTests})
 target_link_libraries(UnionOfSpheresGTests PRIVATE UnionOfSpheres GTest::gtest_main ${ITK_LIBRARIES})
 target_compile_definitions(UnionOfSpheresGTests PRIVATE UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
+target_include_directories(UnionOfSpheresGTests PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)

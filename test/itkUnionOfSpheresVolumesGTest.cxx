@@ -1,0 +1,195 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+// Volumes through uos slices' I/O: DICOM series round trips, ordering, and bad series.
+
+#include "itkExtractImageFilter.h"
+#include "itkGDCMImageIO.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkMetaDataObject.h"
+#include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
+#include "itksys/SystemTools.hxx"
+#include "uosVolumes.h"
+#include <gtest/gtest.h>
+
+namespace
+{
+const std::string Input = UnionOfSpheres_TEST_INPUT;
+
+std::string
+ScratchDirectory(const std::string & name)
+{
+  const std::string directory = itksys::SystemTools::GetCurrentWorkingDirectory() + "/uos-volumes-test/" + name;
+  itksys::SystemTools::RemoveADirectory(directory);
+  itksys::SystemTools::MakeDirectory(itksys::SystemTools::GetFilenamePath(directory));
+  return directory;
+}
+
+std::string
+Tag(const itk::MetaDataDictionary & tags, const std::string & key)
+{
+  std::string value;
+  itk::ExposeMetaData<std::string>(tags, key, value);
+  return value;
+}
+
+void
+ExpectSameGrid(const uos::Volume * a, const uos::Volume * b)
+{
+  EXPECT_EQ(a->GetLargestPossibleRegion().GetSize(), b->GetLargestPossibleRegion().GetSize());
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    EXPECT_NEAR(a->GetOrigin()[d], b->GetOrigin()[d], 1e-3);
+    EXPECT_NEAR(a->GetSpacing()[d], b->GetSpacing()[d], 1e-3);
+    for (unsigned int e = 0; e < 3; ++e)
+    {
+      EXPECT_NEAR(a->GetDirection()[d][e], b->GetDirection()[d][e], 1e-6);
+    }
+  }
+}
+
+/** Every file's own ImagePositionPatient against the volume's slice origins. */
+void
+ExpectSlicePositions(const uos::VolumeFile & read, const uos::Volume * expected)
+{
+  ASSERT_EQ(read.Files.size(), expected->GetLargestPossibleRegion().GetSize(2));
+  for (std::size_t k = 0; k < read.Files.size(); ++k)
+  {
+    const auto io = itk::GDCMImageIO::New();
+    io->SetFileName(read.Files[k]);
+    io->ReadImageInformation();
+    uos::Volume::PointType position;
+    expected->TransformIndexToPhysicalPoint({ { 0, 0, static_cast<itk::IndexValueType>(k) } }, position);
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      EXPECT_NEAR(io->GetOrigin(d), position[d], 1e-3) << "slice " << k;
+    }
+  }
+}
+} // namespace
+
+TEST(UnionOfSpheresVolumes, DicomSeriesRoundTripThroughUpsampling)
+{
+  // Six slices of the T1 volume as a DICOM series with patient and study tags.
+  const uos::VolumeFile t1 = uos::ReadVolume(Input + "/KmeansTest_T1UCharRaw.nii.gz");
+  auto                  region = t1.Image->GetLargestPossibleRegion();
+  region.SetIndex(2, 28);
+  region.SetSize(2, 6);
+  auto crop = itk::ExtractImageFilter<uos::Volume, uos::Volume>::New();
+  crop->SetInput(t1.Image);
+  crop->SetExtractionRegion(region);
+  crop->SetDirectionCollapseToIdentity();
+  crop->Update();
+  const uos::Volume *     original = crop->GetOutput();
+  itk::MetaDataDictionary tags;
+  itk::EncapsulateMetaData<std::string>(tags, "0010|0010", "Test^Patient");
+  itk::EncapsulateMetaData<std::string>(tags, "0010|0020", "UOS-0001");
+  itk::EncapsulateMetaData<std::string>(tags, "0020|000d", "1.2.826.0.1.3680043.2.1125.1");
+  itk::EncapsulateMetaData<std::string>(tags, "0008|0020", "20261213");
+  const std::string first = ScratchDirectory("t1-series");
+  uos::WriteVolume(original, first + "/", itk::IOComponentEnum::SHORT, tags);
+
+  const uos::VolumeFile series = uos::ReadVolume(first);
+  ASSERT_TRUE(series.FromDicom);
+  ExpectSameGrid(original, series.Image);
+  ExpectSlicePositions(series, original);
+  itk::ImageRegionConstIterator<uos::Volume> a(original, original->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<uos::Volume> b(series.Image, series.Image->GetLargestPossibleRegion());
+  for (; !a.IsAtEnd(); ++a, ++b)
+  {
+    ASSERT_EQ(a.Get(), b.Get());
+  }
+
+  auto filter = itk::UnionOfSpheresSliceInterpolationImageFilter<uos::Volume>::New();
+  filter->SetInput(series.Image);
+  filter->SetNumberOfIntermediateSlices(1);
+  filter->Update();
+  const std::string second = ScratchDirectory("t1-upsampled");
+  uos::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags);
+  EXPECT_FALSE(itksys::SystemTools::FileExists(second + ".uos-partial"));
+
+  const uos::VolumeFile upsampled = uos::ReadVolume(second);
+  ExpectSameGrid(filter->GetOutput(), upsampled.Image);
+  EXPECT_NEAR(upsampled.Image->GetSpacing()[2], 1.5, 1e-3);
+  ExpectSlicePositions(upsampled, filter->GetOutput());
+  for (const char * kept : { "0010|0010", "0010|0020", "0020|000d", "0008|0020" })
+  {
+    EXPECT_EQ(Tag(upsampled.Tags, kept), Tag(tags, kept)) << kept;
+  }
+  EXPECT_NE(Tag(upsampled.Tags, "0020|000e"), Tag(series.Tags, "0020|000e"));
+  EXPECT_EQ(std::stod(Tag(upsampled.Tags, "0018|0088")), 1.5);
+  // Writing over a non-empty directory is refused and leaves it alone.
+  EXPECT_THROW(uos::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags), std::runtime_error);
+  EXPECT_EQ(uos::ReadVolume(second).Files.size(), 11u);
+}
+
+TEST(UnionOfSpheresVolumes, CTSlicesReadInPositionOrder)
+{
+  const uos::VolumeFile ct = uos::ReadVolume(Input + "/CT5N");
+  ASSERT_EQ(ct.Image->GetLargestPossibleRegion().GetSize(), (uos::Volume::SizeType{ { 16, 16, 5 } }));
+  EXPECT_NEAR(ct.Image->GetSpacing()[2], 2.5, 1e-3);
+  // Positions along the slice normal grow by one spacing per slice, in the order read.
+  const auto normal = ct.Image->GetDirection().GetVnlMatrix().get_column(2);
+  double     previous = 0;
+  for (std::size_t k = 0; k < ct.Files.size(); ++k)
+  {
+    const auto io = itk::GDCMImageIO::New();
+    io->SetFileName(ct.Files[k]);
+    io->ReadImageInformation();
+    const double along = normal[0] * io->GetOrigin(0) + normal[1] * io->GetOrigin(1) + normal[2] * io->GetOrigin(2);
+    std::cout << itksys::SystemTools::GetFilenameName(ct.Files[k]) << " at " << along << " mm" << std::endl;
+    if (k > 0)
+    {
+      EXPECT_NEAR(along - previous, 2.5, 1e-3);
+    }
+    previous = along;
+  }
+}
+
+TEST(UnionOfSpheresVolumes, BadSeriesAndImagesThrow)
+{
+  const auto files = uos::ReadVolume(Input + "/CT5N").Files;
+  // A missing slice: the middle file left out.
+  const std::string gap = ScratchDirectory("missing-slice");
+  itksys::SystemTools::MakeDirectory(gap);
+  for (std::size_t k = 0; k < files.size(); ++k)
+  {
+    if (k != 2)
+    {
+      itksys::SystemTools::CopyAFile(files[k], gap);
+    }
+  }
+  EXPECT_THROW(uos::ReadVolume(gap), std::runtime_error);
+  // Two series in one directory.
+  const std::string mixed = ScratchDirectory("mixed");
+  itksys::SystemTools::MakeDirectory(mixed);
+  for (const auto & file : files)
+  {
+    itksys::SystemTools::CopyAFile(file, mixed);
+  }
+  const uos::VolumeFile t1 = uos::ReadVolume(Input + "/KmeansTest_T1UCharRaw.nii.gz");
+  const std::string     other = ScratchDirectory("other");
+  uos::WriteVolume(t1.Image, other, itk::IOComponentEnum::SHORT, itk::MetaDataDictionary());
+  itksys::SystemTools::CopyAFile(other + "/IM00001.dcm", mixed);
+  EXPECT_THROW(uos::ReadVolume(mixed), std::runtime_error);
+  // Empty directory, a 2D image, a missing file.
+  const std::string empty = ScratchDirectory("empty");
+  itksys::SystemTools::MakeDirectory(empty);
+  EXPECT_THROW(uos::ReadVolume(empty), std::runtime_error);
+  EXPECT_THROW(uos::ReadVolume(Input + "/FatMRISlice.png"), std::runtime_error);
+  EXPECT_THROW(uos::ReadVolume(Input + "/no-such-volume.nii.gz"), std::runtime_error);
+}
