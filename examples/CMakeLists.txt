@@ -13,3 +13,15 @@ add_executable(uos
 target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES})
 target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${PROJECT_SOURCE_DIR}/test/Input")
 install(TARGETS uos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The command line's refusals of bad input: a clear message, nothing written.
+if(BUILD_TESTING)
+  add_test(NAME uos.slices.FactorZeroIsRefused
+    COMMAND uos slices ${PROJECT_SOURCE_DIR}/test/Input/KmeansTest_T1UCharRaw.nii.gz uos-refused.nii.gz --factor 0)
+  add_test(NAME uos.slices.TwoDimensionalImageIsRefused
+    COMMAND uos slices ${PROJECT_SOURCE_DIR}/test/Input/FatMRISlice.png uos-refused.nii.gz --factor 2)
+  set_tests_properties(uos.slices.FactorZeroIsRefused PROPERTIES
+    PASS_REGULAR_EXPRESSION "--factor takes a whole number, at least 1")
+  set_tests_properties(uos.slices.TwoDimensionalImageIsRefused PROPERTIES
+    PASS_REGULAR_EXPRESSION "is a 2D image \\(one slice\\); slice interpolation needs a volume")
+endif()

@@ -37,9 +37,11 @@ namespace
 {
 using SliceFilter = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume>;
 
-const std::vector<std::string> sliceOptions{ "factor", "spacing", "axis", "labels", "sphericity", "median", "json" };
+const std::vector<std::string> sliceOptions{ "factor",       "spacing", "axis",    "labels",     "sphericity",
+                                             "height-scale", "median",  "weights", "candidates", "json" };
 
-/** The slice filter with the options of the command line (--axis, --labels, --sphericity, --median). */
+/** The slice filter with the options of the command line (--axis, --labels, --sphericity,
+ * --height-scale, --median, --weights, --candidates). */
 SliceFilter::Pointer
 MakeSliceFilter(const Arguments & args, const Volume * input)
 {
@@ -54,7 +56,22 @@ MakeSliceFilter(const Arguments & args, const Volume * input)
   filter->SetLabelMode(args.Has("labels"));
   itk::HeightFieldModelOptions model;
   model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
+  model.HeightScale = args.GetNumber("height-scale", model.HeightScale);
   filter->SetModelOptions(model);
+  // The slice filter's own matching defaults unless the command line sets them.
+  const itk::MatchingOptions defaults = filter->GetMatchingOptions();
+  Arguments                  withDefaults = args;
+  withDefaults.SetDefault("weights",
+                          std::to_string(defaults.PositionWeight) + "," + std::to_string(defaults.RadiusWeight) + "," +
+                            std::to_string(defaults.FeatureWeight) + "," + std::to_string(defaults.HeightWeight));
+  const MatchingWeights weights = ParseMatchingWeights(withDefaults);
+  itk::MatchingOptions  matching = defaults;
+  matching.PositionWeight = weights.Position;
+  matching.RadiusWeight = weights.Radius;
+  matching.FeatureWeight = weights.Feature;
+  matching.HeightWeight = weights.Height;
+  matching.CandidatesPerSphere = weights.Candidates;
+  filter->SetMatchingOptions(matching);
   const double median = args.GetNumber("median", 2);
   if (median < 0 || median != std::floor(median))
   {
@@ -298,7 +315,8 @@ Slices(int argc, char ** argv)
   if (args.Has("help"))
   {
     std::cout << "usage: uos slices IN OUT (--factor N | --spacing S) [--axis A] [--labels] [--sagittal FILE.png]\n"
-                 "                  [--sphericity S] [--median R] [--json]\n\n"
+                 "                  [--sphericity S] [--height-scale H] [--median R] [--weights wp,ws,wf,wz]\n"
+                 "                  [--candidates K] [--json]\n\n"
                  "New slices between the slices of a volume. IN: a volume file or a DICOM series directory.\n"
                  "OUT: any ITK image file, or a directory for a DICOM series (new series, patient and study kept).\n"
                  "--factor N: N - 1 new slices per gap. --spacing S: the nearest whole factor to that spacing.\n"
@@ -356,6 +374,7 @@ Slices(int argc, char ** argv)
   json.Add("model_seconds", filter->GetModelSeconds());
   json.Add("match_seconds", filter->GetMatchSeconds());
   json.Add("render_seconds", filter->GetRenderSeconds());
+  json.Add("peak_mb", PeakMemoryMB());
   if (args.Has("sagittal"))
   {
     const unsigned int across = filter->GetSliceAxis() == 0 ? 1 : 0;
@@ -376,11 +395,12 @@ Evaluate(int argc, char ** argv)
   Arguments args(argc, argv, 2, { "labels", "json" });
   if (args.Has("help"))
   {
-    std::cout << "usage: uos evaluate VOLUME --keep K [--axis A] [--labels] [--sphericity S] [--median R] [--json]\n\n"
-                 "Leave-out test: keeps slices 0, K, 2K, ..., rebuilds the others from their two kept neighbours\n"
-                 "with UoS and with linear interpolation, and scores only the rebuilt slices against the truth:\n"
-                 "PSNR (peak = max - min of the volume), SSIM (Gaussian 11 x 11, sigma 1.5) and MAE; with\n"
-                 "--labels, Dice per label, mean Dice and voxels of invented labels.\n";
+    std::cout
+      << "usage: uos evaluate VOLUME --keep K [--axis A] [--labels] [grey-mode options of uos slices] [--json]\n\n"
+         "Leave-out test: keeps slices 0, K, 2K, ..., rebuilds the others from their two kept neighbours\n"
+         "with UoS and with linear interpolation, and scores only the rebuilt slices against the truth:\n"
+         "PSNR (peak = max - min of the volume), SSIM (Gaussian 11 x 11, sigma 1.5) and MAE; with\n"
+         "--labels, Dice per label, mean Dice and voxels of invented labels.\n";
     return 0;
   }
   std::vector<std::string> known = sliceOptions;

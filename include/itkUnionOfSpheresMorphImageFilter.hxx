@@ -211,6 +211,7 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
   }
   const auto start = std::chrono::steady_clock::now();
   this->AllocateOutputs();
+  this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   ImageType *       output = this->GetOutput();
   const ImageType * b = m_ImageB;
 

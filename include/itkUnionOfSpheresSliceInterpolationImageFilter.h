@@ -70,9 +70,14 @@ struct Shape;
  *   input slices stay on the output grid and the output spacing is input spacing / F.
  * - LabelMode (off) and BackgroundValue (0): see above.
  * - ModelOptions: how a grey slice becomes a union (HeightFieldModelOptions: height scale and
- *   offset, inversion, sphericity and target count of the simplification; their defaults).
- * - MatchingOptions, grey mode: the weights and candidates of MatchSpheres() (its defaults; no
- *   alignment).
+ *   offset, inversion, sphericity and target count of the simplification). Defaults as there,
+ *   except that HeightScale 0 means 8 mean in-plane spacings here (half the single-image default).
+ * - MatchingOptions, grey mode: the weights and candidates of MatchSpheres(), no alignment.
+ *   Defaults: PositionWeight 1, RadiusWeight 4, FeatureWeight 0, HeightWeight 4, 16 candidates.
+ * The grey defaults come from the leave-out protocol (uos evaluate) on the KmeansTest T1 volume,
+ * checked on BrainProtonDensity3Slices: against the single-image defaults they gain 0.02 dB at
+ * K = 2 and 0.07 dB at K = 3 there, lose 0.06 dB on the other volume, and take 25% less time
+ * (no feature distances, fewer spheres).
  * - RadiusInterpolation (Linear), grey mode: how radii go from A to B.
  * - DisplacementMedianRadius (2, >= 0) and ConsistencyFallback (on), grey mode: as in
  *   UnionOfSpheresMorphImageFilter.
@@ -174,6 +179,8 @@ private:
   struct SliceModel;
   struct StageSeconds;
 
+  static MatchingOptions
+  DefaultMatchingOptions();
   /** The input slices [first, last] that bracket the output slices [first, last] along the axis. */
   std::pair<IndexValueType, IndexValueType>
   BracketingInputSlices(IndexValueType firstOutputSlice, IndexValueType lastOutputSlice) const;
@@ -213,7 +220,7 @@ private:
   bool                              m_LabelMode{ false };
   InputPixelType                    m_BackgroundValue{};
   HeightFieldModelOptions           m_ModelOptions{};
-  MatchingOptions                   m_MatchingOptions{};
+  MatchingOptions                   m_MatchingOptions{ DefaultMatchingOptions() };
   UnionOfSpheresRadiusInterpolation m_RadiusInterpolation{ UnionOfSpheresRadiusInterpolation::Linear };
   unsigned int                      m_DisplacementMedianRadius{ 2 };
   bool                              m_ConsistencyFallback{ true };

@@ -76,6 +76,17 @@ struct UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::S
 };
 
 template <typename TInputImage, typename TOutputImage>
+MatchingOptions
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultMatchingOptions()
+{
+  MatchingOptions options;
+  options.RadiusWeight = 4.0;
+  options.FeatureWeight = 0.0;
+  options.HeightWeight = 4.0;
+  return options;
+}
+
+template <typename TInputImage, typename TOutputImage>
 void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetModelOptions(
   const HeightFieldModelOptions & options)
@@ -217,9 +228,15 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
   const auto start = std::chrono::steady_clock::now();
   if (!m_LabelMode)
   {
+    HeightFieldModelOptions options = m_ModelOptions;
+    if (options.HeightScale == 0.0)
+    {
+      const auto & spacing = model->Image->GetSpacing();
+      options.HeightScale = 4.0 * (spacing[0] + spacing[1]);
+    }
     double     simplifySeconds = 0.0;
     const auto spheres = UnionOfSpheresMorph::BuildHeightFieldUnion(
-      model->Image.GetPointer(), lo, hi, m_ModelOptions, seconds.Model, simplifySeconds);
+      model->Image.GetPointer(), lo, hi, options, seconds.Model, simplifySeconds);
     seconds.Model += simplifySeconds;
     model->Grey = UnionOfSpheresSlices::ShapeOf(spheres.GetPointer());
     return model;
@@ -266,7 +283,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::CopyInpu
     {
       auto index = it.GetIndex();
       index[m_SliceAxis] = slice;
-      it.Set(static_cast<OutputPixelType>(input->GetPixel(index)));
+      it.Set(UnionOfSpheresMorph::ToPixel<OutputPixelType>(static_cast<double>(input->GetPixel(index))));
     }
   }
 }
@@ -350,7 +367,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::WriteSli
   for (ImageRegionIteratorWithIndex<OutputImageType> it(output, region); !it.IsAtEnd(); ++it)
   {
     const auto & index = it.GetIndex();
-    it.Set(static_cast<OutputPixelType>(valueAt({ { index[inPlane[0]], index[inPlane[1]] } })));
+    it.Set(UnionOfSpheresMorph::ToPixel<OutputPixelType>(
+      static_cast<double>(valueAt({ { index[inPlane[0]], index[inPlane[1]] } }))));
   }
 }
 
@@ -542,7 +560,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
   // Groups of as many pairs as work units: the group's missing slice models are built in parallel,
   // then its pairs are interpolated in parallel; models no later pair needs are released.
   MultiThreaderBase * threader = this->GetMultiThreader();
-  const auto          groupSize = static_cast<std::size_t>(std::max(1u, threader->GetNumberOfWorkUnits()));
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  const auto groupSize = static_cast<std::size_t>(std::max(1u, this->GetNumberOfWorkUnits()));
   std::map<IndexValueType, std::unique_ptr<SliceModel>> models;
   std::vector<StageSeconds>                             seconds;
   std::vector<std::string>                              errors;
@@ -625,7 +644,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
   os << indent
      << "BackgroundValue: " << static_cast<typename NumericTraits<InputPixelType>::PrintType>(m_BackgroundValue)
      << std::endl;
-  os << indent << "ModelOptions: HeightScale " << m_ModelOptions.HeightScale << " (0 = automatic), HeightOffset "
+  os << indent << "ModelOptions: HeightScale " << m_ModelOptions.HeightScale << " (0 = 8 mean spacings), HeightOffset "
      << m_ModelOptions.HeightOffset << " (-1 = automatic), InvertIntensity " << m_ModelOptions.InvertIntensity
      << ", Sphericity " << m_ModelOptions.Sphericity << ", TargetNumberOfSpheres "
      << m_ModelOptions.TargetNumberOfSpheres << " (0 = off)" << std::endl;

@@ -17,13 +17,16 @@
  *=========================================================================*/
 #include "itkImageFileReader.h"
 #include "itkImageRegionConstIterator.h"
+#include "itkCommand.h"
 #include "itkImageRegionIterator.h"
 #include "itkStreamingImageFilter.h"
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
+#include <string>
 
 namespace
 {
@@ -244,6 +247,82 @@ TEST(UnionOfSpheresSliceInterpolation, LabelShapesMoveAndNoLabelIsInvented)
   EXPECT_GT(AreaAndCentroid<Labels>(output, 1, 7, false)[0], 0.0);
   const auto bar = AreaAndCentroid<Labels>(output, 2, 5, false);
   EXPECT_NEAR(bar[0], 44.0 * 8.0, 0.1 * 44.0 * 8.0);
+}
+
+TEST(UnionOfSpheresSliceInterpolation, ReportsProgressAndRoundsIntoIntegerOutput)
+{
+  // Float in, unsigned char out: rendered values are rounded and clamped, progress ends at 1.
+  using ByteVolume = itk::Image<unsigned char, 3>;
+  auto filter = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume, ByteVolume>::New();
+  auto input = MakeMovingDisc<Volume>(4, 300.4f, true);
+  filter->SetInput(input);
+  std::vector<float> progress;
+  auto               watcher = itk::CStyleCommand::New();
+  watcher->SetClientData(&progress);
+  watcher->SetCallback([](itk::Object * caller, const itk::EventObject &, void * data) {
+    static_cast<std::vector<float> *>(data)->push_back(static_cast<itk::ProcessObject *>(caller)->GetProgress());
+  });
+  filter->AddObserver(itk::ProgressEvent(), watcher);
+  filter->SetNumberOfWorkUnits(1);
+  filter->Update();
+  ASSERT_GE(progress.size(), 3u);
+  EXPECT_FLOAT_EQ(progress.back(), 1.0f);
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+  const ByteVolume * output = filter->GetOutput();
+  EXPECT_EQ(output->GetPixel({ { 14, 20, 0 } }), 255); // 300.4 clamped
+  EXPECT_EQ(output->GetPixel({ { 44, 2, 0 } }), 46);   // the ramp, 44 + 2
+  // A new slice's disc centre: 300.4 clamped to 255 (a plain cast would wrap it to 44).
+  EXPECT_EQ(output->GetPixel({ { 16, 20, 1 } }), 255);
+}
+
+TEST(UnionOfSpheresSliceInterpolation, RealMRIBeatsLinearInterpolationOnLeftOutSlices)
+{
+  // KmeansTest T1 (62 slices): slices 0, 2, ..., 60 kept, the 30 between them rebuilt and scored
+  // (the leave-out protocol of uos evaluate, K = 2).
+  auto reader = itk::ImageFileReader<Volume>::New();
+  reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/KmeansTest_T1UCharRaw.nii.gz");
+  reader->Update();
+  const Volume * truth = reader->GetOutput();
+  auto           kept = Volume::New();
+  kept->CopyInformation(truth);
+  auto region = truth->GetLargestPossibleRegion();
+  region.SetSize(2, 31);
+  kept->SetRegions(region);
+  auto spacing = truth->GetSpacing();
+  spacing[2] *= 2;
+  kept->SetSpacing(spacing);
+  kept->Allocate();
+  for (itk::ImageRegionIterator<Volume> it(kept, region); !it.IsAtEnd(); ++it)
+  {
+    auto index = it.GetIndex();
+    index[2] = 2 * index[2];
+    it.Set(truth->GetPixel(index));
+  }
+  auto filter = GreySlices::New();
+  filter->SetInput(kept);
+  filter->Update();
+  double uosError = 0;
+  double linearError = 0;
+  for (itk::IndexValueType z = 1; z < 60; z += 2)
+  {
+    auto slice = region;
+    slice.SetIndex(2, z);
+    slice.SetSize(2, 1);
+    for (itk::ImageRegionConstIterator<Volume> it(filter->GetOutput(), slice); !it.IsAtEnd(); ++it)
+    {
+      auto         index = it.GetIndex();
+      const double expected = truth->GetPixel(index);
+      index[2] = z - 1;
+      const double below = truth->GetPixel(index);
+      index[2] = z + 1;
+      const double linear = 0.5 * (below + truth->GetPixel(index));
+      uosError += (it.Get() - expected) * (it.Get() - expected);
+      linearError += (linear - expected) * (linear - expected);
+    }
+  }
+  const double gain = 10 * std::log10(linearError / uosError);
+  std::cout << "UoS over linear on the 30 left-out T1 slices: " << gain << " dB" << std::endl;
+  EXPECT_GT(gain, 1.0);
 }
 
 TEST(UnionOfSpheresSliceInterpolation, OutputSliceSpacingRoundsToAWholeFactor)
