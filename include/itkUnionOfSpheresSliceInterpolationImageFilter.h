@@ -30,11 +30,6 @@
 namespace itk
 {
 
-namespace UnionOfSpheresSlices
-{
-struct Shape;
-} // namespace UnionOfSpheresSlices
-
 /** \class UnionOfSpheresSliceInterpolationImageFilter
  * \brief New slices between the slices of a volume, each pair of neighbouring slices morphed
  * through matched unions of spheres.
@@ -203,9 +198,9 @@ private:
   void
   RenderLabels(const SliceModel & a, const SliceModel & b, IndexValueType outputSlice, double t,
                StageSeconds & seconds);
-  /** Adds weight * (the depth of a shape's union) over the in-plane requested region. */
+  /** Adds weight * (the depth of a union of circles) over the in-plane requested region. */
   void
-  AddDepth(const UnionOfSpheresSlices::Shape & shape, double weight, std::vector<double> & depth) const;
+  AddDepth(const SphereArrays & spheres, double weight, std::vector<double> & depth) const;
   /** How far outside a union its depth is computed (4 in-plane spacings). */
   double
   DepthMargin() const;

@@ -41,30 +41,17 @@ FloorDivide(IndexValueType a, IndexValueType b)
   return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
 
-/** One shape's union as the core takes it. */
-struct Shape
-{
-  SphereArrays             Spheres{};
-  UnionOfSpheresIndexLists Neighbors{};
-};
-
-template <typename TUnion>
-Shape
-ShapeOf(const TUnion * spheres)
-{
-  return Shape{ spheres->GetSphereArrays(), spheres->GetNeighbors() };
-}
-
 } // namespace UnionOfSpheresSlices
 
 template <typename TInputImage, typename TOutputImage>
 struct UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SliceModel
 {
   typename SliceImageType::Pointer Image{};
-  /** Grey mode: the height-field union. */
-  UnionOfSpheresSlices::Shape Grey{};
-  /** Label mode: one union per label of the slice, by label value. */
-  std::map<InputPixelType, UnionOfSpheresSlices::Shape> Labels{};
+  /** Grey mode: the height-field union and its neighbour lists. */
+  SphereArrays             Grey{};
+  UnionOfSpheresIndexLists GreyNeighbors{};
+  /** Label mode: the circles of each label of the slice, by label value. */
+  std::map<InputPixelType, SphereArrays> Labels{};
 };
 
 template <typename TInputImage, typename TOutputImage>
@@ -238,7 +225,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
     const auto spheres = UnionOfSpheresMorph::BuildHeightFieldUnion(
       model->Image.GetPointer(), lo, hi, options, seconds.Model, simplifySeconds);
     seconds.Model += simplifySeconds;
-    model->Grey = UnionOfSpheresSlices::ShapeOf(spheres.GetPointer());
+    model->Grey = spheres->GetSphereArrays();
+    model->GreyNeighbors = spheres->GetNeighbors();
     return model;
   }
   std::set<InputPixelType> labels;
@@ -257,7 +245,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
     builder->SetInput(model->Image);
     builder->SetForegroundValue(label);
     builder->Update();
-    model->Labels[label] = UnionOfSpheresSlices::ShapeOf(builder->GetOutput());
+    model->Labels[label] = builder->GetOutput()->GetSphereArrays();
   }
   seconds.Model += UnionOfSpheresMorph::SecondsSince(start);
   return model;
@@ -300,8 +288,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderGr
   InterpolationOptions options;
   options.RadiusInterpolation = m_RadiusInterpolation;
   options.UseFeatureRotations = false;
-  const InterpolatedSpheres at = InterpolateSpheres(a.Grey.Spheres, b.Grey.Spheres, matching, t, options);
-  const SurfaceTracker      tracker(a.Grey.Spheres, b.Grey.Spheres, matching, at);
+  const InterpolatedSpheres at = InterpolateSpheres(a.Grey, b.Grey, matching, t, options);
+  const SurfaceTracker      tracker(a.Grey, b.Grey, matching, at);
 
   const auto     region = this->InPlaneRequestedRegion();
   IndexValueType index[2];
@@ -374,8 +362,9 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::WriteSli
 
 template <typename TInputImage, typename TOutputImage>
 void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::AddDepth(
-  const UnionOfSpheresSlices::Shape & shape, double weight, std::vector<double> & depth) const
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::AddDepth(const SphereArrays &  spheres,
+                                                                                 double                weight,
+                                                                                 std::vector<double> & depth) const
 {
   // depth(p) = max over circles of (radius - |p - centre|): inside the union, how deep; outside,
   // minus the distance to it. Only the band within `margin` of the union is computed; beyond it
@@ -386,7 +375,6 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::AddDepth
   const double        step[2] = { spacing[inPlane[0]], spacing[inPlane[1]] };
   const double        margin = this->DepthMargin();
   std::vector<double> own(region.GetNumberOfPixels(), -margin);
-  const auto &        spheres = shape.Spheres;
   for (SizeValueType s = 0; s < spheres.GetNumberOfSpheres(); ++s)
   {
     const double * center = &spheres.Centers[2 * s];
@@ -443,10 +431,10 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderLa
       labels.insert(entry.first);
     }
   }
-  const UnionOfSpheresSlices::Shape none{ SphereArrays{ 2, {}, {} }, {} };
-  std::vector<double>               best(region.GetNumberOfPixels(), 0.0);
-  std::vector<InputPixelType>       winner(region.GetNumberOfPixels(), m_BackgroundValue);
-  std::vector<double>               depth(region.GetNumberOfPixels());
+  const SphereArrays          none{ 2, {}, {} };
+  std::vector<double>         best(region.GetNumberOfPixels(), 0.0);
+  std::vector<InputPixelType> winner(region.GetNumberOfPixels(), m_BackgroundValue);
+  std::vector<double>         depth(region.GetNumberOfPixels());
   for (const InputPixelType value : labels)
   {
     std::fill(depth.begin(), depth.end(), 0.0);
@@ -494,7 +482,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
     SphereAlignment identity;
     identity.Dimension = 3;
     const SphereMatching matching =
-      MatchSpheres(a.Grey.Spheres, a.Grey.Neighbors, b.Grey.Spheres, b.Grey.Neighbors, identity, m_MatchingOptions);
+      MatchSpheres(a.Grey, a.GreyNeighbors, b.Grey, b.GreyNeighbors, identity, m_MatchingOptions);
     seconds.Match += UnionOfSpheresMorph::SecondsSince(start);
     for (IndexValueType outputSlice = first; outputSlice <= last; ++outputSlice)
     {
