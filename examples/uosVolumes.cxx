@@ -209,6 +209,7 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
   // carries no patient geometry.
   setIfMissing("0008|0016", "1.2.840.10008.5.1.4.1.1.4");
   setIfMissing("0008|0060", "OT");
+  setIfMissing("0028|0004", "MONOCHROME2");
   setIfMissing("0010|0010", "Anonymous");
   setIfMissing("0020|000d", NewDicomUid());
   itk::EncapsulateMetaData<std::string>(common, "0020|000e", NewDicomUid());
