@@ -75,7 +75,8 @@ TransformSpheres(const SphereArrays & spheres, const SphereAlignment & alignment
 
 /** \brief Alignment by central moments (Ranjan & Fournier, Step I): maps A's centre of mass,
  * volume and principal axes (ordered by eigenvalue, signed by the third moment, right-handed) onto
- * B's. Spheres are weighted by r^Dimension. Throws std::invalid_argument for an empty model. */
+ * B's. Where a third moment is too small to sign an axis (a symmetric shape), the signs that turn A
+ * least are taken. Spheres are weighted by r^Dimension. Throws std::invalid_argument for an empty model. */
 UnionOfSpheres_EXPORT SphereAlignment
 AlignByMoments(const SphereArrays & a, const SphereArrays & b);
 

@@ -381,6 +381,8 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b)
     double mass{ 0.0 };
     Vector center;
     Matrix axes;
+    /** Whether the third moment signs axis k clearly (it does not for a symmetric shape). */
+    std::vector<bool> signed_{};
   };
   const auto moments = [D](const SphereArrays & s) {
     Moments m;
@@ -409,6 +411,7 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b)
       m.axes.col(k) = eigen.eigenvectors().col(D - 1 - k); // largest eigenvalue first
     }
     // Each axis points where the third moment is positive; the frame is right-handed.
+    m.signed_.assign(D, false);
     for (unsigned int k = 0; k < D; ++k)
     {
       double third = 0.0;
@@ -416,6 +419,8 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b)
       {
         third += std::pow(s.Radii[i], D) * std::pow((CenterOf(s, i) - m.center).dot(m.axes.col(k)), 3);
       }
+      const double spread = std::sqrt(std::max(0.0, eigen.eigenvalues()[D - 1 - k]));
+      m.signed_[k] = std::abs(third) > 0.05 * m.mass * spread * spread * spread;
       if (third < 0.0)
       {
         m.axes.col(k) *= -1.0;
@@ -427,8 +432,37 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b)
     }
     return m;
   };
-  const Moments   ma = moments(a);
-  const Moments   mb = moments(b);
+  const Moments ma = moments(a);
+  Moments       mb = moments(b);
+  // An axis that either shape's third moment does not sign (a symmetric shape) may point either
+  // way: take the signs that turn A least (the largest trace of the rotation), so that a symmetric
+  // shape is not turned by 180 degrees for nothing. The last axis follows from right-handedness.
+  Matrix leastTurn = mb.axes;
+  double largestTrace = (mb.axes * ma.axes.transpose()).trace();
+  for (unsigned int flips = 1; flips < (1u << (D - 1)); ++flips)
+  {
+    Matrix axes = mb.axes;
+    bool   free = true;
+    for (unsigned int k = 0; k + 1 < D; ++k)
+    {
+      if ((flips >> k) & 1u)
+      {
+        free = free && !(ma.signed_[k] && mb.signed_[k]);
+        axes.col(k) *= -1.0;
+      }
+    }
+    if (axes.determinant() < 0.0)
+    {
+      axes.col(D - 1) *= -1.0;
+    }
+    const double trace = (axes * ma.axes.transpose()).trace();
+    if (free && trace > largestTrace + 1e-12)
+    {
+      largestTrace = trace;
+      leastTurn = axes;
+    }
+  }
+  mb.axes = leastTurn;
   SphereAlignment t;
   t.Dimension = D;
   t.Scale = std::pow(mb.mass / ma.mass, 1.0 / D); // volumes scale as s^D

@@ -305,6 +305,39 @@ TEST(UnionOfSpheresMatcher, MomentsRecoverASimilarity)
   EXPECT_NEAR(t.Offset[1], -7.0, 1e-6);
 }
 
+TEST(UnionOfSpheresMatcher, MomentsTurnASymmetricShapeTheShortWay)
+{
+  // A bar of circles, symmetric about both axes, and the bar turned by 60 and by 120 degrees: its
+  // third moments sign no axis, so both 60 and -120 degrees align it; the shorter turn is taken.
+  itk::SphereArrays bar;
+  bar.Dimension = 2;
+  for (int i = -10; i <= 10; ++i)
+  {
+    for (const double y : { -2.0, 2.0 })
+    {
+      bar.Centers.push_back(2.0 * i + 0.3);
+      bar.Centers.push_back(y + 5.0);
+      bar.Radii.push_back(2.0);
+    }
+  }
+  for (const double degrees : { 60.0, 120.0, -150.0 })
+  {
+    const double angle = degrees * std::acos(-1.0) / 180.0;
+    auto         turned = bar;
+    for (itk::SizeValueType i = 0; i < bar.GetNumberOfSpheres(); ++i)
+    {
+      const double x = bar.Centers[2 * i], y = bar.Centers[2 * i + 1];
+      turned.Centers[2 * i] = std::cos(angle) * x - std::sin(angle) * y + 9.0;
+      turned.Centers[2 * i + 1] = std::sin(angle) * x + std::cos(angle) * y - 3.0;
+    }
+    const auto   t = itk::AlignByMoments(bar, turned);
+    const double found = std::atan2(t.Matrix[2], t.Matrix[0]) * 180.0 / std::acos(-1.0);
+    // The bar maps onto itself under a half turn: 120 is reached as -60, -150 as 30.
+    const double shortest = std::remainder(degrees, 180.0);
+    EXPECT_NEAR(found, shortest, 1e-6) << degrees << " degrees";
+  }
+}
+
 TEST(UnionOfSpheresMatcher, DeterministicForAnyThreadCount)
 {
   const auto                       a = LungSpheres();
