@@ -311,7 +311,7 @@ LabelsOf(const itk::Image<float, 2> * slice)
 int
 Slices(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "labels", "json" });
+  Arguments args(argc, argv, 2, { "labels", "json", "help" });
   if (args.Has("help"))
   {
     std::cout << "usage: uos slices IN OUT (--factor N | --spacing S) [--axis A] [--labels] [--sagittal FILE.png]\n"
@@ -392,7 +392,7 @@ Slices(int argc, char ** argv)
 int
 Evaluate(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "labels", "json" });
+  Arguments args(argc, argv, 2, { "labels", "json", "help" });
   if (args.Has("help"))
   {
     std::cout
