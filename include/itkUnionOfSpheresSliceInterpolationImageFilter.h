@@ -71,7 +71,7 @@ namespace itk
  *   Defaults: PositionWeight 1, RadiusWeight 4, FeatureWeight 0, HeightWeight 4, 16 candidates.
  * The grey defaults come from the leave-out protocol (uos evaluate) on the KmeansTest T1 volume,
  * checked on BrainProtonDensity3Slices: against the single-image defaults they gain 0.02 dB at
- * K = 2 and 0.07 dB at K = 3 there, lose 0.06 dB on the other volume, and take 25% less time
+ * K = 2 and 0.07 dB at K = 3 there, lose 0.06 dB on the other volume, and take about 30% less time
  * (no feature distances, fewer spheres).
  * - RadiusInterpolation (Linear), grey mode: how radii go from A to B.
  * - DisplacementMedianRadius (2, >= 0) and ConsistencyFallback (on), grey mode: as in
