@@ -64,7 +64,7 @@ Spheres(int argc, char ** argv)
                  "Builds the union of spheres of an image and writes it as VTK polydata (a 'radius'\n"
                  "point array; in ParaView, Glyph with a sphere scaled by radius shows it).\n"
                  "  grey (default): a 2D image as a height field; --height-scale is the height of the\n"
-                 "      whole intensity range in physical units (default 32 pixel spacings),\n"
+                 "      whole intensity range in physical units (default 16 pixel spacings),\n"
                  "      --height-offset the height of the darkest pixel (default 1 spacing),\n"
                  "      --invert makes dark features peaks.\n"
                  "  --binary: the object of a 2D or 3D binary image (non-zero pixels, or those equal\n"
