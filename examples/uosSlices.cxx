@@ -37,11 +37,12 @@ namespace
 {
 using SliceFilter = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume>;
 
-const std::vector<std::string> sliceOptions{ "factor",       "spacing", "axis",    "labels",     "sphericity",
-                                             "height-scale", "median",  "weights", "candidates", "json" };
+const std::vector<std::string> sliceOptions{ "factor",     "spacing",       "axis",   "labels",
+                                             "sphericity", "height-scale",  "median", "weights",
+                                             "candidates", "bottom-stride", "json" };
 
 /** The slice filter with the options of the command line (--axis, --labels, --sphericity,
- * --height-scale, --median, --weights, --candidates). */
+ * --height-scale, --bottom-stride, --median, --weights, --candidates). */
 SliceFilter::Pointer
 MakeSliceFilter(const Arguments & args, const Volume * input)
 {
@@ -54,9 +55,15 @@ MakeSliceFilter(const Arguments & args, const Volume * input)
   }
   filter->SetSliceAxis(static_cast<unsigned int>(axis));
   filter->SetLabelMode(args.Has("labels"));
-  itk::HeightFieldModelOptions model;
+  itk::HeightFieldModelOptions model = filter->GetModelOptions();
   model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
   model.HeightScale = args.GetNumber("height-scale", model.HeightScale);
+  const double stride = args.GetNumber("bottom-stride", model.BottomSampleStride);
+  if (stride < 1 || stride != std::floor(stride))
+  {
+    throw std::invalid_argument("--bottom-stride takes a whole number, at least 1");
+  }
+  model.BottomSampleStride = static_cast<unsigned int>(stride);
   filter->SetModelOptions(model);
   // The slice filter's own matching defaults unless the command line sets them.
   const itk::MatchingOptions defaults = filter->GetMatchingOptions();
@@ -316,7 +323,7 @@ Slices(int argc, char ** argv)
   {
     std::cout << "usage: uos slices IN OUT (--factor N | --spacing S) [--axis A] [--labels] [--sagittal FILE.png]\n"
                  "                  [--sphericity S] [--height-scale H] [--median R] [--weights wp,ws,wf,wz]\n"
-                 "                  [--candidates K] [--json]\n\n"
+                 "                  [--candidates K] [--bottom-stride N] [--json]\n\n"
                  "New slices between the slices of a volume. IN: a volume file or a DICOM series directory.\n"
                  "OUT: any ITK image file, or a directory for a DICOM series (new series, patient and study kept).\n"
                  "--factor N: N - 1 new slices per gap. --spacing S: the nearest whole factor to that spacing.\n"

@@ -35,7 +35,7 @@ namespace itk
 
 /** \brief How a grey 2D image becomes the union of spheres that is matched and interpolated:
  * the parameters of ImageToUnionOfSpheresFilter and UnionOfSpheresSimplifyFilter that morphing
- * uses (see those classes for their meaning).
+ * uses (see those classes for their meaning and ranges).
  * \ingroup UnionOfSpheres
  */
 struct HeightFieldModelOptions
@@ -49,13 +49,15 @@ struct HeightFieldModelOptions
   double Sphericity{ 0.65 };
   /** Simplification: the number of spheres to aim for, 0 off. */
   SizeValueType TargetNumberOfSpheres{ 0 };
+  /** Bottom samples under every n-th pixel (>= 1): larger is faster and coarser. */
+  unsigned int BottomSampleStride{ 2 };
 
   bool
   operator==(const HeightFieldModelOptions & other) const
   {
     return HeightScale == other.HeightScale && HeightOffset == other.HeightOffset &&
            InvertIntensity == other.InvertIntensity && Sphericity == other.Sphericity &&
-           TargetNumberOfSpheres == other.TargetNumberOfSpheres;
+           TargetNumberOfSpheres == other.TargetNumberOfSpheres && BottomSampleStride == other.BottomSampleStride;
   }
   bool
   operator!=(const HeightFieldModelOptions & other) const
@@ -126,6 +128,7 @@ BuildHeightFieldUnion(const TImage * image, double lo, double hi, const HeightFi
   builder->SetHeightOffset(options.HeightOffset);
   builder->SetInvertIntensity(options.InvertIntensity);
   builder->SetIntensityWindow(lo, hi);
+  builder->SetBottomSampleStride(options.BottomSampleStride);
   builder->Update();
   buildSeconds += SecondsSince(start);
 

@@ -65,14 +65,17 @@ namespace itk
  *   input slices stay on the output grid and the output spacing is input spacing / F.
  * - LabelMode (off) and BackgroundValue (0): see above.
  * - ModelOptions: how a grey slice becomes a union (HeightFieldModelOptions: height scale and
- *   offset, inversion, sphericity and target count of the simplification). Defaults as there,
- *   except that HeightScale 0 means 8 mean in-plane spacings here (half the single-image default).
+ *   offset, inversion, bottom sample stride, sphericity and target count of the simplification).
+ *   Defaults as there, except that HeightScale 0 means 8 mean in-plane spacings here (half the
+ *   single-image default) and BottomSampleStride is 6 (see below).
  * - MatchingOptions, grey mode: the weights and candidates of MatchSpheres(), no alignment.
  *   Defaults: PositionWeight 1, RadiusWeight 4, FeatureWeight 0, HeightWeight 4, 16 candidates.
  * The grey defaults come from the leave-out protocol (uos evaluate) on the KmeansTest T1 volume,
- * checked on BrainProtonDensity3Slices: against the single-image defaults they gain 0.02 dB at
- * K = 2 and 0.07 dB at K = 3 there, lose 0.06 dB on the other volume, and take about 30% less time
- * (no feature distances, fewer spheres).
+ * checked on BrainProtonDensity3Slices. Against the single-image defaults, the height scale and
+ * weights gain 0.02 dB at K = 2 and 0.07 dB at K = 3 on the T1 volume and take about 30% less time
+ * (no feature distances, fewer spheres); the stride then halves the time again. All together:
+ * 0.06 dB less at K = 2, 0.01 dB less at K = 3, 0.5 dB less on BrainProtonDensity3Slices, about
+ * half the time.
  * - RadiusInterpolation (Linear), grey mode: how radii go from A to B.
  * - DisplacementMedianRadius (2, >= 0) and ConsistencyFallback (on), grey mode: as in
  *   UnionOfSpheresMorphImageFilter.
@@ -174,6 +177,8 @@ private:
   struct SliceModel;
   struct StageSeconds;
 
+  static HeightFieldModelOptions
+  DefaultModelOptions();
   static MatchingOptions
   DefaultMatchingOptions();
   /** The input slices [first, last] that bracket the output slices [first, last] along the axis. */
@@ -214,7 +219,7 @@ private:
   double                            m_OutputSliceSpacing{ 0.0 };
   bool                              m_LabelMode{ false };
   InputPixelType                    m_BackgroundValue{};
-  HeightFieldModelOptions           m_ModelOptions{};
+  HeightFieldModelOptions           m_ModelOptions{ DefaultModelOptions() };
   MatchingOptions                   m_MatchingOptions{ DefaultMatchingOptions() };
   UnionOfSpheresRadiusInterpolation m_RadiusInterpolation{ UnionOfSpheresRadiusInterpolation::Linear };
   unsigned int                      m_DisplacementMedianRadius{ 2 };

@@ -63,6 +63,15 @@ struct UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::S
 };
 
 template <typename TInputImage, typename TOutputImage>
+HeightFieldModelOptions
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultModelOptions()
+{
+  HeightFieldModelOptions options;
+  options.BottomSampleStride = 6;
+  return options;
+}
+
+template <typename TInputImage, typename TOutputImage>
 MatchingOptions
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultMatchingOptions()
 {
@@ -635,7 +644,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
   os << indent << "ModelOptions: HeightScale " << m_ModelOptions.HeightScale << " (0 = 8 mean spacings), HeightOffset "
      << m_ModelOptions.HeightOffset << " (-1 = automatic), InvertIntensity " << m_ModelOptions.InvertIntensity
      << ", Sphericity " << m_ModelOptions.Sphericity << ", TargetNumberOfSpheres "
-     << m_ModelOptions.TargetNumberOfSpheres << " (0 = off)" << std::endl;
+     << m_ModelOptions.TargetNumberOfSpheres << " (0 = off), BottomSampleStride " << m_ModelOptions.BottomSampleStride
+     << std::endl;
   os << indent << "MatchingOptions: PositionWeight " << m_MatchingOptions.PositionWeight << ", RadiusWeight "
      << m_MatchingOptions.RadiusWeight << ", FeatureWeight " << m_MatchingOptions.FeatureWeight << ", HeightWeight "
      << m_MatchingOptions.HeightWeight << ", NormalizeLengths " << m_MatchingOptions.NormalizeLengths
