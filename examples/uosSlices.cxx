@@ -465,13 +465,7 @@ Evaluate(int argc, char ** argv)
   }
   const double linearSeconds = linearWatch.Seconds();
 
-  double lo = itk::NumericTraits<double>::max();
-  double hi = itk::NumericTraits<double>::NonpositiveMin();
-  for (itk::ImageRegionConstIterator<Volume> it(truth, region); !it.IsAtEnd(); ++it)
-  {
-    lo = std::min(lo, static_cast<double>(it.Get()));
-    hi = std::max(hi, static_cast<double>(it.Get()));
-  }
+  const auto [lo, hi] = itk::UnionOfSpheresMorph::JointIntensityRange<Volume>({ truth });
   const double              range = hi - lo;
   Scores                    uosScores;
   Scores                    linearScores;
@@ -484,9 +478,14 @@ Evaluate(int argc, char ** argv)
     }
     const itk::IndexValueType at = region.GetIndex(axis) + j;
     const auto                truthSlice = SliceOf(truth, axis, at);
-    std::set<int>             bracketing = LabelsOf(SliceOf(truth, axis, at - j % factor));
-    const auto                after = LabelsOf(SliceOf(truth, axis, at - j % factor + factor));
-    bracketing.insert(after.begin(), after.end());
+    std::set<int>             bracketing;
+    if (labels)
+    {
+      // The labels of the two kept slices: any other output label is invented.
+      bracketing = LabelsOf(SliceOf(truth, axis, at - j % factor));
+      const auto after = LabelsOf(SliceOf(truth, axis, at - j % factor + factor));
+      bracketing.insert(after.begin(), after.end());
+    }
     uosScores.AddSlice(truthSlice, SliceOf(filter->GetOutput(), axis, rebuiltStart + j), range, labels, bracketing);
     linearScores.AddSlice(truthSlice, SliceOf(linear, axis, rebuiltStart + j), range, labels, bracketing);
   }
