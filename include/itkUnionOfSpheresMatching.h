@@ -99,6 +99,20 @@ struct UnionOfSpheres_EXPORT MatchingOptions
   /** Extra spheres of the larger model go to the partner of their nearest matched neighbour
    * (true, default: they grow out of it) or get no partner (false: they fade in place). */
   bool ExtraSpheresGrow{ true };
+
+  bool
+  operator==(const MatchingOptions & other) const
+  {
+    return PositionWeight == other.PositionWeight && RadiusWeight == other.RadiusWeight &&
+           FeatureWeight == other.FeatureWeight && HeightWeight == other.HeightWeight &&
+           NormalizeLengths == other.NormalizeLengths && CandidatesPerSphere == other.CandidatesPerSphere &&
+           ExtraSpheresGrow == other.ExtraSpheresGrow;
+  }
+  bool
+  operator!=(const MatchingOptions & other) const
+  {
+    return !(*this == other);
+  }
 };
 
 /** \brief The spheres as points of the space in which the position, height and radius terms of the

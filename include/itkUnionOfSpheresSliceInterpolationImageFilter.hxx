@@ -99,8 +99,11 @@ void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetMatchingOptions(
   const MatchingOptions & options)
 {
-  m_MatchingOptions = options;
-  this->Modified();
+  if (options != m_MatchingOptions)
+  {
+    m_MatchingOptions = options;
+    this->Modified();
+  }
 }
 
 template <typename TInputImage, typename TOutputImage>

@@ -383,6 +383,9 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b)
     Matrix axes;
     /** Whether the third moment signs axis k clearly (it does not for a symmetric shape). */
     std::vector<bool> signed_{};
+    /** Whether the spreads along axes k and k + 1 are so close that their directions are arbitrary
+     * (a disc, a ball, a cylinder). */
+    std::vector<bool> tied{};
   };
   const auto moments = [D](const SphereArrays & s) {
     Moments m;
@@ -412,6 +415,12 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b)
     }
     // Each axis points where the third moment is positive; the frame is right-handed.
     m.signed_.assign(D, false);
+    m.tied.assign(D, false);
+    for (unsigned int k = 0; k + 1 < D; ++k)
+    {
+      const double larger = eigen.eigenvalues()[D - 1 - k];
+      m.tied[k] = larger - eigen.eigenvalues()[D - 2 - k] <= 0.05 * larger;
+    }
     for (unsigned int k = 0; k < D; ++k)
     {
       double third = 0.0;
@@ -463,10 +472,36 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b)
     }
   }
   mb.axes = leastTurn;
+  // Where either shape's principal directions are arbitrary, they must not turn A: a disc or a ball
+  // leaves the rotation to nothing (the identity); a shape round about one axis leaves the turn
+  // about that axis free, and the least one is taken.
+  Matrix     rotation = mb.axes * ma.axes.transpose();
+  const auto tiedAt = [&](unsigned int k) { return ma.tied[k] || mb.tied[k]; };
+  if (D == 2 ? tiedAt(0) : tiedAt(0) && tiedAt(1))
+  {
+    rotation = Matrix::Identity(D, D);
+  }
+  else if (D == 3 && (tiedAt(0) || tiedAt(1)))
+  {
+    // The free turn is about the distinct axis; trace(Q(theta) R) = trace(R) + sin(theta) trace(K R)
+    // + (1 - cos(theta)) trace(K^2 R) for the turn Q about the unit axis u (K its cross-product
+    // matrix) is largest at theta = atan2(trace(K R), -trace(K^2 R)).
+    const unsigned int distinct = tiedAt(0) ? 2 : 0;
+    const Vector       u = mb.axes.col(distinct);
+    Matrix             k = Matrix::Zero(3, 3);
+    k(0, 1) = -u[2];
+    k(0, 2) = u[1];
+    k(1, 0) = u[2];
+    k(1, 2) = -u[0];
+    k(2, 0) = -u[1];
+    k(2, 1) = u[0];
+    const double theta = std::atan2((k * rotation).trace(), -(k * k * rotation).trace());
+    rotation = (Matrix::Identity(3, 3) + std::sin(theta) * k + (1.0 - std::cos(theta)) * k * k) * rotation;
+  }
   SphereAlignment t;
   t.Dimension = D;
   t.Scale = std::pow(mb.mass / ma.mass, 1.0 / D); // volumes scale as s^D
-  const Matrix m = t.Scale * mb.axes * ma.axes.transpose();
+  const Matrix m = t.Scale * rotation;
   const Vector o = mb.center - m * ma.center;
   for (unsigned int r = 0; r < D; ++r)
   {
