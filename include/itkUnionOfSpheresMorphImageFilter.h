@@ -184,8 +184,6 @@ private:
     std::tuple<double, double, bool, double, SizeValueType, double, double, double, double, SizeValueType, bool, bool>;
   ModelParameters
   GetModelParameters() const;
-  bool
-  ModelsAreOutOfDate() const;
   void
   BuildModels(const ImageType * a, const ImageType * b);
   typename UnionOfSpheresType::Pointer

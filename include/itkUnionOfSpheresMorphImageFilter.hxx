@@ -23,6 +23,7 @@
 #include "itkResampleImageFilter.h"
 #include "itkUnionOfSpheresMorphStages.h"
 #include "itkUnionOfSpheresMatcher.h"
+#include "itkUnionOfSpheresModelCache.h"
 #include <algorithm>
 #include <chrono>
 
@@ -117,25 +118,6 @@ UnionOfSpheresMorphImageFilter<TImage>::GetModelParameters() const -> ModelParam
 }
 
 template <typename TImage>
-bool
-UnionOfSpheresMorphImageFilter<TImage>::ModelsAreOutOfDate() const
-{
-  if (m_NumberOfModelBuilds == 0 || m_BuiltWith != this->GetModelParameters())
-  {
-    return true;
-  }
-  for (unsigned int i = 0; i < 2; ++i)
-  {
-    const ImageType * input = this->GetInput(i);
-    if (std::max(input->GetMTime(), input->GetUpdateMTime()) > m_BuildTime.GetMTime())
-    {
-      return true;
-    }
-  }
-  return false;
-}
-
-template <typename TImage>
 auto
 UnionOfSpheresMorphImageFilter<TImage>::BuildModel(const ImageType * image, double lo, double hi) ->
   typename UnionOfSpheresType::Pointer
@@ -205,7 +187,11 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
   }
   const ImageType * a = this->GetInput(0);
   this->UpdateProgress(0.0f);
-  if (this->ModelsAreOutOfDate())
+  if (ModelsAreOutOfDate({ this->GetInput(0), this->GetInput(1) },
+                         m_NumberOfModelBuilds,
+                         m_BuiltWith,
+                         this->GetModelParameters(),
+                         m_BuildTime))
   {
     this->BuildModels(a, this->GetInput(1));
   }
