@@ -19,7 +19,7 @@ endif()
 
 # The ITK modules the library, the tests and the command line use.
 set(UnionOfSpheres_ITK_COMPONENTS
-  ITKCommon ITKEigen3 ITKMesh ITKImageFunction ITKImageSources ITKImageGrid ITKImageIntensity
+  ITKCommon ITKEigen3 ITKMesh ITKImageFunction ITKDistanceMap ITKConnectedComponents ITKImageSources ITKImageGrid ITKImageIntensity
   ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG
   ITKIOTIFF ITKTransform ITKIOTransformBase ITKIOTransformInsightLegacy ITKMetricsv4 ITKOptimizersv4
   ITKRegistrationMethodsv4)

@@ -7,6 +7,7 @@ itk_module(UnionOfSpheres
     ITKCommon
     ITKMesh
     ITKImageFunction
+    ITKDistanceMap
     ITKImageGrid
     ITKEigen3
     ITKTransform
@@ -18,6 +19,7 @@ itk_module(UnionOfSpheres
     ITKGoogleTest
     ITKOptimizersv4
     ITKRegistrationMethodsv4
+    ITKConnectedComponents
     ITKIOPNG
     ITKIOMeta
     ITKIONIFTI

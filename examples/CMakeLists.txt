@@ -8,6 +8,7 @@ add_executable(uos
   uosMorph.cxx
   uosRegister.cxx
   uosSlices.cxx
+  uosShapes.cxx
   uosVolumes.cxx
 )
 target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES})

@@ -39,6 +39,7 @@ const Subcommand subcommands[] = {
   { "slices", uos::Slices, "new slices between the slices of a volume or DICOM series (grey or labels)" },
   { "evaluate", uos::Evaluate, "leave-out test of slice interpolation: UoS against linear, PSNR/SSIM/MAE or Dice" },
   { "register", uos::Register, "register two images by matching their spheres: rigid, similarity, affine" },
+  { "shapes", uos::Shapes, "in-between shapes of two binary or label images, 2D or 3D: frames, montage" },
   { "mirror", uos::Mirror, "find the mirror symmetry line of a 2D image by registering it to its reflection" },
   { "bench", uos::Bench, "benchmarks: bench spheres (image to spheres), bench assign (exact assignment)" },
 };

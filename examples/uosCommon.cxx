@@ -24,6 +24,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <regex>
 #include <unistd.h>
 
 namespace uos
@@ -270,6 +271,19 @@ ParseMatchingWeights(const Arguments & args)
   }
   weights.Candidates = static_cast<itk::SizeValueType>(candidates);
   return weights;
+}
+
+std::string
+FrameFileName(const std::string & pattern, unsigned int i)
+{
+  static const std::regex oneInteger("^([^%]|%%)*%[0-9]*d([^%]|%%)*$");
+  if (!std::regex_match(pattern, oneInteger))
+  {
+    throw std::invalid_argument("OUT_PATTERN must hold one integer conversion such as %03d: '" + pattern + "'");
+  }
+  std::vector<char> name(pattern.size() + 32);
+  std::snprintf(name.data(), name.size(), pattern.c_str(), i);
+  return name.data();
 }
 
 void

@@ -20,9 +20,12 @@
 
 // Shared pieces of the uos command line: arguments, JSON output, progress, timing, memory.
 
+#include "itkCastImageFilter.h"
 #include "itkCommand.h"
+#include "itkExtractImageFilter.h"
 #include "itkImage.h"
 #include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
 #include "itkProcessObject.h"
 
@@ -150,10 +153,73 @@ struct MatchingWeights
 MatchingWeights
 ParseMatchingWeights(const Arguments & args);
 
+/** The file name of frame i from a printf pattern with one integer conversion (%d, %03d, ...);
+ * throws std::invalid_argument for any other pattern. */
+std::string
+FrameFileName(const std::string & pattern, unsigned int i);
+
 /** Writes frames (all the same size) side by side as one 8-bit PNG, the joint range mapped to
  * 0..255. */
 void
 WriteMontage(const std::vector<itk::Image<float, 2>::ConstPointer> & frames, const std::string & fileName);
+
+/** The frame to show in the montage: a 2D frame itself, the middle slice of a 3D one. */
+template <typename TImage>
+itk::Image<float, 2>::ConstPointer
+MontageView(const TImage * frame)
+{
+  using View = itk::Image<float, 2>;
+  if constexpr (TImage::ImageDimension == 2)
+  {
+    const auto cast = itk::CastImageFilter<TImage, View>::New();
+    cast->SetInput(frame);
+    cast->Update();
+    return cast->GetOutput();
+  }
+  else
+  {
+    auto region = frame->GetLargestPossibleRegion();
+    region.SetIndex(2, region.GetIndex(2) + static_cast<itk::IndexValueType>(region.GetSize(2) / 2));
+    region.SetSize(2, 0);
+    const auto extract = itk::ExtractImageFilter<TImage, View>::New();
+    extract->SetInput(frame);
+    extract->SetExtractionRegion(region);
+    extract->SetDirectionCollapseToIdentity(); // only shown, and the direction may be oblique
+    extract->Update();
+    return extract->GetOutput();
+  }
+}
+
+/** Runs `filter` (an image filter with SetT and GetRenderSeconds) at t = i / (frames - 1) for
+ * i = 0..frames-1, writes each frame to FrameFileName(pattern, i) and, if `montageFile` is not
+ * empty, all of them side by side (MontageView). Returns the seconds spent rendering. */
+template <typename TFilter>
+double
+WriteFrames(TFilter * filter, const std::string & pattern, unsigned int frames, const std::string & montageFile)
+{
+  using Image = typename TFilter::OutputImageType;
+  std::vector<itk::Image<float, 2>::ConstPointer> montage;
+  double                                          renderSeconds = 0.0;
+  for (unsigned int i = 0; i < frames; ++i)
+  {
+    filter->SetT(static_cast<double>(i) / (frames - 1));
+    filter->Update();
+    renderSeconds += filter->GetRenderSeconds();
+    const auto writer = itk::ImageFileWriter<Image>::New();
+    writer->SetInput(filter->GetOutput());
+    writer->SetFileName(FrameFileName(pattern, i));
+    writer->Update();
+    if (!montageFile.empty())
+    {
+      montage.push_back(MontageView<Image>(filter->GetOutput()));
+    }
+  }
+  if (!montageFile.empty())
+  {
+    WriteMontage(montage, montageFile);
+  }
+  return renderSeconds;
+}
 
 // The subcommands.
 int
@@ -172,6 +238,8 @@ int
 Evaluate(int argc, char ** argv);
 int
 Mirror(int argc, char ** argv);
+int
+Shapes(int argc, char ** argv);
 
 } // namespace uos
 

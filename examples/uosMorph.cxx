@@ -15,32 +15,15 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#include "itkCastImageFilter.h"
-#include "itkImageFileWriter.h"
 #include "itkUnionOfSpheresMorphImageFilter.h"
 #include "uosCommon.h"
 
 #include <iostream>
-#include <regex>
 
 namespace uos
 {
 namespace
 {
-
-/** The file name of frame i from a printf pattern with one integer conversion (%d, %03d, ...). */
-std::string
-FrameFileName(const std::string & pattern, unsigned int i)
-{
-  static const std::regex oneInteger("^([^%]|%%)*%[0-9]*d([^%]|%%)*$");
-  if (!std::regex_match(pattern, oneInteger))
-  {
-    throw std::invalid_argument("OUT_PATTERN must hold one integer conversion such as %03d: '" + pattern + "'");
-  }
-  std::vector<char> name(pattern.size() + 32);
-  std::snprintf(name.data(), name.size(), pattern.c_str(), i);
-  return name.data();
-}
 
 template <typename TPixel>
 void
@@ -82,30 +65,8 @@ MorphFrames(const Arguments & args, Json & json)
   morph->SetResampleInput2(args.Has("resample"));
   WatchProgress(morph, "morph");
 
-  std::vector<itk::Image<float, 2>::ConstPointer> montage;
-  double                                          renderSeconds = 0.0;
-  Stopwatch                                       total;
-  for (unsigned int i = 0; i < frames; ++i)
-  {
-    morph->SetT(static_cast<double>(i) / (frames - 1));
-    morph->Update();
-    renderSeconds += morph->GetRenderSeconds();
-    auto writer = itk::ImageFileWriter<Image>::New();
-    writer->SetInput(morph->GetOutput());
-    writer->SetFileName(FrameFileName(pattern, i));
-    writer->Update();
-    if (args.Has("montage"))
-    {
-      auto cast = itk::CastImageFilter<Image, itk::Image<float, 2>>::New();
-      cast->SetInput(morph->GetOutput());
-      cast->Update();
-      montage.push_back(cast->GetOutput());
-    }
-  }
-  if (args.Has("montage"))
-  {
-    WriteMontage(montage, args.Get("montage"));
-  }
+  Stopwatch    total;
+  const double renderSeconds = WriteFrames(morph.GetPointer(), pattern, frames, args.Get("montage", ""));
   json.Add("frames", frames);
   json.Add("spheres_a", static_cast<double>(morph->GetSpheresA()->GetNumberOfSpheres()));
   json.Add("spheres_b", static_cast<double>(morph->GetSpheresB()->GetNumberOfSpheres()));

@@ -16,6 +16,7 @@
  *
  *=========================================================================*/
 #include "itkUnionOfSpheresInterpolation.h"
+#include "itkUnionOfSpheresShapeCorrespondence.h"
 
 #include "itk_eigen.h"
 #include ITK_EIGEN(Dense)
@@ -375,6 +376,447 @@ TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, co
     }
   });
   return moves;
+}
+
+ShapeCorrespondence::ShapeCorrespondence(const SphereAlignment & alignment, const SphereArrays & samplesA,
+                                         const SphereArrays & samplesB)
+{
+  const unsigned int D = alignment.Dimension;
+  m_Dimension = D;
+  if ((D != 2 && D != 3) || samplesA.Dimension != D || samplesB.Dimension != D)
+  {
+    throw std::invalid_argument("ShapeCorrespondence: the shapes and the alignment must be both 2D or both 3D");
+  }
+  if (samplesA.GetNumberOfSpheres() == 0 || samplesB.GetNumberOfSpheres() == 0)
+  {
+    throw std::invalid_argument("ShapeCorrespondence: a shape has no samples");
+  }
+
+  // The alignment as a pose: scale, proper rotation, and the centres it pivots on.
+  m_Scale = alignment.Scale;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  for (unsigned int i = 0; i < D; ++i)
+  {
+    for (unsigned int j = 0; j < D; ++j)
+    {
+      rotation(i, j) = alignment.Matrix[i * D + j] / m_Scale;
+    }
+  }
+  if (!(m_Scale > 0.0) || !((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).norm() < 1e-6) ||
+      rotation.determinant() < 0.0)
+  {
+    throw std::invalid_argument("ShapeCorrespondence: the alignment is not a similarity (a scaled proper rotation)");
+  }
+  for (unsigned int i = 0; i < D; ++i)
+  {
+    for (unsigned int j = 0; j < D; ++j)
+    {
+      m_Rotation[i * D + j] = rotation(i, j);
+    }
+  }
+  const auto mapA = [&](const double * p, double * q) {
+    for (unsigned int i = 0; i < D; ++i)
+    {
+      q[i] = alignment.Offset[i];
+      for (unsigned int j = 0; j < D; ++j)
+      {
+        q[i] += alignment.Matrix[i * D + j] * p[j];
+      }
+    }
+  };
+  // The second-order part of the change: the optimal-transport map between the shapes' Gaussians
+  // (A's aligned), L = C'^-1/2 (C'^1/2 C_B C'^1/2)^1/2 C'^-1/2. It is symmetric positive definite,
+  // so (1 - t) I + t L stays invertible: a ball becomes an ellipsoid by stretching, not by chance
+  // pairings of its many alike spheres.
+  const auto momentsOf = [D](const SphereArrays & samples, Eigen::Vector3d & mean, Eigen::Matrix3d & covariance) {
+    const auto n = static_cast<double>(samples.GetNumberOfSpheres());
+    mean.setZero();
+    covariance.setZero();
+    for (SizeValueType i = 0; i < samples.GetNumberOfSpheres(); ++i)
+    {
+      for (unsigned int d = 0; d < D; ++d)
+      {
+        mean[d] += samples.Centers[i * D + d] / n;
+      }
+    }
+    for (SizeValueType i = 0; i < samples.GetNumberOfSpheres(); ++i)
+    {
+      Eigen::Vector3d x = Eigen::Vector3d::Zero();
+      for (unsigned int d = 0; d < D; ++d)
+      {
+        x[d] = samples.Centers[i * D + d] - mean[d];
+      }
+      covariance += x * x.transpose() / n;
+    }
+    // A flat shape (one pixel thick) still needs an invertible spread.
+    const double floor = 1e-3 * covariance.trace() / D + std::numeric_limits<double>::min();
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      covariance(d, d) += floor;
+    }
+    if (D == 2)
+    {
+      covariance(2, 2) = 1.0;
+    }
+  };
+  Eigen::Vector3d meanA;
+  Eigen::Vector3d meanB;
+  Eigen::Matrix3d covarianceA;
+  Eigen::Matrix3d covarianceB;
+  momentsOf(samplesA, meanA, covarianceA);
+  momentsOf(samplesB, meanB, covarianceB);
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    m_CenterA[d] = meanA[d];
+  }
+  mapA(m_CenterA.data(), m_CenterB.data());
+  const Eigen::Matrix3d aligned = m_Scale * m_Scale * rotation * covarianceA * rotation.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> alignedRoots(aligned);
+  const Eigen::Matrix3d                                root = alignedRoots.operatorSqrt();
+  const Eigen::Matrix3d                                inverseRoot = alignedRoots.operatorInverseSqrt();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> middle(root * covarianceB * root);
+  const Eigen::Matrix3d                                stretch = inverseRoot * middle.operatorSqrt() * inverseRoot;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> stretchRoots(stretch);
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor>::Map(m_StretchAxes.data()) = stretchRoots.eigenvectors();
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    m_StretchValues[k] = std::max(stretchRoots.eigenvalues()[k], std::numeric_limits<double>::min());
+  }
+  for (unsigned int i = 0; i < D; ++i)
+  {
+    for (unsigned int j = 0; j < D; ++j)
+    {
+      m_Stretch[i * D + j] = stretch(i, j);
+    }
+    m_StretchFrom[i] = m_CenterB[i];
+    m_StretchTo[i] = meanB[i];
+  }
+}
+
+void
+ShapeCorrespondence::AddSphereResidual(const SphereArrays & a, const SphereArrays & b, const SphereMatching & matching,
+                                       double sigma)
+{
+  const unsigned int D = m_Dimension;
+  if (a.Dimension != D || b.Dimension != D)
+  {
+    throw std::invalid_argument("ShapeCorrespondence: the models are not of the shapes' dimension");
+  }
+  if (a.GetNumberOfSpheres() == 0 || b.GetNumberOfSpheres() == 0)
+  {
+    throw std::invalid_argument("ShapeCorrespondence: a model has no spheres");
+  }
+  if (!(sigma >= 0.0) || !std::isfinite(sigma))
+  {
+    throw std::invalid_argument("ShapeCorrespondence: sigma must be >= 0 and finite");
+  }
+  // The typical half-thickness of the shapes: the volume-weighted mean sphere radius of each model,
+  // in the aligned frame.
+  const auto meanRadius = [D](const SphereArrays & s) {
+    double volume = 0.0;
+    double moment = 0.0;
+    for (const double r : s.Radii)
+    {
+      volume += std::pow(r, D);
+      moment += std::pow(r, D + 1);
+    }
+    return volume > 0.0 ? moment / volume : 0.0;
+  };
+  m_Sigma = sigma > 0.0 ? sigma : m_Scale * meanRadius(a) + meanRadius(b);
+  if (!(m_Sigma > 0.0) || !std::isfinite(m_Sigma))
+  {
+    throw std::invalid_argument("ShapeCorrespondence: the models have no volume");
+  }
+  const auto mapA = [&](const double * p, double * q) {
+    for (unsigned int i = 0; i < D; ++i)
+    {
+      q[i] = m_CenterB[i];
+      for (unsigned int j = 0; j < D; ++j)
+      {
+        q[i] += m_Scale * m_Rotation[i * D + j] * (p[j] - m_CenterA[j]);
+      }
+    }
+  };
+
+  // The samples of the residual field: each pair's move in the aligned frame beyond the stretch,
+  // weighted by its volume.
+  std::vector<double>   positions;
+  std::vector<double>   moves;
+  std::vector<double>   weights;
+  std::array<double, 3> low{
+    { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
+  };
+  std::array<double, 3> high{ { -low[0], -low[0], -low[0] } };
+  for (const SpherePair & pair : matching.Pairs)
+  {
+    if (pair.A == SpherePair::None || pair.B == SpherePair::None)
+    {
+      continue;
+    }
+    if (pair.A >= a.GetNumberOfSpheres() || pair.B >= b.GetNumberOfSpheres())
+    {
+      throw std::invalid_argument("ShapeCorrespondence: the matching does not belong to these models");
+    }
+    double mapped[3];
+    mapA(&a.Centers[pair.A * D], mapped);
+    double stretchMove[3];
+    this->StretchDisplacement(mapped, stretchMove);
+    const double radiusA = m_Scale * a.Radii[pair.A];
+    const double radiusB = b.Radii[pair.B];
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      const double target = b.Centers[pair.B * D + d];
+      positions.push_back(mapped[d]);
+      moves.push_back(target - mapped[d] - stretchMove[d]);
+      low[d] = std::min({ low[d], mapped[d] - radiusA, target - radiusB });
+      high[d] = std::max({ high[d], mapped[d] + radiusA, target + radiusB });
+    }
+    weights.push_back(std::pow(radiusA, D) + std::pow(radiusB, D));
+  }
+  if (weights.empty())
+  {
+    throw std::invalid_argument("ShapeCorrespondence: the matching has no pairs");
+  }
+
+  // Grid over all spheres plus the Gaussian's reach; far points clamp to its border.
+  const double reach = 3.0 * m_Sigma;
+  m_GridSpacing = 0.5 * m_Sigma;
+  double nodes = 1.0;
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    nodes *= (high[d] - low[d] + 2.0 * reach) / m_GridSpacing + 1.0;
+  }
+  constexpr double maximumNodes = 4.0e6;
+  if (nodes > maximumNodes)
+  {
+    m_GridSpacing *= std::pow(nodes / maximumNodes, 1.0 / D);
+  }
+  SizeValueType numberOfNodes = 1;
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    m_GridOrigin[d] = low[d] - reach;
+    m_GridSize[d] = static_cast<SizeValueType>(std::ceil((high[d] - low[d] + 2.0 * reach) / m_GridSpacing)) + 1;
+    numberOfNodes *= m_GridSize[d];
+  }
+  std::vector<double> weightSums(numberOfNodes, 0.0);
+  m_Field.assign(numberOfNodes * D, 0.0);
+  m_HasResidual = true;
+  const SizeValueType   strideY = m_GridSize[0];
+  const SizeValueType   strideZ = m_GridSize[0] * m_GridSize[1];
+  const double          spread = -0.5 / (m_Sigma * m_Sigma);
+  std::array<double, 3> meanMove{ { 0, 0, 0 } };
+  double                weightTotal = 0.0;
+  double                weightMaximum = 0.0;
+  for (SizeValueType k = 0; k < weights.size(); ++k)
+  {
+    const double * p = &positions[k * D];
+    SizeValueType  first[3] = { 0, 0, 0 };
+    SizeValueType  last[3] = { 0, 0, 0 };
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      first[d] = static_cast<SizeValueType>(std::max(0.0, std::ceil((p[d] - reach - m_GridOrigin[d]) / m_GridSpacing)));
+      last[d] = std::min(m_GridSize[d] - 1,
+                         static_cast<SizeValueType>(std::floor((p[d] + reach - m_GridOrigin[d]) / m_GridSpacing)));
+      meanMove[d] += weights[k] * moves[k * D + d];
+    }
+    weightTotal += weights[k];
+    weightMaximum = std::max(weightMaximum, weights[k]);
+    for (SizeValueType z = first[2]; z <= last[2]; ++z)
+    {
+      const double dz = D == 3 ? m_GridOrigin[2] + m_GridSpacing * z - p[2] : 0.0;
+      for (SizeValueType y = first[1]; y <= last[1]; ++y)
+      {
+        const double dy = m_GridOrigin[1] + m_GridSpacing * y - p[1];
+        for (SizeValueType x = first[0]; x <= last[0]; ++x)
+        {
+          const double        dx = m_GridOrigin[0] + m_GridSpacing * x - p[0];
+          const double        w = weights[k] * std::exp(spread * (dx * dx + dy * dy + dz * dz));
+          const SizeValueType node = z * strideZ + y * strideY + x;
+          weightSums[node] += w;
+          for (unsigned int d = 0; d < D; ++d)
+          {
+            m_Field[node * D + d] += w * moves[k * D + d];
+          }
+        }
+      }
+    }
+  }
+  // A faint uniform sample of the mean move keeps the field defined, and smooth, everywhere.
+  const double faint = 1e-3 * weightMaximum;
+  for (SizeValueType node = 0; node < numberOfNodes; ++node)
+  {
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      m_Field[node * D + d] = (m_Field[node * D + d] + faint * meanMove[d] / weightTotal) / (weightSums[node] + faint);
+    }
+  }
+}
+
+void
+ShapeCorrespondence::StretchDisplacement(const double * q, double * v) const
+{
+  const unsigned int D = m_Dimension;
+  for (unsigned int i = 0; i < D; ++i)
+  {
+    v[i] = m_StretchTo[i] - q[i];
+    for (unsigned int j = 0; j < D; ++j)
+    {
+      v[i] += m_Stretch[i * D + j] * (q[j] - m_StretchFrom[j]);
+    }
+  }
+}
+
+void
+ShapeCorrespondence::Displacement(const double * q, double * v) const
+{
+  double residual[3];
+  this->ResidualDisplacement(q, residual);
+  this->StretchDisplacement(q, v);
+  for (unsigned int d = 0; d < m_Dimension; ++d)
+  {
+    v[d] += residual[d];
+  }
+}
+
+void
+ShapeCorrespondence::ResidualDisplacement(const double * q, double * v) const
+{
+  const unsigned int D = m_Dimension;
+  if (!m_HasResidual)
+  {
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      v[d] = 0.0;
+    }
+    return;
+  }
+  SizeValueType base[3] = { 0, 0, 0 };
+  double        fraction[3] = { 0, 0, 0 };
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    const double u = std::clamp((q[d] - m_GridOrigin[d]) / m_GridSpacing, 0.0, static_cast<double>(m_GridSize[d] - 1));
+    base[d] = std::min(static_cast<SizeValueType>(u), m_GridSize[d] > 1 ? m_GridSize[d] - 2 : 0);
+    fraction[d] = m_GridSize[d] > 1 ? u - static_cast<double>(base[d]) : 0.0;
+  }
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    v[d] = 0.0;
+  }
+  const unsigned int corners = 1u << D;
+  for (unsigned int corner = 0; corner < corners; ++corner)
+  {
+    double        w = 1.0;
+    SizeValueType node = 0;
+    SizeValueType stride = 1;
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      const bool upper = (corner >> d) & 1u;
+      w *= upper ? fraction[d] : 1.0 - fraction[d];
+      node += (base[d] + (upper && m_GridSize[d] > 1 ? 1 : 0)) * stride;
+      stride *= m_GridSize[d];
+    }
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      v[d] += w * m_Field[node * D + d];
+    }
+  }
+}
+
+void
+ShapeCorrespondence::ToAlignedFrame(const double * x, double t, double * y) const
+{
+  // The pose at t maps the aligned frame onto the frame at t: turning R_t R^T about the moving
+  // centre and scaling by s^(t - 1); y is the inverse of that map at x.
+  const unsigned int D = m_Dimension;
+  double             rotationAtT[9];
+  SlerpFromIdentity(D, m_Rotation.data(), t, rotationAtT);
+  double relative[3];
+  double turned[3];
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    relative[d] = x[d] - ((1.0 - t) * m_CenterA[d] + t * m_CenterB[d]);
+  }
+  for (unsigned int i = 0; i < D; ++i)
+  {
+    turned[i] = 0.0;
+    for (unsigned int j = 0; j < D; ++j)
+    {
+      turned[i] += rotationAtT[j * D + i] * relative[j];
+    }
+  }
+  const double scale = std::pow(m_Scale, 1.0 - t);
+  for (unsigned int i = 0; i < D; ++i)
+  {
+    y[i] = m_CenterB[i];
+    for (unsigned int j = 0; j < D; ++j)
+    {
+      y[i] += scale * m_Rotation[i * D + j] * turned[j];
+    }
+  }
+}
+
+void
+ShapeCorrespondence::Track(const double * x, double t, double * inA, double * inB) const
+{
+  const unsigned int D = m_Dimension;
+  t = std::clamp(t, 0.0, 1.0);
+  double y[3] = { 0, 0, 0 };
+  this->ToAlignedFrame(x, t, y);
+  // The shape at t in the aligned frame is Phi_t(q) = m + t (mB - m) + L^t (q - m) + t r(q), with
+  // m and mB the aligned A's and B's centres, L the stretch and r the residual: L^t (not
+  // (1 - t) I + t L) makes the volume change monotonically, by det(L)^t. y = Phi_t(q) is solved
+  // for the stretch exactly and for the smooth residual by fixed-point iteration.
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    shift[d] = m_StretchFrom[d] + t * (m_StretchTo[d] - m_StretchFrom[d]);
+  }
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> axes(m_StretchAxes.data());
+  const auto                                                           power = [&](double exponent) {
+    Eigen::Vector3d values;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      values[k] = std::pow(m_StretchValues[k], exponent);
+    }
+    return Eigen::Matrix3d(axes * values.asDiagonal() * axes.transpose());
+  };
+  const Eigen::Matrix3d  stretchAtT = power(t);
+  const Eigen::Matrix3d  inverseStretchAtT = power(-t);
+  const Eigen::Vector3d  from(m_StretchFrom[0], m_StretchFrom[1], m_StretchFrom[2]);
+  const Eigen::Vector3d  target(y[0], y[1], y[2]);
+  Eigen::Vector3d        q = target;
+  Eigen::Vector3d        residual = Eigen::Vector3d::Zero();
+  constexpr unsigned int maximumIterations = 20;
+  const double           tolerance = 1e-4 * m_GridSpacing;
+  for (unsigned int iteration = 0; iteration < maximumIterations; ++iteration)
+  {
+    const Eigen::Vector3d next = from + inverseStretchAtT * (target - shift - t * residual);
+    const double          change = (next - q).cwiseAbs().maxCoeff();
+    q = next;
+    this->ResidualDisplacement(q.data(), residual.data());
+    if (change < tolerance)
+    {
+      break;
+    }
+  }
+  // B's point is y plus what is left of the way, S(q) + r(q) - Phi_t(q): exactly y at t = 1.
+  double v[3];
+  this->Displacement(q.data(), v);
+  const Eigen::Vector3d atT = shift + stretchAtT * (q - from) + t * residual;
+  double                origin[3];
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    inB[d] = y[d] + q[d] + v[d] - atT[d];
+    origin[d] = q[d] - m_CenterB[d];
+  }
+  for (unsigned int i = 0; i < D; ++i)
+  {
+    inA[i] = m_CenterA[i];
+    for (unsigned int j = 0; j < D; ++j)
+    {
+      inA[i] += m_Rotation[j * D + i] * origin[j] / m_Scale;
+    }
+  }
 }
 
 } // end namespace itk

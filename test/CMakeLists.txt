@@ -9,6 +9,7 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresRegistrationGTest.cxx
   itkUnionOfSpheresSlicesGTest.cxx
   itkUnionOfSpheresVolumesGTest.cxx
+  itkUnionOfSpheresShapesGTest.cxx
   # The volume and DICOM series I/O of uos slices, tested here.
   ${PROJECT_SOURCE_DIR}/examples/uosVolumes.cxx
 )

@@ -1,0 +1,247 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresShapeInterpolationImageFilter_h
+#define itkUnionOfSpheresShapeInterpolationImageFilter_h
+
+#include "itkImageToImageFilter.h"
+#include "itkMatrixOffsetTransformBase.h"
+#include "itkUnionOfSpheres.h"
+#include "itkUnionOfSpheresShapeCorrespondence.h"
+#include <memory>
+#include <tuple>
+
+namespace itk
+{
+
+/** \class UnionOfSpheresShapeInterpolationImageFilter
+ * \brief The in-between shape at t of two binary or label images, 2D or 3D.
+ *
+ * The method follows Ranjan & Fournier's separation of the change from A to B into a rigid part
+ * T_r (translation, scale, rotation: brought into registration first and interpolated as a pose)
+ * and an intrinsic part T_i (ShapeCorrespondence):
+ * - T_r: the central moments of the shapes' pixels align A onto B (AlignByMoments), or a given
+ *   AlignmentTransform does, or nothing (the shapes interpolate where they are). Pixels, not the
+ *   spheres of a union, give the moments: a union's spheres overlap, so the sums of their volumes
+ *   overstate the wide parts of a shape.
+ * - T_i: the stretch that maps A's aligned second moments onto B's (the optimal-transport map
+ *   between their Gaussians), interpolated as L^t so the volume changes by det(L)^t; with
+ *   UseSphereResidual, also a smooth field of what the matched spheres (BinaryImageToUnionOfSpheresFilter,
+ *   UnionOfSpheresSimplifyFilter, MatchSpheres()) move beyond the stretch.
+ *
+ * Each output pixel is tracked to its origin pA in A and its image pB in B. It is inside where
+ * (1 - t) s dA(pA) + t dB(pB) < 0, the blend of the whole shape's signed distances (physical
+ * units, s the alignment's scale; distances outside a shape count at most the two shapes'
+ * greatest depths, so a closing gap such as the mouth of a C does not shut in a hole). Inside,
+ * the label whose own blended distance is least wins, so labels partition the shape. t = 0 gives
+ * back A and t = 1 gives back B (on input 1's grid); every frame is as connected as the two
+ * shapes pulled onto each other, and the volume changes gradually. The paper rasterises the union
+ * of the interpolated spheres instead; with one-to-one matches between unions of different
+ * layouts that union swells between the ends and breaks into pieces, and the matched spheres'
+ * moves beyond the stretch proved to be mostly noise (hence UseSphereResidual off by default).
+ *
+ * The alignment, the correspondence and the distance maps are built once and reused for every T:
+ * changing T only renders again; changing an input or a model parameter rebuilds them
+ * (NumberOfModelBuilds counts).
+ *
+ * Inputs: input 1 (A, t = 0) and input 2 (B, t = 1), any grids (physical space throughout;
+ * orthonormal directions). The output has input 1's grid.
+ *
+ * Parameters (defaults, ranges):
+ * - T: the time, 0.5; values outside [0, 1] are clamped.
+ * - BackgroundValue (0): the pixel value that is no shape.
+ * - AllLabels (on): every label other than BackgroundValue is interpolated; off: only Label
+ *   (default 1), the rest of the output is BackgroundValue.
+ * - AlignByMoments (on): align A's centre of mass, volume and principal axes onto B's; where two
+ *   principal moments are within 5% (a disc, a ball, a cylinder) the turn about them is left out,
+ *   since the moments cannot tell it. A set AlignmentTransform (a similarity mapping points of A
+ *   onto B, any MatrixOffsetTransformBase) takes precedence.
+ * - UseSphereResidual (off): add the matched spheres' residual moves to the stretch.
+ * - TargetNumberOfSpheres (1000, 0 = no simplification), MatchingOptions (MatchSpheres()'s
+ *   defaults) and CorrespondenceSigma (0 = automatic: the sum of the models' volume-weighted mean
+ *   radii; > 0 in physical units; larger is stiffer): the models, matching and spread of the
+ *   sphere residual; used only with UseSphereResidual.
+ *
+ * A label found in only one input fades: it erodes away by t = 0.5 (or grows from t = 0.5 on).
+ *
+ * Throws itk::ExceptionObject for a missing input, NaN pixels, an input without shape (no pixel of
+ * Label, or only background), a non-similarity AlignmentTransform, and anything the stages reject.
+ * The output is the same for any number of threads. Progress is reported.
+ *
+ * \par References
+ * V. Ranjan and A. Fournier, "Shape interpolations with unions of spheres" (alignment by moments,
+ * separation of T_r and T_i, matching of unions). S. K. Tam and A. Fournier, "Image interpolation
+ * using unions of spheres", The Visual Computer, 1998 (tracking pixels between the ends).
+ *
+ * \ingroup UnionOfSpheres
+ */
+template <typename TLabelImage>
+class ITK_TEMPLATE_EXPORT UnionOfSpheresShapeInterpolationImageFilter
+  : public ImageToImageFilter<TLabelImage, TLabelImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresShapeInterpolationImageFilter);
+
+  using Self = UnionOfSpheresShapeInterpolationImageFilter;
+  using Superclass = ImageToImageFilter<TLabelImage, TLabelImage>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(UnionOfSpheresShapeInterpolationImageFilter, ImageToImageFilter);
+
+  using ImageType = TLabelImage;
+  using PixelType = typename ImageType::PixelType;
+  static constexpr unsigned int ImageDimension = ImageType::ImageDimension;
+  using UnionOfSpheresType = UnionOfSpheres<double, ImageDimension>;
+  using AlignmentTransformType = MatrixOffsetTransformBase<double, ImageDimension, ImageDimension>;
+
+  static_assert(ImageDimension == 2 || ImageDimension == 3, "shapes are 2D or 3D");
+
+  /** Shape A (t = 0). */
+  void
+  SetInput1(const ImageType * image);
+  /** Shape B (t = 1). */
+  void
+  SetInput2(const ImageType * image);
+
+  itkSetClampMacro(T, double, 0.0, 1.0);
+  itkGetConstMacro(T, double);
+  itkSetMacro(BackgroundValue, PixelType);
+  itkGetConstMacro(BackgroundValue, PixelType);
+  itkSetMacro(AllLabels, bool);
+  itkGetConstMacro(AllLabels, bool);
+  itkBooleanMacro(AllLabels);
+  itkSetMacro(Label, PixelType);
+  itkGetConstMacro(Label, PixelType);
+  itkSetMacro(AlignByMoments, bool);
+  itkGetConstMacro(AlignByMoments, bool);
+  itkBooleanMacro(AlignByMoments);
+  itkSetConstObjectMacro(AlignmentTransform, AlignmentTransformType);
+  itkGetConstObjectMacro(AlignmentTransform, AlignmentTransformType);
+  itkSetMacro(TargetNumberOfSpheres, SizeValueType);
+  itkGetConstMacro(TargetNumberOfSpheres, SizeValueType);
+  void
+  SetMatchingOptions(const MatchingOptions & options);
+  itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
+  itkSetMacro(UseSphereResidual, bool);
+  itkGetConstMacro(UseSphereResidual, bool);
+  itkBooleanMacro(UseSphereResidual);
+  itkSetMacro(CorrespondenceSigma, double);
+  itkGetConstMacro(CorrespondenceSigma, double);
+
+  /** The models of the last build (simplified), their matching (with the alignment used) and the
+   * sigma the correspondence used. */
+  itkGetConstObjectMacro(SpheresA, UnionOfSpheresType);
+  itkGetConstObjectMacro(SpheresB, UnionOfSpheresType);
+  const SphereMatching &
+  GetMatching() const
+  {
+    return m_Matching;
+  }
+  double
+  GetEffectiveCorrespondenceSigma() const
+  {
+    return m_Correspondence ? m_Correspondence->GetSigma() : 0.0;
+  }
+  /** How many times the models were built; a sequence of T on the same inputs builds them once. */
+  itkGetConstMacro(NumberOfModelBuilds, SizeValueType);
+  /** Seconds of the last build (unions, simplification, matching, distance maps) and rendering. */
+  itkGetConstMacro(BuildSeconds, double);
+  itkGetConstMacro(RenderSeconds, double);
+
+protected:
+  UnionOfSpheresShapeInterpolationImageFilter();
+  ~UnionOfSpheresShapeInterpolationImageFilter() override = default;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+  /** The inputs may lie on different grids. */
+  void
+  VerifyInputInformation() ITKv5_CONST override
+  {}
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  GenerateData() override;
+
+private:
+  using DistanceImageType = Image<float, ImageDimension>;
+  using MaskType = Image<unsigned char, ImageDimension>;
+  using ModelParameters = std::tuple<PixelType, bool, PixelType, bool, const AlignmentTransformType *, ModifiedTimeType,
+                                     bool, SizeValueType, MatchingOptions, double>;
+  /** The signed distance maps of one input, one per label (same order as m_Labels). */
+  using DistanceMaps = std::vector<typename DistanceImageType::Pointer>;
+
+  ModelParameters
+  GetModelParameters() const;
+  /** 1 on an input's shape (Label, or every label), 0 elsewhere; throws for NaN pixels or no shape. */
+  typename MaskType::Pointer
+  ShapeMask(const ImageType * image) const;
+  /** The physical centres of the shape's pixels (radii 1), for its moments. */
+  SphereArrays
+  ShapePixels(const ImageType * image) const;
+  void
+  BuildModels();
+  /** The simplified union of one input's shape. */
+  typename UnionOfSpheresType::Pointer
+  BuildModel(const ImageType * image) const;
+  /** The alignment of A onto B: given, by the moments of the shapes' pixels, or the identity. */
+  SphereAlignment
+  ComputeAlignment(const SphereArrays & pixelsA, const SphereArrays & pixelsB) const;
+  /** One signed distance map per label (null where the label is missing), then the whole shape's. */
+  DistanceMaps
+  ComputeDistanceMaps(const ImageType * image) const;
+  /** Negative inside, zero on the pixel boundary, physical units. */
+  static typename DistanceImageType::Pointer
+  SignedDistance(const MaskType * mask);
+  static double
+  GreatestDepth(const DistanceImageType * map);
+
+  double                                        m_T{ 0.5 };
+  PixelType                                     m_BackgroundValue{};
+  bool                                          m_AllLabels{ true };
+  PixelType                                     m_Label{ 1 };
+  bool                                          m_AlignByMoments{ true };
+  typename AlignmentTransformType::ConstPointer m_AlignmentTransform{};
+  SizeValueType                                 m_TargetNumberOfSpheres{ 1000 };
+  MatchingOptions                               m_MatchingOptions{};
+  bool                                          m_UseSphereResidual{ false };
+  double                                        m_CorrespondenceSigma{ 0.0 };
+
+  typename UnionOfSpheresType::ConstPointer m_SpheresA{};
+  typename UnionOfSpheresType::ConstPointer m_SpheresB{};
+  SphereMatching                            m_Matching{};
+  std::unique_ptr<ShapeCorrespondence>      m_Correspondence{};
+  std::vector<PixelType>                    m_Labels{};
+  DistanceMaps                              m_DistancesA{};
+  DistanceMaps                              m_DistancesB{};
+  std::vector<double>                       m_FadeDistances{};
+  double                                    m_OutsideCap{ 0.0 };
+  ModelParameters                           m_BuiltWith{};
+  TimeStamp                                 m_BuildTime{};
+  SizeValueType                             m_NumberOfModelBuilds{ 0 };
+  double                                    m_BuildSeconds{ 0.0 };
+  double                                    m_RenderSeconds{ 0.0 };
+};
+
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkUnionOfSpheresShapeInterpolationImageFilter.hxx"
+#endif
+
+#endif

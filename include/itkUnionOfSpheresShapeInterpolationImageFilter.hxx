@@ -1,0 +1,509 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresShapeInterpolationImageFilter_hxx
+#define itkUnionOfSpheresShapeInterpolationImageFilter_hxx
+
+#include "itkUnionOfSpheresShapeInterpolationImageFilter.h"
+#include "itkBinaryImageToUnionOfSpheresFilter.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkSignedMaurerDistanceMapImageFilter.h"
+#include "itkUnionOfSpheresModelCache.h"
+#include "itkUnionOfSpheresSimplifyFilter.h"
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+namespace itk
+{
+
+namespace UnionOfSpheresShapes
+{
+/** The mask (1 inside, 0 outside) of the pixels of `image` for which isShape(pixel) holds, on the
+ * image's grid, and how many there are. */
+template <typename TImage, typename TPredicate>
+typename Image<unsigned char, TImage::ImageDimension>::Pointer
+MaskOf(const TImage * image, TPredicate isShape, SizeValueType & count)
+{
+  using MaskType = Image<unsigned char, TImage::ImageDimension>;
+  const auto mask = MaskType::New();
+  mask->CopyInformation(image);
+  mask->SetRegions(image->GetLargestPossibleRegion());
+  mask->Allocate();
+  ImageRegionConstIterator<TImage> in(image, image->GetLargestPossibleRegion());
+  ImageRegionIterator<MaskType>    out(mask, mask->GetLargestPossibleRegion());
+  count = 0;
+  for (; !in.IsAtEnd(); ++in, ++out)
+  {
+    const bool inside = isShape(in.Get());
+    out.Set(inside ? 1 : 0);
+    count += inside;
+  }
+  return mask;
+}
+
+/** A signed distance map sampled at a physical point (multilinear); beyond the image it grows by
+ * the distance to the image, so far points stay outside every shape. */
+template <typename TDistanceImage>
+class DistanceSampler
+{
+public:
+  explicit DistanceSampler(const TDistanceImage * map)
+    : m_Map(map)
+    , m_Interpolator(LinearInterpolateImageFunction<TDistanceImage, double>::New())
+  {
+    m_Interpolator->SetInputImage(map);
+    const auto & region = map->GetLargestPossibleRegion();
+    for (unsigned int d = 0; d < TDistanceImage::ImageDimension; ++d)
+    {
+      m_Low[d] = static_cast<double>(region.GetIndex(d));
+      m_High[d] = static_cast<double>(region.GetIndex(d) + static_cast<IndexValueType>(region.GetSize(d)) - 1);
+    }
+  }
+
+  double
+  operator()(const typename TDistanceImage::PointType & point) const
+  {
+    using ContinuousIndexType = ContinuousIndex<double, TDistanceImage::ImageDimension>;
+    ContinuousIndexType index;
+    m_Map->TransformPhysicalPointToContinuousIndex(point, index);
+    bool clamped = false;
+    for (unsigned int d = 0; d < TDistanceImage::ImageDimension; ++d)
+    {
+      const double inside = std::clamp(index[d], m_Low[d], m_High[d]);
+      clamped = clamped || inside != index[d];
+      index[d] = inside;
+    }
+    const double value = m_Interpolator->EvaluateAtContinuousIndex(index);
+    if (!clamped)
+    {
+      return value;
+    }
+    typename TDistanceImage::PointType border;
+    m_Map->TransformContinuousIndexToPhysicalPoint(index, border);
+    return value + point.EuclideanDistanceTo(border);
+  }
+
+private:
+  const TDistanceImage *                                                   m_Map;
+  typename LinearInterpolateImageFunction<TDistanceImage, double>::Pointer m_Interpolator;
+  std::array<double, TDistanceImage::ImageDimension>                       m_Low{};
+  std::array<double, TDistanceImage::ImageDimension>                       m_High{};
+};
+} // namespace UnionOfSpheresShapes
+
+template <typename TLabelImage>
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::UnionOfSpheresShapeInterpolationImageFilter()
+{
+  this->SetNumberOfRequiredInputs(2);
+}
+
+template <typename TLabelImage>
+void
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SetInput1(const ImageType * image)
+{
+  this->SetNthInput(0, const_cast<ImageType *>(image));
+}
+
+template <typename TLabelImage>
+void
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SetInput2(const ImageType * image)
+{
+  this->SetNthInput(1, const_cast<ImageType *>(image));
+}
+
+template <typename TLabelImage>
+void
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SetMatchingOptions(const MatchingOptions & options)
+{
+  if (options != m_MatchingOptions)
+  {
+    m_MatchingOptions = options;
+    this->Modified();
+  }
+}
+
+template <typename TLabelImage>
+void
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateInputRequestedRegion()
+{
+  // Tracked points may fall anywhere in either shape.
+  for (unsigned int i = 0; i < 2; ++i)
+  {
+    auto * input = const_cast<ImageType *>(this->GetInput(i));
+    if (input)
+    {
+      input->SetRequestedRegionToLargestPossibleRegion();
+    }
+  }
+}
+
+template <typename TLabelImage>
+auto
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GetModelParameters() const -> ModelParameters
+{
+  return ModelParameters(m_BackgroundValue,
+                         m_AllLabels,
+                         m_Label,
+                         m_AlignByMoments,
+                         m_AlignmentTransform.GetPointer(),
+                         m_AlignmentTransform ? m_AlignmentTransform->GetMTime() : 0,
+                         m_UseSphereResidual,
+                         m_TargetNumberOfSpheres,
+                         m_MatchingOptions,
+                         m_CorrespondenceSigma);
+}
+
+template <typename TLabelImage>
+auto
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapeMask(const ImageType * image) const ->
+  typename MaskType::Pointer
+{
+  bool          hasNaN = false;
+  SizeValueType inside = 0;
+  const auto    mask = UnionOfSpheresShapes::MaskOf(
+    image,
+    [&](PixelType value) {
+      hasNaN = hasNaN || value != value;
+      return m_AllLabels ? value != m_BackgroundValue : value == m_Label;
+    },
+    inside);
+  if (hasNaN)
+  {
+    itkExceptionMacro("a shape image has NaN pixels");
+  }
+  if (inside == 0)
+  {
+    itkExceptionMacro("a shape image has no shape: "
+                      << (m_AllLabels ? "every pixel is BackgroundValue " : "no pixel has Label ")
+                      << static_cast<typename NumericTraits<PixelType>::PrintType>(m_AllLabels ? m_BackgroundValue
+                                                                                               : m_Label));
+  }
+  return mask;
+}
+
+template <typename TLabelImage>
+SphereArrays
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapePixels(const ImageType * image) const
+{
+  // The shape's own pixels, as equal spheres, give its exact moments; a union's spheres overlap,
+  // so their summed volumes overstate wide parts (a disc's Delaunay circles all have about its radius).
+  const auto   mask = this->ShapeMask(image);
+  SphereArrays pixels;
+  pixels.Dimension = ImageDimension;
+  for (ImageRegionConstIteratorWithIndex<MaskType> it(mask, mask->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    if (it.Get())
+    {
+      typename ImageType::PointType point;
+      mask->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+      pixels.Centers.insert(pixels.Centers.end(), point.Begin(), point.End());
+      pixels.Radii.push_back(1.0);
+    }
+  }
+  return pixels;
+}
+
+template <typename TLabelImage>
+auto
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModel(const ImageType * image) const ->
+  typename UnionOfSpheresType::Pointer
+{
+  const auto builder = BinaryImageToUnionOfSpheresFilter<MaskType, UnionOfSpheresType>::New();
+  builder->SetInput(this->ShapeMask(image));
+  builder->SetForegroundValue(1);
+  builder->Update();
+  typename UnionOfSpheresType::Pointer spheres = builder->GetOutput();
+  if (m_TargetNumberOfSpheres > 0 && spheres->GetNumberOfSpheres() > m_TargetNumberOfSpheres)
+  {
+    const auto simplifier = UnionOfSpheresSimplifyFilter<UnionOfSpheresType>::New();
+    simplifier->SetInput(spheres);
+    simplifier->SetTargetNumberOfSpheres(m_TargetNumberOfSpheres);
+    simplifier->Update();
+    spheres = simplifier->GetOutput();
+  }
+  spheres->DisconnectPipeline();
+  return spheres;
+}
+
+template <typename TLabelImage>
+SphereAlignment
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ComputeAlignment(const SphereArrays & a,
+                                                                           const SphereArrays & b) const
+{
+  constexpr unsigned int D = ImageDimension;
+  SphereAlignment        alignment;
+  alignment.Dimension = D;
+  alignment.Matrix.fill(0.0);
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    alignment.Matrix[d * D + d] = 1.0;
+  }
+  if (m_AlignmentTransform)
+  {
+    const auto & matrix = m_AlignmentTransform->GetMatrix();
+    const auto & offset = m_AlignmentTransform->GetOffset();
+    for (unsigned int i = 0; i < D; ++i)
+    {
+      for (unsigned int j = 0; j < D; ++j)
+      {
+        alignment.Matrix[i * D + j] = matrix[i][j];
+      }
+      alignment.Offset[i] = offset[i];
+    }
+    alignment.Scale = std::pow(std::abs(vnl_determinant(matrix.GetVnlMatrix())), 1.0 / D);
+  }
+  else if (m_AlignByMoments)
+  {
+    alignment = AlignByMoments(a, b);
+  }
+  return alignment;
+}
+
+template <typename TLabelImage>
+auto
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SignedDistance(const MaskType * mask) ->
+  typename DistanceImageType::Pointer
+{
+  // Maurer's map is 0 on the object's rim pixels and at least one spacing outside; moving it by
+  // half a pixel puts the zero level between them, where the pixel boundary is.
+  const auto distance = SignedMaurerDistanceMapImageFilter<MaskType, DistanceImageType>::New();
+  distance->SetInput(mask);
+  distance->SetUseImageSpacing(true);
+  distance->SetSquaredDistance(false);
+  distance->SetInsideIsPositive(false);
+  distance->SetBackgroundValue(0);
+  distance->Update();
+  typename DistanceImageType::Pointer map = distance->GetOutput();
+  map->DisconnectPipeline();
+  const auto & spacing = mask->GetSpacing();
+  const double halfPixel = 0.5 * *std::min_element(spacing.Begin(), spacing.End());
+  for (ImageRegionIterator<DistanceImageType> it(map, map->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    it.Set(static_cast<float>(it.Get() - halfPixel));
+  }
+  return map;
+}
+
+template <typename TLabelImage>
+auto
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ComputeDistanceMaps(const ImageType * image) const
+  -> DistanceMaps
+{
+  DistanceMaps maps;
+  for (const PixelType label : m_Labels)
+  {
+    SizeValueType count = 0;
+    const auto    mask = UnionOfSpheresShapes::MaskOf(
+      image, [label](PixelType value) { return value == label; }, count);
+    maps.push_back(count > 0 ? SignedDistance(mask) : nullptr);
+  }
+  // The whole shape, whose blend decides what is inside; the labels only share it out.
+  maps.push_back(m_Labels.size() > 1 ? SignedDistance(this->ShapeMask(image)) : maps.front());
+  return maps;
+}
+
+template <typename TLabelImage>
+double
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GreatestDepth(const DistanceImageType * map)
+{
+  double depth = 0.0;
+  for (ImageRegionConstIterator<DistanceImageType> it(map, map->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    depth = std::max(depth, -static_cast<double>(it.Get()));
+  }
+  return depth;
+}
+
+template <typename TLabelImage>
+void
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModels()
+{
+  const auto         start = std::chrono::steady_clock::now();
+  const ImageType *  a = this->GetInput(0);
+  const ImageType *  b = this->GetInput(1);
+  const SphereArrays pixelsA = this->ShapePixels(a);
+  const SphereArrays pixelsB = this->ShapePixels(b);
+  try
+  {
+    const SphereAlignment alignment = this->ComputeAlignment(pixelsA, pixelsB);
+    m_Correspondence = std::make_unique<ShapeCorrespondence>(alignment, pixelsA, pixelsB);
+    m_SpheresA = nullptr;
+    m_SpheresB = nullptr;
+    m_Matching = SphereMatching{};
+    m_Matching.Alignment = alignment;
+    if (m_UseSphereResidual)
+    {
+      m_SpheresA = this->BuildModel(a);
+      this->UpdateProgress(0.3f);
+      m_SpheresB = this->BuildModel(b);
+      this->UpdateProgress(0.6f);
+      const SphereArrays arraysA = m_SpheresA->GetSphereArrays();
+      const SphereArrays arraysB = m_SpheresB->GetSphereArrays();
+      m_Matching = MatchSpheres(
+        arraysA, m_SpheresA->GetNeighbors(), arraysB, m_SpheresB->GetNeighbors(), alignment, m_MatchingOptions);
+      m_Correspondence->AddSphereResidual(arraysA, arraysB, m_Matching, m_CorrespondenceSigma);
+    }
+  }
+  catch (const std::invalid_argument & error)
+  {
+    itkExceptionMacro(<< error.what());
+  }
+  this->UpdateProgress(0.8f);
+
+  std::set<PixelType> labels;
+  if (m_AllLabels)
+  {
+    for (const ImageType * image : { a, b })
+    {
+      for (ImageRegionConstIterator<ImageType> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+      {
+        if (it.Get() != m_BackgroundValue)
+        {
+          labels.insert(it.Get());
+        }
+      }
+    }
+  }
+  else
+  {
+    labels.insert(m_Label);
+  }
+  m_Labels.assign(labels.begin(), labels.end());
+  m_DistancesA = this->ComputeDistanceMaps(a);
+  m_DistancesB = this->ComputeDistanceMaps(b);
+  // A label missing from one side fades: its distance there is its greatest depth on the other
+  // side, so it is gone (or appears) at t = 0.5.
+  m_FadeDistances.assign(m_Labels.size(), 0.0);
+  for (SizeValueType k = 0; k < m_Labels.size(); ++k)
+  {
+    m_FadeDistances[k] = GreatestDepth(m_DistancesA[k] ? m_DistancesA[k] : m_DistancesB[k]);
+  }
+  // Distances outside a shape count at most the shapes' thickness (their greatest depths): then
+  // what fills in (or empties) goes by its depth in the other shape, deep parts first, and a
+  // closing gap (the mouth of a C) does not shut in a hole that neither input has.
+  m_OutsideCap = m_Matching.Alignment.Scale * GreatestDepth(m_DistancesA.back()) + GreatestDepth(m_DistancesB.back());
+
+  m_BuiltWith = this->GetModelParameters();
+  m_BuildTime.Modified();
+  ++m_NumberOfModelBuilds;
+  m_BuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+
+template <typename TLabelImage>
+void
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
+{
+  this->UpdateProgress(0.0f);
+  if (ModelsAreOutOfDate({ this->GetInput(0), this->GetInput(1) },
+                         m_NumberOfModelBuilds,
+                         m_BuiltWith,
+                         this->GetModelParameters(),
+                         m_BuildTime))
+  {
+    this->BuildModels();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  this->AllocateOutputs();
+  ImageType * output = this->GetOutput();
+
+  using Sampler = UnionOfSpheresShapes::DistanceSampler<DistanceImageType>;
+  const auto samplersOf = [](const DistanceMaps & maps) {
+    std::vector<std::unique_ptr<Sampler>> samplers;
+    for (const auto & map : maps)
+    {
+      samplers.push_back(map ? std::make_unique<Sampler>(map.GetPointer()) : nullptr);
+    }
+    return samplers;
+  };
+  const auto          samplersA = samplersOf(m_DistancesA);
+  const auto          samplersB = samplersOf(m_DistancesB);
+  const SizeValueType numberOfLabels = m_Labels.size(); // the last map is the whole shape's
+
+  const double t = m_T;
+  const double scaleA = m_Matching.Alignment.Scale;
+  const auto   blend =
+    [&](SizeValueType k, const typename ImageType::PointType & inA, const typename ImageType::PointType & inB) {
+      const double distanceA = samplersA[k] ? scaleA * (*samplersA[k])(inA) : m_FadeDistances[k];
+      const double distanceB = samplersB[k] ? (*samplersB[k])(inB) : m_FadeDistances[k];
+      return (1.0 - t) * std::min(m_OutsideCap, distanceA) + t * std::min(m_OutsideCap, distanceB);
+    };
+  using RegionType = typename ImageType::RegionType;
+  this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
+    output->GetRequestedRegion(),
+    [&](const RegionType & region) {
+      typename ImageType::PointType x;
+      typename ImageType::PointType inA;
+      typename ImageType::PointType inB;
+      for (ImageRegionIteratorWithIndex<ImageType> it(output, region); !it.IsAtEnd(); ++it)
+      {
+        output->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+        m_Correspondence->Track(x.GetDataPointer(), t, inA.GetDataPointer(), inB.GetDataPointer());
+        PixelType label = m_BackgroundValue;
+        if (blend(numberOfLabels, inA, inB) < 0.0)
+        {
+          // Inside the shape: the label that is deepest, or least far, at this point.
+          double deepest = std::numeric_limits<double>::max();
+          for (SizeValueType k = 0; k < numberOfLabels; ++k)
+          {
+            const double blended = blend(k, inA, inB);
+            if (blended < deepest)
+            {
+              deepest = blended;
+              label = m_Labels[k];
+            }
+          }
+        }
+        it.Set(label);
+      }
+    },
+    this);
+  m_RenderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TLabelImage>
+void
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  using PrintType = typename NumericTraits<PixelType>::PrintType;
+  Superclass::PrintSelf(os, indent);
+  os << indent << "T: " << m_T << std::endl;
+  os << indent << "BackgroundValue: " << static_cast<PrintType>(m_BackgroundValue) << std::endl;
+  os << indent << "AllLabels: " << m_AllLabels << std::endl;
+  os << indent << "Label: " << static_cast<PrintType>(m_Label) << std::endl;
+  os << indent << "AlignByMoments: " << m_AlignByMoments << std::endl;
+  os << indent << "AlignmentTransform: " << m_AlignmentTransform.GetPointer() << std::endl;
+  os << indent << "TargetNumberOfSpheres: " << m_TargetNumberOfSpheres << " (0 = no simplification)" << std::endl;
+  os << indent << "MatchingOptions: position " << m_MatchingOptions.PositionWeight << ", radius "
+     << m_MatchingOptions.RadiusWeight << ", feature " << m_MatchingOptions.FeatureWeight << ", height "
+     << m_MatchingOptions.HeightWeight << ", normalized lengths " << m_MatchingOptions.NormalizeLengths
+     << ", candidates " << m_MatchingOptions.CandidatesPerSphere << ", extra spheres grow "
+     << m_MatchingOptions.ExtraSpheresGrow << std::endl;
+  os << indent << "UseSphereResidual: " << m_UseSphereResidual << std::endl;
+  os << indent << "CorrespondenceSigma: " << m_CorrespondenceSigma << " (0 = automatic)" << std::endl;
+  os << indent << "NumberOfModelBuilds: " << m_NumberOfModelBuilds << std::endl;
+}
+
+} // end namespace itk
+
+#endif
