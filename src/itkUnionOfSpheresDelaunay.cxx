@@ -17,6 +17,8 @@
  *=========================================================================*/
 #include "itkUnionOfSpheresDelaunay.h"
 
+#include <CGAL/Cartesian_converter.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -26,6 +28,7 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -37,6 +40,7 @@ namespace itk
 namespace
 {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
 constexpr SizeValueType NotKept = std::numeric_limits<SizeValueType>::max();
 
 using Tds2 = CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_2<Kernel>,
@@ -45,6 +49,42 @@ using Delaunay2 = CGAL::Delaunay_triangulation_2<Kernel, Tds2>;
 using Tds3 = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_3<Kernel>,
                                                   CGAL::Triangulation_cell_base_with_info_3<SizeValueType, Kernel>>;
 using Delaunay3 = CGAL::Delaunay_triangulation_3<Kernel, Tds3>;
+
+/** A cell's circumcentre. The floating-point construction divides by the cell's volume, so for a
+ * nearly flat cell (a sliver of four almost cocircular points, which rounding makes common among
+ * samples of a mesh's flat faces) it can land anywhere along the axis of their circle; such cells
+ * are constructed exactly. `size` is the cell's volume (area in 2D) times D!, `longest` its longest
+ * squared edge. */
+template <typename... TPoints>
+auto
+RobustCircumcenter(double size, double longest, const TPoints &... points)
+{
+  constexpr double flatness = 1e-9;
+  constexpr int    dimension = sizeof...(TPoints) - 1;
+  if (std::abs(size) > flatness * std::pow(longest, 0.5 * dimension))
+  {
+    return CGAL::circumcenter(points...);
+  }
+  const CGAL::Cartesian_converter<Kernel, ExactKernel> toExact;
+  const CGAL::Cartesian_converter<ExactKernel, Kernel> toInexact;
+  return toInexact(CGAL::circumcenter(toExact(points)...));
+}
+
+/** The longest squared distance between any two of `points`. */
+template <typename TPoint, std::size_t VCount>
+double
+LongestSquaredEdge(const std::array<TPoint, VCount> & points)
+{
+  double longest = 0.0;
+  for (std::size_t i = 0; i < VCount; ++i)
+  {
+    for (std::size_t j = i + 1; j < VCount; ++j)
+    {
+      longest = std::max(longest, CGAL::to_double(CGAL::squared_distance(points[i], points[j])));
+    }
+  }
+  return longest;
+}
 
 /** What differs between 2D and 3D; the rest of the algorithm is shared. */
 template <unsigned int VDimension>
@@ -76,7 +116,8 @@ struct DelaunayTraits<2>
   static Point
   Circumcenter(const CellHandle & c)
   {
-    return CGAL::circumcenter(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point());
+    const std::array<Point, 3> p{ { c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point() } };
+    return RobustCircumcenter(2.0 * CGAL::area(p[0], p[1], p[2]), LongestSquaredEdge(p), p[0], p[1], p[2]);
   }
   static bool
   IsInfinite(const Triangulation & dt, const CellHandle & c)
@@ -111,8 +152,11 @@ struct DelaunayTraits<3>
   static Point
   Circumcenter(const CellHandle & c)
   {
-    return CGAL::circumcenter(
-      c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
+    const std::array<Point, 4> p{
+      { c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point() }
+    };
+    return RobustCircumcenter(
+      6.0 * CGAL::volume(p[0], p[1], p[2], p[3]), LongestSquaredEdge(p), p[0], p[1], p[2], p[3]);
   }
   static bool
   IsInfinite(const Triangulation & dt, const CellHandle & c)
