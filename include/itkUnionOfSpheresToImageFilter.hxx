@@ -20,6 +20,7 @@
 
 #include "itkUnionOfSpheresToImageFilter.h"
 #include "itkImageRegionIterator.h"
+#include "itkImageRegionIteratorWithIndex.h"
 #include <algorithm>
 #include <cmath>
 
@@ -114,40 +115,80 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::DynamicThreaded
     {
       continue;
     }
-    typename OutputRegionType::SizeType boxSize;
+    // Row by row along axis 0: pixel i of a row lies at start + i step, at squared distance
+    // a i^2 + b i + c + r^2 from the centre, so the covered pixels are an interval (its ends
+    // settled by that same polynomial) and only they are visited. Rows start at index 0, so the
+    // test does not depend on how the region is split among threads.
+    const double                        r2 = r * r * (1.0 + 1e-9);
+    typename OutputRegionType::SizeType rowsSize;
     for (unsigned int d = 0; d < ImageDimension; ++d)
     {
-      boxSize[d] = static_cast<SizeValueType>(hi[d] - lo[d] + 1);
+      rowsSize[d] = d == 0 ? 1 : static_cast<SizeValueType>(hi[d] - lo[d] + 1);
     }
-    const double r2 = r * r * (1.0 + 1e-9);
-    for (ImageRegionIterator<OutputImageType> it(output, OutputRegionType(lo, boxSize)); !it.IsAtEnd(); ++it)
+    for (ImageRegionIteratorWithIndex<OutputImageType> rows(output, OutputRegionType(lo, rowsSize)); !rows.IsAtEnd();
+         ++rows)
     {
-      PointType p;
-      output->TransformIndexToPhysicalPoint(it.GetIndex(), p);
-      const double d2 = p.SquaredEuclideanDistanceTo(planarCenter);
-      if (d2 > r2)
+      IndexType index = rows.GetIndex();
+      index[0] = 0;
+      PointType start;
+      output->TransformIndexToPhysicalPoint(index, start);
+      double a = 0.0;
+      double b = 0.0;
+      double c = -r2;
+      for (unsigned int d = 0; d < ImageDimension; ++d)
+      {
+        const double step = output->GetDirection()[d][0] * output->GetSpacing()[0];
+        const double offset = start[d] - planarCenter[d];
+        a += step * step;
+        b += 2.0 * step * offset;
+        c += offset * offset;
+      }
+      const double discriminant = b * b - 4.0 * a * c;
+      if (discriminant < 0.0)
       {
         continue;
       }
+      const auto covered = [&](IndexValueType i) {
+        const double k = static_cast<double>(i);
+        return (a * k + b) * k + c <= 0.0;
+      };
+      const double   root = std::sqrt(discriminant);
+      IndexValueType first = static_cast<IndexValueType>(std::ceil((-b - root) / (2.0 * a)));
+      IndexValueType last = static_cast<IndexValueType>(std::floor((-b + root) / (2.0 * a)));
+      first += covered(first - 1) ? -1 : (covered(first) ? 0 : 1);
+      last += covered(last + 1) ? 1 : (covered(last) ? 0 : -1);
+      first = std::max(first, lo[0]);
+      last = std::min(last, hi[0]);
+      if (first > last)
+      {
+        continue;
+      }
+      index[0] = first;
+      OutputPixelType * pixel = output->GetBufferPointer() + output->ComputeOffset(index);
       if constexpr (HeightMode)
       {
         SizeValueType offset = 0;
         SizeValueType stride = 1;
         for (unsigned int d = 0; d < ImageDimension; ++d)
         {
-          offset += (it.GetIndex()[d] - regionIndex[d]) * stride;
+          offset += (index[d] - regionIndex[d]) * stride;
           stride *= regionSize[d];
         }
-        const double top = center[ImageDimension] + std::sqrt(std::max(0.0, r * r - d2));
-        if (top > best[offset])
+        for (IndexValueType i = first; i <= last; ++i, ++pixel, ++offset)
         {
-          best[offset] = top;
-          it.Set(static_cast<OutputPixelType>(top));
+          const double k = static_cast<double>(i);
+          const double d2 = (a * k + b) * k + c + r2;
+          const double top = center[ImageDimension] + std::sqrt(std::max(0.0, r * r - d2));
+          if (top > best[offset])
+          {
+            best[offset] = top;
+            *pixel = static_cast<OutputPixelType>(top);
+          }
         }
       }
       else
       {
-        it.Set(m_InsideValue);
+        std::fill(pixel, pixel + (last - first + 1), m_InsideValue);
       }
     }
   }
