@@ -21,7 +21,7 @@ endif()
 set(UnionOfSpheres_ITK_COMPONENTS
   ITKCommon ITKEigen3 ITKMesh ITKImageFunction ITKDistanceMap ITKConnectedComponents ITKImageSources ITKImageGrid ITKImageIntensity
   ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG
-  ITKIOTIFF ITKTransform ITKIOTransformBase ITKIOTransformInsightLegacy ITKMetricsv4 ITKOptimizersv4
+  ITKIOTIFF ITKIOMeshBase ITKIOMeshOFF ITKIOMeshOBJ ITKIOMeshVTK ITKTransform ITKIOTransformBase ITKIOTransformInsightLegacy ITKMetricsv4 ITKOptimizersv4
   ITKRegistrationMethodsv4)
 find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_ITK_COMPONENTS})
 

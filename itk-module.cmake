@@ -23,6 +23,8 @@ itk_module(UnionOfSpheres
     ITKIOPNG
     ITKIOMeta
     ITKIONIFTI
+    ITKIOMeshBase
+    ITKIOMeshOFF
   DESCRIPTION
     "${DOCUMENTATION}"
   EXCLUDE_FROM_DEFAULT

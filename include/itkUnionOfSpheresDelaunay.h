@@ -63,6 +63,34 @@ UnionOfSpheres_EXPORT DelaunaySpheres
 ComputeDelaunaySpheres(unsigned int dimension, const std::vector<double> & points, const DelaunayCenterPredicate & keep,
                        const std::function<void(float)> & progress = {});
 
+/** \brief A triangle mesh as plain arrays: three coordinates per point, three point indices per
+ * triangle.
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT TriangleMeshArrays
+{
+  std::vector<double>        Points{};
+  std::vector<SizeValueType> Triangles{};
+};
+
+/** \brief The spheres inside a closed triangle mesh (3D).
+ *
+ * The surface is sampled at most `spacing` apart (every vertex a triangle uses, points along every
+ * edge, a lattice inside every triangle), the samples are triangulated (ComputeDelaunaySpheres())
+ * and the circumspheres whose centres lie inside the mesh are kept: the maximal empty spheres of
+ * the samples, whose union approximates the solid and whose centres trace its medial axis. Inside
+ * is decided by the parity of a ray's crossings with the triangles (an AABB tree, exact
+ * predicates; a ray that grazes an edge or a vertex is cast again in another direction), so the
+ * triangles' orientation does not matter. `numberOfSamples` receives the sample count. Throws
+ * std::invalid_argument for fewer than four triangles, a point index out of range or repeated in
+ * a triangle, non-finite coordinates, a spacing that is not positive and finite, an open or
+ * non-manifold mesh (an edge not shared by exactly two triangles) or more than `maximumSamples`
+ * samples.
+ */
+UnionOfSpheres_EXPORT DelaunaySpheres
+ComputeMeshSpheres(const TriangleMeshArrays & mesh, double spacing, SizeValueType maximumSamples,
+                   SizeValueType & numberOfSamples, const std::function<void(float)> & progress = {});
+
 } // end namespace itk
 
 #endif

@@ -7,6 +7,7 @@ set(UnionOfSpheres_SRCS
   itkUnionOfSpheresDelaunay.cxx
   itkUnionOfSpheresInterpolation.cxx
   itkUnionOfSpheresMatching.cxx
+  itkUnionOfSpheresMeshSpheres.cxx
   itkUnionOfSpheresRegistration.cxx
 )
 

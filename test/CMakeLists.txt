@@ -10,6 +10,7 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresSlicesGTest.cxx
   itkUnionOfSpheresVolumesGTest.cxx
   itkUnionOfSpheresShapesGTest.cxx
+  itkUnionOfSpheresMeshGTest.cxx
   # The volume and DICOM series I/O of uos slices, tested here.
   ${PROJECT_SOURCE_DIR}/examples/uosVolumes.cxx
 )
