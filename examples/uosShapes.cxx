@@ -16,7 +16,9 @@
  *
  *=========================================================================*/
 #include "itkUnionOfSpheresShapeInterpolationImageFilter.h"
+#include "itkUnionOfSpheresToImageFilter.h"
 #include "uosCommon.h"
+#include "uosSpheres.h"
 
 #include <iostream>
 
@@ -24,6 +26,86 @@ namespace uos
 {
 namespace
 {
+using ByteVolume = itk::Image<unsigned char, 3>;
+
+/** The inside of a closed mesh as 1 on `grid`'s grid, through its union of spheres. */
+ByteVolume::Pointer
+RasteriseMesh(const TriangleMesh * mesh, const itk::ImageBase<3> * grid, const Arguments & args, Json & json,
+              const std::string & key)
+{
+  Json       figures;
+  const auto spheres = BuildMeshSpheres(mesh, args.GetNumber("mesh-spacing", 0.0), figures);
+  json.AddRaw(key + "_mesh", figures.Str());
+  const auto raster = itk::UnionOfSpheresToImageFilter<MeshSpheres, ByteVolume>::New();
+  raster->SetInput(spheres);
+  raster->SetOutputParametersFromImage(grid);
+  raster->Update();
+  return raster->GetOutput();
+}
+
+/** A grid over both meshes' bounds and two voxels more, `spacing` apart (0: the largest extent /
+ * 128). */
+ByteVolume::Pointer
+GridAround(const TriangleMesh * a, const TriangleMesh * b, double spacing)
+{
+  ByteVolume::PointType low;
+  ByteVolume::PointType high;
+  double                extent = 0.0;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    low[d] = std::min(a->GetBoundingBox()->GetMinimum()[d], b->GetBoundingBox()->GetMinimum()[d]);
+    high[d] = std::max(a->GetBoundingBox()->GetMaximum()[d], b->GetBoundingBox()->GetMaximum()[d]);
+    extent = std::max(extent, high[d] - low[d]);
+  }
+  if (spacing == 0.0)
+  {
+    spacing = extent / 128.0;
+  }
+  if (!(spacing > 0.0 && std::isfinite(spacing)))
+  {
+    throw std::invalid_argument("--spacing must be positive (and the meshes not empty)");
+  }
+  const auto           grid = ByteVolume::New();
+  ByteVolume::SizeType size;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    size[d] = static_cast<itk::SizeValueType>(std::ceil((high[d] - low[d]) / spacing)) + 5;
+    low[d] -= 2.0 * spacing;
+  }
+  grid->SetRegions(size);
+  grid->SetSpacing(spacing);
+  grid->SetOrigin(low);
+  return grid;
+}
+
+/** The two shapes: images as read, meshes rasterised on the other input's grid, or both meshes on
+ * a grid around them (--spacing). */
+template <typename TImage>
+std::pair<typename TImage::Pointer, typename TImage::Pointer>
+ReadShapes(const Arguments & args, Json & json)
+{
+  const std::string & a = args.Positionals()[0];
+  const std::string & b = args.Positionals()[1];
+  if constexpr (std::is_same_v<TImage, ByteVolume>)
+  {
+    const bool meshA = IsMeshFile(a);
+    const bool meshB = IsMeshFile(b);
+    if (meshA && meshB)
+    {
+      const auto mesh1 = ReadMesh(a);
+      const auto mesh2 = ReadMesh(b);
+      const auto grid = GridAround(mesh1, mesh2, args.GetNumber("spacing", 0.0));
+      return { RasteriseMesh(mesh1, grid, args, json, "a"), RasteriseMesh(mesh2, grid, args, json, "b") };
+    }
+    if (meshA || meshB)
+    {
+      const auto image = ReadImage<TImage>(meshA ? b : a);
+      const auto shape = RasteriseMesh(ReadMesh(meshA ? a : b), image, args, json, meshA ? "a" : "b");
+      return meshA ? std::make_pair(shape, image) : std::make_pair(image, shape);
+    }
+  }
+  return { ReadImage<TImage>(a), ReadImage<TImage>(b) };
+}
 
 template <typename TPixel, unsigned int VDimension>
 void
@@ -41,8 +123,9 @@ ShapeFrames(const Arguments & args, Json & json)
   FrameFileName(pattern, 0);
 
   const auto filter = Filter::New();
-  filter->SetInput1(ReadImage<Image>(args.Positionals()[0]));
-  filter->SetInput2(ReadImage<Image>(args.Positionals()[1]));
+  const auto [a, b] = ReadShapes<Image>(args, json);
+  filter->SetInput1(a);
+  filter->SetInput2(b);
   filter->SetBackgroundValue(static_cast<TPixel>(args.GetNumber("background", 0)));
   if (args.Has("label"))
   {
@@ -86,12 +169,16 @@ Shapes(int argc, char ** argv)
   if (args.Has("help"))
   {
     std::cout << "usage: uos shapes A B OUT_PATTERN --frames N [--label V] [--background B] [--no-align]\n"
-                 "                 [--sphere-residual [--target N] [--sigma S]] [--montage FILE.png] [--json]\n"
-                 "In-between shapes of two binary or label images (2D or 3D, any grids), written as frames\n"
-                 "0..N-1 (t = i / (N - 1)) to OUT_PATTERN, a printf pattern such as out/shape%02d.nii.gz, on\n"
-                 "A's grid. A is aligned onto B by moments; the pose, the stretch between the shapes' second\n"
-                 "moments and (with --sphere-residual) the moves of their matched unions of spheres carry each\n"
-                 "pixel to A and B, where the signed distances are blended. Built once for all frames.\n"
+                 "                 [--spacing S] [--sphere-residual [--target N] [--sigma S]] [--montage FILE.png]\n"
+                 "                 [--json]\n"
+                 "In-between shapes of two binary or label images (2D or 3D, any grids) or closed triangle\n"
+                 "meshes (OFF, OBJ, VTK polydata, ...), written as frames 0..N-1 (t = i / (N - 1)) to\n"
+                 "OUT_PATTERN, a printf pattern such as out/shape%02d.nii.gz, on A's grid. A mesh becomes\n"
+                 "its union of spheres, rasterised on the other input's grid (two meshes: on a grid around\n"
+                 "both, --spacing S apart, default the largest extent / 128). A is aligned onto B by\n"
+                 "moments; the pose, the stretch between the shapes' second moments and (with\n"
+                 "--sphere-residual) the moves of their matched unions of spheres carry each pixel to A and\n"
+                 "B, where the signed distances are blended. Built once for all frames.\n"
                  "  --label V       only label V (default: every label that is not the background)\n"
                  "  --background B  the background value (default 0)\n"
                  "  --no-align      no alignment by moments: the shapes interpolate where they are\n"
@@ -100,24 +187,49 @@ Shapes(int argc, char ** argv)
                  "  --target N      spheres per model for the matching (default 1000, 0 = all)\n"
                  "  --sigma S       how far a matched pair's move spreads, mm (default 0 = automatic)\n"
                  "  --montage FILE.png  all frames side by side (3D: their middle slices), 8 bits\n"
-                 "  --json  frames, alignment scale, spheres and sigma (--sphere-residual), model_builds,\n"
+                 "  --mesh-spacing S  how far apart a mesh's surface is sampled (default: its diagonal / 100)\n"
+                 "  --json  frames, alignment scale, each mesh's figures (as uos spheres), spheres and sigma "
+                 "(--sphere-residual), "
+                 "model_builds,\n"
                  "          seconds\n";
     return 0;
   }
   args.Expect(3,
-              { "frames", "label", "background", "no-align", "sphere-residual", "target", "sigma", "montage", "json" });
-  const unsigned int dimension = ImageDimensionOf(args.Positionals()[0]);
-  if (ImageDimensionOf(args.Positionals()[1]) != dimension || (dimension != 2 && dimension != 3))
+              { "frames",
+                "label",
+                "background",
+                "no-align",
+                "spacing",
+                "mesh-spacing",
+                "sphere-residual",
+                "target",
+                "sigma",
+                "montage",
+                "json" });
+  // A mesh is a 3D shape of 8 bits; an image says what it is.
+  std::array<unsigned int, 2> dimensions{ { 3, 3 } };
+  bool                        bytes = true;
+  for (unsigned int i = 0; i < 2; ++i)
   {
-    throw std::invalid_argument("uos shapes takes two 2D or two 3D images");
+    const std::string & input = args.Positionals()[i];
+    if (!IsMeshFile(input))
+    {
+      dimensions[i] = ImageDimensionOf(input);
+      auto io = itk::ImageIOFactory::CreateImageIO(input.c_str(), itk::IOFileModeEnum::ReadMode);
+      io->SetFileName(input);
+      io->ReadImageInformation();
+      bytes = bytes && io->GetComponentType() == itk::IOComponentEnum::UCHAR;
+    }
+  }
+  const unsigned int dimension = dimensions[0];
+  if (dimensions[1] != dimension || (dimension != 2 && dimension != 3))
+  {
+    throw std::invalid_argument("uos shapes takes two 2D or two 3D shapes (a mesh is 3D); these are " +
+                                std::to_string(dimensions[0]) + "D and " + std::to_string(dimensions[1]) + "D");
   }
   Json json;
   json.Add("a_input", args.Positionals()[0]);
   json.Add("b_input", args.Positionals()[1]);
-  auto io = itk::ImageIOFactory::CreateImageIO(args.Positionals()[0].c_str(), itk::IOFileModeEnum::ReadMode);
-  io->SetFileName(args.Positionals()[0]);
-  io->ReadImageInformation();
-  const bool bytes = io->GetComponentType() == itk::IOComponentEnum::UCHAR;
   if (dimension == 2)
   {
     bytes ? ShapeFrames<unsigned char, 2>(args, json) : ShapeFrames<unsigned short, 2>(args, json);

@@ -16,8 +16,9 @@
  *
  *=========================================================================*/
 #include "uosSpheres.h"
-
-
+#include "itkMeshFileReader.h"
+#include "itkMeshIOFactory.h"
+#include "itkMeshToUnionOfSpheresFilter.h"
 #include <cmath>
 #include <iostream>
 
@@ -53,6 +54,40 @@ BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json)
   return SimplifyIfAsked(spheres.GetPointer(), args, json);
 }
 
+bool
+IsMeshFile(const std::string & fileName)
+{
+  return !itk::ImageIOFactory::CreateImageIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode) &&
+         itk::MeshIOFactory::CreateMeshIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode);
+}
+
+TriangleMesh::Pointer
+ReadMesh(const std::string & fileName)
+{
+  const auto reader = itk::MeshFileReader<TriangleMesh>::New();
+  reader->SetFileName(fileName);
+  reader->Update();
+  return reader->GetOutput();
+}
+
+MeshSpheres::Pointer
+BuildMeshSpheres(const TriangleMesh * mesh, double samplingSpacing, Json & json)
+{
+  const auto builder = itk::MeshToUnionOfSpheresFilter<TriangleMesh, MeshSpheres>::New();
+  builder->SetInput(mesh);
+  builder->SetSamplingSpacing(samplingSpacing);
+  WatchProgress(builder, "mesh spheres");
+  Stopwatch watch;
+  builder->Update();
+  json.Add("spheres", static_cast<double>(builder->GetOutput()->GetNumberOfSpheres()));
+  json.Add("points", static_cast<double>(builder->GetNumberOfSurfaceSamples()));
+  json.Add("sampling_spacing", builder->GetEffectiveSamplingSpacing());
+  json.Add("seconds", watch.Seconds());
+  MeshSpheres::Pointer spheres = builder->GetOutput();
+  spheres->DisconnectPipeline();
+  return spheres;
+}
+
 int
 Spheres(int argc, char ** argv)
 {
@@ -60,25 +95,39 @@ Spheres(int argc, char ** argv)
   if (args.Has("help"))
   {
     std::cout << "usage: uos spheres INPUT OUTPUT.vtk [--binary] [--label V] [--height-scale S]\n"
-                 "                   [--height-offset O] [--invert] [--sphericity S | --target N] [--json]\n"
-                 "Builds the union of spheres of an image and writes it as VTK polydata (a 'radius'\n"
-                 "point array; in ParaView, Glyph with a sphere scaled by radius shows it).\n"
+                 "                   [--height-offset O] [--invert] [--mesh-spacing S]\n"
+                 "                   [--sphericity S | --target N] [--json]\n"
+                 "Builds the union of spheres of an image or of a closed triangle mesh and writes it as VTK\n"
+                 "polydata (a 'radius' point array; in ParaView, Glyph with a sphere scaled by radius shows\n"
+                 "it).\n"
                  "  grey (default): a 2D image as a height field; --height-scale is the height of the\n"
                  "      whole intensity range in physical units (default 16 pixel spacings),\n"
                  "      --height-offset the height of the darkest pixel (default 1 spacing),\n"
                  "      --invert makes dark features peaks.\n"
                  "  --binary: the object of a 2D or 3D binary image (non-zero pixels, or those equal\n"
                  "      to --label V) as a union of circles or spheres.\n"
+                 "  a mesh (OFF, OBJ, VTK polydata, ...): the solid inside it; its surface is sampled\n"
+                 "      --mesh-spacing S apart (default: the bounding box's diagonal / 100).\n"
                  "  --sphericity S: simplify by clustering at sphericity S in (0, 1] (0.65 is usual);\n"
                  "  --target N: simplify to about N spheres (the sphericity is searched).\n"
                  "  --json: one JSON object on stdout: spheres, points, seconds (building only),\n"
-                 "      coverage, and height_rmse (grey, intensity units) or area_ratio (binary);\n"
+                 "      coverage, and height_rmse (grey, intensity units) or area_ratio (binary), or\n"
+                 "      sampling_spacing (mesh);\n"
                  "      with simplification also simplified_spheres, simplify_seconds, sphericity.\n";
     return 0;
   }
-  args.Expect(2, { "binary", "label", "height-scale", "height-offset", "invert", "sphericity", "target", "json" });
+  args.Expect(
+    2,
+    { "binary", "label", "height-scale", "height-offset", "invert", "mesh-spacing", "sphericity", "target", "json" });
   Json json;
   json.Add("input", args.Positionals()[0]);
+  if (IsMeshFile(args.Positionals()[0]))
+  {
+    const auto spheres = BuildMeshSpheres(ReadMesh(args.Positionals()[0]), args.GetNumber("mesh-spacing", 0.0), json);
+    WriteSpheres(SimplifyIfAsked(spheres.GetPointer(), args, json).GetPointer(), args.Positionals()[1]);
+    json.Print(std::cout, args.Has("json"));
+    return 0;
+  }
   const unsigned int dimension = ImageDimensionOf(args.Positionals()[0]);
   if (args.Has("binary") || args.Has("label"))
   {

@@ -21,13 +21,14 @@
 #include "itkBinaryImageToUnionOfSpheresFilter.h"
 #include "itkImage.h"
 #include "itkImageRegionIterator.h"
+#include "itkImageToUnionOfSpheresFilter.h"
+#include "itkMesh.h"
 #include "itkUnionOfSpheresFidelity.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
-#include <cmath>
-#include <string>
-#include "itkImageToUnionOfSpheresFilter.h"
 #include "itkUnionOfSpheresVTKWriter.h"
 #include "uosCommon.h"
+#include <cmath>
+#include <string>
 
 namespace uos
 {
@@ -35,6 +36,21 @@ namespace uos
 using GreyImage = itk::Image<float, 2>;
 using GreySpheres = itk::UnionOfSpheres<double, 3>;
 using GreyBuilder = itk::ImageToUnionOfSpheresFilter<GreyImage, GreySpheres>;
+using TriangleMesh = itk::Mesh<double, 3>;
+using MeshSpheres = itk::UnionOfSpheres<double, 3>;
+
+/** Whether a file is a mesh: a format ITK's mesh readers know (OFF, OBJ, VTK polydata, ...) and
+ * its image readers do not. */
+bool
+IsMeshFile(const std::string & fileName);
+
+TriangleMesh::Pointer
+ReadMesh(const std::string & fileName);
+
+/** Builds the union of the solid inside a closed triangle mesh, its surface sampled
+ * `samplingSpacing` apart (0 = automatic), and adds the figures to `json`. */
+MeshSpheres::Pointer
+BuildMeshSpheres(const TriangleMesh * mesh, double samplingSpacing, Json & json);
 
 /** Simplifies by clustering when --sphericity or --target is given (else returns the input). */
 template <typename TSpheres>
