@@ -20,6 +20,7 @@
 
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include "itkBinaryImageToUnionOfSpheresFilter.h"
+#include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include <algorithm>
