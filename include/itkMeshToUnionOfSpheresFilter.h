@@ -18,7 +18,7 @@
 #ifndef itkMeshToUnionOfSpheresFilter_h
 #define itkMeshToUnionOfSpheresFilter_h
 
-#include "itkMeshToMeshFilter.h"
+#include "itkMeshSource.h"
 #include "itkUnionOfSpheres.h"
 
 namespace itk
@@ -59,24 +59,36 @@ namespace itk
  * \ingroup UnionOfSpheres
  */
 template <typename TInputMesh, typename TOutputUnionOfSpheres = UnionOfSpheres<double, 3>>
-class ITK_TEMPLATE_EXPORT MeshToUnionOfSpheresFilter : public MeshToMeshFilter<TInputMesh, TOutputUnionOfSpheres>
+class ITK_TEMPLATE_EXPORT MeshToUnionOfSpheresFilter : public MeshSource<TOutputUnionOfSpheres>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(MeshToUnionOfSpheresFilter);
 
   using Self = MeshToUnionOfSpheresFilter;
-  using Superclass = MeshToMeshFilter<TInputMesh, TOutputUnionOfSpheres>;
+  using Superclass = MeshSource<TOutputUnionOfSpheres>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(MeshToUnionOfSpheresFilter, MeshToMeshFilter);
+  itkTypeMacro(MeshToUnionOfSpheresFilter, MeshSource);
 
   using InputMeshType = TInputMesh;
   using OutputType = TOutputUnionOfSpheres;
 
   static_assert(TInputMesh::PointDimension == 3, "a closed triangle mesh bounds a 3D solid");
   static_assert(TOutputUnionOfSpheres::PointDimension == 3, "a mesh gives a union of 3D spheres");
+
+  /** The closed triangle mesh. */
+  void
+  SetInput(const InputMeshType * mesh)
+  {
+    this->ProcessObject::SetNthInput(0, const_cast<InputMeshType *>(mesh));
+  }
+  const InputMeshType *
+  GetInput() const
+  {
+    return itkDynamicCastInDebugMode<const InputMeshType *>(this->ProcessObject::GetInput(0));
+  }
 
   itkSetMacro(SamplingSpacing, double);
   itkGetConstMacro(SamplingSpacing, double);
@@ -88,7 +100,7 @@ public:
   itkGetConstMacro(NumberOfSurfaceSamples, SizeValueType);
 
 protected:
-  MeshToUnionOfSpheresFilter() = default;
+  MeshToUnionOfSpheresFilter() { this->SetNumberOfRequiredInputs(1); }
   ~MeshToUnionOfSpheresFilter() override = default;
   void
   PrintSelf(std::ostream & os, Indent indent) const override;

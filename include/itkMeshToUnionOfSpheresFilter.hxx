@@ -33,10 +33,6 @@ MeshToUnionOfSpheresFilter<TInputMesh, TOutputUnionOfSpheres>::GenerateData()
 {
   const InputMeshType * input = this->GetInput();
   OutputType *          output = this->GetOutput();
-  if (input == nullptr)
-  {
-    itkExceptionMacro("no input mesh");
-  }
   if (m_SamplingSpacing < 0.0)
   {
     itkExceptionMacro("SamplingSpacing must be 0 (automatic) or positive, not " << m_SamplingSpacing);
