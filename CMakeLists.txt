@@ -19,7 +19,7 @@ endif()
 
 # The ITK modules the library, the tests and the command line use.
 set(UnionOfSpheres_ITK_COMPONENTS
-  ITKCommon ITKEigen3 ITKMesh ITKImageFunction ITKDistanceMap ITKConnectedComponents ITKImageSources ITKImageGrid ITKImageIntensity
+  ITKCommon ITKEigen3 ITKMesh ITKQuadEdgeMesh ITKImageFunction ITKDistanceMap ITKConnectedComponents ITKImageSources ITKImageGrid ITKImageIntensity
   ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG
   ITKIOTIFF ITKIOMeshBase ITKIOMeshOFF ITKIOMeshOBJ ITKIOMeshVTK ITKTransform ITKIOTransformBase ITKIOTransformInsightLegacy ITKMetricsv4 ITKOptimizersv4
   ITKRegistrationMethodsv4)
@@ -57,6 +57,27 @@ if(UnionOfSpheres_BUILD_EXAMPLES)
 endif()
 if(BUILD_TESTING)
   add_subdirectory(test)
+endif()
+
+# API documentation (cmake --build build --target doxygen), ITK's way: every class and its members
+# extracted; any warning (an unknown command, a wrong \param) fails the target.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(DOXYGEN_PROJECT_NAME UnionOfSpheres)
+  set(DOXYGEN_PROJECT_BRIEF "Unions of spheres for ITK")
+  set(DOXYGEN_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/doc)
+  set(DOXYGEN_FILE_PATTERNS *.h)
+  set(DOXYGEN_EXTRACT_ALL YES)
+  set(DOXYGEN_WARN_IF_DOC_ERROR YES)
+  set(DOXYGEN_WARN_AS_ERROR FAIL_ON_WARNINGS)
+  set(DOXYGEN_HAVE_DOT NO)
+  set(DOXYGEN_GENERATE_LATEX NO)
+  set(DOXYGEN_QUIET YES)
+  set(DOXYGEN_MACRO_EXPANSION YES)
+  set(DOXYGEN_EXPAND_ONLY_PREDEF YES)
+  set(DOXYGEN_PREDEFINED "ITK_DISALLOW_COPY_AND_MOVE(x)=" "itkNewMacro(x)=" "itkTypeMacro(x,y)="
+    "ITK_TEMPLATE_EXPORT=" "UnionOfSpheres_EXPORT=" "ITKv5_CONST=const")
+  doxygen_add_docs(doxygen ${PROJECT_SOURCE_DIR}/include COMMENT "API documentation in ${CMAKE_BINARY_DIR}/doc/html")
 endif()
 
 # Installed package: find_package(UnionOfSpheres) gives the target UnionOfSpheres::UnionOfSpheres.

@@ -14,6 +14,7 @@ itk_module(UnionOfSpheres
     ITKMetricsv4
   COMPILE_DEPENDS
     ITKImageSources
+    ITKQuadEdgeMesh
   TEST_DEPENDS
     ITKTestKernel
     ITKGoogleTest

@@ -32,3 +32,34 @@ target_link_libraries(UnionOfSpheresGTests PRIVATE UnionOfSpheres GTest::gtest_m
 target_compile_definitions(UnionOfSpheresGTests PRIVATE UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
 target_include_directories(UnionOfSpheresGTests PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
+
+# The Python wrapping cannot be built against Debian's ITK; instead every class and type that
+# wrapping/*.wrap names is compiled as an explicit instantiation (WrappingInstantiations.cmake),
+# and two wrong .wrap files must fail to compile, with the compiler naming what is wrong.
+option(UnionOfSpheres_CHECK_WRAPPING "Compile the explicit instantiations the .wrap files name" ON)
+if(UnionOfSpheres_CHECK_WRAPPING)
+  include(WrappingInstantiations.cmake)
+  file(GLOB UnionOfSpheres_WRAP_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/wrapping/*.wrap)
+  set(UnionOfSpheres_WRAP_INSTANTIATIONS "")
+  foreach(wrap ${UnionOfSpheres_WRAP_FILES})
+    get_filename_component(name ${wrap} NAME_WE)
+    uos_wrap_instantiations(${wrap} ${CMAKE_CURRENT_BINARY_DIR}/wrapping/${name}Instantiations.cxx)
+    list(APPEND UnionOfSpheres_WRAP_INSTANTIATIONS ${CMAKE_CURRENT_BINARY_DIR}/wrapping/${name}Instantiations.cxx)
+  endforeach()
+  add_library(UnionOfSpheresWrappingCheck OBJECT ${UnionOfSpheres_WRAP_INSTANTIATIONS})
+  target_link_libraries(UnionOfSpheresWrappingCheck PRIVATE UnionOfSpheres ${ITK_LIBRARIES})
+
+  # A wrong .wrap file must fail to build, for the stated reason.
+  function(uos_wrapping_must_fail name reason)
+    uos_wrap_instantiations(${CMAKE_CURRENT_SOURCE_DIR}/Input/wrapping/${name}.wrap
+      ${CMAKE_CURRENT_BINARY_DIR}/wrapping/${name}Instantiations.cxx)
+    add_library(UnionOfSpheresWrappingCheck${name} OBJECT EXCLUDE_FROM_ALL
+      ${CMAKE_CURRENT_BINARY_DIR}/wrapping/${name}Instantiations.cxx)
+    target_link_libraries(UnionOfSpheresWrappingCheck${name} PRIVATE UnionOfSpheres ${ITK_LIBRARIES})
+    add_test(NAME UnionOfSpheresWrapping.${name}IsRefused
+      COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target UnionOfSpheresWrappingCheck${name})
+    set_tests_properties(UnionOfSpheresWrapping.${name}IsRefused PROPERTIES PASS_REGULAR_EXPRESSION "${reason}")
+  endfunction()
+  uos_wrapping_must_fail(NoSuchClass "itkUnionOfSpheresNoSuchFilter.h: No such file")
+  uos_wrapping_must_fail(WrongType "ImageToUnionOfSpheresFilter takes 2D images")
+endif()
