@@ -41,7 +41,10 @@ option(BUILD_TESTING "Build the tests" ON)
 option(UnionOfSpheres_BUILD_EXAMPLES "Build the uos command line" ON)
 option(UnionOfSpheres_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(UnionOfSpheres_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Pointer overflow stays recoverable so that one finding inside ITK 5.2 can be suppressed
+  # (.ci/ubsan-suppressions.txt); every other UBSan finding stops the test.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+    -fsanitize-recover=pointer-overflow)
   add_link_options(-fsanitize=address,undefined)
 endif()
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
