@@ -133,6 +133,7 @@ ShapeFrames(const Arguments & args, Json & json)
     filter->SetLabel(static_cast<TPixel>(args.GetNumber("label", 1)));
   }
   filter->SetAlignByMoments(!args.Has("no-align"));
+  filter->SetRefineAlignment(!args.Has("no-refine"));
   const double target = args.GetNumber("target", 1000);
   if (target < 0 || target != std::floor(target))
   {
@@ -165,7 +166,7 @@ ShapeFrames(const Arguments & args, Json & json)
 int
 Shapes(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "no-align", "sphere-residual", "json", "help" });
+  Arguments args(argc, argv, 2, { "no-align", "no-refine", "sphere-residual", "json", "help" });
   if (args.Has("help"))
   {
     std::cout << "usage: uos shapes A B OUT_PATTERN --frames N [--label V] [--background B] [--no-align]\n"
@@ -182,6 +183,8 @@ Shapes(int argc, char ** argv)
                  "  --label V       only label V (default: every label that is not the background)\n"
                  "  --background B  the background value (default 0)\n"
                  "  --no-align      no alignment by moments: the shapes interpolate where they are\n"
+                 "  --no-refine     the moments' alignment as it is, without closest-point refinement on\n"
+                 "                  the labels' boundaries\n"
                  "  --sphere-residual  add the matched spheres' moves beyond the stretch (off: on real\n"
                  "                  shapes they were noise that thinned labels and skewed the C)\n"
                  "  --target N      spheres per model for the matching (default 1000, 0 = all)\n"
@@ -199,6 +202,7 @@ Shapes(int argc, char ** argv)
                 "label",
                 "background",
                 "no-align",
+                "no-refine",
                 "spacing",
                 "mesh-spacing",
                 "sphere-residual",

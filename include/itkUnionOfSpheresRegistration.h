@@ -103,6 +103,21 @@ struct UnionOfSpheres_EXPORT RegistrationResult
 UnionOfSpheres_EXPORT RegistrationResult
 RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options);
 
+/** \brief Refines a similarity A -> B by iterative closest points between labelled samples of two
+ * shapes (their boundary pixels, say): each sample of A, mapped, is paired with the nearest sample
+ * of B of the same label, the `trimFraction` farthest pairs are left out, and the rotation and
+ * translation are fitted again (FitTransform(); the scale stays that of `start`, which moments give
+ * well), until no sample moves by more than 1e-6 of the samples' extent or `iterations` are done.
+ * Labels let a nearly round shape with inner structure (a head's tissues) be turned exactly, where
+ * its moments cannot tell the turn. `pointsA`/`pointsB` hold `start.Dimension` coordinates per
+ * sample, `labelsA`/`labelsB` one label per sample. Deterministic. Throws std::invalid_argument
+ * for mismatched arrays, no label in common, or a trim fraction outside [0, 0.9]. */
+UnionOfSpheres_EXPORT SphereAlignment
+RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<double> & pointsA,
+                               const std::vector<SizeValueType> & labelsA, const std::vector<double> & pointsB,
+                               const std::vector<SizeValueType> & labelsB, unsigned int iterations,
+                               double trimFraction);
+
 /** \brief A line of the plane: a point on it and its unit direction. */
 struct UnionOfSpheres_EXPORT SymmetryLine
 {

@@ -46,8 +46,10 @@ namespace itk
  * Each output pixel is tracked to its origin pA in A and its image pB in B. It is inside where
  * (1 - t) s dA(pA) + t dB(pB) < 0, the blend of the whole shape's signed distances (physical
  * units, s the alignment's scale; distances outside a shape count at most the two shapes'
- * greatest depths, so a closing gap such as the mouth of a C does not shut in a hole). Inside,
- * the label whose own blended distance is least wins, so labels partition the shape. t = 0 gives
+ * greatest depths, so a closing gap such as the mouth of a C does not shut in a hole). Inside, a
+ * pixel whose origin in A and image in B have the same label (nearest pixel) keeps it, so thin
+ * labels stay as thick as they are; elsewhere the label whose own blended distance is least wins,
+ * so labels partition the shape. t = 0 gives
  * back A and t = 1 gives back B (on input 1's grid); every frame is as connected as the two
  * shapes pulled onto each other, and the volume changes gradually. The paper rasterises the union
  * of the interpolated spheres instead; with one-to-one matches between unions of different
@@ -70,6 +72,10 @@ namespace itk
  *   principal moments are within 5% (a disc, a ball, a cylinder) the turn about them is left out,
  *   since the moments cannot tell it. A set AlignmentTransform (a similarity mapping points of A
  *   onto B, any MatrixOffsetTransformBase) takes precedence.
+ * - RefineAlignment (on): after the moments, turn and shift A onto B by iterative closest points
+ *   between the boundary pixels of each label (RefineAlignmentByClosestPoints(); 50 iterations,
+ *   the farthest 10% of pairs left out; the moments' scale stays): a nearly round shape with inner
+ *   structure, such as a head's tissues, is turned by what the moments cannot see.
  * - UseSphereResidual (off): add the matched spheres' residual moves to the stretch.
  * - TargetNumberOfSpheres (1000, 0 = no simplification), MatchingOptions (MatchSpheres()'s
  *   defaults) and CorrespondenceSigma (0 = automatic: the sum of the models' volume-weighted mean
@@ -131,6 +137,9 @@ public:
   itkSetMacro(AlignByMoments, bool);
   itkGetConstMacro(AlignByMoments, bool);
   itkBooleanMacro(AlignByMoments);
+  itkSetMacro(RefineAlignment, bool);
+  itkGetConstMacro(RefineAlignment, bool);
+  itkBooleanMacro(RefineAlignment);
   itkSetConstObjectMacro(AlignmentTransform, AlignmentTransformType);
   itkGetConstObjectMacro(AlignmentTransform, AlignmentTransformType);
   itkSetMacro(TargetNumberOfSpheres, SizeValueType);
@@ -181,8 +190,8 @@ protected:
 private:
   using DistanceImageType = Image<float, ImageDimension>;
   using MaskType = Image<unsigned char, ImageDimension>;
-  using ModelParameters = std::tuple<PixelType, bool, PixelType, bool, const AlignmentTransformType *, ModifiedTimeType,
-                                     bool, SizeValueType, MatchingOptions, double>;
+  using ModelParameters = std::tuple<PixelType, bool, PixelType, bool, bool, const AlignmentTransformType *,
+                                     ModifiedTimeType, bool, SizeValueType, MatchingOptions, double>;
   /** The signed distance maps of one input, one per label (same order as m_Labels). */
   using DistanceMaps = std::vector<typename DistanceImageType::Pointer>;
 
@@ -201,7 +210,12 @@ private:
   BuildModel(const ImageType * image) const;
   /** The alignment of A onto B: given, by the moments of the shapes' pixels, or the identity. */
   SphereAlignment
-  ComputeAlignment(const SphereArrays & pixelsA, const SphereArrays & pixelsB) const;
+  ComputeAlignment(const ImageType * imageA, const ImageType * imageB, const SphereArrays & pixelsA,
+                   const SphereArrays & pixelsB) const;
+  /** Physical centres and labels of the shape's pixels that touch another value (at most about
+   * 20000, evenly taken), for RefineAlignment. */
+  void
+  LabelBoundaries(const ImageType * image, std::vector<double> & points, std::vector<SizeValueType> & labels) const;
   /** One signed distance map per label (null where the label is missing), then the whole shape's. */
   DistanceMaps
   ComputeDistanceMaps(const ImageType * image) const;
@@ -216,6 +230,7 @@ private:
   bool                                          m_AllLabels{ true };
   PixelType                                     m_Label{ 1 };
   bool                                          m_AlignByMoments{ true };
+  bool                                          m_RefineAlignment{ true };
   typename AlignmentTransformType::ConstPointer m_AlignmentTransform{};
   SizeValueType                                 m_TargetNumberOfSpheres{ 1000 };
   MatchingOptions                               m_MatchingOptions{};

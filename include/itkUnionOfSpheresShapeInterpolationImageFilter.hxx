@@ -26,6 +26,7 @@
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
 #include "itkUnionOfSpheresModelCache.h"
+#include "itkUnionOfSpheresRegistration.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
 #include <algorithm>
 #include <chrono>
@@ -163,6 +164,7 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GetModelParameters() c
                          m_AllLabels,
                          m_Label,
                          m_AlignByMoments,
+                         m_RefineAlignment,
                          m_AlignmentTransform.GetPointer(),
                          m_AlignmentTransform ? m_AlignmentTransform->GetMTime() : 0,
                          m_UseSphereResidual,
@@ -245,7 +247,9 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModel(const Image
 
 template <typename TLabelImage>
 SphereAlignment
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ComputeAlignment(const SphereArrays & a,
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ComputeAlignment(const ImageType *    imageA,
+                                                                           const ImageType *    imageB,
+                                                                           const SphereArrays & a,
                                                                            const SphereArrays & b) const
 {
   constexpr unsigned int D = ImageDimension;
@@ -273,8 +277,63 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ComputeAlignment(const
   else if (m_AlignByMoments)
   {
     alignment = AlignByMoments(a, b);
+    if (m_RefineAlignment)
+    {
+      std::vector<double>        boundaryA;
+      std::vector<SizeValueType> labelsA;
+      std::vector<double>        boundaryB;
+      std::vector<SizeValueType> labelsB;
+      this->LabelBoundaries(imageA, boundaryA, labelsA);
+      this->LabelBoundaries(imageB, boundaryB, labelsB);
+      constexpr unsigned int iterations = 50;
+      constexpr double       trimFraction = 0.1;
+      alignment =
+        RefineAlignmentByClosestPoints(alignment, boundaryA, labelsA, boundaryB, labelsB, iterations, trimFraction);
+    }
   }
   return alignment;
+}
+
+template <typename TLabelImage>
+void
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::LabelBoundaries(const ImageType *            image,
+                                                                          std::vector<double> &        points,
+                                                                          std::vector<SizeValueType> & labels) const
+{
+  const auto & region = image->GetLargestPossibleRegion();
+  const auto   isShape = [&](PixelType value) { return m_AllLabels ? value != m_BackgroundValue : value == m_Label; };
+  std::vector<typename ImageType::IndexType> boundary;
+  for (ImageRegionConstIteratorWithIndex<ImageType> it(image, region); !it.IsAtEnd(); ++it)
+  {
+    if (!isShape(it.Get()))
+    {
+      continue;
+    }
+    bool onBoundary = false;
+    for (unsigned int d = 0; d < ImageDimension && !onBoundary; ++d)
+    {
+      for (const IndexValueType step : { -1, 1 })
+      {
+        auto neighbor = it.GetIndex();
+        neighbor[d] += step;
+        onBoundary = onBoundary || !region.IsInside(neighbor) || image->GetPixel(neighbor) != it.Get();
+      }
+    }
+    if (onBoundary)
+    {
+      boundary.push_back(it.GetIndex());
+    }
+  }
+  // Every k-th boundary pixel, so that a large volume costs no more than a few ten thousand.
+  constexpr SizeValueType maximumSamples = 20000;
+  const SizeValueType     stride = boundary.size() / maximumSamples + 1;
+  for (SizeValueType i = 0; i < boundary.size(); i += stride)
+  {
+    typename ImageType::PointType point;
+    image->TransformIndexToPhysicalPoint(boundary[i], point);
+    points.insert(points.end(), point.Begin(), point.End());
+    labels.push_back(static_cast<SizeValueType>(image->GetPixel(boundary[i])));
+  }
 }
 
 template <typename TLabelImage>
@@ -343,7 +402,7 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModels()
   const SphereArrays pixelsB = this->ShapePixels(b);
   try
   {
-    const SphereAlignment alignment = this->ComputeAlignment(pixelsA, pixelsB);
+    const SphereAlignment alignment = this->ComputeAlignment(a, b, pixelsA, pixelsB);
     m_Correspondence = std::make_unique<ShapeCorrespondence>(alignment, pixelsA, pixelsB);
     m_SpheresA = nullptr;
     m_SpheresB = nullptr;
@@ -446,6 +505,13 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
       const double distanceB = samplersB[k] ? (*samplersB[k])(inB) : m_FadeDistances[k];
       return (1.0 - t) * std::min(m_OutsideCap, distanceA) + t * std::min(m_OutsideCap, distanceB);
     };
+  // The label of an input at a tracked point: its nearest pixel's, background outside the image.
+  const ImageType * imageA = this->GetInput(0);
+  const ImageType * imageB = this->GetInput(1);
+  const auto        labelAt = [this](const ImageType * image, const typename ImageType::PointType & point) {
+    typename ImageType::IndexType index;
+    return image->TransformPhysicalPointToIndex(point, index) ? image->GetPixel(index) : m_BackgroundValue;
+  };
   using RegionType = typename ImageType::RegionType;
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
@@ -458,10 +524,22 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
       {
         output->TransformIndexToPhysicalPoint(it.GetIndex(), x);
         m_Correspondence->Track(x.GetDataPointer(), t, inA.GetDataPointer(), inB.GetDataPointer());
-        PixelType label = m_BackgroundValue;
-        if (blend(numberOfLabels, inA, inB) < 0.0)
+        PixelType       label = m_BackgroundValue;
+        const PixelType labelA = labelAt(imageA, inA);
+        if (blend(numberOfLabels, inA, inB) >= 0.0)
         {
-          // Inside the shape: the label that is deepest, or least far, at this point.
+          // Outside the shape.
+        }
+        else if (labelA != m_BackgroundValue && labelA == labelAt(imageB, inB) &&
+                 std::binary_search(m_Labels.begin(), m_Labels.end(), labelA))
+        {
+          // Both inputs have the same label where the point comes from and goes to: it keeps it, as
+          // thin labels do under nearest-neighbour resampling (blended distances would thin them).
+          label = labelA;
+        }
+        else
+        {
+          // Where they differ: the label that is deepest, or least far, at this point.
           double deepest = std::numeric_limits<double>::max();
           for (SizeValueType k = 0; k < numberOfLabels; ++k)
           {
@@ -492,6 +570,7 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream
   os << indent << "AllLabels: " << m_AllLabels << std::endl;
   os << indent << "Label: " << static_cast<PrintType>(m_Label) << std::endl;
   os << indent << "AlignByMoments: " << m_AlignByMoments << std::endl;
+  os << indent << "RefineAlignment: " << m_RefineAlignment << std::endl;
   os << indent << "AlignmentTransform: " << m_AlignmentTransform.GetPointer() << std::endl;
   os << indent << "TargetNumberOfSpheres: " << m_TargetNumberOfSpheres << " (0 = no simplification)" << std::endl;
   os << indent << "MatchingOptions: position " << m_MatchingOptions.PositionWeight << ", radius "

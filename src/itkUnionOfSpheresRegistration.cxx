@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -407,6 +408,125 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   }
   best.Starts = static_cast<unsigned int>(starts.size());
   return best;
+}
+
+SphereAlignment
+RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<double> & pointsA,
+                               const std::vector<SizeValueType> & labelsA, const std::vector<double> & pointsB,
+                               const std::vector<SizeValueType> & labelsB, unsigned int iterations, double trimFraction)
+{
+  const unsigned int D = start.Dimension;
+  if ((D != 2 && D != 3) || pointsA.size() != D * labelsA.size() || pointsB.size() != D * labelsB.size() ||
+      !(trimFraction >= 0.0 && trimFraction <= 0.9))
+  {
+    throw std::invalid_argument("RefineAlignmentByClosestPoints: bad dimension, arrays or trim fraction");
+  }
+  // The samples of B by label, for nearest-sample searches within a label.
+  std::map<SizeValueType, std::vector<double>>        labelPointsB;
+  std::map<SizeValueType, std::vector<SizeValueType>> labelIndicesB;
+  for (SizeValueType j = 0; j < labelsB.size(); ++j)
+  {
+    labelPointsB[labelsB[j]].insert(labelPointsB[labelsB[j]].end(), &pointsB[D * j], &pointsB[D * j] + D);
+    labelIndicesB[labelsB[j]].push_back(j);
+  }
+  std::map<SizeValueType, std::vector<SizeValueType>> labelIndicesA;
+  for (SizeValueType i = 0; i < labelsA.size(); ++i)
+  {
+    if (labelPointsB.count(labelsA[i]))
+    {
+      labelIndicesA[labelsA[i]].push_back(i);
+    }
+  }
+  if (labelIndicesA.empty())
+  {
+    throw std::invalid_argument("RefineAlignmentByClosestPoints: the shapes have no label in common");
+  }
+  double extent = 0.0;
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    double low = std::numeric_limits<double>::infinity();
+    double high = -low;
+    for (SizeValueType i = 0; i < labelsA.size(); ++i)
+    {
+      low = std::min(low, pointsA[D * i + d]);
+      high = std::max(high, pointsA[D * i + d]);
+    }
+    extent = std::max(extent, start.Scale * (high - low));
+  }
+
+  SphereAlignment alignment = start;
+  const auto      map = [&](SizeValueType i, double * out) {
+    for (unsigned int r = 0; r < D; ++r)
+    {
+      out[r] = alignment.Offset[r];
+      for (unsigned int c = 0; c < D; ++c)
+      {
+        out[r] += alignment.Matrix[r * D + c] * pointsA[D * i + c];
+      }
+    }
+  };
+  std::vector<double> mapped(D * labelsA.size());
+  for (SizeValueType i = 0; i < labelsA.size(); ++i)
+  {
+    map(i, &mapped[D * i]);
+  }
+  for (unsigned int iteration = 0; iteration < iterations; ++iteration)
+  {
+    // Pairs (sample of A, nearest sample of B of its label) and their squared distances.
+    std::vector<std::pair<double, std::pair<SizeValueType, SizeValueType>>> pairs;
+    for (const auto & [label, indices] : labelIndicesA)
+    {
+      std::vector<double> queries;
+      queries.reserve(D * indices.size());
+      for (const SizeValueType i : indices)
+      {
+        queries.insert(queries.end(), &mapped[D * i], &mapped[D * i] + D);
+      }
+      const SparseCosts nearest = NearestCandidates(D, queries, labelPointsB.at(label), 1, false);
+      for (SizeValueType q = 0; q < indices.size(); ++q)
+      {
+        const SizeValueType edge = nearest.Offsets[q];
+        pairs.push_back({ nearest.Costs[edge], { indices[q], labelIndicesB.at(label)[nearest.Columns[edge]] } });
+      }
+    }
+    // Leave out the farthest pairs (parts that have no counterpart); ties go by index.
+    const auto kept = static_cast<SizeValueType>(std::ceil((1.0 - trimFraction) * static_cast<double>(pairs.size())));
+    std::nth_element(pairs.begin(), pairs.begin() + (kept - 1), pairs.end());
+    pairs.resize(kept);
+    std::vector<double> scaledA;
+    std::vector<double> matchedB;
+    for (const auto & pair : pairs)
+    {
+      for (unsigned int d = 0; d < D; ++d)
+      {
+        scaledA.push_back(start.Scale * pointsA[D * pair.second.first + d]);
+        matchedB.push_back(pointsB[D * pair.second.second + d]);
+      }
+    }
+    const SphereAlignment rigid =
+      FitTransform(D, UnionOfSpheresTransformKind::Rigid, scaledA.data(), matchedB.data(), nullptr, kept);
+    for (unsigned int k = 0; k < D * D; ++k)
+    {
+      alignment.Matrix[k] = start.Scale * rigid.Matrix[k];
+    }
+    alignment.Offset = rigid.Offset;
+    double moved = 0.0;
+    for (SizeValueType i = 0; i < labelsA.size(); ++i)
+    {
+      double next[3];
+      map(i, next);
+      for (unsigned int d = 0; d < D; ++d)
+      {
+        moved = std::max(moved, std::abs(next[d] - mapped[D * i + d]));
+        mapped[D * i + d] = next[d];
+      }
+    }
+    if (moved <= 1e-6 * extent)
+    {
+      break;
+    }
+  }
+  return alignment;
 }
 
 SymmetryLine

@@ -38,6 +38,8 @@
 #include "itkUnionOfSpheresSimplifyFilter.h"
 #include <gtest/gtest.h>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 namespace
 {
@@ -547,4 +549,64 @@ TEST(UnionOfSpheresRegistration, RecoversA3DRigidMotionAndASimilarity)
             << " degrees" << std::endl;
   EXPECT_NEAR(scale, 1.2, 0.08);
   EXPECT_LT(RotationDifferenceDegrees(similar->GetTransform()->GetMatrix(), truth->GetMatrix(), scale, 1.2), 2.0);
+}
+
+TEST(UnionOfSpheresRegistration, ClosestLabelledPointsTurnARoundShapeWithInnerStructure)
+{
+  // A disc's rim (label 1) with an off-centre ellipse inside (label 2); B is A turned by 15 degrees
+  // about (1, 2) and shifted by (3, -2). The outline alone cannot tell the turn.
+  const double pi = 3.14159265358979323846;
+  const double turn = 15.0 * pi / 180.0;
+  const auto   toB = [&](double x, double y, double * out) {
+    const double u = x - 1.0;
+    const double v = y - 2.0;
+    out[0] = 1.0 + std::cos(turn) * u - std::sin(turn) * v + 3.0;
+    out[1] = 2.0 + std::sin(turn) * u + std::cos(turn) * v - 2.0;
+  };
+  std::vector<double>             pointsA;
+  std::vector<double>             pointsB;
+  std::vector<itk::SizeValueType> labelsA;
+  std::vector<itk::SizeValueType> labelsB;
+  for (const auto & [radiusX, radiusY, centerX, label, count] :
+       { std::make_tuple(20.0, 20.0, 0.0, 1u, 400), std::make_tuple(8.0, 2.0, 6.0, 2u, 400) })
+  {
+    for (int i = 0; i < count; ++i)
+    {
+      const double a = 2.0 * pi * i / count;
+      pointsA.insert(pointsA.end(), { centerX + radiusX * std::cos(a), radiusY * std::sin(a) });
+      labelsA.push_back(label);
+    }
+    // B is sampled more finely and at other angles, as another scan would be.
+    for (int i = 0; i < 4 * count; ++i)
+    {
+      const double a = 2.0 * pi * (i + 0.5) / (4 * count);
+      double       b[2];
+      toB(centerX + radiusX * std::cos(a), radiusY * std::sin(a), b);
+      pointsB.insert(pointsB.end(), { b[0], b[1] });
+      labelsB.push_back(label);
+    }
+  }
+  // The start: the outline's centres matched, no turn (what moments give a round shape).
+  itk::SphereAlignment start;
+  start.Dimension = 2;
+  start.Matrix = { { 1, 0, 0, 1 } };
+  double centre[2];
+  toB(0.0, 0.0, centre);
+  start.Offset = { { centre[0], centre[1], 0.0 } };
+  // Point-to-point ICP creeps along a round outline, so it comes within a fraction of a degree.
+  const itk::SphereAlignment refined =
+    itk::RefineAlignmentByClosestPoints(start, pointsA, labelsA, pointsB, labelsB, 200, 0.0);
+  const double degrees = std::atan2(refined.Matrix[2], refined.Matrix[0]) * 180.0 / pi;
+  EXPECT_NEAR(degrees, 15.0, 0.5);
+  EXPECT_NEAR(refined.Offset[0], centre[0], 0.2);
+  EXPECT_NEAR(refined.Offset[1], centre[1], 0.2);
+  EXPECT_DOUBLE_EQ(refined.Scale, 1.0);
+
+  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(start, pointsA, labelsA, pointsB, {}, 50, 0.1),
+               std::invalid_argument);
+  const std::vector<itk::SizeValueType> otherLabels(labelsB.size(), 7);
+  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(start, pointsA, labelsA, pointsB, otherLabels, 50, 0.1),
+               std::invalid_argument);
+  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(start, pointsA, labelsA, pointsB, labelsB, 50, 0.95),
+               std::invalid_argument);
 }

@@ -277,19 +277,22 @@ TEST(UnionOfSpheresShapes, LabelsKeepTheirVolumesThroughARotation)
     }
     return worst;
   };
-  // Aligned by moments (the default): they find the turn within a few degrees (B(x) = A(R x), so A
-  // goes onto B by -20 degrees), which thin labels feel.
+  // Aligned by moments and refined on the labels' boundaries (the defaults; B(x) = A(R x), so A
+  // goes onto B by -20 degrees). The moments alone miss the turn of the nearly round head by 2.5
+  // degrees, which thin labels feel (11% volume error).
   const double byMoments = worstVolumeError();
   const auto & m = filter->GetMatching().Alignment.Matrix;
-  EXPECT_NEAR(std::atan2(m[3], m[0]) * 180.0 / 3.14159265358979323846, -20.0, 3.0);
-  EXPECT_LE(byMoments, 0.12);
+  const double degrees = std::atan2(m[3], m[0]) * 180.0 / 3.14159265358979323846;
+  EXPECT_NEAR(degrees, -20.0, 0.5);
+  EXPECT_LE(byMoments, 0.035);
   // Given the true turn, what is left is the sharing out of the head among its labels.
   const auto inverse = itk::Euler3DTransform<double>::New();
   rotation->GetInverse(inverse);
   filter->SetAlignmentTransform(inverse);
   const double given = worstVolumeError();
-  EXPECT_LE(given, 0.05);
-  std::cout << "worst label volume error: aligned by moments " << byMoments << ", given the turn " << given << "\n";
+  EXPECT_LE(given, 0.035);
+  std::cout << "turn " << degrees << " degrees; worst label volume error: aligned " << byMoments << ", given the turn "
+            << given << "\n";
 }
 
 TEST(UnionOfSpheresShapes, TheSphereResidualKeepsTheEndsAndTheShapeWhole)
