@@ -200,14 +200,14 @@ private:
   /** 1 on an input's shape (Label, or every label), 0 elsewhere; throws for NaN pixels or no shape. */
   typename MaskType::Pointer
   ShapeMask(const ImageType * image) const;
-  /** The physical centres of the shape's pixels (radii 1), for its moments. */
-  SphereArrays
-  ShapePixels(const ImageType * image) const;
+  /** The physical centres of the pixels of a shape mask (radii 1), for its moments. */
+  static SphereArrays
+  ShapePixels(const MaskType * mask);
   void
   BuildModels();
   /** The simplified union of one input's shape. */
   typename UnionOfSpheresType::Pointer
-  BuildModel(const ImageType * image) const;
+  BuildModel(const MaskType * mask) const;
   /** The alignment of A onto B: given, by the moments of the shapes' pixels, or the identity. */
   SphereAlignment
   ComputeAlignment(const ImageType * imageA, const ImageType * imageB, const SphereArrays & pixelsA,
@@ -216,9 +216,10 @@ private:
    * 20000, evenly taken), for RefineAlignment. */
   void
   LabelBoundaries(const ImageType * image, std::vector<double> & points, std::vector<SizeValueType> & labels) const;
-  /** One signed distance map per label (null where the label is missing), then the whole shape's. */
+  /** One signed distance map per label (null where the label is missing), then that of `shape` (the
+   * whole shape's mask). */
   DistanceMaps
-  ComputeDistanceMaps(const ImageType * image) const;
+  ComputeDistanceMaps(const ImageType * image, const MaskType * shape) const;
   /** Negative inside, zero on the pixel boundary, physical units. */
   static typename DistanceImageType::Pointer
   SignedDistance(const MaskType * mask);

@@ -203,11 +203,10 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapeMask(const ImageT
 
 template <typename TLabelImage>
 SphereArrays
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapePixels(const ImageType * image) const
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapePixels(const MaskType * mask)
 {
   // The shape's own pixels, as equal spheres, give its exact moments; a union's spheres overlap,
   // so their summed volumes overstate wide parts (a disc's Delaunay circles all have about its radius).
-  const auto   mask = this->ShapeMask(image);
   SphereArrays pixels;
   pixels.Dimension = ImageDimension;
   for (ImageRegionConstIteratorWithIndex<MaskType> it(mask, mask->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
@@ -225,11 +224,11 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapePixels(const Imag
 
 template <typename TLabelImage>
 auto
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModel(const ImageType * image) const ->
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModel(const MaskType * mask) const ->
   typename UnionOfSpheresType::Pointer
 {
   const auto builder = BinaryImageToUnionOfSpheresFilter<MaskType, UnionOfSpheresType>::New();
-  builder->SetInput(this->ShapeMask(image));
+  builder->SetInput(mask);
   builder->SetForegroundValue(1);
   builder->Update();
   typename UnionOfSpheresType::Pointer spheres = builder->GetOutput();
@@ -363,7 +362,8 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SignedDistance(const M
 
 template <typename TLabelImage>
 auto
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ComputeDistanceMaps(const ImageType * image) const
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ComputeDistanceMaps(const ImageType * image,
+                                                                              const MaskType *  shape) const
   -> DistanceMaps
 {
   DistanceMaps maps;
@@ -375,7 +375,7 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ComputeDistanceMaps(co
     maps.push_back(count > 0 ? SignedDistance(mask) : nullptr);
   }
   // The whole shape, whose blend decides what is inside; the labels only share it out.
-  maps.push_back(m_Labels.size() > 1 ? SignedDistance(this->ShapeMask(image)) : maps.front());
+  maps.push_back(m_Labels.size() > 1 ? SignedDistance(shape) : maps.front());
   return maps;
 }
 
@@ -395,11 +395,14 @@ template <typename TLabelImage>
 void
 UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModels()
 {
-  const auto         start = std::chrono::steady_clock::now();
-  const ImageType *  a = this->GetInput(0);
-  const ImageType *  b = this->GetInput(1);
-  const SphereArrays pixelsA = this->ShapePixels(a);
-  const SphereArrays pixelsB = this->ShapePixels(b);
+  const auto        start = std::chrono::steady_clock::now();
+  const ImageType * a = this->GetInput(0);
+  const ImageType * b = this->GetInput(1);
+  // Each input's shape mask, once for the moments, the models and the whole-shape distances.
+  const auto         maskA = this->ShapeMask(a);
+  const auto         maskB = this->ShapeMask(b);
+  const SphereArrays pixelsA = ShapePixels(maskA);
+  const SphereArrays pixelsB = ShapePixels(maskB);
   try
   {
     const SphereAlignment alignment = this->ComputeAlignment(a, b, pixelsA, pixelsB);
@@ -410,9 +413,9 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModels()
     m_Matching.Alignment = alignment;
     if (m_UseSphereResidual)
     {
-      m_SpheresA = this->BuildModel(a);
+      m_SpheresA = this->BuildModel(maskA);
       this->UpdateProgress(0.3f);
-      m_SpheresB = this->BuildModel(b);
+      m_SpheresB = this->BuildModel(maskB);
       this->UpdateProgress(0.6f);
       const SphereArrays arraysA = m_SpheresA->GetSphereArrays();
       const SphereArrays arraysB = m_SpheresB->GetSphereArrays();
@@ -446,8 +449,8 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModels()
     labels.insert(m_Label);
   }
   m_Labels.assign(labels.begin(), labels.end());
-  m_DistancesA = this->ComputeDistanceMaps(a);
-  m_DistancesB = this->ComputeDistanceMaps(b);
+  m_DistancesA = this->ComputeDistanceMaps(a, maskA);
+  m_DistancesB = this->ComputeDistanceMaps(b, maskB);
   // A label missing from one side fades: its distance there is its greatest depth on the other
   // side, so it is gone (or appears) at t = 0.5.
   m_FadeDistances.assign(m_Labels.size(), 0.0);
