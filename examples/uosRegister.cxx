@@ -86,6 +86,7 @@ RunRegistration(const TSpheres * fixed, const TSpheres * moving, const TTransfor
   method->SetPositionWeight(weights.Position);
   method->SetRadiusWeight(weights.Radius);
   method->SetHeightWeight(weights.Height);
+  method->SetRefineBySurfaces(!args.Has("no-surface-refine"));
   Stopwatch watch;
   method->Update();
   json.Add("register_seconds", watch.Seconds());
@@ -269,18 +270,21 @@ RegisterBinary(const Arguments & args, Json & json)
 int
 Register(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "binary", "invert", "refine", "json", "help" });
+  Arguments args(argc, argv, 2, { "binary", "invert", "refine", "no-surface-refine", "json", "help" });
   if (args.Has("help"))
   {
     std::cout << "usage: uos register FIXED MOVING --transform rigid|similarity|affine [--out T.tfm]\n"
                  "                   [--resampled OUT] [--refine] [--binary | --label V] [--shrink F]\n"
-                 "                   [--sphericity S] [--weights wp,ws,wf,wz] [--json]\n"
+                 "                   [--sphericity S] [--weights wp,ws,wf,wz] [--no-surface-refine] [--json]\n"
                  "Registers two images by matching their unions of spheres, with no starting guess: moments,\n"
                  "then matching, least-squares fit and trimming repeated, from every principal-axis\n"
                  "ambiguity. Grey 2D images (height fields; every start on the images binned F x F, --shrink F\n"
                  "default 2, then one refinement on the full images) or, with --binary / --label V, the\n"
-                 "objects of 2D or 3D binary images. --weights as in uos match (wf does not apply: partners\n"
-                 "are the nearest by position, radius and height).\n"
+                 "objects of 2D or 3D binary images, whose fit is then refined by closest points between the\n"
+                 "unions' boundaries. --weights as in uos match (wf does not apply: partners are the nearest\n"
+                 "by position, radius and height).\n"
+                 "  --sphericity S    simplify the unions (default 0.65 for grey images, none for binary ones)\n"
+                 "  --no-surface-refine  (binary) the spheres' fit as it is\n"
                  "  --out T.tfm       the transform as an ITK transform file\n"
                  "  --resampled OUT   the moving image resampled onto the fixed grid\n"
                  "  --refine          (grey) use the result as the start of ITK's v4 intensity registration\n"
@@ -303,8 +307,8 @@ Register(int argc, char ** argv)
                 "height-scale",
                 "invert",
                 "weights",
+                "no-surface-refine",
                 "json" });
-  args.SetDefault("sphericity", "0.65");
   const std::string kind = args.Get("transform", "rigid");
   if (kind != "rigid" && kind != "similarity" && kind != "affine")
   {
@@ -319,6 +323,12 @@ Register(int argc, char ** argv)
   Stopwatch total;
   json.Add("transform", kind);
   const bool binary = args.Has("binary") || args.Has("label");
+  if (!binary)
+  {
+    // Height fields register as well simplified and much faster; a binary shape's surface
+    // refinement wants its union as built.
+    args.SetDefault("sphericity", "0.65");
+  }
   if (dimension == 2 && !binary)
   {
     kind == "rigid"        ? RegisterGrey<itk::Euler2DTransform<double>>(args, json)

@@ -71,6 +71,14 @@ struct UnionOfSpheres_EXPORT RegistrationOptions
   double PositionWeight{ 1.0 };
   double RadiusWeight{ 1.0 };
   double HeightWeight{ 1.0 };
+  /** After the spheres' fit, refine the map by iterative closest points between samples of the two
+   * unions' boundaries (SampleUnionBoundary(), RefineAlignmentByClosestPoints() with the transform's
+   * kind and TrimFraction): the spheres' centres, medial and uneven, pin a solid's pose to a few
+   * degrees, its surface to a fraction of a degree. Models of the fit dimension only (a height
+   * field's surface is not its image's shape). */
+  bool RefineBySurfaces{ true };
+  /** Samples of each union's boundary for RefineBySurfaces, >= 1. */
+  SizeValueType NumberOfSurfaceSamples{ 20000 };
 };
 
 /** \brief The result of RegisterSpheres(). */
@@ -81,7 +89,8 @@ struct UnionOfSpheres_EXPORT RegistrationResult
   unsigned int    Iterations{ 0 };
   /** Pairs used in the last fit (after trimming). */
   SizeValueType PairsKept{ 0 };
-  /** Root mean square distance between the mapped fixed and the moving centres of those pairs. */
+  /** Root mean square distance between the mapped fixed and the moving centres of those pairs,
+   * under the final (refined) map. */
   double RMS{ 0.0 };
   /** Mean cost of the pairs (position, radius and height terms, physical units squared) at the last
    * matching, weighted as the fit weighs them: what the starts are ranked by. */
@@ -103,10 +112,10 @@ struct UnionOfSpheres_EXPORT RegistrationResult
 UnionOfSpheres_EXPORT RegistrationResult
 RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options);
 
-/** \brief Refines a similarity A -> B by iterative closest points between labelled samples of two
+/** \brief Refines a map A -> B by iterative closest points between labelled samples of two
  * shapes (their boundary pixels, say): each sample of A, mapped, is paired with the nearest sample
- * of B of the same label, the `trimFraction` farthest pairs are left out, and the rotation and
- * translation are fitted again (FitTransform(); the scale stays that of `start`, which moments give
+ * of B of the same label, the `trimFraction` farthest pairs are left out, and the map of `kind` is
+ * fitted again (FitTransform(); for Rigid the scale stays that of `start`, which moments give
  * well), until no sample moves by more than 1e-6 of the samples' extent or `iterations` are done.
  * Labels let a nearly round shape with inner structure (a head's tissues) be turned exactly, where
  * its moments cannot tell the turn. `pointsA`/`pointsB` hold `start.Dimension` coordinates per
@@ -115,8 +124,16 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
 UnionOfSpheres_EXPORT SphereAlignment
 RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<double> & pointsA,
                                const std::vector<SizeValueType> & labelsA, const std::vector<double> & pointsB,
-                               const std::vector<SizeValueType> & labelsB, unsigned int iterations,
-                               double trimFraction);
+                               const std::vector<SizeValueType> & labelsB, unsigned int iterations, double trimFraction,
+                               UnionOfSpheresTransformKind kind);
+
+/** \brief Evenly spread points on the boundary of a union of spheres (circles in 2D): samples of
+ * each sphere's surface, about equally far apart over the whole union, that lie strictly inside no
+ * other sphere; at most `maximumNumberOfSamples` (evenly thinned), `spheres.Dimension` coordinates
+ * each. Deterministic. Throws std::invalid_argument for bad arrays, a radius that is not positive
+ * and finite, or no samples wanted. */
+UnionOfSpheres_EXPORT std::vector<double>
+                      SampleUnionBoundary(const SphereArrays & spheres, SizeValueType maximumNumberOfSamples);
 
 /** \brief A line of the plane: a point on it and its unit direction. */
 struct UnionOfSpheres_EXPORT SymmetryLine

@@ -39,7 +39,9 @@ namespace itk
  * form: Umeyama's SVD solution for rigid and similarity, the normal equations for affine), and
  * leave out the worst matches, until no corner of the fixed model's bounding box
  * moves by more than Tolerance of its diagonal. The start with the lowest mean matching cost wins,
- * so rotations of any size are found.
+ * so rotations of any size are found. For unions of the transform's dimension (binary shapes), the
+ * winner is then refined by iterative closest points between samples of the two unions' boundaries
+ * (RefineBySurfaces), with the same kind of fit.
  *
  * The transform type chooses the fit: Euler2DTransform / Rigid2DTransform, Euler3DTransform and
  * VersorRigid3DTransform fit rigid maps, Similarity2DTransform and Similarity3DTransform similarity
@@ -49,8 +51,10 @@ namespace itk
  * the moving space (x_moving = matrix * x_fixed + offset), as ResampleImageFilter takes it to
  * resample the moving image onto the fixed grid; its centre is the origin.
  *
- * Inputs: FixedSpheres (input 0) and MovingSpheres (input 1); simplify them first, a few thousand
- * spheres each is plenty.
+ * Inputs: FixedSpheres (input 0) and MovingSpheres (input 1). Height fields: simplify them first,
+ * a few thousand spheres each is plenty. Binary shapes: the surface refinement is as exact as the
+ * unions' boundaries, so simplify little or not at all (a 64^3 solid, unsimplified, 1759 spheres:
+ * 0.4 degree; simplified to 47 spheres: 0.9 degree).
  * Parameters (defaults, ranges):
  * - MaximumNumberOfIterations (30, >= 1) per start.
  * - Tolerance (1e-5, > 0): the convergence threshold, a fraction of the bounding box's diagonal.
@@ -62,6 +66,10 @@ namespace itk
  *   of a degree.
  * - PositionWeight (1), RadiusWeight (1), HeightWeight (1): the matching cost's terms, as in
  *   UnionOfSpheresMatcher, by which each mapped fixed sphere finds its partner.
+ * - RefineBySurfaces (on): the closest-point refinement on the unions' boundaries (at most
+ *   NumberOfSurfaceSamples, 20000, >= 1, samples each; 50 iterations, TrimFraction left out). A
+ *   solid's medial spheres fix its pose to a few degrees, its surface to a fraction of one. Not
+ *   done for 2D transforms of height fields.
  * Results: GetTransform() (the output), GetNumberOfIterations(), GetNumberOfPairsKept(), GetRMS()
  * (root mean square distance of the kept matched centres after the fit, physical units) and
  * GetMeanCost().
@@ -140,6 +148,11 @@ public:
   itkGetConstMacro(RadiusWeight, double);
   itkSetMacro(HeightWeight, double);
   itkGetConstMacro(HeightWeight, double);
+  itkSetMacro(RefineBySurfaces, bool);
+  itkGetConstMacro(RefineBySurfaces, bool);
+  itkBooleanMacro(RefineBySurfaces);
+  itkSetMacro(NumberOfSurfaceSamples, SizeValueType);
+  itkGetConstMacro(NumberOfSurfaceSamples, SizeValueType);
 
   /** The transform found (fixed to moving), after Update(). */
   const TransformType *
@@ -180,6 +193,8 @@ private:
   double                               m_PositionWeight{ 1.0 };
   double                               m_RadiusWeight{ 1.0 };
   double                               m_HeightWeight{ 1.0 };
+  bool                                 m_RefineBySurfaces{ true };
+  SizeValueType                        m_NumberOfSurfaceSamples{ 20000 };
   unsigned int                         m_NumberOfIterations{ 0 };
   SizeValueType                        m_NumberOfPairsKept{ 0 };
   double                               m_RMS{ 0.0 };

@@ -153,6 +153,8 @@ UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::Gen
   options.PositionWeight = m_PositionWeight;
   options.RadiusWeight = m_RadiusWeight;
   options.HeightWeight = m_HeightWeight;
+  options.RefineBySurfaces = m_RefineBySurfaces;
+  options.NumberOfSurfaceSamples = m_NumberOfSurfaceSamples;
   if (m_InitialTransform)
   {
     options.UseInitialTransform = true;
@@ -193,6 +195,8 @@ UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::Pri
   os << indent << "PositionWeight: " << m_PositionWeight << std::endl;
   os << indent << "RadiusWeight: " << m_RadiusWeight << std::endl;
   os << indent << "HeightWeight: " << m_HeightWeight << std::endl;
+  os << indent << "RefineBySurfaces: " << m_RefineBySurfaces << std::endl;
+  os << indent << "NumberOfSurfaceSamples: " << m_NumberOfSurfaceSamples << std::endl;
   os << indent << "NumberOfIterations: " << m_NumberOfIterations << ", NumberOfPairsKept: " << m_NumberOfPairsKept
      << ", RMS: " << m_RMS << ", MeanCost: " << m_MeanCost << std::endl;
 }

@@ -286,8 +286,14 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ComputeAlignment(const
       this->LabelBoundaries(imageB, boundaryB, labelsB);
       constexpr unsigned int iterations = 50;
       constexpr double       trimFraction = 0.1;
-      alignment =
-        RefineAlignmentByClosestPoints(alignment, boundaryA, labelsA, boundaryB, labelsB, iterations, trimFraction);
+      alignment = RefineAlignmentByClosestPoints(alignment,
+                                                 boundaryA,
+                                                 labelsA,
+                                                 boundaryB,
+                                                 labelsB,
+                                                 iterations,
+                                                 trimFraction,
+                                                 UnionOfSpheresTransformKind::Rigid);
     }
   }
   return alignment;

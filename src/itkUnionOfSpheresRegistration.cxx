@@ -283,9 +283,11 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
                                 "models)");
   }
   if (options.MaximumNumberOfIterations < 1 || !(options.Tolerance > 0.0) ||
-      !(options.TrimFraction >= 0.0 && options.TrimFraction <= 0.9))
+      !(options.TrimFraction >= 0.0 && options.TrimFraction <= 0.9) ||
+      (options.RefineBySurfaces && options.NumberOfSurfaceSamples == 0))
   {
-    throw std::invalid_argument("RegisterSpheres: bad options (iterations >= 1, tolerance > 0, trim in [0, 0.9])");
+    throw std::invalid_argument("RegisterSpheres: bad options (iterations >= 1, tolerance > 0, trim in [0, 0.9], "
+                                "surface samples >= 1)");
   }
   const SizeValueType needed = options.Kind == UnionOfSpheresTransformKind::Affine ? fd + 1 : fd;
   if (std::min(fixed.GetNumberOfSpheres(), moving.GetNumberOfSpheres()) < needed)
@@ -317,6 +319,8 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   const std::vector<double> embeddedMoving = EmbedSpheres(moving, weights);
   RegistrationResult        best;
   best.MeanCost = std::numeric_limits<double>::infinity();
+  std::vector<double> bestFixed; // the kept pairs of the best start
+  std::vector<double> bestMoving;
   std::vector<Affine> starts;
   if (options.UseInitialTransform)
   {
@@ -393,27 +397,195 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
       }
     }
     result.Iterations = std::min(result.Iterations, options.MaximumNumberOfIterations);
-    double sum = 0.0;
-    for (SizeValueType i = 0; i < result.PairsKept; ++i)
-    {
-      sum += (map.M * Eigen::Map<const Vector>(&f[i * fd], fd) + map.o - Eigen::Map<const Vector>(&m[i * fd], fd))
-               .squaredNorm();
-    }
-    result.RMS = std::sqrt(sum / static_cast<double>(result.PairsKept));
     result.Transform = ToAlignment(map, options.Kind, fd);
     if (result.MeanCost < best.MeanCost)
     {
       best = result;
+      bestFixed.swap(f);
+      bestMoving.swap(m);
     }
   }
   best.Starts = static_cast<unsigned int>(starts.size());
+  if (options.RefineBySurfaces && fd == D)
+  {
+    const std::vector<double>        surfaceFixed = SampleUnionBoundary(fixed, options.NumberOfSurfaceSamples);
+    const std::vector<double>        surfaceMoving = SampleUnionBoundary(moving, options.NumberOfSurfaceSamples);
+    const std::vector<SizeValueType> oneLabelFixed(surfaceFixed.size() / D, 0);
+    const std::vector<SizeValueType> oneLabelMoving(surfaceMoving.size() / D, 0);
+    best.Transform = RefineAlignmentByClosestPoints(best.Transform,
+                                                    surfaceFixed,
+                                                    oneLabelFixed,
+                                                    surfaceMoving,
+                                                    oneLabelMoving,
+                                                    50,
+                                                    options.TrimFraction,
+                                                    options.Kind);
+  }
+  const Affine map = FromAlignment(best.Transform);
+  double       sum = 0.0;
+  for (SizeValueType i = 0; i < best.PairsKept; ++i)
+  {
+    sum += (map.M * Eigen::Map<const Vector>(&bestFixed[i * fd], fd) + map.o -
+            Eigen::Map<const Vector>(&bestMoving[i * fd], fd))
+             .squaredNorm();
+  }
+  best.RMS = std::sqrt(sum / static_cast<double>(best.PairsKept));
   return best;
+}
+
+std::vector<double>
+SampleUnionBoundary(const SphereArrays & spheres, SizeValueType maximumNumberOfSamples)
+{
+  const unsigned int  D = spheres.Dimension;
+  const SizeValueType n = spheres.GetNumberOfSpheres();
+  if ((D != 2 && D != 3) || spheres.Centers.size() != D * n || maximumNumberOfSamples == 0)
+  {
+    throw std::invalid_argument("SampleUnionBoundary: bad dimension, arrays or number of samples");
+  }
+  double totalMeasure = 0.0; // the spheres' surface areas (or circumferences), up to a constant
+  double meanRadius = 0.0;
+  Vector lower = Vector::Constant(D, std::numeric_limits<double>::infinity());
+  Vector upper = -lower;
+  for (SizeValueType i = 0; i < n; ++i)
+  {
+    const double r = spheres.Radii[i];
+    if (!(r > 0.0) || !std::isfinite(r))
+    {
+      throw std::invalid_argument("SampleUnionBoundary: radii must be positive and finite");
+    }
+    totalMeasure += std::pow(r, D - 1);
+    meanRadius += r / static_cast<double>(n);
+    const Eigen::Map<const Vector> c(&spheres.Centers[i * D], D);
+    lower = lower.cwiseMin(c - Vector::Constant(D, r));
+    upper = upper.cwiseMax(c + Vector::Constant(D, r));
+  }
+  const double unitMeasure = D == 3 ? 4.0 * 3.14159265358979323846 : 2.0 * 3.14159265358979323846;
+
+  // A grid of cells over the union, each listing the spheres whose boxes reach it, for the test
+  // whether a sample lies inside another sphere. At most 64 cells along the longest side.
+  const double                 cell = std::max(meanRadius, (upper - lower).maxCoeff() / 64.0);
+  std::array<SizeValueType, 3> cells{ { 1, 1, 1 } };
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    cells[d] = static_cast<SizeValueType>((upper[d] - lower[d]) / cell) + 1;
+  }
+  const auto cellOf = [&](double x, unsigned int d) {
+    return std::min<SizeValueType>(cells[d] - 1, static_cast<SizeValueType>(std::max(0.0, (x - lower[d]) / cell)));
+  };
+  std::vector<std::vector<SizeValueType>> grid(cells[0] * cells[1] * cells[2]);
+  for (SizeValueType i = 0; i < n; ++i)
+  {
+    std::array<SizeValueType, 3> low{ { 0, 0, 0 } };
+    std::array<SizeValueType, 3> high{ { 0, 0, 0 } };
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      low[d] = cellOf(spheres.Centers[i * D + d] - spheres.Radii[i], d);
+      high[d] = cellOf(spheres.Centers[i * D + d] + spheres.Radii[i], d);
+    }
+    for (SizeValueType z = low[2]; z <= high[2]; ++z)
+    {
+      for (SizeValueType y = low[1]; y <= high[1]; ++y)
+      {
+        for (SizeValueType x = low[0]; x <= high[0]; ++x)
+        {
+          grid[(z * cells[1] + y) * cells[0] + x].push_back(i);
+        }
+      }
+    }
+  }
+
+  // The exposed samples of every sphere, `spacing` apart on its surface.
+  const auto sampleAt = [&](double spacing) {
+    std::vector<double> samples;
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      const double   r = spheres.Radii[i];
+      const double * c = &spheres.Centers[i * D];
+      // Evenly spread directions: equal angles on a circle, a Fibonacci lattice on a sphere.
+      const auto count = std::max<SizeValueType>(
+        D == 3 ? 8 : 6, static_cast<SizeValueType>(std::round(unitMeasure * std::pow(r / spacing, D - 1))));
+      for (SizeValueType k = 0; k < count; ++k)
+      {
+        std::array<double, 3> p{ { 0, 0, 0 } };
+        if (D == 2)
+        {
+          const double angle =
+            2.0 * 3.14159265358979323846 * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
+          p[0] = c[0] + r * std::cos(angle);
+          p[1] = c[1] + r * std::sin(angle);
+        }
+        else
+        {
+          const double z = 1.0 - 2.0 * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
+          const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
+          const double angle = 2.39996322972865332 * static_cast<double>(k); // the golden angle
+          p[0] = c[0] + r * ring * std::cos(angle);
+          p[1] = c[1] + r * ring * std::sin(angle);
+          p[2] = c[2] + r * z;
+        }
+        std::array<SizeValueType, 3> at{ { 0, 0, 0 } };
+        for (unsigned int d = 0; d < D; ++d)
+        {
+          at[d] = cellOf(p[d], d);
+        }
+        bool covered = false;
+        for (const SizeValueType j : grid[(at[2] * cells[1] + at[1]) * cells[0] + at[0]])
+        {
+          double squared = 0.0;
+          for (unsigned int d = 0; d < D; ++d)
+          {
+            squared += (p[d] - spheres.Centers[j * D + d]) * (p[d] - spheres.Centers[j * D + d]);
+          }
+          // Strictly inside another sphere (a relative margin, so that spheres meeting at a sample
+          // both keep it).
+          if (j != i && squared < spheres.Radii[j] * spheres.Radii[j] * (1.0 - 1e-9))
+          {
+            covered = true;
+            break;
+          }
+        }
+        if (!covered)
+        {
+          samples.insert(samples.end(), p.begin(), p.begin() + D);
+        }
+      }
+    }
+    return samples;
+  };
+  // First about four raw samples for every one wanted; where most of the spheres' surfaces lie
+  // inside others (a dense union), once more, finer, so that about as many as wanted are exposed
+  // (at most 64 raw samples for each).
+  const double initialSpacing =
+    std::pow(unitMeasure * totalMeasure / (4.0 * static_cast<double>(maximumNumberOfSamples)), 1.0 / (D - 1));
+  std::vector<double> samples = sampleAt(initialSpacing);
+  const SizeValueType exposed = samples.size() / D;
+  if (exposed < maximumNumberOfSamples)
+  {
+    const double shortfall =
+      std::max(1.0 / 16.0, static_cast<double>(std::max<SizeValueType>(exposed, 1)) / maximumNumberOfSamples);
+    samples = sampleAt(initialSpacing * std::pow(shortfall, 1.0 / (D - 1)));
+  }
+  // Evenly thinned to the number wanted.
+  const SizeValueType found = samples.size() / D;
+  if (found > maximumNumberOfSamples)
+  {
+    std::vector<double> thinned;
+    thinned.reserve(D * maximumNumberOfSamples);
+    for (SizeValueType k = 0; k < maximumNumberOfSamples; ++k)
+    {
+      const SizeValueType pick = k * found / maximumNumberOfSamples;
+      thinned.insert(thinned.end(), &samples[pick * D], &samples[pick * D] + D);
+    }
+    samples.swap(thinned);
+  }
+  return samples;
 }
 
 SphereAlignment
 RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<double> & pointsA,
                                const std::vector<SizeValueType> & labelsA, const std::vector<double> & pointsB,
-                               const std::vector<SizeValueType> & labelsB, unsigned int iterations, double trimFraction)
+                               const std::vector<SizeValueType> & labelsB, unsigned int iterations, double trimFraction,
+                               UnionOfSpheresTransformKind kind)
 {
   const unsigned int D = start.Dimension;
   if ((D != 2 && D != 3) || pointsA.size() != D * labelsA.size() || pointsB.size() != D * labelsB.size() ||
@@ -493,23 +665,25 @@ RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<
     const auto kept = static_cast<SizeValueType>(std::ceil((1.0 - trimFraction) * static_cast<double>(pairs.size())));
     std::nth_element(pairs.begin(), pairs.begin() + (kept - 1), pairs.end());
     pairs.resize(kept);
+    // A rigid refinement keeps the start's scale: A is scaled by it before the fit.
+    const double        keptScale = kind == UnionOfSpheresTransformKind::Rigid ? start.Scale : 1.0;
     std::vector<double> scaledA;
     std::vector<double> matchedB;
     for (const auto & pair : pairs)
     {
       for (unsigned int d = 0; d < D; ++d)
       {
-        scaledA.push_back(start.Scale * pointsA[D * pair.second.first + d]);
+        scaledA.push_back(keptScale * pointsA[D * pair.second.first + d]);
         matchedB.push_back(pointsB[D * pair.second.second + d]);
       }
     }
-    const SphereAlignment rigid =
-      FitTransform(D, UnionOfSpheresTransformKind::Rigid, scaledA.data(), matchedB.data(), nullptr, kept);
+    const SphereAlignment fitted = FitTransform(D, kind, scaledA.data(), matchedB.data(), nullptr, kept);
     for (unsigned int k = 0; k < D * D; ++k)
     {
-      alignment.Matrix[k] = start.Scale * rigid.Matrix[k];
+      alignment.Matrix[k] = keptScale * fitted.Matrix[k];
     }
-    alignment.Offset = rigid.Offset;
+    alignment.Offset = fitted.Offset;
+    alignment.Scale = keptScale * fitted.Scale;
     double moved = 0.0;
     for (SizeValueType i = 0; i < labelsA.size(); ++i)
     {

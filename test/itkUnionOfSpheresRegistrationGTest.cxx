@@ -442,16 +442,17 @@ MakeSolid()
   return volume;
 }
 
+/** The solid's union of spheres, as built or simplified (by the simplifier's default sphericity). */
 Solid::Pointer
-SolidSpheres(const Volume * volume)
+SolidSpheres(const Volume * volume, bool simplified)
 {
   auto builder = itk::BinaryImageToUnionOfSpheresFilter<Volume, Solid>::New();
   builder->SetInput(volume);
   builder->SetForegroundValue(255);
   auto simplifier = itk::UnionOfSpheresSimplifyFilter<Solid>::New();
   simplifier->SetInput(builder->GetOutput());
-  simplifier->Update();
-  Solid::Pointer spheres = simplifier->GetOutput();
+  Solid::Pointer spheres = simplified ? simplifier->GetOutput() : builder->GetOutput();
+  spheres->Update();
   spheres->DisconnectPipeline();
   return spheres;
 }
@@ -502,53 +503,67 @@ ObjectMappingRMS(const Volume * volume, const TA * a, const TB * b)
 }
 } // namespace
 
-// The accuracy this reaches today on a small (64^3) binary solid simplified to 47 spheres: about 5
-// degrees and 1 voxel for the rigid motion, 5% for the scale; the goal (0.5 degree, 0.5 voxel, 1%)
-// is not met yet (unsimplified, 1.5 degrees and 0.5 voxel).
+// The spheres' fit pins the pose to a few degrees, the refinement on the unions' boundaries to a
+// fraction of one: as exact as the unions' surfaces, so the unsimplified unions (1759 spheres)
+// meet the goals (0.5 degree, 0.5 voxel, scale within 1%) and the simplified ones (47 spheres, each
+// surface off the solid's by up to 3 voxels) come within about 1 degree and 2%.
 TEST(UnionOfSpheresRegistration, RecoversA3DRigidMotionAndASimilarity)
 {
   const auto            solid = MakeSolid();
-  const auto            fixedSpheres = SolidSpheres(solid);
   itk::Point<double, 3> center;
   center.Fill(32.0);
   itk::Vector<double, 3> shift;
   shift[0] = 3;
   shift[1] = -2;
   shift[2] = 4;
-
-  using Rigid3D = itk::VersorRigid3DTransform<double>;
   auto euler = itk::Euler3DTransform<double>::New();
   euler->SetCenter(center);
   euler->SetRotation(20.0 / DegreesPerRadian, -35.0 / DegreesPerRadian, 60.0 / DegreesPerRadian);
   euler->SetTranslation(shift);
-  auto rigid = itk::UnionOfSpheresRegistrationMethod<Solid, Solid, Rigid3D>::New();
-  rigid->SetFixedSpheres(fixedSpheres);
-  rigid->SetMovingSpheres(SolidSpheres(MovedSolid(solid.GetPointer(), euler.GetPointer())));
-  rigid->Update();
-  const double rigidAngle = RotationDifferenceDegrees(rigid->GetTransform()->GetMatrix(), euler->GetMatrix(), 1, 1);
-  const double rigidRMS = ObjectMappingRMS(solid.GetPointer(), rigid->GetTransform(), euler.GetPointer());
-  std::cout << "3D rigid (" << rigid->GetNumberOfIterations() << " iterations, "
-            << rigid->GetFixedSpheres()->GetNumberOfSpheres() << " spheres, rms " << rigid->GetRMS()
-            << "): rotation error " << rigidAngle << " degrees, mapping RMS " << rigidRMS << " voxels" << std::endl;
-  EXPECT_LT(rigidAngle, 6.0);
-  EXPECT_LT(rigidRMS, 1.0);
-
   using Similarity3D = itk::Similarity3DTransform<double>;
   auto truth = Similarity3D::New();
   truth->SetCenter(center);
   truth->SetMatrix(euler->GetMatrix());
   truth->SetScale(1.2);
   truth->SetTranslation(shift);
-  auto similar = itk::UnionOfSpheresRegistrationMethod<Solid, Solid, Similarity3D>::New();
-  similar->SetFixedSpheres(fixedSpheres);
-  similar->SetMovingSpheres(SolidSpheres(MovedSolid(solid.GetPointer(), truth.GetPointer())));
-  similar->Update();
-  const double scale = similar->GetTransform()->GetScale();
-  std::cout << "3D similarity: scale " << scale << " (true 1.2), rotation error "
-            << RotationDifferenceDegrees(similar->GetTransform()->GetMatrix(), truth->GetMatrix(), scale, 1.2)
-            << " degrees" << std::endl;
-  EXPECT_NEAR(scale, 1.2, 0.08);
-  EXPECT_LT(RotationDifferenceDegrees(similar->GetTransform()->GetMatrix(), truth->GetMatrix(), scale, 1.2), 2.0);
+  const auto rotated = MovedSolid(solid.GetPointer(), euler.GetPointer());
+  const auto scaled = MovedSolid(solid.GetPointer(), truth.GetPointer());
+
+  for (const bool simplified : { false, true })
+  {
+    const auto fixedSpheres = SolidSpheres(solid, simplified);
+    using Rigid3D = itk::VersorRigid3DTransform<double>;
+    auto rigid = itk::UnionOfSpheresRegistrationMethod<Solid, Solid, Rigid3D>::New();
+    rigid->SetFixedSpheres(fixedSpheres);
+    rigid->SetMovingSpheres(SolidSpheres(rotated, simplified));
+    rigid->Update();
+    const double rigidAngle = RotationDifferenceDegrees(rigid->GetTransform()->GetMatrix(), euler->GetMatrix(), 1, 1);
+    const double rigidRMS = ObjectMappingRMS(solid.GetPointer(), rigid->GetTransform(), euler.GetPointer());
+
+    auto similar = itk::UnionOfSpheresRegistrationMethod<Solid, Solid, Similarity3D>::New();
+    similar->SetFixedSpheres(fixedSpheres);
+    similar->SetMovingSpheres(SolidSpheres(scaled, simplified));
+    similar->Update();
+    const double scale = similar->GetTransform()->GetScale();
+    const double similarAngle =
+      RotationDifferenceDegrees(similar->GetTransform()->GetMatrix(), truth->GetMatrix(), scale, 1.2);
+    std::cout << "3D, " << fixedSpheres->GetNumberOfSpheres() << " spheres: rigid (" << rigid->GetNumberOfIterations()
+              << " iterations) rotation error " << rigidAngle << " degrees, mapping RMS " << rigidRMS
+              << " voxels; similarity scale " << scale << " (true 1.2), rotation error " << similarAngle << " degrees"
+              << std::endl;
+    EXPECT_LT(rigidAngle, simplified ? 1.5 : 0.5);
+    EXPECT_LT(rigidRMS, simplified ? 0.5 : 0.2);
+    EXPECT_NEAR(scale, 1.2, simplified ? 0.036 : 0.012);
+    EXPECT_LT(similarAngle, simplified ? 1.5 : 0.5);
+    if (!simplified)
+    {
+      // Without the refinement the spheres' fit alone is several times off.
+      rigid->SetRefineBySurfaces(false);
+      rigid->Update();
+      EXPECT_GT(RotationDifferenceDegrees(rigid->GetTransform()->GetMatrix(), euler->GetMatrix(), 1, 1),
+                2.0 * rigidAngle);
+    }
+  }
 }
 
 TEST(UnionOfSpheresRegistration, ClosestLabelledPointsTurnARoundShapeWithInnerStructure)
@@ -594,19 +609,71 @@ TEST(UnionOfSpheresRegistration, ClosestLabelledPointsTurnARoundShapeWithInnerSt
   toB(0.0, 0.0, centre);
   start.Offset = { { centre[0], centre[1], 0.0 } };
   // Point-to-point ICP creeps along a round outline, so it comes within a fraction of a degree.
-  const itk::SphereAlignment refined =
-    itk::RefineAlignmentByClosestPoints(start, pointsA, labelsA, pointsB, labelsB, 200, 0.0);
+  const itk::SphereAlignment refined = itk::RefineAlignmentByClosestPoints(
+    start, pointsA, labelsA, pointsB, labelsB, 200, 0.0, itk::UnionOfSpheresTransformKind::Rigid);
   const double degrees = std::atan2(refined.Matrix[2], refined.Matrix[0]) * 180.0 / pi;
   EXPECT_NEAR(degrees, 15.0, 0.5);
   EXPECT_NEAR(refined.Offset[0], centre[0], 0.2);
   EXPECT_NEAR(refined.Offset[1], centre[1], 0.2);
   EXPECT_DOUBLE_EQ(refined.Scale, 1.0);
 
-  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(start, pointsA, labelsA, pointsB, {}, 50, 0.1),
+  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(
+                 start, pointsA, labelsA, pointsB, {}, 50, 0.1, itk::UnionOfSpheresTransformKind::Rigid),
                std::invalid_argument);
   const std::vector<itk::SizeValueType> otherLabels(labelsB.size(), 7);
-  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(start, pointsA, labelsA, pointsB, otherLabels, 50, 0.1),
+  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(
+                 start, pointsA, labelsA, pointsB, otherLabels, 50, 0.1, itk::UnionOfSpheresTransformKind::Rigid),
                std::invalid_argument);
-  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(start, pointsA, labelsA, pointsB, labelsB, 50, 0.95),
+  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(
+                 start, pointsA, labelsA, pointsB, labelsB, 50, 0.95, itk::UnionOfSpheresTransformKind::Rigid),
                std::invalid_argument);
+}
+
+TEST(UnionOfSpheresRegistration, UnionBoundarySamplesLieOnTheOutlineOnly)
+{
+  // Two circles of radius 2, 3 apart: the samples lie on one circle or the other, outside the
+  // other, and reach both far ends.
+  itk::SphereArrays circles;
+  circles.Dimension = 2;
+  circles.Centers = { 0, 0, 3, 0 };
+  circles.Radii = { 2, 2 };
+  const std::vector<double> samples = itk::SampleUnionBoundary(circles, 500);
+  ASSERT_GE(samples.size(), 2u * 100u);
+  ASSERT_LE(samples.size(), 2u * 500u);
+  double lowest = 0.0;
+  double highest = 0.0;
+  for (std::size_t k = 0; k < samples.size(); k += 2)
+  {
+    const double toFirst = std::hypot(samples[k], samples[k + 1]);
+    const double toSecond = std::hypot(samples[k] - 3, samples[k + 1]);
+    EXPECT_NEAR(std::min(toFirst, toSecond), 2.0, 1e-9);
+    EXPECT_GE(std::max(toFirst, toSecond), 2.0 - 1e-9);
+    lowest = std::min(lowest, samples[k]);
+    highest = std::max(highest, samples[k]);
+  }
+  EXPECT_LT(lowest, -1.99);
+  EXPECT_GT(highest, 4.99);
+
+  // One ball: evenly spread samples have their mean at its centre.
+  itk::SphereArrays ball;
+  ball.Centers = { 1, 2, 3 };
+  ball.Radii = { 5 };
+  const std::vector<double> onBall = itk::SampleUnionBoundary(ball, 2000);
+  ASSERT_GT(onBall.size(), 3u * 1000u);
+  std::array<double, 3> mean{ { 0, 0, 0 } };
+  for (std::size_t k = 0; k < onBall.size(); k += 3)
+  {
+    EXPECT_NEAR(std::hypot(onBall[k] - 1, onBall[k + 1] - 2, onBall[k + 2] - 3), 5.0, 1e-9);
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      mean[d] += onBall[k + d] / static_cast<double>(onBall.size() / 3);
+    }
+  }
+  EXPECT_NEAR(mean[0], 1.0, 0.01);
+  EXPECT_NEAR(mean[1], 2.0, 0.01);
+  EXPECT_NEAR(mean[2], 3.0, 0.01);
+
+  ball.Radii = { 0 };
+  EXPECT_THROW(itk::SampleUnionBoundary(ball, 10), std::invalid_argument);
+  EXPECT_THROW(itk::SampleUnionBoundary(circles, 0), std::invalid_argument);
 }
