@@ -31,6 +31,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -191,11 +192,13 @@ MontageView(const TImage * frame)
 }
 
 /** Runs `filter` (an image filter with SetT and GetRenderSeconds) at t = i / (frames - 1) for
- * i = 0..frames-1, writes each frame to FrameFileName(pattern, i) and, if `montageFile` is not
- * empty, all of them side by side (MontageView). Returns the seconds spent rendering. */
+ * i = 0..frames-1, writes each frame to FrameFileName(pattern, i) (as an image, or by `writeFrame`
+ * when it is given) and, if `montageFile` is not empty, all of them side by side (MontageView).
+ * Returns the seconds spent rendering. */
 template <typename TFilter>
 double
-WriteFrames(TFilter * filter, const std::string & pattern, unsigned int frames, const std::string & montageFile)
+WriteFrames(TFilter * filter, const std::string & pattern, unsigned int frames, const std::string & montageFile,
+            const std::function<void(const typename TFilter::OutputImageType *, const std::string &)> & writeFrame = {})
 {
   using Image = typename TFilter::OutputImageType;
   std::vector<itk::Image<float, 2>::ConstPointer> montage;
@@ -205,10 +208,17 @@ WriteFrames(TFilter * filter, const std::string & pattern, unsigned int frames, 
     filter->SetT(static_cast<double>(i) / (frames - 1));
     filter->Update();
     renderSeconds += filter->GetRenderSeconds();
-    const auto writer = itk::ImageFileWriter<Image>::New();
-    writer->SetInput(filter->GetOutput());
-    writer->SetFileName(FrameFileName(pattern, i));
-    writer->Update();
+    if (writeFrame)
+    {
+      writeFrame(filter->GetOutput(), FrameFileName(pattern, i));
+    }
+    else
+    {
+      const auto writer = itk::ImageFileWriter<Image>::New();
+      writer->SetInput(filter->GetOutput());
+      writer->SetFileName(FrameFileName(pattern, i));
+      writer->Update();
+    }
     if (!montageFile.empty())
     {
       montage.push_back(MontageView<Image>(filter->GetOutput()));

@@ -15,6 +15,7 @@
  *  limitations under the License.
  *
  *=========================================================================*/
+#include "itkBinaryThresholdImageFilter.h"
 #include "itkUnionOfSpheresShapeInterpolationImageFilter.h"
 #include "itkUnionOfSpheresToImageFilter.h"
 #include "uosCommon.h"
@@ -144,8 +145,30 @@ ShapeFrames(const Arguments & args, Json & json)
   filter->SetCorrespondenceSigma(args.GetNumber("sigma", 0.0));
   WatchProgress(filter, "shapes");
 
+  // With --spheres each frame is written as its shape's union of spheres, simplified to --target.
+  const auto writeSpheres = [&](const Image * frame, const std::string & fileName) {
+    using Spheres = itk::UnionOfSpheres<double, VDimension>;
+    const auto shape = itk::BinaryThresholdImageFilter<Image, Image>::New();
+    shape->SetInput(frame);
+    shape->SetLowerThreshold(filter->GetBackgroundValue());
+    shape->SetUpperThreshold(filter->GetBackgroundValue());
+    shape->SetInsideValue(0);
+    shape->SetOutsideValue(1);
+    const auto builder = itk::BinaryImageToUnionOfSpheresFilter<Image, Spheres>::New();
+    builder->SetInput(shape->GetOutput());
+    builder->SetForegroundValue(1);
+    const auto simplifier = itk::UnionOfSpheresSimplifyFilter<Spheres>::New();
+    simplifier->SetInput(builder->GetOutput());
+    simplifier->SetTargetNumberOfSpheres(filter->GetTargetNumberOfSpheres());
+    const auto writer = itk::UnionOfSpheresVTKWriter<Spheres>::New();
+    writer->SetInput(filter->GetTargetNumberOfSpheres() > 0 ? simplifier->GetOutput() : builder->GetOutput());
+    writer->SetFileName(fileName);
+    writer->Update();
+  };
   Stopwatch    total;
-  const double renderSeconds = WriteFrames(filter.GetPointer(), pattern, frames, args.Get("montage", ""));
+  const double renderSeconds =
+    args.Has("spheres") ? WriteFrames(filter.GetPointer(), pattern, frames, args.Get("montage", ""), writeSpheres)
+                        : WriteFrames(filter.GetPointer(), pattern, frames, args.Get("montage", ""));
   json.Add("frames", frames);
   json.Add("dimension", VDimension);
   json.Add("scale", filter->GetMatching().Alignment.Scale);
@@ -166,12 +189,12 @@ ShapeFrames(const Arguments & args, Json & json)
 int
 Shapes(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "no-align", "no-refine", "sphere-residual", "json", "help" });
+  Arguments args(argc, argv, 2, { "no-align", "no-refine", "sphere-residual", "spheres", "json", "help" });
   if (args.Has("help"))
   {
     std::cout << "usage: uos shapes A B OUT_PATTERN --frames N [--label V] [--background B] [--no-align]\n"
-                 "                 [--spacing S] [--sphere-residual [--target N] [--sigma S]] [--montage FILE.png]\n"
-                 "                 [--json]\n"
+                 "                 [--spacing S] [--sphere-residual [--sigma S]] [--target N] [--spheres]\n"
+                 "                 [--montage FILE.png] [--json]\n"
                  "In-between shapes of two binary or label images (2D or 3D, any grids) or closed triangle\n"
                  "meshes (OFF, OBJ, VTK polydata, ...), written as frames 0..N-1 (t = i / (N - 1)) to\n"
                  "OUT_PATTERN, a printf pattern such as out/shape%02d.nii.gz, on A's grid. A mesh becomes\n"
@@ -187,7 +210,11 @@ Shapes(int argc, char ** argv)
                  "                  the labels' boundaries\n"
                  "  --sphere-residual  add the matched spheres' moves beyond the stretch (off: on real\n"
                  "                  shapes they were noise that thinned labels and skewed the C)\n"
-                 "  --target N      spheres per model for the matching (default 1000, 0 = all)\n"
+                 "  --target N      spheres per model for the matching and per --spheres frame (default\n"
+                 "                  1000, 0 = all)\n"
+                 "  --spheres       write each frame as the union of spheres of its shape (every label as\n"
+                 "                  one), VTK polydata as uos spheres writes (OUT_PATTERN such as\n"
+                 "                  out/shape%02d.vtk), instead of as an image\n"
                  "  --sigma S       how far a matched pair's move spreads, mm (default 0 = automatic)\n"
                  "  --montage FILE.png  all frames side by side (3D: their middle slices), 8 bits\n"
                  "  --mesh-spacing S  how far apart a mesh's surface is sampled (default: its diagonal / 100)\n"
@@ -209,6 +236,7 @@ Shapes(int argc, char ** argv)
                 "target",
                 "sigma",
                 "montage",
+                "spheres",
                 "json" });
   // A mesh is a 3D shape of 8 bits; an image says what it is.
   std::array<unsigned int, 2> dimensions{ { 3, 3 } };
