@@ -62,23 +62,43 @@ if(BUILD_TESTING)
   add_subdirectory(test)
 endif()
 
-# API documentation (cmake --build build --target doxygen), ITK's way: every class and its members
-# extracted; any warning (an unknown command, a wrong \param) fails the target.
+# API documentation (cmake --build build --target doxygen), ITK's way; every public class and
+# member must be documented: an undocumented one, an unknown command or a wrong \param fails the
+# target. ITK's Set/Get macros are expanded as ITK's own Doxygen configuration does, and a comment
+# at the head of a member group (/**@{*/ ... /**@}*/) documents each of its members.
 find_package(Doxygen QUIET)
 if(DOXYGEN_FOUND)
   set(DOXYGEN_PROJECT_NAME UnionOfSpheres)
   set(DOXYGEN_PROJECT_BRIEF "Unions of spheres for ITK")
   set(DOXYGEN_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/doc)
   set(DOXYGEN_FILE_PATTERNS *.h)
-  set(DOXYGEN_EXTRACT_ALL YES)
+  set(DOXYGEN_EXTRACT_ALL NO)
+  set(DOXYGEN_WARN_IF_UNDOCUMENTED YES)
   set(DOXYGEN_WARN_IF_DOC_ERROR YES)
+  set(DOXYGEN_DISTRIBUTE_GROUP_DOC YES)
   set(DOXYGEN_WARN_AS_ERROR FAIL_ON_WARNINGS)
   set(DOXYGEN_HAVE_DOT NO)
   set(DOXYGEN_GENERATE_LATEX NO)
   set(DOXYGEN_QUIET YES)
   set(DOXYGEN_MACRO_EXPANSION YES)
   set(DOXYGEN_EXPAND_ONLY_PREDEF YES)
-  set(DOXYGEN_PREDEFINED "ITK_DISALLOW_COPY_AND_MOVE(x)=" "itkNewMacro(x)=" "itkTypeMacro(x,y)="
+  set(DOXYGEN_PREDEFINED
+    "ITK_DISALLOW_COPY_AND_MOVE(x)="
+    "itkNewMacro(x)=static Pointer New()\\;"
+    "itkTypeMacro(x,y)=const char * GetNameOfClass() const override\\;"
+    "itkSetMacro(name,type)=virtual void Set##name(type _arg)\\;"
+    "itkGetConstMacro(name,type)=virtual type Get##name() const\\;"
+    "itkGetConstReferenceMacro(name,type)=virtual const type & Get##name() const\\;"
+    "itkBooleanMacro(name)=virtual void name##On()\\; virtual void name##Off()\\;"
+    "itkSetClampMacro(name,type,min,max)=virtual void Set##name(type _arg)\\;"
+    "itkSetObjectMacro(name,type)=virtual void Set##name(type * _arg)\\;"
+    "itkSetConstObjectMacro(name,type)=virtual void Set##name(const type * _arg)\\;"
+    "itkGetConstObjectMacro(name,type)=virtual const type * Get##name() const\\;"
+    "itkGetModifiableObjectMacro(name,type)=virtual type * GetModifiable##name()\\; virtual const type * Get##name() const\\;"
+    "itkSetStringMacro(name)=virtual void Set##name(const char * _arg)\\; virtual void Set##name(const std::string & _arg)\\;"
+    "itkGetStringMacro(name)=virtual const char * Get##name() const\\;"
+    "itkSetEnumMacro(name,type)=virtual void Set##name(const type _arg)\\;"
+    "itkGetEnumMacro(name,type)=virtual type Get##name() const\\;"
     "ITK_TEMPLATE_EXPORT=" "UnionOfSpheres_EXPORT=" "ITKv5_CONST=const")
   doxygen_add_docs(doxygen ${PROJECT_SOURCE_DIR}/include COMMENT "API documentation in ${CMAKE_BINARY_DIR}/doc/html")
 endif()

@@ -61,25 +61,37 @@ class ITK_TEMPLATE_EXPORT BinaryImageToUnionOfSpheresFilter
 public:
   ITK_DISALLOW_COPY_AND_MOVE(BinaryImageToUnionOfSpheresFilter);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = BinaryImageToUnionOfSpheresFilter;
   using Superclass = ImageToMeshFilter<TInputImage, TOutputUnionOfSpheres>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(BinaryImageToUnionOfSpheresFilter, ImageToMeshFilter);
 
+  /**@{*/
+  /** The image, pixel and output types. */
   using InputImageType = TInputImage;
   using InputPixelType = typename InputImageType::PixelType;
   using OutputType = TOutputUnionOfSpheres;
+  /**@}*/
+  /** Dimension of the image and of the spheres, 2 or 3. */
   static constexpr unsigned int ImageDimension = TInputImage::ImageDimension;
 
   static_assert(ImageDimension == 2 || ImageDimension == 3, "binary images must be 2D or 3D");
   static_assert(TOutputUnionOfSpheres::PointDimension == ImageDimension,
                 "a binary image gives a union of spheres of its own dimension");
 
+  /**@{*/
+  /** The pixel value of the object (default: the pixel type's largest value). */
   itkSetMacro(ForegroundValue, InputPixelType);
   itkGetConstMacro(ForegroundValue, InputPixelType);
+  /**@}*/
 
   /** Boundary points used by the last update. */
   itkGetConstMacro(NumberOfBoundaryPoints, SizeValueType);
@@ -87,12 +99,14 @@ public:
 protected:
   BinaryImageToUnionOfSpheresFilter();
   ~BinaryImageToUnionOfSpheresFilter() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
   /** The default would copy the input image's information onto the point set, which refuses it. */
   void
   GenerateOutputInformation() override
   {}
+  /** Does the work of Update(). */
   void
   GenerateData() override;
 

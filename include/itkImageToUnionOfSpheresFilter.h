@@ -84,18 +84,26 @@ class ITK_TEMPLATE_EXPORT ImageToUnionOfSpheresFilter : public ImageToMeshFilter
 public:
   ITK_DISALLOW_COPY_AND_MOVE(ImageToUnionOfSpheresFilter);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = ImageToUnionOfSpheresFilter;
   using Superclass = ImageToMeshFilter<TInputImage, TOutputUnionOfSpheres>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(ImageToUnionOfSpheresFilter, ImageToMeshFilter);
 
+  /**@{*/
+  /** The image, pixel, output and mask types. */
   using InputImageType = TInputImage;
   using InputPixelType = typename InputImageType::PixelType;
   using OutputType = TOutputUnionOfSpheres;
   using MaskImageType = Image<unsigned char, TInputImage::ImageDimension>;
+  /**@}*/
 
   static_assert(TInputImage::ImageDimension == 2, "ImageToUnionOfSpheresFilter takes 2D images");
   static_assert(TOutputUnionOfSpheres::PointDimension == 3, "a 2D height field gives a 3D union of spheres");
@@ -103,61 +111,96 @@ public:
   /** Multiple of the mean pixel spacing used as HeightScale when it is 0. */
   static constexpr double AutomaticHeightScaleInSpacings = 16.0;
 
+  /**@{*/
+  /** Height of the whole intensity window, physical units, > 0 (default 0:
+   * AutomaticHeightScaleInSpacings times the mean pixel spacing). */
   itkSetMacro(HeightScale, double);
   itkGetConstMacro(HeightScale, double);
+  /**@}*/
+  /**@{*/
+  /** Height of the window's lower end above the image plane, physical units, >= 0 (default -1: one
+   * mean pixel spacing). */
   itkSetMacro(HeightOffset, double);
   itkGetConstMacro(HeightOffset, double);
+  /**@}*/
+  /**@{*/
+  /** Map the window's top to height 0 and its bottom to the full height, so dark features become
+   * peaks (default off). */
   itkSetMacro(InvertIntensity, bool);
   itkGetConstMacro(InvertIntensity, bool);
   itkBooleanMacro(InvertIntensity);
+  /**@}*/
+  /**@{*/
+  /** Bottom points under every k-th pixel along each axis, >= 1 (default 2). */
   itkSetMacro(BottomSampleStride, unsigned int);
   itkGetConstMacro(BottomSampleStride, unsigned int);
+  /**@}*/
+  /**@{*/
+  /** Sample the steep walls between neighbouring pixels and the image border (default on). */
   itkSetMacro(WallSampling, bool);
   itkGetConstMacro(WallSampling, bool);
   itkBooleanMacro(WallSampling);
+  /**@}*/
+  /**@{*/
+  /** Spacing of the wall samples, physical units, > 0 (default 0: the smallest pixel spacing). */
   itkSetMacro(WallSampleSpacing, double);
   itkGetConstMacro(WallSampleSpacing, double);
+  /**@}*/
 
+  /**@{*/
   /** Set the intensity window [lo, hi] and turn AutomaticIntensityWindow off. */
   void
   SetIntensityWindow(double lo, double hi);
   itkGetConstMacro(IntensityWindowMinimum, double);
   itkGetConstMacro(IntensityWindowMaximum, double);
+  /**@}*/
+  /**@{*/
   /** When on (the default), the window is the image's range, computed at each update. */
   itkSetMacro(AutomaticIntensityWindow, bool);
   itkGetConstMacro(AutomaticIntensityWindow, bool);
   itkBooleanMacro(AutomaticIntensityWindow);
+  /**@}*/
 
+  /**@{*/
   /** Optional mask on the input's grid: zero pixels are left out. */
   void
   SetMaskImage(const MaskImageType * mask);
   const MaskImageType *
   GetMaskImage() const;
+  /**@}*/
 
+  /**@{*/
   /** Values used by the last update (after automatic choices). */
   itkGetConstMacro(EffectiveHeightScale, double);
   itkGetConstMacro(EffectiveHeightOffset, double);
   itkGetConstMacro(NumberOfBoundaryPoints, SizeValueType);
+  /**@}*/
+  /**@{*/
   /** Seconds of the last update's stages: sampling the boundary, triangulating, extracting spheres. */
   itkGetConstMacro(SamplingSeconds, double);
   itkGetConstMacro(TriangulationSeconds, double);
   itkGetConstMacro(SphereSeconds, double);
+  /**@}*/
 
+  /**@{*/
   /** Height of intensity `value` in the last update's mapping, and back. */
   double
   IntensityToHeight(double value) const;
   double
   HeightToIntensity(double height) const;
+  /**@}*/
 
 protected:
   ImageToUnionOfSpheresFilter();
   ~ImageToUnionOfSpheresFilter() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
   /** The default would copy the input image's information onto the point set, which refuses it. */
   void
   GenerateOutputInformation() override
   {}
+  /** Does the work of Update(). */
   void
   GenerateData() override;
 

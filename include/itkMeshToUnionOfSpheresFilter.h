@@ -64,20 +64,29 @@ class ITK_TEMPLATE_EXPORT MeshToUnionOfSpheresFilter : public MeshSource<TOutput
 public:
   ITK_DISALLOW_COPY_AND_MOVE(MeshToUnionOfSpheresFilter);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = MeshToUnionOfSpheresFilter;
   using Superclass = MeshSource<TOutputUnionOfSpheres>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(MeshToUnionOfSpheresFilter, MeshSource);
 
+  /**@{*/
+  /** The mesh and output types. */
   using InputMeshType = TInputMesh;
   using OutputType = TOutputUnionOfSpheres;
+  /**@}*/
 
   static_assert(TInputMesh::PointDimension == 3, "a closed triangle mesh bounds a 3D solid");
   static_assert(TOutputUnionOfSpheres::PointDimension == 3, "a mesh gives a union of 3D spheres");
 
+  /**@{*/
   /** The closed triangle mesh. */
   void
   SetInput(const InputMeshType * mesh)
@@ -89,25 +98,37 @@ public:
   {
     return itkDynamicCastInDebugMode<const InputMeshType *>(this->ProcessObject::GetInput(0));
   }
+  /**@}*/
 
+  /**@{*/
+  /** Greatest distance between neighbouring surface samples, in the mesh's units, > 0 (default 0:
+   * the bounding box's diagonal / 100). */
   itkSetMacro(SamplingSpacing, double);
   itkGetConstMacro(SamplingSpacing, double);
+  /**@}*/
+  /**@{*/
+  /** A spacing that needs more surface samples than this is refused (default 20 000 000). */
   itkSetMacro(MaximumNumberOfSamples, SizeValueType);
   itkGetConstMacro(MaximumNumberOfSamples, SizeValueType);
+  /**@}*/
 
+  /**@{*/
   /** The spacing and the number of surface samples the last update used. */
   itkGetConstMacro(EffectiveSamplingSpacing, double);
   itkGetConstMacro(NumberOfSurfaceSamples, SizeValueType);
+  /**@}*/
 
 protected:
   MeshToUnionOfSpheresFilter() { this->SetNumberOfRequiredInputs(1); }
   ~MeshToUnionOfSpheresFilter() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
   /** The default would copy the mesh's information onto the union, whose point set type differs. */
   void
   GenerateOutputInformation() override
   {}
+  /** Does the work of Update(). */
   void
   GenerateData() override;
 

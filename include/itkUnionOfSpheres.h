@@ -53,17 +53,24 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheres
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheres);
 
+  /**@{*/
+  /** Standard class type aliases. */
   using Self = UnionOfSpheres;
   using Superclass =
     PointSet<TCoordinate, VDimension,
              DefaultStaticMeshTraits<TCoordinate, VDimension, VDimension, TCoordinate, TCoordinate, TCoordinate>>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheres, PointSet);
 
+  /** Dimension of the space of the spheres (2 or 3). */
   static constexpr unsigned int Dimension = VDimension;
+  /** Type of the centres' coordinates and of the radii. */
   using CoordinateType = TCoordinate;
   using typename Superclass::PointType;
   using typename Superclass::PointIdentifier;
@@ -97,6 +104,7 @@ public:
     return this->GetPointData()->ElementAt(id);
   }
 
+  /**@{*/
   /** Neighbours of each sphere. */
   const UnionOfSpheresIndexLists &
   GetNeighbors() const
@@ -105,7 +113,9 @@ public:
   }
   void
   SetNeighbors(UnionOfSpheresIndexLists neighbors);
+  /**@}*/
 
+  /**@{*/
   /** Provenance of each sphere (for example the input spheres it replaced); may be empty. */
   const UnionOfSpheresIndexLists &
   GetProvenance() const
@@ -114,6 +124,7 @@ public:
   }
   void
   SetProvenance(UnionOfSpheresIndexLists provenance);
+  /**@}*/
 
   /** The centres and radii as plain arrays, the form the compiled core takes. */
   SphereArrays
@@ -130,6 +141,7 @@ public:
 protected:
   UnionOfSpheres();
   ~UnionOfSpheres() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 

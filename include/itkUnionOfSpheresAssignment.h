@@ -30,8 +30,10 @@ namespace itk
  */
 struct UnionOfSpheres_EXPORT Assignment
 {
+  /** The column assigned to each row. */
   std::vector<SizeValueType> ColumnOfRow{};
-  double                     TotalCost{ 0.0 };
+  /** Sum of the costs of the assigned entries. */
+  double TotalCost{ 0.0 };
   /** Dual potentials v of the columns: cost(i, j) - u(i) - v(j) >= 0 on every edge, with
    * u(i) = cost(i, ColumnOfRow[i]) - v(ColumnOfRow[i]). */
   std::vector<double> ColumnPotentials{};
@@ -58,9 +60,13 @@ SolveDenseAssignment(SizeValueType rows, SizeValueType columns, const std::vecto
  */
 struct UnionOfSpheres_EXPORT SparseCosts
 {
+  /** Where each row's edges start in Columns and Costs; rows + 1 entries, the last the number of
+   * edges. */
   std::vector<SizeValueType> Offsets{};
+  /** The column of each edge. */
   std::vector<SizeValueType> Columns{};
-  std::vector<double>        Costs{};
+  /** The cost of each edge (finite). */
+  std::vector<double> Costs{};
 };
 
 /** \brief Exact minimum-cost assignment of every row to a distinct column over candidate edges.

@@ -32,6 +32,7 @@ namespace itk
  */
 struct UnionOfSpheres_EXPORT SphereClusters
 {
+  /** The enclosing sphere of each cluster. */
   SphereArrays Spheres{};
   /** Input spheres of each cluster, the seed (its largest) first. */
   UnionOfSpheresIndexLists Members{};

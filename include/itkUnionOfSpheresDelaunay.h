@@ -36,12 +36,16 @@ struct UnionOfSpheres_EXPORT DelaunaySpheres
   SphereArrays Spheres{};
   /** Spheres whose cells share a face (edge in 2D), after merging. */
   UnionOfSpheresIndexLists Neighbors{};
+  /**@{*/
   /** Finite Delaunay cells, and those whose centre the predicate kept (before merging). */
   SizeValueType NumberOfCells{ 0 };
   SizeValueType NumberOfKeptCells{ 0 };
+  /**@}*/
+  /**@{*/
   /** Seconds spent triangulating, and extracting, merging and linking the spheres. */
   double TriangulationSeconds{ 0.0 };
   double SphereSeconds{ 0.0 };
+  /**@}*/
 };
 
 /** Decides from a circumcentre (Dimension coordinates) whether its sphere is kept. */
@@ -69,7 +73,9 @@ ComputeDelaunaySpheres(unsigned int dimension, const std::vector<double> & point
  */
 struct UnionOfSpheres_EXPORT TriangleMeshArrays
 {
-  std::vector<double>        Points{};
+  /** Three coordinates per point. */
+  std::vector<double> Points{};
+  /** Three point indices per triangle. */
   std::vector<SizeValueType> Triangles{};
 };
 

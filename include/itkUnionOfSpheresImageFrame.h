@@ -37,12 +37,15 @@ template <unsigned int VDimension>
 class UnionOfSpheresImageFrame
 {
 public:
+  /**@{*/
+  /** The image types the frame is taken from. */
   using ImageType = ImageBase<VDimension>;
   using IndexType = typename ImageType::IndexType;
   using SizeType = typename ImageType::SizeType;
   using SpacingType = typename ImageType::SpacingType;
   using PointType = typename ImageType::PointType;
   using DirectionType = typename ImageType::DirectionType;
+  /**@}*/
 
   /** Frame of `image`'s largest possible region; throws if it is empty, smaller than
    * `minimumSize` pixels along some axis, or its direction is not orthonormal. */
@@ -80,22 +83,26 @@ public:
     }
   }
 
+  /** Size of the region, in pixels. */
   const SizeType &
   GetSize() const
   {
     return m_Size;
   }
+  /** Index of the region's first pixel. */
   const IndexType &
   GetStart() const
   {
     return m_Start;
   }
+  /** The image's spacing. */
   const SpacingType &
   GetSpacing() const
   {
     return m_Spacing;
   }
 
+  /** Mean of the spacings over the axes. */
   double
   GetMeanSpacing() const
   {
@@ -107,6 +114,7 @@ public:
     return sum / VDimension;
   }
 
+  /** Smallest spacing over the axes. */
   double
   GetMinimumSpacing() const
   {

@@ -35,27 +35,35 @@ namespace itk
  */
 struct UnionOfSpheresIndexLists
 {
+  /** Type of the items (sphere indices). */
   using IndexType = SizeValueType;
 
   /** Offsets.size() is the number of lists + 1 (or 0 when there are none). */
   std::vector<IndexType> Offsets{};
+  /** The items of all lists, list after list. */
   std::vector<IndexType> Items{};
 
   /** A view of one list, usable in range-for. */
   struct Range
   {
+    /**@{*/
+    /** The list's first item and one past its last. */
     const IndexType * first;
     const IndexType * last;
+    /**@}*/
+    /** The list's first item, for range-for. */
     const IndexType *
     begin() const
     {
       return first;
     }
+    /** One past the list's last item, for range-for. */
     const IndexType *
     end() const
     {
       return last;
     }
+    /** Number of items of the list. */
     SizeValueType
     size() const
     {
@@ -63,12 +71,14 @@ struct UnionOfSpheresIndexLists
     }
   };
 
+  /** Number of lists. */
   SizeValueType
   GetNumberOfLists() const
   {
     return Offsets.empty() ? 0 : Offsets.size() - 1;
   }
 
+  /** List i, [0, GetNumberOfLists()). */
   Range
   operator[](SizeValueType i) const
   {
@@ -85,6 +95,7 @@ struct UnionOfSpheresIndexLists
     }
     Offsets.push_back(Items.size());
   }
+  /** Adds an item to the list last started with StartList(). */
   void
   Append(IndexType item)
   {
@@ -111,6 +122,7 @@ struct UnionOfSpheresIndexLists
     return lists;
   }
 
+  /** Removes every list. */
   void
   Clear()
   {

@@ -40,6 +40,7 @@ enum class UnionOfSpheresRadiusInterpolation
 /** \brief Options of InterpolateSpheres(). */
 struct UnionOfSpheres_EXPORT InterpolationOptions
 {
+  /** How radii go from A to B: linearly (the default) or so that volumes do. */
   UnionOfSpheresRadiusInterpolation RadiusInterpolation{ UnionOfSpheresRadiusInterpolation::Linear };
   /** Turn each sphere from the identity (t = 0) to its pair's feature rotation (t = 1) by slerp;
    * off: spheres do not turn. */
@@ -53,10 +54,14 @@ struct UnionOfSpheres_EXPORT InterpolationOptions
  */
 struct UnionOfSpheres_EXPORT InterpolatedSpheres
 {
-  double                     T{ 0.0 };
-  SphereArrays               Spheres{};
+  /** The time of this model, [0, 1]. */
+  double T{ 0.0 };
+  /** The spheres at T. */
+  SphereArrays Spheres{};
+  /** For each sphere, the index of its pair in the matching. */
   std::vector<SizeValueType> Pair{};
-  std::vector<double>        Rotations{};
+  /** For each sphere, its turn since t = 0 (Dimension x Dimension, row-major). */
+  std::vector<double> Rotations{};
   /** Whether the rotations are the slerped feature rotations (else all identity). */
   bool UseFeatureRotations{ true };
 };
@@ -86,10 +91,14 @@ public:
   /** `at` must come from InterpolateSpheres(a, b, matching, ...); all three-dimensional. */
   SurfaceTracker(const SphereArrays & a, const SphereArrays & b, const SphereMatching & matching,
                  const InterpolatedSpheres & at);
+  /** Releases the grid. */
   ~SurfaceTracker();
+  /**@{*/
+  /** Not copyable: it refers to the models it was made from. */
   SurfaceTracker(const SurfaceTracker &) = delete;
   SurfaceTracker &
   operator=(const SurfaceTracker &) = delete;
+  /**@}*/
 
   /** Where the surface point above (x, y) comes from in A and goes to in B (image-plane
    * coordinates). A side whose partner is missing gets p itself. Returns false, leaving the outputs
@@ -112,11 +121,16 @@ private:
  */
 struct UnionOfSpheres_EXPORT TrackingGrid
 {
-  std::array<double, 2>         Origin{ { 0.0, 0.0 } };
-  std::array<double, 2>         Spacing{ { 1.0, 1.0 } };
-  std::array<double, 4>         Direction{ { 1.0, 0.0, 0.0, 1.0 } };
+  /** Physical position of pixel (0, 0). */
+  std::array<double, 2> Origin{ { 0.0, 0.0 } };
+  /** Pixel spacing along each axis. */
+  std::array<double, 2> Spacing{ { 1.0, 1.0 } };
+  /** Direction cosines, row-major. */
+  std::array<double, 4> Direction{ { 1.0, 0.0, 0.0, 1.0 } };
+  /** Index of the buffer region's first pixel. */
   std::array<IndexValueType, 2> BufferIndex{ { 0, 0 } };
-  std::array<SizeValueType, 2>  BufferSize{ { 0, 0 } };
+  /** Size of the buffer region. */
+  std::array<SizeValueType, 2> BufferSize{ { 0, 0 } };
 };
 
 /** \brief The tracked displacements of the pixels of a region (index `regionIndex`, size

@@ -58,27 +58,47 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresInterpolator : public Object
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresInterpolator);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresInterpolator;
   using Superclass = Object;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresInterpolator, Object);
 
+  /** The type of both unions. */
   using UnionOfSpheresType = TUnionOfSpheres;
+  /** Dimension of the spheres, 2 or 3. */
   static constexpr unsigned int Dimension = TUnionOfSpheres::PointDimension;
 
+  /**@{*/
+  /** Model A (t = 0). */
   itkSetConstObjectMacro(SpheresA, UnionOfSpheresType);
   itkGetConstObjectMacro(SpheresA, UnionOfSpheresType);
+  /**@}*/
+  /**@{*/
+  /** Model B (t = 1). */
   itkSetConstObjectMacro(SpheresB, UnionOfSpheresType);
   itkGetConstObjectMacro(SpheresB, UnionOfSpheresType);
+  /**@}*/
+  /**@{*/
+  /** How radii go from A to B: Linear (default) or VolumeLinear. */
   itkSetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
+  /**@}*/
+  /**@{*/
+  /** Turn each sphere from the identity to its pair's feature rotation by slerp (default on). */
   itkSetMacro(UseFeatureRotations, bool);
   itkGetConstMacro(UseFeatureRotations, bool);
   itkBooleanMacro(UseFeatureRotations);
+  /**@}*/
 
+  /**@{*/
   /** The matching of SpheresA onto SpheresB (UnionOfSpheresMatcher::GetMatching()). */
   void
   SetMatching(const SphereMatching & matching);
@@ -87,6 +107,7 @@ public:
   {
     return m_Matching;
   }
+  /**@}*/
 
   /** The spheres at t, with their pairs and rotations. */
   InterpolatedSpheres
@@ -99,6 +120,7 @@ public:
 protected:
   UnionOfSpheresInterpolator() = default;
   ~UnionOfSpheresInterpolator() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 

@@ -64,17 +64,25 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresMatcher : public Object
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresMatcher);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresMatcher;
   using Superclass = Object;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresMatcher, Object);
 
+  /** The type of both unions. */
   using UnionOfSpheresType = TUnionOfSpheres;
+  /** Dimension of the spheres, 2 or 3. */
   static constexpr unsigned int Dimension = TUnionOfSpheres::PointDimension;
 
+  /** How A is brought onto B before the costs: not at all, by central moments, or by a given map. */
   enum class AlignmentMode
   {
     None,
@@ -82,28 +90,62 @@ public:
     Given
   };
 
+  /**@{*/
+  /** Model A, the union matched onto B (with its neighbour lists). */
   itkSetConstObjectMacro(SpheresA, UnionOfSpheresType);
   itkGetConstObjectMacro(SpheresA, UnionOfSpheresType);
+  /**@}*/
+  /**@{*/
+  /** Model B (with its neighbour lists). */
   itkSetConstObjectMacro(SpheresB, UnionOfSpheresType);
   itkGetConstObjectMacro(SpheresB, UnionOfSpheresType);
+  /**@}*/
+  /**@{*/
+  /** Weight wp of the cost's position term, >= 0 (default 1). */
   itkSetMacro(PositionWeight, double);
   itkGetConstMacro(PositionWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Weight ws of the cost's radius term, >= 0 (default 1). */
   itkSetMacro(RadiusWeight, double);
   itkGetConstMacro(RadiusWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Weight wf of the cost's feature term (how the neighbourhoods differ), >= 0 (default 0.5). */
   itkSetMacro(FeatureWeight, double);
   itkGetConstMacro(FeatureWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Weight wz of the height within the position term (3D; the last coordinate), >= 0 (default 1). */
   itkSetMacro(HeightWeight, double);
   itkGetConstMacro(HeightWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Lengths in units of both models' mean radius, so the weights mean the same on any image
+   * (default on); off, physical units. */
   itkSetMacro(NormalizeLengths, bool);
   itkGetConstMacro(NormalizeLengths, bool);
   itkBooleanMacro(NormalizeLengths);
+  /**@}*/
+  /**@{*/
+  /** Partners each sphere may get, the nearest by cost (default 16; 0: all, dense, for up to a few
+   * thousand spheres). */
   itkSetMacro(CandidatesPerSphere, SizeValueType);
   itkGetConstMacro(CandidatesPerSphere, SizeValueType);
+  /**@}*/
+  /**@{*/
+  /** Spheres of the larger model left over grow out of their nearest matched neighbour's partner
+   * (default on); off, they fade in place. */
   itkSetMacro(ExtraSpheresGrow, bool);
   itkGetConstMacro(ExtraSpheresGrow, bool);
   itkBooleanMacro(ExtraSpheresGrow);
+  /**@}*/
+  /**@{*/
+  /** How A is brought onto B before the costs: None (default), Moments or Given
+   * (SetGivenAlignment()). */
   itkSetEnumMacro(Alignment, AlignmentMode);
   itkGetEnumMacro(Alignment, AlignmentMode);
+  /**@}*/
 
   /** The map x -> M x + o applied to A's centres (radii times `scale`); sets Alignment to Given. */
   void
@@ -113,6 +155,8 @@ public:
   void
   Compute();
 
+  /** The result of the last Compute(): pairs, costs, rotations, total cost, mean displacement and
+   * alignment. */
   const SphereMatching &
   GetMatching() const
   {
@@ -122,6 +166,7 @@ public:
 protected:
   UnionOfSpheresMatcher() = default;
   ~UnionOfSpheresMatcher() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 

@@ -62,8 +62,11 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
 /** \brief A similarity or affine map x -> Matrix * x + Offset (Dimension x Dimension, row-major). */
 struct UnionOfSpheres_EXPORT SphereAlignment
 {
-  unsigned int          Dimension{ 3 };
+  /** Dimension of the map, 2 or 3. */
+  unsigned int Dimension{ 3 };
+  /** The linear part, Dimension x Dimension, row-major. */
   std::array<double, 9> Matrix{ { 1, 0, 0, 0, 1, 0, 0, 0, 1 } };
+  /** The translation (its first Dimension entries). */
   std::array<double, 3> Offset{ { 0, 0, 0 } };
   /** Uniform scale of the map (the radii are multiplied by it). */
   double Scale{ 1.0 };
@@ -83,12 +86,14 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b);
 /** \brief Options of MatchSpheres(). */
 struct UnionOfSpheres_EXPORT MatchingOptions
 {
+  /**@{*/
   /** Weights of d(a,b) = wp * (|dx|^2 + wz * dz^2) + ws * (ra - rb)^2 + wf * df(a,b); dz is the
    * last coordinate in 3D (height for grey images), unused in 2D. All >= 0, not all 0. */
   double PositionWeight{ 1.0 };
   double RadiusWeight{ 1.0 };
   double FeatureWeight{ 0.5 };
   double HeightWeight{ 1.0 };
+  /**@}*/
   /** When on (default), lengths are measured in units of the mean radius of both models, so the
    * weights mean the same on any image; when off, in physical units (df is unitless, in [0, 8]). */
   bool NormalizeLengths{ true };
@@ -100,6 +105,8 @@ struct UnionOfSpheres_EXPORT MatchingOptions
    * (true, default: they grow out of it) or get no partner (false: they fade in place). */
   bool ExtraSpheresGrow{ true };
 
+  /**@{*/
+  /** Equal when every option is. */
   bool
   operator==(const MatchingOptions & other) const
   {
@@ -112,6 +119,7 @@ struct UnionOfSpheres_EXPORT MatchingOptions
   operator!=(const MatchingOptions & other) const
   {
     return !(*this == other);
+    /**@}*/
   }
 };
 
@@ -125,12 +133,16 @@ UnionOfSpheres_EXPORT std::vector<double>
 /** \brief One pair of the correspondence: sphere A of model A and sphere B of model B. */
 struct UnionOfSpheres_EXPORT SpherePair
 {
+  /** The index of no sphere: the partner of a sphere that fades or grows from a point. */
   static constexpr SizeValueType None = ~SizeValueType{ 0 };
-  SizeValueType                  A{ None };
-  SizeValueType                  B{ None };
+  /** Index of the sphere in model A, or None. */
+  SizeValueType A{ None };
+  /** Index of the sphere in model B, or None. */
+  SizeValueType B{ None };
   /** False for the optimal one-to-one pairs; true for an extra sphere of the larger model (its
    * partner may be None when extra spheres fade). */
-  bool   Extra{ false };
+  bool Extra{ false };
+  /** The pair's matching cost (0 for a pair with None). */
   double Cost{ 0.0 };
   /** Feature rotation (row-major, Dimension x Dimension) carrying A's feature onto B's. */
   std::array<double, 9> Rotation{ { 1, 0, 0, 0, 1, 0, 0, 0, 1 } };
@@ -139,6 +151,7 @@ struct UnionOfSpheres_EXPORT SpherePair
 /** \brief The result of MatchSpheres(). */
 struct UnionOfSpheres_EXPORT SphereMatching
 {
+  /** Every pair: first the one-to-one pairs, then the extra spheres'. */
   std::vector<SpherePair> Pairs{};
   /** Sum of the costs of the one-to-one pairs. */
   double TotalCost{ 0.0 };

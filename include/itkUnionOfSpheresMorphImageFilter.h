@@ -87,18 +87,26 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresMorphImageFilter : public ImageToImageFi
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresMorphImageFilter);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresMorphImageFilter;
   using Superclass = ImageToImageFilter<TImage, TImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresMorphImageFilter, ImageToImageFilter);
 
+  /**@{*/
+  /** The image, pixel, union and interpolator types. */
   using ImageType = TImage;
   using PixelType = typename ImageType::PixelType;
   using UnionOfSpheresType = UnionOfSpheres<double, 3>;
   using InterpolatorType = InterpolateImageFunction<ImageType, double>;
+  /**@}*/
 
   static_assert(TImage::ImageDimension == 2, "UnionOfSpheresMorphImageFilter morphs 2D images");
 
@@ -109,73 +117,146 @@ public:
   void
   SetInput2(const ImageType * image);
 
+  /**@{*/
+  /** The time of the output: 0 gives image A, 1 image B (default 0.5; values outside [0, 1] are
+   * clamped). */
   itkSetClampMacro(T, double, 0.0, 1.0);
   itkGetConstMacro(T, double);
+  /**@}*/
+  /**@{*/
+  /** Height of the brightest intensity above the darkest in the height fields, physical units
+   * (default 0: 16 mean pixel spacings), as in ImageToUnionOfSpheresFilter. */
   itkSetMacro(HeightScale, double);
   itkGetConstMacro(HeightScale, double);
+  /**@}*/
+  /**@{*/
+  /** Height of the darkest intensity, physical units (default -1: one mean pixel spacing), as in
+   * ImageToUnionOfSpheresFilter. */
   itkSetMacro(HeightOffset, double);
   itkGetConstMacro(HeightOffset, double);
+  /**@}*/
+  /**@{*/
+  /** Dark is high instead of bright (default off). */
   itkSetMacro(InvertIntensity, bool);
   itkGetConstMacro(InvertIntensity, bool);
   itkBooleanMacro(InvertIntensity);
+  /**@}*/
+  /**@{*/
+  /** Simplification: how round a cluster's bounding sphere must stay, (0, 1] (default 0.65), as in
+   * UnionOfSpheresSimplifyFilter. */
   itkSetMacro(Sphericity, double);
   itkGetConstMacro(Sphericity, double);
+  /**@}*/
+  /**@{*/
+  /** Simplification to about this many spheres per model instead of by Sphericity (default 0: off). */
   itkSetMacro(TargetNumberOfSpheres, SizeValueType);
   itkGetConstMacro(TargetNumberOfSpheres, SizeValueType);
+  /**@}*/
+  /**@{*/
+  /** Weight of the matching cost's position term, > 0 (default 1), as in UnionOfSpheresMatcher. */
   itkSetMacro(PositionWeight, double);
   itkGetConstMacro(PositionWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Weight of the matching cost's radius term, >= 0 (default 1). */
   itkSetMacro(RadiusWeight, double);
   itkGetConstMacro(RadiusWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Weight of the matching cost's feature term, >= 0 (default 0.5). */
   itkSetMacro(FeatureWeight, double);
   itkGetConstMacro(FeatureWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Weight of the matching cost's height term, >= 0 (default 1). */
   itkSetMacro(HeightWeight, double);
   itkGetConstMacro(HeightWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Partners each sphere may be matched with, the nearest by cost (default 16; 0: all, dense). */
   itkSetMacro(CandidatesPerSphere, SizeValueType);
   itkGetConstMacro(CandidatesPerSphere, SizeValueType);
+  /**@}*/
+  /**@{*/
+  /** Spheres left without a partner grow out of their nearest matched neighbour's partner (default
+   * on); off, they shrink to nothing. */
   itkSetMacro(ExtraSpheresGrow, bool);
   itkGetConstMacro(ExtraSpheresGrow, bool);
   itkBooleanMacro(ExtraSpheresGrow);
+  /**@}*/
+  /**@{*/
+  /** How radii go from A to B: Linear (default) or VolumeLinear. */
   itkSetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
+  /**@}*/
+  /**@{*/
+  /** Each sphere's texture turns with its feature rotation, as in the paper (default off: measured
+   * 2.6 dB worse on real MR slices). */
   itkSetMacro(UseFeatureRotations, bool);
   itkGetConstMacro(UseFeatureRotations, bool);
   itkBooleanMacro(UseFeatureRotations);
+  /**@}*/
+  /**@{*/
+  /** Radius r of the (2r + 1)^2 median window over the tracked displacements, which removes
+   * isolated wrong matches (default 2; 0: off). */
   itkSetMacro(DisplacementMedianRadius, unsigned int);
   itkGetConstMacro(DisplacementMedianRadius, unsigned int);
+  /**@}*/
+  /**@{*/
+  /** Where the tracked samples disagree more than the plain ones, the pixel takes the plain blend
+   * (default on; off for objects that move farther than their size). */
   itkSetMacro(ConsistencyFallback, bool);
   itkGetConstMacro(ConsistencyFallback, bool);
   itkBooleanMacro(ConsistencyFallback);
+  /**@}*/
+  /**@{*/
+  /** Resample image B onto A's grid (linear) instead of throwing when the grids differ (default
+   * off). */
   itkSetMacro(ResampleInput2, bool);
   itkGetConstMacro(ResampleInput2, bool);
   itkBooleanMacro(ResampleInput2);
+  /**@}*/
+  /**@{*/
+  /** How images A and B are sampled at the tracked points (default LinearInterpolateImageFunction). */
   itkSetObjectMacro(Interpolator, InterpolatorType);
   itkGetModifiableObjectMacro(Interpolator, InterpolatorType);
+  /**@}*/
 
-  /** The models of the last build (simplified) and their matching. */
+  /** The simplified model of image A of the last build. */
   itkGetConstObjectMacro(SpheresA, UnionOfSpheresType);
+  /**@{*/
+  /** The simplified model of image B of the last build. */
   itkGetConstObjectMacro(SpheresB, UnionOfSpheresType);
   const SphereMatching &
   GetMatching() const
   {
     return m_SphereInterpolator->GetMatching();
   }
+  /**@}*/
   /** How many times the models were built; a sequence of T on the same inputs builds them once. */
   itkGetConstMacro(NumberOfModelBuilds, SizeValueType);
-  /** Seconds of the last build's stages (both images) and of the last rendering. */
+  /** Seconds of the last build's stages (both images): building the unions. */
   itkGetConstMacro(BuildSeconds, double);
+  /** Seconds of the last build's simplification (both images). */
   itkGetConstMacro(SimplifySeconds, double);
+  /** Seconds of the last build's matching. */
   itkGetConstMacro(MatchSeconds, double);
+  /** Seconds of the last rendering. */
   itkGetConstMacro(RenderSeconds, double);
 
 protected:
   UnionOfSpheresMorphImageFilter();
   ~UnionOfSpheresMorphImageFilter() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** Checks the inputs' grids (see the class description). */
   void
   VerifyInputInformation() ITKv5_CONST override;
+  /** Requests the whole of every input. */
   void
   GenerateInputRequestedRegion() override;
+  /** Does the work of Update(). */
   void
   GenerateData() override;
 

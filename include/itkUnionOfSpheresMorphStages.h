@@ -44,7 +44,8 @@ struct HeightFieldModelOptions
   double HeightScale{ 0.0 };
   /** Height of the window's minimum; -1: one mean spacing. */
   double HeightOffset{ -1.0 };
-  bool   InvertIntensity{ false };
+  /** Dark is high instead of bright. */
+  bool InvertIntensity{ false };
   /** Simplification: minimum sphericity in (0, 1]. */
   double Sphericity{ 0.65 };
   /** Simplification: the number of spheres to aim for, 0 off. */
@@ -52,6 +53,8 @@ struct HeightFieldModelOptions
   /** Bottom samples under every n-th pixel (>= 1): larger is faster and coarser. */
   unsigned int BottomSampleStride{ 2 };
 
+  /**@{*/
+  /** Equal when every option is. */
   bool
   operator==(const HeightFieldModelOptions & other) const
   {
@@ -63,6 +66,7 @@ struct HeightFieldModelOptions
   operator!=(const HeightFieldModelOptions & other) const
   {
     return !(*this == other);
+    /**@}*/
   }
 };
 
@@ -71,6 +75,7 @@ struct HeightFieldModelOptions
 namespace UnionOfSpheresMorph
 {
 
+/** Seconds elapsed since `start`. */
 inline double
 SecondsSince(std::chrono::steady_clock::time_point start)
 {

@@ -58,12 +58,17 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresPointSetToPointSetMetricv4
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresPointSetToPointSetMetricv4);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresPointSetToPointSetMetricv4;
   using Superclass = PointSetToPointSetMetricv4<TFixedPointSet, TMovingPointSet, TInternalComputationValueType>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresPointSetToPointSetMetricv4, PointSetToPointSetMetricv4);
 
   using typename Superclass::MeasureType;
@@ -71,14 +76,23 @@ public:
   using typename Superclass::PointType;
   using typename Superclass::PixelType;
 
+  /**@{*/
+  /** Weight of the radius term (r - s)^2 in the cost, >= 0 (default 1). */
   itkSetMacro(RadiusWeight, double);
   itkGetConstMacro(RadiusWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Nearest moving centres among which each fixed sphere's cheapest partner is sought, >= 1
+   * (default 8). */
   itkSetMacro(NumberOfNeighbors, unsigned int);
   itkGetConstMacro(NumberOfNeighbors, unsigned int);
+  /**@}*/
 
+  /** The cost of the fixed sphere at `point` (radius in `pixel`) with its cheapest moving partner. */
   MeasureType
   GetLocalNeighborhoodValue(const PointType & point, const PixelType & pixel) const override;
 
+  /** That cost and its derivative with respect to the point, 2 (m - p). */
   void
   GetLocalNeighborhoodValueAndDerivative(const PointType & point, MeasureType & measure,
                                          LocalDerivativeType & localDerivative, const PixelType & pixel) const override;
@@ -86,11 +100,13 @@ public:
 protected:
   UnionOfSpheresPointSetToPointSetMetricv4();
   ~UnionOfSpheresPointSetToPointSetMetricv4() override = default;
+  /** Only the moving points are searched. */
   bool
   RequiresFixedPointsLocator() const override
   {
     return false;
   }
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 

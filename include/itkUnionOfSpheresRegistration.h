@@ -48,6 +48,7 @@ FitTransform(unsigned int dimension, UnionOfSpheresTransformKind kind, const dou
 /** \brief Options of RegisterSpheres(). */
 struct UnionOfSpheres_EXPORT RegistrationOptions
 {
+  /** The family of transforms fitted. */
   UnionOfSpheresTransformKind Kind{ UnionOfSpheresTransformKind::Rigid };
   /** Dimension of the transform: 0 means the models' own; 2 with 3D models of 2D grey images fits
    * in the image plane, the heights guiding only the matching. */
@@ -62,15 +63,19 @@ struct UnionOfSpheres_EXPORT RegistrationOptions
   /** Start from every principal-axis ambiguity (sign flips; in 2D the four quarter turns) and keep
    * the best; off, only the moments alignment with the axes as found. */
   bool TryAxisAmbiguities{ true };
+  /**@{*/
   /** Start only from this map (fixed to moving, of the fit dimension), when set: to refine the result
    * of a coarser registration. */
   bool            UseInitialTransform{ false };
   SphereAlignment InitialTransform{};
+  /**@}*/
+  /**@{*/
   /** Weights of the matching cost's position, radius and height terms (UnionOfSpheresMatcher), by
    * which each mapped fixed sphere finds its partner; >= 0, position > 0. */
   double PositionWeight{ 1.0 };
   double RadiusWeight{ 1.0 };
   double HeightWeight{ 1.0 };
+  /**@}*/
   /** After the spheres' fit, refine the map by iterative closest points between samples of the two
    * unions' boundaries (SampleUnionBoundary(), RefineAlignmentByClosestPoints() with the transform's
    * kind and TrimFraction): the spheres' centres, medial and uneven, pin a solid's pose to a few
@@ -86,7 +91,8 @@ struct UnionOfSpheres_EXPORT RegistrationResult
 {
   /** The map of fixed points to moving points, x_moving = Matrix * x_fixed + Offset. */
   SphereAlignment Transform{};
-  unsigned int    Iterations{ 0 };
+  /** Iterations of the winning start. */
+  unsigned int Iterations{ 0 };
   /** Pairs used in the last fit (after trimming). */
   SizeValueType PairsKept{ 0 };
   /** Root mean square distance between the mapped fixed and the moving centres of those pairs,
@@ -138,7 +144,9 @@ UnionOfSpheres_EXPORT std::vector<double>
 /** \brief A line of the plane: a point on it and its unit direction. */
 struct UnionOfSpheres_EXPORT SymmetryLine
 {
+  /** A point on the line. */
   std::array<double, 2> Point{ { 0, 0 } };
+  /** The line's unit direction. */
   std::array<double, 2> Direction{ { 0, 1 } };
 };
 

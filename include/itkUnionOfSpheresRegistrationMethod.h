@@ -90,20 +90,30 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresRegistrationMethod : public ProcessObjec
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresRegistrationMethod);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresRegistrationMethod;
   using Superclass = ProcessObject;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresRegistrationMethod, ProcessObject);
 
+  /**@{*/
+  /** The unions', the transform's and the output's types. */
   using FixedSpheresType = TFixedSpheres;
   using MovingSpheresType = TMovingSpheres;
   using TransformType = TTransform;
   using DecoratedTransformType = DataObjectDecorator<TransformType>;
+  /**@}*/
 
+  /** Dimension of the unions. */
   static constexpr unsigned int SpheresDimension = TFixedSpheres::PointDimension;
+  /** Dimension of the transform: the unions', or 2 for the height fields of 2D grey images. */
   static constexpr unsigned int TransformDimension = TTransform::InputSpaceDimension;
   static_assert(TMovingSpheres::PointDimension == SpheresDimension, "the unions must have the same dimension");
   static_assert(TransformDimension == SpheresDimension || (TransformDimension == 2 && SpheresDimension == 3),
@@ -120,67 +130,118 @@ public:
       ? UnionOfSpheresTransformKind::Rigid
       : UnionOfSpheresTransformKind::Similarity;
 
+  /**@{*/
+  /** The fixed union (input 0). */
   void
   SetFixedSpheres(const FixedSpheresType * spheres);
   const FixedSpheresType *
   GetFixedSpheres() const;
+  /**@}*/
+  /**@{*/
+  /** The moving union (input 1). */
   void
   SetMovingSpheres(const MovingSpheresType * spheres);
   const MovingSpheresType *
   GetMovingSpheres() const;
+  /**@}*/
 
+  /**@{*/
   /** Optional: start only from this transform (for example the result of a registration of coarser
-   * unions), instead of from the moments and their ambiguities. */
+   * unions), instead of from the moments and their ambiguities (default none). */
   itkSetConstObjectMacro(InitialTransform, TransformType);
   itkGetConstObjectMacro(InitialTransform, TransformType);
+  /**@}*/
+  /**@{*/
+  /** Iteration limit per start, >= 1 (default 30). */
   itkSetMacro(MaximumNumberOfIterations, unsigned int);
   itkGetConstMacro(MaximumNumberOfIterations, unsigned int);
+  /**@}*/
+  /**@{*/
+  /** Convergence threshold: the largest move of a corner of the fixed union's bounding box between
+   * two iterations, as a fraction of its diagonal, > 0 (default 1e-5). */
   itkSetMacro(Tolerance, double);
   itkGetConstMacro(Tolerance, double);
+  /**@}*/
+  /**@{*/
+  /** Share of the matches with the largest residuals left out of each fit, [0, 0.9] (default 0.2). */
   itkSetMacro(TrimFraction, double);
   itkGetConstMacro(TrimFraction, double);
+  /**@}*/
+  /**@{*/
+  /** Start from every principal-axis ambiguity and keep the best (default on); off, only from the
+   * axes as computed. */
   itkSetMacro(TryAxisAmbiguities, bool);
   itkGetConstMacro(TryAxisAmbiguities, bool);
   itkBooleanMacro(TryAxisAmbiguities);
+  /**@}*/
+  /**@{*/
+  /** Weight of the matching cost's position term, > 0 (default 1). */
   itkSetMacro(PositionWeight, double);
   itkGetConstMacro(PositionWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Weight of the matching cost's radius term, >= 0 (default 1). */
   itkSetMacro(RadiusWeight, double);
   itkGetConstMacro(RadiusWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Weight of the height within the position term (height fields), >= 0 (default 1). */
   itkSetMacro(HeightWeight, double);
   itkGetConstMacro(HeightWeight, double);
+  /**@}*/
+  /**@{*/
+  /** Refine the fit by closest points between the unions' boundaries, for unions of the transform's
+   * dimension (default on). */
   itkSetMacro(RefineBySurfaces, bool);
   itkGetConstMacro(RefineBySurfaces, bool);
   itkBooleanMacro(RefineBySurfaces);
+  /**@}*/
+  /**@{*/
+  /** Samples of each union's boundary for RefineBySurfaces, >= 1 (default 20000). */
   itkSetMacro(NumberOfSurfaceSamples, SizeValueType);
   itkGetConstMacro(NumberOfSurfaceSamples, SizeValueType);
+  /**@}*/
 
+  /**@{*/
   /** The transform found (fixed to moving), after Update(). */
   const TransformType *
   GetTransform() const;
   DecoratedTransformType *
   GetTransformOutput();
+  /**@}*/
 
+  /**@{*/
   /** A transform of TransformType as the plain map the compiled core takes, and back. */
   static SphereAlignment
   ToAlignment(const TransformType * transform);
   static typename TransformType::Pointer
   FromAlignment(const SphereAlignment & alignment);
+  /**@}*/
 
+  /** Iterations of the winning start in the last update. */
   itkGetConstMacro(NumberOfIterations, unsigned int);
+  /** Matched pairs used in the last fit (after trimming). */
   itkGetConstMacro(NumberOfPairsKept, SizeValueType);
+  /** Root mean square distance between the mapped fixed and the moving centres of the kept pairs,
+   * under the final transform, physical units. */
   itkGetConstMacro(RMS, double);
+  /** Mean matching cost of the winning start, by which the starts were ranked. */
   itkGetConstMacro(MeanCost, double);
 
+  /** Index type of the outputs. */
   using DataObjectPointerArraySizeType = ProcessObject::DataObjectPointerArraySizeType;
   using Superclass::MakeOutput;
+  /** Makes the output of this index. */
   DataObject::Pointer
   MakeOutput(DataObjectPointerArraySizeType index) override;
 
 protected:
   UnionOfSpheresRegistrationMethod();
   ~UnionOfSpheresRegistrationMethod() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** Does the work of Update(). */
   void
   GenerateData() override;
 

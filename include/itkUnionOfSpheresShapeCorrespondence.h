@@ -78,6 +78,7 @@ public:
   void
   Displacement(const double * q, double * v) const;
 
+  /** Dimension of the shapes, 2 or 3. */
   unsigned int
   GetDimension() const
   {

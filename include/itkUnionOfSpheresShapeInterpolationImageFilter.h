@@ -102,19 +102,27 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresShapeInterpolationImageFilter
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresShapeInterpolationImageFilter);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresShapeInterpolationImageFilter;
   using Superclass = ImageToImageFilter<TLabelImage, TLabelImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresShapeInterpolationImageFilter, ImageToImageFilter);
 
+  /**@{*/
+  /** The image, pixel, union and alignment transform types. */
   using ImageType = TLabelImage;
   using PixelType = typename ImageType::PixelType;
   static constexpr unsigned int ImageDimension = ImageType::ImageDimension;
   using UnionOfSpheresType = UnionOfSpheres<double, ImageDimension>;
   using AlignmentTransformType = MatrixOffsetTransformBase<double, ImageDimension, ImageDimension>;
+  /**@}*/
 
   static_assert(ImageDimension == 2 || ImageDimension == 3, "shapes are 2D or 3D");
 
@@ -125,34 +133,73 @@ public:
   void
   SetInput2(const ImageType * image);
 
+  /**@{*/
+  /** The time of the output: 0 gives shape A, 1 shape B (default 0.5; values outside [0, 1] are
+   * clamped). */
   itkSetClampMacro(T, double, 0.0, 1.0);
   itkGetConstMacro(T, double);
+  /**@}*/
+  /**@{*/
+  /** The pixel value that is no shape (default 0). */
   itkSetMacro(BackgroundValue, PixelType);
   itkGetConstMacro(BackgroundValue, PixelType);
+  /**@}*/
+  /**@{*/
+  /** Interpolate every label other than BackgroundValue (default on); off, only Label. */
   itkSetMacro(AllLabels, bool);
   itkGetConstMacro(AllLabels, bool);
   itkBooleanMacro(AllLabels);
+  /**@}*/
+  /**@{*/
+  /** The one label interpolated when AllLabels is off (default 1). */
   itkSetMacro(Label, PixelType);
   itkGetConstMacro(Label, PixelType);
+  /**@}*/
+  /**@{*/
+  /** Align A's centre of mass, volume and principal axes onto B's before interpolating (default
+   * on). */
   itkSetMacro(AlignByMoments, bool);
   itkGetConstMacro(AlignByMoments, bool);
   itkBooleanMacro(AlignByMoments);
+  /**@}*/
+  /**@{*/
+  /** Refine the moments' turn and shift by closest points between the labels' boundaries (default
+   * on). */
   itkSetMacro(RefineAlignment, bool);
   itkGetConstMacro(RefineAlignment, bool);
   itkBooleanMacro(RefineAlignment);
+  /**@}*/
+  /**@{*/
+  /** A similarity mapping points of A onto B, used instead of the moments when set (default none). */
   itkSetConstObjectMacro(AlignmentTransform, AlignmentTransformType);
   itkGetConstObjectMacro(AlignmentTransform, AlignmentTransformType);
+  /**@}*/
+  /**@{*/
+  /** Spheres per model for the matching of the sphere residual, 0: no simplification (default
+   * 1000). */
   itkSetMacro(TargetNumberOfSpheres, SizeValueType);
   itkGetConstMacro(TargetNumberOfSpheres, SizeValueType);
+  /**@}*/
+  /**@{*/
+  /** The matching's options for the sphere residual (MatchSpheres()'s defaults). */
   void
   SetMatchingOptions(const MatchingOptions & options);
   itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
+  /**@}*/
+  /**@{*/
+  /** Add the matched spheres' moves beyond the stretch to the correspondence (default off). */
   itkSetMacro(UseSphereResidual, bool);
   itkGetConstMacro(UseSphereResidual, bool);
   itkBooleanMacro(UseSphereResidual);
+  /**@}*/
+  /**@{*/
+  /** How far a matched pair's move spreads, physical units, > 0; larger is stiffer (default 0: the
+   * sum of the models' volume-weighted mean radii). */
   itkSetMacro(CorrespondenceSigma, double);
   itkGetConstMacro(CorrespondenceSigma, double);
+  /**@}*/
 
+  /**@{*/
   /** The models of the last build (simplified), their matching (with the alignment used) and the
    * sigma the correspondence used. */
   itkGetConstObjectMacro(SpheresA, UnionOfSpheresType);
@@ -167,23 +214,29 @@ public:
   {
     return m_Correspondence ? m_Correspondence->GetSigma() : 0.0;
   }
+  /**@}*/
   /** How many times the models were built; a sequence of T on the same inputs builds them once. */
   itkGetConstMacro(NumberOfModelBuilds, SizeValueType);
+  /**@{*/
   /** Seconds of the last build (unions, simplification, matching, distance maps) and rendering. */
   itkGetConstMacro(BuildSeconds, double);
   itkGetConstMacro(RenderSeconds, double);
+  /**@}*/
 
 protected:
   UnionOfSpheresShapeInterpolationImageFilter();
   ~UnionOfSpheresShapeInterpolationImageFilter() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
   /** The inputs may lie on different grids. */
   void
   VerifyInputInformation() ITKv5_CONST override
   {}
+  /** Requests the whole of every input. */
   void
   GenerateInputRequestedRegion() override;
+  /** Does the work of Update(). */
   void
   GenerateData() override;
 

@@ -65,37 +65,58 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresSimplifyFilter : public MeshSource<TOutp
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresSimplifyFilter);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresSimplifyFilter;
   using Superclass = MeshSource<TOutputUnionOfSpheres>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresSimplifyFilter, MeshSource);
 
+  /**@{*/
+  /** The input and output unions' types. */
   using InputType = TInputUnionOfSpheres;
   using OutputType = TOutputUnionOfSpheres;
+  /**@}*/
+  /** Dimension of the spheres, 2 or 3. */
   static constexpr unsigned int Dimension = InputType::PointDimension;
   static_assert(OutputType::PointDimension == Dimension, "input and output must have one dimension");
 
   using Superclass::SetInput;
+  /** The union to simplify. */
   void
   SetInput(const InputType * input)
   {
     this->ProcessObject::SetNthInput(0, const_cast<InputType *>(input));
   }
+  /** The union to simplify. */
   const InputType *
   GetInput() const
   {
     return itkDynamicCastInDebugMode<const InputType *>(this->ProcessObject::GetInput(0));
   }
 
+  /**@{*/
+  /** The clustering threshold, (0, 1] (default 0.65); lower gives fewer, larger spheres. */
   itkSetMacro(Sphericity, double);
   itkGetConstMacro(Sphericity, double);
+  /**@}*/
+  /**@{*/
+  /** If not 0, the sphericity is searched whose result is nearest this many spheres, 1 .. the
+   * input's count (default 0: off). */
   itkSetMacro(TargetNumberOfSpheres, SizeValueType);
   itkGetConstMacro(TargetNumberOfSpheres, SizeValueType);
+  /**@}*/
+  /**@{*/
+  /** Clusterings the TargetNumberOfSpheres search may try, >= 1 (default 20). */
   itkSetMacro(MaximumNumberOfSearchSteps, unsigned int);
   itkGetConstMacro(MaximumNumberOfSearchSteps, unsigned int);
+  /**@}*/
 
   /** The sphericity the last update used (Sphericity, or the one the target search found). */
   itkGetConstMacro(EffectiveSphericity, double);
@@ -105,8 +126,10 @@ public:
 protected:
   UnionOfSpheresSimplifyFilter() { this->SetNumberOfRequiredInputs(1); }
   ~UnionOfSpheresSimplifyFilter() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** Does the work of Update(). */
   void
   GenerateData() override;
 

@@ -105,68 +105,122 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresSliceInterpolationImageFilter
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresSliceInterpolationImageFilter);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresSliceInterpolationImageFilter;
   using Superclass = ImageToImageFilter<TInputImage, TOutputImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresSliceInterpolationImageFilter, ImageToImageFilter);
 
+  /**@{*/
+  /** The image, pixel and region types. */
   using InputImageType = TInputImage;
   using OutputImageType = TOutputImage;
   using InputPixelType = typename InputImageType::PixelType;
   using OutputPixelType = typename OutputImageType::PixelType;
   using OutputRegionType = typename OutputImageType::RegionType;
+  /**@}*/
+  /** Dimension of the volumes, 3. */
   static constexpr unsigned int ImageDimension = TInputImage::ImageDimension;
   static_assert(ImageDimension == 3, "UnionOfSpheresSliceInterpolationImageFilter interpolates slices of volumes");
   static_assert(TOutputImage::ImageDimension == 3, "the output is a volume");
 
+  /**@{*/
+  /** The axis across the slices, 0 .. 2 (default 2, the last). */
   itkSetMacro(SliceAxis, unsigned int);
   itkGetConstMacro(SliceAxis, unsigned int);
+  /**@}*/
+  /**@{*/
+  /** New slices per gap between two input slices, >= 0 (default 1). */
   itkSetMacro(NumberOfIntermediateSlices, unsigned int);
   itkGetConstMacro(NumberOfIntermediateSlices, unsigned int);
+  /**@}*/
+  /**@{*/
+  /** The wanted spacing along SliceAxis, > 0; overrides NumberOfIntermediateSlices with the nearest
+   * whole factor (default 0: off). */
   itkSetMacro(OutputSliceSpacing, double);
   itkGetConstMacro(OutputSliceSpacing, double);
+  /**@}*/
+  /**@{*/
+  /** Interpolate a label volume, label by label, through the unions of its shapes (default off:
+   * grey). */
   itkSetMacro(LabelMode, bool);
   itkGetConstMacro(LabelMode, bool);
   itkBooleanMacro(LabelMode);
+  /**@}*/
+  /**@{*/
+  /** Label mode: the value that is no label (default 0). */
   itkSetMacro(BackgroundValue, InputPixelType);
   itkGetConstMacro(BackgroundValue, InputPixelType);
+  /**@}*/
+  /**@{*/
+  /** Grey mode: how a slice becomes a union (HeightFieldModelOptions; HeightScale 0 means 8 mean
+   * in-plane spacings here, BottomSampleStride defaults to 6). */
   void
   SetModelOptions(const HeightFieldModelOptions & options);
   itkGetConstReferenceMacro(ModelOptions, HeightFieldModelOptions);
+  /**@}*/
+  /**@{*/
+  /** Grey mode: the matching's weights and candidates (defaults: PositionWeight 1, RadiusWeight 4,
+   * FeatureWeight 0, HeightWeight 4, 16 candidates). */
   void
   SetMatchingOptions(const MatchingOptions & options);
   itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
+  /**@}*/
+  /**@{*/
+  /** Grey mode: how radii go from one slice's spheres to the next's, Linear (default) or
+   * VolumeLinear. */
   itkSetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
+  /**@}*/
+  /**@{*/
+  /** Grey mode: radius r of the (2r + 1)^2 median window over the tracked displacements (default 2;
+   * 0: off). */
   itkSetMacro(DisplacementMedianRadius, unsigned int);
   itkGetConstMacro(DisplacementMedianRadius, unsigned int);
+  /**@}*/
+  /**@{*/
+  /** Grey mode: where the tracked samples disagree more than the plain ones, the pixel takes the
+   * plain blend (default on). */
   itkSetMacro(ConsistencyFallback, bool);
   itkGetConstMacro(ConsistencyFallback, bool);
+  /**@}*/
 
   /** The slice factor F of the last output information: output slices per input gap. */
   itkGetConstMacro(SliceFactor, unsigned int);
   /** Slice models built by the last update (each input slice it needed, once). */
   itkGetConstMacro(NumberOfSliceModels, SizeValueType);
+  /**@{*/
   /** Seconds of the last update summed over threads: building (and simplifying) the slices'
    * unions, matching them, rendering the new slices. */
   itkGetConstMacro(ModelSeconds, double);
   itkGetConstMacro(MatchSeconds, double);
   itkGetConstMacro(RenderSeconds, double);
+  /**@}*/
 
 protected:
   UnionOfSpheresSliceInterpolationImageFilter() = default;
   ~UnionOfSpheresSliceInterpolationImageFilter() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** Sets up the output's grid. */
   void
   GenerateOutputInformation() override;
+  /** Requests the input slices that bracket the output request (grey mode: the whole volume, whose
+   * intensity window is used). */
   void
   GenerateInputRequestedRegion() override;
+  /** The output is always produced whole. */
   void
   EnlargeOutputRequestedRegion(DataObject * output) override;
+  /** Does the work of Update(). */
   void
   GenerateData() override;
 

@@ -31,10 +31,14 @@ namespace itk
  */
 struct UnionOfSpheres_EXPORT SphereArrays
 {
-  unsigned int        Dimension{ 3 };
+  /** Dimension of the spheres, 2 or 3. */
+  unsigned int Dimension{ 3 };
+  /** Dimension coordinates per sphere. */
   std::vector<double> Centers{};
+  /** One radius per sphere. */
   std::vector<double> Radii{};
 
+  /** Number of spheres. */
   SizeValueType
   GetNumberOfSpheres() const
   {

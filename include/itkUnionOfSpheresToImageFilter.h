@@ -51,14 +51,21 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresToImageFilter : public ImageSource<TOutp
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresToImageFilter);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresToImageFilter;
   using Superclass = ImageSource<TOutputImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresToImageFilter, ImageSource);
 
+  /**@{*/
+  /** The union's type and the output image's types. */
   using InputType = TInputUnionOfSpheres;
   using OutputImageType = TOutputImage;
   using OutputPixelType = typename OutputImageType::PixelType;
@@ -68,32 +75,58 @@ public:
   using PointType = typename OutputImageType::PointType;
   using SpacingType = typename OutputImageType::SpacingType;
   using DirectionType = typename OutputImageType::DirectionType;
+  /**@}*/
+  /** Dimension of the output image. */
   static constexpr unsigned int ImageDimension = TOutputImage::ImageDimension;
-  static constexpr bool         HeightMode = InputType::PointDimension == ImageDimension + 1;
+  /** Whether the union is a height field over the image (one dimension more): height mode. */
+  static constexpr bool HeightMode = InputType::PointDimension == ImageDimension + 1;
 
   static_assert(InputType::PointDimension == ImageDimension || HeightMode,
                 "the union must have the image's dimension (inside mode) or one more (height mode)");
 
   using Superclass::SetInput;
+  /** The union to rasterise. */
   void
   SetInput(const InputType * input);
+  /** The union to rasterise. */
   const InputType *
   GetInput() const;
 
+  /**@{*/
+  /** Size of the output grid, in pixels (default 0). */
   itkSetMacro(Size, SizeType);
   itkGetConstReferenceMacro(Size, SizeType);
+  /**@}*/
+  /**@{*/
+  /** Index of the output grid's first pixel (default 0). */
   itkSetMacro(StartIndex, IndexType);
   itkGetConstReferenceMacro(StartIndex, IndexType);
+  /**@}*/
+  /**@{*/
+  /** Physical position of the first pixel's centre (default 0). */
   itkSetMacro(Origin, PointType);
   itkGetConstReferenceMacro(Origin, PointType);
+  /**@}*/
+  /**@{*/
+  /** Pixel spacing of the output grid (default 1). */
   itkSetMacro(Spacing, SpacingType);
   itkGetConstReferenceMacro(Spacing, SpacingType);
+  /**@}*/
+  /**@{*/
+  /** Direction cosines of the output grid (default identity). */
   itkSetMacro(Direction, DirectionType);
   itkGetConstReferenceMacro(Direction, DirectionType);
+  /**@}*/
+  /**@{*/
+  /** Inside mode: the value of pixels whose centre lies in the union (default 1). */
   itkSetMacro(InsideValue, OutputPixelType);
   itkGetConstMacro(InsideValue, OutputPixelType);
+  /**@}*/
+  /**@{*/
+  /** The value of pixels no sphere covers (default 0). */
   itkSetMacro(OutsideValue, OutputPixelType);
   itkGetConstMacro(OutsideValue, OutputPixelType);
+  /**@}*/
 
   /** Copy size, start index, origin, spacing and direction from an image. */
   void
@@ -102,10 +135,13 @@ public:
 protected:
   UnionOfSpheresToImageFilter();
   ~UnionOfSpheresToImageFilter() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** Sets up the output's grid. */
   void
   GenerateOutputInformation() override;
+  /** Rasterises the spheres whose footprints meet `region`. */
   void
   DynamicThreadedGenerateData(const OutputRegionType & region) override;
 

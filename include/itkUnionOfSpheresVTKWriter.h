@@ -44,33 +44,47 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresVTKWriter : public ProcessObject
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresVTKWriter);
 
+  /** Standard class type aliases. */
+  /**@{*/
   using Self = UnionOfSpheresVTKWriter;
   using Superclass = ProcessObject;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
+  /**@}*/
 
+  /** Method for creation through the object factory. */
   itkNewMacro(Self);
+  /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresVTKWriter, ProcessObject);
 
+  /** The type of the union written. */
   using InputType = TInputUnionOfSpheres;
 
   using Superclass::SetInput;
+  /** The union to write. */
   void
   SetInput(const InputType * input)
   {
     this->ProcessObject::SetNthInput(0, const_cast<InputType *>(input));
   }
+  /** The union to write. */
   const InputType *
   GetInput() const
   {
     return itkDynamicCastInDebugMode<const InputType *>(this->ProcessObject::GetInput(0));
   }
 
+  /**@{*/
+  /** The file to write (required). */
   itkSetStringMacro(FileName);
   itkGetStringMacro(FileName);
+  /**@}*/
+  /**@{*/
+  /** Write one line per neighbour pair (default on). */
   itkSetMacro(WriteNeighbors, bool);
   itkGetConstMacro(WriteNeighbors, bool);
   itkBooleanMacro(WriteNeighbors);
+  /**@}*/
 
   /** Bring the input up to date and write the file. */
   void
@@ -86,8 +100,10 @@ public:
 protected:
   UnionOfSpheresVTKWriter() { this->SetNumberOfRequiredInputs(1); }
   ~UnionOfSpheresVTKWriter() override = default;
+  /** Prints every parameter (and the results of the last update, if any). */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** Does the work of Update(). */
   void
   GenerateData() override;
 
