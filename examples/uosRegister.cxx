@@ -34,6 +34,7 @@
 #include "uosSpheres.h"
 
 #include <cmath>
+#include <future>
 #include <iostream>
 
 namespace uos
@@ -202,11 +203,15 @@ RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Argu
   std::string levelFigures;
   for (const unsigned int level : levels)
   {
-    Json       figures;
-    Json       a;
-    Json       b;
+    Json figures;
+    Json a;
+    Json b;
+    // The two unions are independent: built side by side (CGAL's triangulation is single-threaded).
+    auto       buildingMoving = std::async(std::launch::async, [&]() {
+      return BuildRegistrationSpheres(moving, range.first, range.second, level, args, b);
+    });
     const auto spheresFixed = BuildRegistrationSpheres(fixed, range.first, range.second, level, args, a);
-    const auto spheresMoving = BuildRegistrationSpheres(moving, range.first, range.second, level, args, b);
+    const auto spheresMoving = buildingMoving.get();
     figures.Add("shrink", level);
     figures.AddRaw("fixed", a.Str());
     figures.AddRaw("moving", b.Str());
