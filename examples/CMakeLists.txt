@@ -21,6 +21,10 @@ if(BUILD_TESTING)
     COMMAND uos slices ${PROJECT_SOURCE_DIR}/test/Input/KmeansTest_T1UCharRaw.nii.gz uos-refused.nii.gz --factor 0)
   add_test(NAME uos.slices.TwoDimensionalImageIsRefused
     COMMAND uos slices ${PROJECT_SOURCE_DIR}/test/Input/FatMRISlice.png uos-refused.nii.gz --factor 2)
+  add_test(NAME uos.shapes.SpheresFramesAreUnionsOfSpheres
+    COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DA=${PROJECT_SOURCE_DIR}/test/Input/ShapeC.png
+      -DB=${PROJECT_SOURCE_DIR}/test/Input/ShapeCircle.png -DOUT=${CMAKE_CURRENT_BINARY_DIR}/uos-sphere-frames
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckSphereFrames.cmake)
   set_tests_properties(uos.slices.FactorZeroIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "--factor takes a whole number, at least 1")
   set_tests_properties(uos.slices.TwoDimensionalImageIsRefused PROPERTIES
