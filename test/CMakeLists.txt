@@ -35,7 +35,7 @@ gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
 
 # The Python wrapping cannot be built against Debian's ITK; instead every class and type that
 # wrapping/*.wrap names is compiled as an explicit instantiation (WrappingInstantiations.cmake),
-# and two wrong .wrap files must fail to compile, with the compiler naming what is wrong.
+# and three wrong .wrap files must fail to compile, with the compiler naming what is wrong.
 option(UnionOfSpheres_CHECK_WRAPPING "Compile the explicit instantiations the .wrap files name" ON)
 if(UnionOfSpheres_CHECK_WRAPPING)
   include(WrappingInstantiations.cmake)
@@ -62,4 +62,5 @@ if(UnionOfSpheres_CHECK_WRAPPING)
   endfunction()
   uos_wrapping_must_fail(NoSuchClass "itkUnionOfSpheresNoSuchFilter.h: No such file")
   uos_wrapping_must_fail(WrongType "ImageToUnionOfSpheresFilter takes 2D images")
+  uos_wrapping_must_fail(NoSuchStruct "SphereMatchingOptions.* is not a member of")
 endif()

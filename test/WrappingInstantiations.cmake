@@ -1,7 +1,7 @@
 # The ITK wrapping macros the module's .wrap files use, emulated: each .wrap file becomes a C++
-# file of explicit instantiations of every class and template argument list it names, so a build
-# without ITK's Python wrapping (Debian's ITK) still proves that the wrapping names only what
-# compiles. Types as ITK's wrapping spells them: ITKT_/ITKM_ for UC, SS, US, F, D and their 2D and
+# file of explicit instantiations of every class and template argument list it names (and a
+# completeness check of every plain class), so a build without ITK's Python wrapping (Debian's
+# ITK) still proves that the wrapping names only what compiles. Types as ITK's wrapping spells them: ITKT_/ITKM_ for UC, SS, US, F, D and their 2D and
 # 3D images; every type an ITK build may enable is on, so each combination is checked.
 set(ITK_WRAP_IMAGE_DIMS 2 3)
 set(WRAP_ITK_INTEGRAL UC SS US)
@@ -24,10 +24,23 @@ macro(itk_wrap_include header)
   string(APPEND uos_wrap_includes "#include \"${header}\"\n")
 endmacro()
 
+# A class's header is its name (itk::Xxx in itkXxx.h) unless WRAPPER_AUTO_INCLUDE_HEADERS is off.
+macro(uos_wrap_auto_include class)
+  if(WRAPPER_AUTO_INCLUDE_HEADERS)
+    string(REGEX REPLACE "^itk::" "itk" uos_wrap_header "${class}")
+    string(APPEND uos_wrap_includes "#include \"${uos_wrap_header}.h\"\n")
+  endif()
+endmacro()
+
 macro(itk_wrap_class class)
   set(uos_wrap_class "${class}")
-  string(REGEX REPLACE "^itk::" "itk" uos_wrap_header "${class}")
-  string(APPEND uos_wrap_includes "#include \"${uos_wrap_header}.h\"\n")
+  uos_wrap_auto_include("${class}")
+endmacro()
+
+# A class that is not a template: it must name a complete type.
+macro(itk_wrap_simple_class class)
+  uos_wrap_auto_include("${class}")
+  string(APPEND uos_wrap_instances "static_assert(sizeof(${class}) > 0, \"${class} is a complete type\");\n")
 endmacro()
 
 macro(itk_wrap_template mangle types)
@@ -72,6 +85,7 @@ endmacro()
 function(uos_wrap_instantiations wrap_file output)
   set(uos_wrap_includes "")
   set(uos_wrap_instances "")
+  set(WRAPPER_AUTO_INCLUDE_HEADERS ON)
   include(${wrap_file})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${wrap_file})
   file(CONFIGURE OUTPUT ${output} @ONLY CONTENT

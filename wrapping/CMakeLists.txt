@@ -3,8 +3,10 @@
 # test build (test/WrappingInstantiations.cmake), so none names a class or type that does not
 # compile.
 itk_wrap_module(UnionOfSpheres)
-# Base classes first: the filters' wrappers derive from them.
+# The plain structs and the base classes first: the filters' wrappers take them and derive from
+# them.
 set(WRAPPER_SUBMODULE_ORDER
+  itkUnionOfSpheresPlainTypes
   itkUnionOfSpheres
   itkUnionOfSpheresBases
 )
