@@ -288,7 +288,7 @@ Register(int argc, char ** argv)
                  "objects of 2D or 3D binary images, whose fit is then refined by closest points between the\n"
                  "unions' boundaries. --weights as in uos match (wf does not apply: partners are the nearest\n"
                  "by position, radius and height).\n"
-                 "  --sphericity S    simplify the unions (default 0.65 for grey images, none for binary ones)\n"
+                 "  --sphericity S    how much the unions are simplified (default 0.65; up to 1, least)\n"
                  "  --no-surface-refine  (binary) the spheres' fit as it is\n"
                  "  --out T.tfm       the transform as an ITK transform file\n"
                  "  --resampled OUT   the moving image resampled onto the fixed grid\n"
@@ -328,12 +328,9 @@ Register(int argc, char ** argv)
   Stopwatch total;
   json.Add("transform", kind);
   const bool binary = args.Has("binary") || args.Has("label");
-  if (!binary)
-  {
-    // Height fields register as well simplified and much faster; a binary shape's surface
-    // refinement wants its union as built.
-    args.SetDefault("sphericity", "0.65");
-  }
+  // Simplified unions register much faster (a 3D label of 100k spheres: 12 s instead of 98 s);
+  // the surface refinement of binary shapes is the more exact the less they are simplified.
+  args.SetDefault("sphericity", "0.65");
   if (dimension == 2 && !binary)
   {
     kind == "rigid"        ? RegisterGrey<itk::Euler2DTransform<double>>(args, json)
