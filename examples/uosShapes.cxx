@@ -157,13 +157,15 @@ ShapeFrames(const Arguments & args, Json & json)
     const auto builder = itk::BinaryImageToUnionOfSpheresFilter<Image, Spheres>::New();
     builder->SetInput(shape->GetOutput());
     builder->SetForegroundValue(1);
-    const auto simplifier = itk::UnionOfSpheresSimplifyFilter<Spheres>::New();
-    simplifier->SetInput(builder->GetOutput());
-    simplifier->SetTargetNumberOfSpheres(filter->GetTargetNumberOfSpheres());
-    const auto writer = itk::UnionOfSpheresVTKWriter<Spheres>::New();
-    writer->SetInput(filter->GetTargetNumberOfSpheres() > 0 ? simplifier->GetOutput() : builder->GetOutput());
-    writer->SetFileName(fileName);
-    writer->Update();
+    typename Spheres::Pointer spheres = builder->GetOutput();
+    const auto                simplifier = itk::UnionOfSpheresSimplifyFilter<Spheres>::New();
+    if (filter->GetTargetNumberOfSpheres() > 0)
+    {
+      simplifier->SetInput(spheres);
+      simplifier->SetTargetNumberOfSpheres(filter->GetTargetNumberOfSpheres());
+      spheres = simplifier->GetOutput();
+    }
+    WriteSpheres(spheres.GetPointer(), fileName);
   };
   Stopwatch    total;
   const double renderSeconds =

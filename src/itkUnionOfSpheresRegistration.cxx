@@ -17,6 +17,8 @@
  *=========================================================================*/
 #include "itkUnionOfSpheresRegistration.h"
 
+#include "itkMath.h"
+
 #include "itk_eigen.h"
 #include ITK_EIGEN(Dense)
 
@@ -459,7 +461,7 @@ SampleUnionBoundary(const SphereArrays & spheres, SizeValueType maximumNumberOfS
     lower = lower.cwiseMin(c - Vector::Constant(D, r));
     upper = upper.cwiseMax(c + Vector::Constant(D, r));
   }
-  const double unitMeasure = D == 3 ? 4.0 * 3.14159265358979323846 : 2.0 * 3.14159265358979323846;
+  const double unitMeasure = D == 3 ? 4.0 * Math::pi : 2.0 * Math::pi;
 
   // A grid of cells over the union, each listing the spheres whose boxes reach it, for the test
   // whether a sample lies inside another sphere. At most 64 cells along the longest side.
@@ -509,8 +511,7 @@ SampleUnionBoundary(const SphereArrays & spheres, SizeValueType maximumNumberOfS
         std::array<double, 3> p{ { 0, 0, 0 } };
         if (D == 2)
         {
-          const double angle =
-            2.0 * 3.14159265358979323846 * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
+          const double angle = 2.0 * Math::pi * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
           p[0] = c[0] + r * std::cos(angle);
           p[1] = c[1] + r * std::sin(angle);
         }
