@@ -52,7 +52,16 @@ MorphFrames(const Arguments & args, Json & json)
     throw std::invalid_argument("--target takes a whole number of spheres");
   }
   morph->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(target));
-  const MatchingWeights weights = ParseMatchingWeights(args);
+  // --large-motion: the filter's settings for objects that move farther than their size, unless the
+  // command line sets the matching itself.
+  const bool largeMotion = args.Has("large-motion");
+  Arguments  withDefaults = args;
+  if (largeMotion)
+  {
+    withDefaults.SetDefault("weights", "1,16,0,16");
+    withDefaults.SetDefault("candidates", "0");
+  }
+  const MatchingWeights weights = ParseMatchingWeights(withDefaults);
   morph->SetPositionWeight(weights.Position);
   morph->SetRadiusWeight(weights.Radius);
   morph->SetFeatureWeight(weights.Feature);
@@ -63,6 +72,11 @@ MorphFrames(const Arguments & args, Json & json)
                                                    : itk::UnionOfSpheresRadiusInterpolation::Linear);
   morph->SetUseFeatureRotations(!args.Has("no-rotations"));
   morph->SetResampleInput2(args.Has("resample"));
+  if (largeMotion)
+  {
+    morph->ConsistencyFallbackOff();
+    morph->SetOcclusionMargin(1.0);
+  }
   WatchProgress(morph, "morph");
 
   Stopwatch    total;
@@ -83,13 +97,14 @@ MorphFrames(const Arguments & args, Json & json)
 int
 Morph(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "invert", "fade", "volume", "no-rotations", "resample", "json", "help" });
+  Arguments args(
+    argc, argv, 2, { "invert", "fade", "volume", "no-rotations", "resample", "large-motion", "json", "help" });
   if (args.Has("help"))
   {
     std::cout << "usage: uos morph A B OUT_PATTERN --frames N [--montage FILE.png] [--json]\n"
                  "                [--height-scale H] [--height-offset O] [--invert] [--sphericity S | --target N]\n"
                  "                [--weights wp,ws,wf,wz] [--candidates K] [--fade] [--volume] [--no-rotations]\n"
-                 "                [--resample]\n"
+                 "                [--resample] [--large-motion]\n"
                  "Morphs 2D image A into B through matched unions of spheres and writes frames 0..N-1\n"
                  "(t = i / (N - 1)) to OUT_PATTERN, a printf pattern such as out/frame%02d.png, in the pixel\n"
                  "type of A. The models are built once; each frame renders by pixel tracking.\n"
@@ -101,6 +116,9 @@ Morph(int argc, char ** argv)
                  "  --volume  radii interpolated so that sphere volumes change linearly\n"
                  "  --no-rotations  spheres do not turn with their feature rotations\n"
                  "  --resample  resample B onto A's grid when the grids differ (else an error)\n"
+                 "  --large-motion  for objects that move farther than their own size: weights\n"
+                 "      1,16,0,16 and --candidates 0 (dense; images up to about 100 x 100) unless given,\n"
+                 "      no consistency fallback, and hidden surface points take the other image's sample\n"
                  "  --json  frames, spheres_a, spheres_b, model_builds, seconds per stage\n";
     return 0;
   }
@@ -118,6 +136,7 @@ Morph(int argc, char ** argv)
                 "volume",
                 "no-rotations",
                 "resample",
+                "large-motion",
                 "json" });
   if (ImageDimensionOf(args.Positionals()[0]) != 2 || ImageDimensionOf(args.Positionals()[1]) != 2)
   {

@@ -22,6 +22,7 @@
 #include "itkMultiThreaderBase.h"
 #include "itkUnionOfSpheresMatching.h"
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -88,9 +89,13 @@ InterpolateSpheres(const SphereArrays & a, const SphereArrays & b, const SphereM
 class UnionOfSpheres_EXPORT SurfaceTracker
 {
 public:
-  /** `at` must come from InterpolateSpheres(a, b, matching, ...); all three-dimensional. */
+  /** `at` must come from InterpolateSpheres(a, b, matching, ...); all three-dimensional.
+   * `occlusionMargin` (>= 0, in units of the partner sphere's radius; infinity, the default, turns
+   * the test off): a carried point that lies deeper than this under its model's surface counts as
+   * hidden there (see Track()). The seams between overlapping spheres lie a little under a union's
+   * surface, so about 1 is right. Throws std::invalid_argument for a negative or NaN margin. */
   SurfaceTracker(const SphereArrays & a, const SphereArrays & b, const SphereMatching & matching,
-                 const InterpolatedSpheres & at);
+                 const InterpolatedSpheres & at, double occlusionMargin = std::numeric_limits<double>::infinity());
   /** Releases the grid. */
   ~SurfaceTracker();
   /**@{*/
@@ -101,8 +106,10 @@ public:
   /**@}*/
 
   /** Where the surface point above (x, y) comes from in A and goes to in B (image-plane
-   * coordinates). A side whose partner is missing gets p itself. Returns false, leaving the outputs
-   * alone, when no sphere covers p. */
+   * coordinates). A side whose partner is missing gets p itself; a side where the point is hidden
+   * under that model's surface (deeper than the occlusion margin) gets NaN: that image does not
+   * show it, so it has nothing to give it (the ground under an object that moves away). Returns
+   * false, leaving the outputs alone, when no sphere covers p. */
   bool
   Track(const double p[2], double inA[2], double inB[2]) const;
 
@@ -112,7 +119,10 @@ private:
   const SphereArrays &        m_B;
   const SphereMatching &      m_Matching;
   const InterpolatedSpheres & m_At;
+  double                      m_OcclusionMargin;
   std::unique_ptr<Grid>       m_Grid;
+  std::unique_ptr<Grid>       m_GridA;
+  std::unique_ptr<Grid>       m_GridB;
 };
 
 /** \brief A 2D image grid in physical space: pixel (i, j) lies at Origin + Direction * (Spacing[0] i,
@@ -135,12 +145,12 @@ struct UnionOfSpheres_EXPORT TrackingGrid
 
 /** \brief The tracked displacements of the pixels of a region (index `regionIndex`, size
  * `regionSize`, inside the buffer): four values per pixel, x fastest, the moves (dx, dy) from the
- * pixel to its point in A and then in B; NaN where no sphere covers the pixel. With
- * `medianRadius` > 0, each component is the median over the covered pixels of the
- * (2 medianRadius + 1)^2 window around the pixel, clipped to the buffer, so one wrong match among
- * good ones does not move the sample (a rendering refinement, not in the paper). Rows are split
- * over `threader` when not null; the result does not depend on the number of threads. Throws
- * std::invalid_argument for a region outside the buffer. */
+ * pixel to its point in A and then in B; NaN where no sphere covers the pixel, and on the side
+ * where the point is hidden (SurfaceTracker::Track()). With `medianRadius` > 0, each component is
+ * the median over the pixels of the (2 medianRadius + 1)^2 window around the pixel, clipped to the
+ * buffer, that have that side, so one wrong match among good ones does not move the sample (a rendering refinement, not
+ * in the paper). Rows are split over `threader` when not null; the result does not depend on the number of threads.
+ * Throws std::invalid_argument for a region outside the buffer. */
 UnionOfSpheres_EXPORT std::vector<double>
 TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, const IndexValueType regionIndex[2],
                    const SizeValueType regionSize[2], unsigned int medianRadius, MultiThreaderBase * threader);

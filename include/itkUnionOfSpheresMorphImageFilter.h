@@ -22,6 +22,7 @@
 #include "itkInterpolateImageFunction.h"
 #include "itkUnionOfSpheres.h"
 #include "itkUnionOfSpheresInterpolator.h"
+#include <limits>
 #include <tuple>
 
 namespace itk
@@ -49,8 +50,9 @@ namespace itk
  *
  * Large motions (an object moving farther than its own size, unlike neighbouring slices): raise
  * RadiusWeight and HeightWeight (16, say) so tall spheres keep partners of their size, set
- * CandidatesPerSphere to 0 (dense, for images up to about 100 x 100) or raise it, and turn
- * ConsistencyFallback off.
+ * CandidatesPerSphere to 0 (dense, for images up to about 100 x 100) or raise it, turn
+ * ConsistencyFallback off and set OcclusionMargin to 1, so the ground an object leaves (or covers)
+ * shows the ground instead of a fading copy of the object.
  *
  * Parameters (defaults, ranges):
  * - T: the time, 0.5; values outside [0, 1] are clamped.
@@ -68,6 +70,12 @@ namespace itk
  *   |A(pA) - B(pB)| > |A(p) - B(p)|, the pixel takes the plain blend. Right for similar images
  *   (neighbouring slices); for objects that move farther than their own size it trims their rim, so
  *   turn it off there.
+ * - OcclusionMargin (infinity: off; >= 0): a surface point carried to A (or B) that lies deeper
+ *   than this many radii of its sphere under that union's surface is hidden there: it was covered
+ *   by something else, so that image's sample at it would show the wrong thing (a fading copy of
+ *   an object that moved away). The pixel then takes the other image's sample for both; where both
+ *   are hidden, the plain blend. Not in the paper. On neighbouring slices it costs a little (0.03 dB
+ *   on the bundled MR slices at 1), so it is off by default.
  * - ResampleInput2 (off): resample B onto A's grid instead of throwing when the grids differ.
  * - Interpolator: how A and B are sampled; default LinearInterpolateImageFunction.
  *
@@ -210,6 +218,13 @@ public:
   itkBooleanMacro(ConsistencyFallback);
   /**@}*/
   /**@{*/
+  /** A tracked point that lies deeper under its model's surface than this many radii of its sphere
+   * is hidden in that image, and the pixel takes the other image's sample for both (default
+   * infinity: off; about 1 for large motions; >= 0). */
+  itkSetMacro(OcclusionMargin, double);
+  itkGetConstMacro(OcclusionMargin, double);
+  /**@}*/
+  /**@{*/
   /** Resample image B onto A's grid (linear) instead of throwing when the grids differ (default
    * off). */
   itkSetMacro(ResampleInput2, bool);
@@ -286,6 +301,7 @@ private:
   bool                                      m_UseFeatureRotations{ false };
   unsigned int                              m_DisplacementMedianRadius{ 2 };
   bool                                      m_ConsistencyFallback{ true };
+  double                                    m_OcclusionMargin{ std::numeric_limits<double>::infinity() };
   bool                                      m_ResampleInput2{ false };
   typename InterpolatorType::Pointer        m_Interpolator{};
   typename UnionOfSpheresType::ConstPointer m_SpheresA{};

@@ -204,7 +204,7 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
   m_SphereInterpolator->SetRadiusInterpolation(m_RadiusInterpolation);
   m_SphereInterpolator->SetUseFeatureRotations(m_UseFeatureRotations);
   const InterpolatedSpheres  at = m_SphereInterpolator->Evaluate(m_T);
-  const SurfaceTracker       tracker(m_ArraysA, m_ArraysB, m_SphereInterpolator->GetMatching(), at);
+  const SurfaceTracker       tracker(m_ArraysA, m_ArraysB, m_SphereInterpolator->GetMatching(), at, m_OcclusionMargin);
   InterpolatorType * const   interpolatorA = m_Interpolator;
   const LightObject::Pointer anotherInterpolator = m_Interpolator->CreateAnother();
   auto * const               interpolatorB = dynamic_cast<InterpolatorType *>(anotherInterpolator.GetPointer());
@@ -255,6 +255,7 @@ UnionOfSpheresMorphImageFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "UseFeatureRotations: " << m_UseFeatureRotations << std::endl;
   os << indent << "DisplacementMedianRadius: " << m_DisplacementMedianRadius << std::endl;
   os << indent << "ConsistencyFallback: " << m_ConsistencyFallback << std::endl;
+  os << indent << "OcclusionMargin: " << m_OcclusionMargin << std::endl;
   os << indent << "ResampleInput2: " << m_ResampleInput2 << std::endl;
   os << indent << "Interpolator: " << m_Interpolator.GetPointer() << std::endl;
   os << indent << "NumberOfModelBuilds: " << m_NumberOfModelBuilds << std::endl;

@@ -172,9 +172,11 @@ TrackingGridOf(const TImage * image)
 }
 
 /** The rendered pixels of `region` (inside `movesRegion`, the region `moves` was tracked over):
- * (1 - t) A(pA) + t B(pB) at the tracked points, or the plain blend (1 - t) A(p) + t B(p) where no
- * sphere covers the pixel, a tracked point falls outside an image, or, with `consistencyFallback`,
- * the tracked samples disagree more than the plain ones. A, B and the output share one grid. */
+ * (1 - t) A(pA) + t B(pB) at the tracked points (a side where the point is hidden, NaN in `moves`,
+ * takes the other side's sample), or the plain blend (1 - t) A(p) + t B(p) where no sphere covers
+ * the pixel, the point is hidden on both sides, a tracked point falls outside an image, or, with
+ * `consistencyFallback`, the tracked samples disagree more than the plain ones. A, B and the output
+ * share one grid. */
 template <typename TImage>
 void
 BlendTracked(const TImage * a, const TImage * b, const InterpolateImageFunction<TImage, double> & interpolatorA,
@@ -191,25 +193,36 @@ BlendTracked(const TImage * a, const TImage * b, const InterpolateImageFunction<
     const auto   offset = static_cast<SizeValueType>(index[0] - movesRegion.GetIndex(0)) +
                         movesRegion.GetSize(0) * static_cast<SizeValueType>(index[1] - movesRegion.GetIndex(1));
     const double * move = &moves[4 * offset];
-    if (!std::isnan(move[0]))
-    {
-      PointType p;
-      output->TransformIndexToPhysicalPoint(index, p);
-      PointType pA = p;
-      PointType pB = p;
-      pA[0] += move[0];
-      pA[1] += move[1];
-      pB[0] += move[2];
-      pB[1] += move[3];
-      if (interpolatorA.IsInsideBuffer(pA) && interpolatorB.IsInsideBuffer(pB))
-      {
-        const double trackedA = interpolatorA.Evaluate(pA);
-        const double trackedB = interpolatorB.Evaluate(pB);
-        if (!consistencyFallback || std::abs(trackedA - trackedB) <= std::abs(valueA - valueB))
+    const bool     seenInA = !std::isnan(move[0]);
+    const bool     seenInB = !std::isnan(move[2]);
+    PointType      p;
+    output->TransformIndexToPhysicalPoint(index, p);
+    // The tracked sample of one side, or nothing when its point is hidden or off the image.
+    const auto sample =
+      [&p](const InterpolateImageFunction<TImage, double> & interpolator, const double * shift, double & value) {
+        PointType q = p;
+        q[0] += shift[0];
+        q[1] += shift[1];
+        if (std::isnan(shift[0]) || !interpolator.IsInsideBuffer(q))
         {
-          valueA = trackedA;
-          valueB = trackedB;
+          return false;
         }
+        value = interpolator.Evaluate(q);
+        return true;
+      };
+    double     trackedA = 0.0;
+    double     trackedB = 0.0;
+    const bool inA = sample(interpolatorA, move, trackedA);
+    const bool inB = sample(interpolatorB, move + 2, trackedB);
+    // A side whose point is hidden takes the other side's sample.
+    if ((inA || inB) && (inA || !seenInA) && (inB || !seenInB))
+    {
+      trackedA = inA ? trackedA : trackedB;
+      trackedB = inB ? trackedB : trackedA;
+      if (!consistencyFallback || std::abs(trackedA - trackedB) <= std::abs(valueA - valueB))
+      {
+        valueA = trackedA;
+        valueB = trackedB;
       }
     }
     it.Set(ToPixel<typename TImage::PixelType>((1.0 - t) * valueA + t * valueB));

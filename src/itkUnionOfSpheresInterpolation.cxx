@@ -117,101 +117,134 @@ InterpolateSpheres(const SphereArrays & a, const SphereArrays & b, const SphereM
   return result;
 }
 
-/** Sphere indices per cell of a regular grid over the footprints (CSR), in increasing order. */
+/** Sphere indices per cell of a regular grid over the spheres' footprints in the image plane
+ * (CSR, in increasing order): the highest sphere above a point in time independent of their number. */
 struct SurfaceTracker::Grid
 {
-  double                     MinX{ 0.0 };
-  double                     MinY{ 0.0 };
-  double                     Cell{ 1.0 };
-  SizeValueType              CellsX{ 0 };
-  SizeValueType              CellsY{ 0 };
-  std::vector<SizeValueType> Offsets{};
-  std::vector<SizeValueType> Spheres{};
-
-  bool
-  CellOf(double x, double y, SizeValueType & cell) const
+  explicit Grid(const SphereArrays & spheres)
+    : m_Spheres(spheres)
   {
-    const double i = std::floor((x - MinX) / Cell);
-    const double j = std::floor((y - MinY) / Cell);
-    if (!(i >= 0.0 && j >= 0.0 && i < static_cast<double>(CellsX) && j < static_cast<double>(CellsY)))
+    const SizeValueType n = spheres.GetNumberOfSpheres();
+    if (n == 0)
     {
-      return false;
+      return;
     }
-    cell = static_cast<SizeValueType>(j) * CellsX + static_cast<SizeValueType>(i);
-    return true;
+    double minX = std::numeric_limits<double>::max();
+    double minY = minX;
+    double maxX = -minX;
+    double maxY = -minX;
+    double meanRadius = 0.0;
+    for (SizeValueType k = 0; k < n; ++k)
+    {
+      const double r = spheres.Radii[k];
+      minX = std::min(minX, spheres.Centers[3 * k] - r);
+      maxX = std::max(maxX, spheres.Centers[3 * k] + r);
+      minY = std::min(minY, spheres.Centers[3 * k + 1] - r);
+      maxY = std::max(maxY, spheres.Centers[3 * k + 1] + r);
+      meanRadius += r / static_cast<double>(n);
+    }
+    // Cells about the size of a typical footprint keep the lists short; a cap on the cell count
+    // bounds the memory when a few spheres are far apart.
+    constexpr double maximumCells = 4.0e6;
+    m_Cell = std::max(meanRadius, std::sqrt((maxX - minX) * (maxY - minY) / maximumCells));
+    m_MinX = minX;
+    m_MinY = minY;
+    m_CellsX = static_cast<SizeValueType>((maxX - minX) / m_Cell) + 1;
+    m_CellsY = static_cast<SizeValueType>((maxY - minY) / m_Cell) + 1;
+    m_Offsets.assign(m_CellsX * m_CellsY + 1, 0);
+    const auto forEachCell = [&](SizeValueType k, auto && visit) {
+      const double r = spheres.Radii[k];
+      const auto   cellIndex = [&](double v, double lo) { return static_cast<SizeValueType>((v - lo) / m_Cell); };
+      const SizeValueType i0 = cellIndex(spheres.Centers[3 * k] - r, minX);
+      const SizeValueType i1 = std::min(cellIndex(spheres.Centers[3 * k] + r, minX), m_CellsX - 1);
+      const SizeValueType j0 = cellIndex(spheres.Centers[3 * k + 1] - r, minY);
+      const SizeValueType j1 = std::min(cellIndex(spheres.Centers[3 * k + 1] + r, minY), m_CellsY - 1);
+      for (SizeValueType j = j0; j <= j1; ++j)
+      {
+        for (SizeValueType i = i0; i <= i1; ++i)
+        {
+          visit(j * m_CellsX + i);
+        }
+      }
+    };
+    for (SizeValueType k = 0; k < n; ++k)
+    {
+      forEachCell(k, [&](SizeValueType cell) { ++m_Offsets[cell + 1]; });
+    }
+    for (SizeValueType c = 0; c + 1 < m_Offsets.size(); ++c)
+    {
+      m_Offsets[c + 1] += m_Offsets[c];
+    }
+    m_Members.resize(m_Offsets.back());
+    std::vector<SizeValueType> fill(m_Offsets.begin(), m_Offsets.end() - 1);
+    for (SizeValueType k = 0; k < n; ++k)
+    {
+      forEachCell(k, [&](SizeValueType cell) { m_Members[fill[cell]++] = k; });
+    }
   }
+
+  /** The sphere whose upper surface is highest above (x, y), and that height in `top`; None when
+   * no sphere covers the point. */
+  SizeValueType
+  Highest(double x, double y, double & top) const
+  {
+    const double i = std::floor((x - m_MinX) / m_Cell);
+    const double j = std::floor((y - m_MinY) / m_Cell);
+    if (m_Offsets.empty() ||
+        !(i >= 0.0 && j >= 0.0 && i < static_cast<double>(m_CellsX) && j < static_cast<double>(m_CellsY)))
+    {
+      return SpherePair::None;
+    }
+    const SizeValueType cell = static_cast<SizeValueType>(j) * m_CellsX + static_cast<SizeValueType>(i);
+    SizeValueType       highest = SpherePair::None;
+    top = -std::numeric_limits<double>::infinity();
+    for (SizeValueType e = m_Offsets[cell]; e < m_Offsets[cell + 1]; ++e)
+    {
+      const SizeValueType k = m_Members[e];
+      const double        dx = x - m_Spheres.Centers[3 * k];
+      const double        dy = y - m_Spheres.Centers[3 * k + 1];
+      const double        rise2 = m_Spheres.Radii[k] * m_Spheres.Radii[k] - dx * dx - dy * dy;
+      if (rise2 >= 0.0 && m_Spheres.Centers[3 * k + 2] + std::sqrt(rise2) > top)
+      {
+        top = m_Spheres.Centers[3 * k + 2] + std::sqrt(rise2);
+        highest = k;
+      }
+    }
+    return highest;
+  }
+
+private:
+  const SphereArrays &       m_Spheres;
+  double                     m_MinX{ 0.0 };
+  double                     m_MinY{ 0.0 };
+  double                     m_Cell{ 1.0 };
+  SizeValueType              m_CellsX{ 0 };
+  SizeValueType              m_CellsY{ 0 };
+  std::vector<SizeValueType> m_Offsets{};
+  std::vector<SizeValueType> m_Members{};
 };
 
 SurfaceTracker::SurfaceTracker(const SphereArrays & a, const SphereArrays & b, const SphereMatching & matching,
-                               const InterpolatedSpheres & at)
+                               const InterpolatedSpheres & at, double occlusionMargin)
   : m_A(a)
   , m_B(b)
   , m_Matching(matching)
   , m_At(at)
-  , m_Grid(new Grid)
+  , m_OcclusionMargin(occlusionMargin)
 {
-  const SphereArrays & s = at.Spheres;
-  if (s.Dimension != 3 || a.Dimension != 3 || b.Dimension != 3)
+  if (at.Spheres.Dimension != 3 || a.Dimension != 3 || b.Dimension != 3)
   {
     throw std::invalid_argument("SurfaceTracker: pixel tracking needs height-field (3D) models");
   }
-  const SizeValueType n = s.GetNumberOfSpheres();
-  if (n == 0)
+  if (!(occlusionMargin >= 0.0))
   {
-    return;
+    throw std::invalid_argument("SurfaceTracker: the occlusion margin must be >= 0 (infinity: off)");
   }
-  double minX = std::numeric_limits<double>::max();
-  double minY = minX;
-  double maxX = -minX;
-  double maxY = -minX;
-  double meanRadius = 0.0;
-  for (SizeValueType k = 0; k < n; ++k)
+  m_Grid = std::make_unique<Grid>(at.Spheres);
+  if (std::isfinite(occlusionMargin))
   {
-    const double r = s.Radii[k];
-    minX = std::min(minX, s.Centers[3 * k] - r);
-    maxX = std::max(maxX, s.Centers[3 * k] + r);
-    minY = std::min(minY, s.Centers[3 * k + 1] - r);
-    maxY = std::max(maxY, s.Centers[3 * k + 1] + r);
-    meanRadius += r / static_cast<double>(n);
-  }
-  Grid & grid = *m_Grid;
-  // Cells about the size of a typical footprint keep the lists short; a cap on the cell count
-  // bounds the memory when a few spheres are far apart.
-  constexpr double maximumCells = 4.0e6;
-  grid.Cell = std::max(meanRadius, std::sqrt((maxX - minX) * (maxY - minY) / maximumCells));
-  grid.MinX = minX;
-  grid.MinY = minY;
-  grid.CellsX = static_cast<SizeValueType>((maxX - minX) / grid.Cell) + 1;
-  grid.CellsY = static_cast<SizeValueType>((maxY - minY) / grid.Cell) + 1;
-  grid.Offsets.assign(grid.CellsX * grid.CellsY + 1, 0);
-  const auto forEachCell = [&](SizeValueType k, auto && visit) {
-    const double r = s.Radii[k];
-    const auto   cellIndex = [&](double v, double lo) { return static_cast<SizeValueType>((v - lo) / grid.Cell); };
-    const SizeValueType i0 = cellIndex(s.Centers[3 * k] - r, minX);
-    const SizeValueType i1 = std::min(cellIndex(s.Centers[3 * k] + r, minX), grid.CellsX - 1);
-    const SizeValueType j0 = cellIndex(s.Centers[3 * k + 1] - r, minY);
-    const SizeValueType j1 = std::min(cellIndex(s.Centers[3 * k + 1] + r, minY), grid.CellsY - 1);
-    for (SizeValueType j = j0; j <= j1; ++j)
-    {
-      for (SizeValueType i = i0; i <= i1; ++i)
-      {
-        visit(j * grid.CellsX + i);
-      }
-    }
-  };
-  for (SizeValueType k = 0; k < n; ++k)
-  {
-    forEachCell(k, [&](SizeValueType cell) { ++grid.Offsets[cell + 1]; });
-  }
-  for (SizeValueType c = 0; c + 1 < grid.Offsets.size(); ++c)
-  {
-    grid.Offsets[c + 1] += grid.Offsets[c];
-  }
-  grid.Spheres.resize(grid.Offsets.back());
-  std::vector<SizeValueType> fill(grid.Offsets.begin(), grid.Offsets.end() - 1);
-  for (SizeValueType k = 0; k < n; ++k)
-  {
-    forEachCell(k, [&](SizeValueType cell) { grid.Spheres[fill[cell]++] = k; });
+    m_GridA = std::make_unique<Grid>(a);
+    m_GridB = std::make_unique<Grid>(b);
   }
 }
 
@@ -220,54 +253,52 @@ SurfaceTracker::~SurfaceTracker() = default;
 bool
 SurfaceTracker::Track(const double p[2], double inA[2], double inB[2]) const
 {
-  SizeValueType cell = 0;
-  if (m_Grid->Offsets.empty() || !m_Grid->CellOf(p[0], p[1], cell))
-  {
-    return false;
-  }
-  const SphereArrays & s = m_At.Spheres;
-  SizeValueType        highest = SpherePair::None;
-  double               top = -std::numeric_limits<double>::infinity();
-  for (SizeValueType e = m_Grid->Offsets[cell]; e < m_Grid->Offsets[cell + 1]; ++e)
-  {
-    const SizeValueType k = m_Grid->Spheres[e];
-    const double        dx = p[0] - s.Centers[3 * k];
-    const double        dy = p[1] - s.Centers[3 * k + 1];
-    const double        rise2 = s.Radii[k] * s.Radii[k] - dx * dx - dy * dy;
-    if (rise2 >= 0.0 && s.Centers[3 * k + 2] + std::sqrt(rise2) > top)
-    {
-      top = s.Centers[3 * k + 2] + std::sqrt(rise2);
-      highest = k;
-    }
-  }
+  double              top = 0.0;
+  const SizeValueType highest = m_Grid->Highest(p[0], p[1], top);
   if (highest == SpherePair::None)
   {
     return false;
   }
   // The surface point in the sphere's own frame at t: u = R(t)^T (q - c) / r, a unit vector.
   using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  const SphereArrays &                    s = m_At.Spheres;
   const Eigen::Map<const RowMajor3>       rotationAtT(&m_At.Rotations[9 * highest]);
   const Eigen::Map<const Eigen::Vector3d> center(&s.Centers[3 * highest]);
   const Eigen::Vector3d u = rotationAtT.transpose() * (Eigen::Vector3d(p[0], p[1], top) - center) / s.Radii[highest];
   const SpherePair &    pair = m_Matching.Pairs[m_At.Pair[highest]];
+  // A point that lies under its model's surface there shows nothing of that image: it is marked
+  // NaN. Points on the seams between overlapping spheres are slightly under it, hence the margin.
+  const double margin = m_OcclusionMargin;
+  const auto   carry = [margin](const Grid *            grid,
+                              const SphereArrays &    model,
+                              SizeValueType           sphere,
+                              const Eigen::Vector3d & direction,
+                              double                  out[2]) {
+    const Eigen::Vector3d q =
+      Eigen::Map<const Eigen::Vector3d>(&model.Centers[3 * sphere]) + model.Radii[sphere] * direction;
+    double surface = -std::numeric_limits<double>::infinity();
+    if (grid)
+    {
+      grid->Highest(q[0], q[1], surface);
+    }
+    const bool shown = q[2] >= surface - margin * model.Radii[sphere];
+    out[0] = shown ? q[0] : std::numeric_limits<double>::quiet_NaN();
+    out[1] = shown ? q[1] : std::numeric_limits<double>::quiet_NaN();
+  };
   inA[0] = p[0];
   inA[1] = p[1];
   inB[0] = p[0];
   inB[1] = p[1];
   if (pair.A != SpherePair::None)
   {
-    const Eigen::Vector3d q = Eigen::Map<const Eigen::Vector3d>(&m_A.Centers[3 * pair.A]) + m_A.Radii[pair.A] * u;
-    inA[0] = q[0];
-    inA[1] = q[1];
+    carry(m_GridA.get(), m_A, pair.A, u, inA);
   }
   if (pair.B != SpherePair::None)
   {
     const Eigen::Vector3d turned = (m_At.UseFeatureRotations && pair.A != SpherePair::None)
                                      ? Eigen::Map<const RowMajor3>(pair.Rotation.data()) * u
                                      : u;
-    const Eigen::Vector3d q = Eigen::Map<const Eigen::Vector3d>(&m_B.Centers[3 * pair.B]) + m_B.Radii[pair.B] * turned;
-    inB[0] = q[0];
-    inB[1] = q[1];
+    carry(m_GridB.get(), m_B, pair.B, turned, inB);
   }
   return true;
 }
@@ -346,10 +377,7 @@ TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, co
     std::vector<double> window[4];
     for (IndexValueType x = regionIndex[0]; x < regionIndex[0] + static_cast<IndexValueType>(regionSize[0]); ++x)
     {
-      if (std::isnan(fieldAt(x, y)[0]))
-      {
-        continue;
-      }
+      const double * own = fieldAt(x, y);
       for (auto & values : window)
       {
         values.clear();
@@ -359,9 +387,13 @@ TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, co
         for (IndexValueType nx = std::max(fieldBegin[0], x - radius); nx < std::min(fieldEnd[0], x + radius + 1); ++nx)
         {
           const double * m = fieldAt(nx, ny);
-          for (unsigned int c = 0; !std::isnan(m[0]) && c < 4; ++c)
+          for (unsigned int c = 0; c < 4; ++c)
           {
-            window[c].push_back(m[c]);
+            // A side's two components are NaN together; the pixel's own hidden side stays hidden.
+            if (!std::isnan(m[c]) && !std::isnan(own[c]))
+            {
+              window[c].push_back(m[c]);
+            }
           }
         }
       }
@@ -369,6 +401,10 @@ TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, co
                                   regionSize[0] * static_cast<SizeValueType>(y - regionIndex[1]))];
       for (unsigned int c = 0; c < 4; ++c)
       {
+        if (window[c].empty())
+        {
+          continue;
+        }
         const auto middle = window[c].begin() + static_cast<std::ptrdiff_t>(window[c].size() / 2);
         std::nth_element(window[c].begin(), middle, window[c].end());
         move[c] = *middle;

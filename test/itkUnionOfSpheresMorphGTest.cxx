@@ -171,6 +171,7 @@ LargeMotionMorph(const Image * a, const Image * b)
   morph->SetFeatureWeight(0);
   morph->SetCandidatesPerSphere(0);
   morph->ConsistencyFallbackOff();
+  morph->SetOcclusionMargin(1.0);
   return morph;
 }
 
@@ -273,6 +274,42 @@ TEST(UnionOfSpheresInterpolation, TracksSurfacePointsToBothPartners)
   EXPECT_FALSE(tracker.Track(outside, inA, inB));
 }
 
+TEST(UnionOfSpheresInterpolation, HiddenSurfacePointsAreMarked)
+{
+  // A small sphere lies inside a big one in A; in B the big one has moved 20 away. Halfway, the
+  // point above the small sphere is hidden in A (under the big sphere) but seen in B.
+  itk::SphereArrays a;
+  a.Centers = { 0, 0, 0, 0, 0, 0 };
+  a.Radii = { 1, 5 };
+  itk::SphereArrays b;
+  b.Centers = { 0, 0, 0, 20, 0, 0 };
+  b.Radii = { 1, 5 };
+  itk::SphereMatching matching;
+  matching.Pairs.resize(2);
+  for (unsigned int i = 0; i < 2; ++i)
+  {
+    matching.Pairs[i].A = i;
+    matching.Pairs[i].B = i;
+  }
+  const auto                at = itk::InterpolateSpheres(a, b, matching, 0.5, itk::InterpolationOptions{});
+  const double              p[2] = { 0, 0 };
+  double                    inA[2];
+  double                    inB[2];
+  const itk::SurfaceTracker withMargin(a, b, matching, at, 1.0);
+  ASSERT_TRUE(withMargin.Track(p, inA, inB));
+  EXPECT_TRUE(std::isnan(inA[0]) && std::isnan(inA[1]));
+  EXPECT_DOUBLE_EQ(inB[0], 0.0);
+  EXPECT_DOUBLE_EQ(inB[1], 0.0);
+  // 4 radii deep: a margin of 4 or more accepts it, as does the default (no occlusion test).
+  const itk::SurfaceTracker deepMargin(a, b, matching, at, 4.5);
+  ASSERT_TRUE(deepMargin.Track(p, inA, inB));
+  EXPECT_DOUBLE_EQ(inA[0], 0.0);
+  const itk::SurfaceTracker noTest(a, b, matching, at);
+  ASSERT_TRUE(noTest.Track(p, inA, inB));
+  EXPECT_DOUBLE_EQ(inA[0], 0.0);
+  EXPECT_THROW(itk::SurfaceTracker(a, b, matching, at, -1.0), std::invalid_argument);
+}
+
 TEST(UnionOfSpheresMorph, EndsGiveBackTheInputsOnRealImages)
 {
   auto morph = Morph::New();
@@ -306,6 +343,27 @@ TEST(UnionOfSpheresMorph, SameOutputForAnyThreadCount)
   EXPECT_EQ(MaximumDifference(frames[0], frames[1]), 0.0);
 }
 
+/** The share of the brightness of `region` of `image` that lies farther than `reach` from every
+ * one of `centres` (x, y): what is left behind or smeared. */
+double
+StrayBrightness(const Image * image, const Image::RegionType & region,
+                const std::vector<std::array<double, 2>> & centres, double reach)
+{
+  double total = 0;
+  double stray = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<Image> it(image, region); !it.IsAtEnd(); ++it)
+  {
+    total += it.Get();
+    bool near = false;
+    for (const auto & c : centres)
+    {
+      near = near || std::hypot(it.GetIndex()[0] - c[0], it.GetIndex()[1] - c[1]) <= reach;
+    }
+    stray += near ? 0.0 : it.Get();
+  }
+  return total > 0 ? stray / total : 0.0;
+}
+
 TEST(UnionOfSpheresMorph, MovingDiscStaysOneDisc)
 {
   const double radius = 15;
@@ -314,6 +372,9 @@ TEST(UnionOfSpheresMorph, MovingDiscStaysOneDisc)
   const auto   morph = LargeMotionMorph(a, b);
   const auto   middle = MorphAt(morph, 0.5);
   const auto   blobs = FindBlobs(middle, 100.0f);
+  std::cout << "disc at t = 0.5: " << blobs.Count << " blob, area " << blobs.Area << ", centroid (" << blobs.X << ", "
+            << blobs.Y << "), share of the brightness farther than 2 px from the disc: "
+            << StrayBrightness(middle, middle->GetLargestPossibleRegion(), { { 60, 32 } }, radius + 2) << std::endl;
   EXPECT_EQ(blobs.Count, 1u);
   EXPECT_NEAR(blobs.X, 60.0, 1.0);
   EXPECT_NEAR(blobs.Y, 32.0, 1.0);
@@ -355,8 +416,7 @@ TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually
   const double            startArea = FindBlobs(Crop(a, lower), 100.0f).Area;
   const double            endArea = FindBlobs(Crop(b, lower), 100.0f).Area;
   double                  previousArea = startArea;
-  double                  previousLeft = 30;
-  double                  previousRight = 60;
+  double                  worstStray = 0;
   for (unsigned int i = 1; i < 10; ++i)
   {
     const double t = i / 10.0;
@@ -367,18 +427,21 @@ TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually
     EXPECT_GE(leftBlobs.Count, 1u) << "t = " << t;
     EXPECT_GE(rightBlobs.Count, 1u) << "t = " << t;
     EXPECT_EQ(FindBlobs(Crop(frame, pair), 100.0f).Count, leftBlobs.Count + rightBlobs.Count) << "t = " << t;
-    // Each side's bright mass moves steadily towards the other.
-    EXPECT_GE(leftBlobs.X, previousLeft - 0.5) << "t = " << t;
-    EXPECT_LE(rightBlobs.X, previousRight + 0.5) << "t = " << t;
-    previousLeft = leftBlobs.X;
-    previousRight = rightBlobs.X;
+    // Each side's bright mass moves along the straight path, and almost nothing is left behind
+    // (a plain blend would leave a fading copy where each blob started).
+    const double expectedLeft = 30 + 9 * t;
+    const double expectedRight = 60 - 9 * t;
+    EXPECT_NEAR(leftBlobs.X, expectedLeft, 0.75) << "t = " << t;
+    EXPECT_NEAR(rightBlobs.X, expectedRight, 0.75) << "t = " << t;
+    const double stray = StrayBrightness(frame, pair, { { expectedLeft, 20 }, { expectedRight, 20 } }, 4.5);
+    worstStray = std::max(worstStray, stray);
     const auto growing = FindBlobs(Crop(frame, lower), 100.0f);
     EXPECT_EQ(growing.Count, 1u) << "t = " << t;
     EXPECT_GE(growing.Area, previousArea - 2.0) << "t = " << t;
     previousArea = growing.Area;
   }
-  EXPECT_GT(previousLeft, 36.0);
-  EXPECT_LT(previousRight, 54.0);
+  std::cout << "worst share of the blobs' brightness away from their path: " << worstStray << std::endl;
+  EXPECT_LT(worstStray, 0.12);
   EXPECT_GT(previousArea, startArea + 0.8 * (endArea - startArea)); // at t = 0.9
 }
 
