@@ -138,6 +138,12 @@ public:
   void
   Graft(const DataObject * data) override;
 
+  /** Marks what was requested as generated. A union is always generated whole, but PointSet
+   * leaves its buffered region unset, so without this every filter downstream would run the
+   * source again, however up to date it is. */
+  void
+  DataHasBeenGenerated() override;
+
 protected:
   UnionOfSpheres();
   ~UnionOfSpheres() override = default;

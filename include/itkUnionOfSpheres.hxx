@@ -118,6 +118,15 @@ UnionOfSpheres<TCoordinate, VDimension>::Graft(const DataObject * data)
 
 template <typename TCoordinate, unsigned int VDimension>
 void
+UnionOfSpheres<TCoordinate, VDimension>::DataHasBeenGenerated()
+{
+  this->m_NumberOfRegions = this->m_RequestedNumberOfRegions;
+  this->m_BufferedRegion = this->m_RequestedRegion;
+  Superclass::DataHasBeenGenerated();
+}
+
+template <typename TCoordinate, unsigned int VDimension>
+void
 UnionOfSpheres<TCoordinate, VDimension>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);

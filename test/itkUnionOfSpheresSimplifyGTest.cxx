@@ -18,6 +18,7 @@
 // Simplification by clustering: containment, sphericity, counts, targets, determinism, bad input.
 
 #include "itkBinaryImageToUnionOfSpheresFilter.h"
+#include "itkCommand.h"
 #include "itkImageFileReader.h"
 #include "itkImageToUnionOfSpheresFilter.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
@@ -90,6 +91,32 @@ ExpectValidClusters(const SpheresType * input, const SpheresType * output, doubl
   EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(seen.size()));
 }
 } // namespace
+
+TEST(UnionOfSpheresPipeline, AnUpToDateSourceRunsOnce)
+{
+  // PointSet leaves its buffered region unset; the union records it, or every filter downstream
+  // would build the union again.
+  auto reader = itk::ImageFileReader<ImageType>::New();
+  reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/RatLungSlice1.mha");
+  auto         builder = itk::ImageToUnionOfSpheresFilter<ImageType, SpheresType>::New();
+  unsigned int runs = 0;
+  auto         count = itk::CStyleCommand::New();
+  count->SetClientData(&runs);
+  count->SetCallback(
+    [](itk::Object *, const itk::EventObject &, void * data) { ++*static_cast<unsigned int *>(data); });
+  builder->AddObserver(itk::StartEvent(), count);
+  builder->SetInput(reader->GetOutput());
+  builder->Update();
+  auto simplifier = SimplifierType::New();
+  simplifier->SetInput(builder->GetOutput());
+  simplifier->Update();
+  simplifier->SetSphericity(0.5);
+  simplifier->Update();
+  EXPECT_EQ(runs, 1u);
+  builder->SetHeightScale(8);
+  simplifier->Update();
+  EXPECT_EQ(runs, 2u); // a changed parameter still runs it again
+}
 
 TEST(UnionOfSpheresSimplify, RealBrainSliceClustersAreValid)
 {
