@@ -135,6 +135,7 @@ ShapeFrames(const Arguments & args, Json & json)
   }
   filter->SetAlignByMoments(!args.Has("no-align"));
   filter->SetRefineAlignment(!args.Has("no-refine"));
+  filter->SetLinearVolume(!args.Has("no-linear-volume"));
   const double target = args.GetNumber("target", 1000);
   if (target < 0 || target != std::floor(target))
   {
@@ -191,11 +192,13 @@ ShapeFrames(const Arguments & args, Json & json)
 int
 Shapes(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "no-align", "no-refine", "sphere-residual", "spheres", "json", "help" });
+  Arguments args(
+    argc, argv, 2, { "no-align", "no-refine", "no-linear-volume", "sphere-residual", "spheres", "json", "help" });
   if (args.Has("help"))
   {
     std::cout << "usage: uos shapes A B OUT_PATTERN --frames N [--label V] [--background B] [--no-align]\n"
-                 "                 [--spacing S] [--sphere-residual [--sigma S]] [--target N] [--spheres]\n"
+                 "                 [--no-refine] [--no-linear-volume] [--spacing S] [--sphere-residual [--sigma S]]\n"
+                 "                 [--target N] [--spheres]\n"
                  "                 [--montage FILE.png] [--json]\n"
                  "In-between shapes of two binary or label images (2D or 3D, any grids) or closed triangle\n"
                  "meshes (OFF, OBJ, VTK polydata, ...), written as frames 0..N-1 (t = i / (N - 1)) to\n"
@@ -210,6 +213,8 @@ Shapes(int argc, char ** argv)
                  "  --no-align      no alignment by moments: the shapes interpolate where they are\n"
                  "  --no-refine     the moments' alignment as it is, without closest-point refinement on\n"
                  "                  the labels' boundaries\n"
+                 "  --no-linear-volume  cut the blended distances at 0 (default: at the level that makes\n"
+                 "                  the volume go linearly from A's to B's)\n"
                  "  --sphere-residual  add the matched spheres' moves beyond the stretch (off: on real\n"
                  "                  shapes they were noise that thinned labels and skewed the C)\n"
                  "  --target N      spheres per model for the matching and per --spheres frame (default\n"
@@ -232,6 +237,7 @@ Shapes(int argc, char ** argv)
                 "background",
                 "no-align",
                 "no-refine",
+                "no-linear-volume",
                 "spacing",
                 "mesh-spacing",
                 "sphere-residual",

@@ -49,9 +49,12 @@ namespace itk
  * greatest depths, so a closing gap such as the mouth of a C does not shut in a hole). Inside, a
  * pixel whose origin in A and image in B have the same label (nearest pixel) keeps it, so thin
  * labels stay as thick as they are; elsewhere the label whose own blended distance is least wins,
- * so labels partition the shape. t = 0 gives
+ * so labels partition the shape. With LinearVolume the blend is cut not at 0 but at the level that
+ * gives the shape the volume (1 - t) V_A + t V_B: a uniform shift of its boundary by a fraction of
+ * a pixel (more where the blend's own volume strays), which makes the voxel count go steadily from
+ * one shape's to the other's instead of in the steps a lattice gives a sliding shape. t = 0 gives
  * back A and t = 1 gives back B (on input 1's grid); every frame is as connected as the two
- * shapes pulled onto each other, and the volume changes gradually. The paper rasterises the union
+ * shapes pulled onto each other. The paper rasterises the union
  * of the interpolated spheres instead; with one-to-one matches between unions of different
  * layouts that union swells between the ends and breaks into pieces, and the matched spheres'
  * moves beyond the stretch proved to be mostly noise (hence UseSphereResidual off by default).
@@ -81,6 +84,10 @@ namespace itk
  *   defaults) and CorrespondenceSigma (0 = automatic: the sum of the models' volume-weighted mean
  *   radii; > 0 in physical units; larger is stiffer): the models, matching and spread of the
  *   sphere residual; used only with UseSphereResidual.
+ *
+ * - LinearVolume (on): cut the blend at the level that gives the whole shape the volume
+ *   (1 - t) V_A + t V_B, to within the pixels that tie at that level; off: cut at 0. Not in the
+ *   papers. It makes the whole output the region it generates.
  *
  * A label found in only one input fades: it erodes away by t = 0.5 (or grows from t = 0.5 on).
  *
@@ -198,6 +205,13 @@ public:
   itkSetMacro(CorrespondenceSigma, double);
   itkGetConstMacro(CorrespondenceSigma, double);
   /**@}*/
+  /**@{*/
+  /** Make the whole shape's volume go linearly from A's to B's (default on): the blend is cut at the
+   * level that gives that volume instead of at 0. */
+  itkSetMacro(LinearVolume, bool);
+  itkGetConstMacro(LinearVolume, bool);
+  itkBooleanMacro(LinearVolume);
+  /**@}*/
 
   /**@{*/
   /** The models of the last build (simplified), their matching (with the alignment used) and the
@@ -236,6 +250,9 @@ protected:
   /** Requests the whole of every input. */
   void
   GenerateInputRequestedRegion() override;
+  /** Generates the whole output: the volume of the shape is a property of all of it. */
+  void
+  EnlargeOutputRequestedRegion(DataObject * output) override;
   /** Does the work of Update(). */
   void
   GenerateData() override;
@@ -256,6 +273,9 @@ private:
   /** The physical centres of the pixels of a shape mask (radii 1), for its moments. */
   static SphereArrays
   ShapePixels(const MaskType * mask);
+  /** The physical volume (area in 2D) of a shape mask's pixels. */
+  static double
+  ShapeVolume(const MaskType * mask);
   void
   BuildModels();
   /** The simplified union of one input's shape. */
@@ -290,6 +310,7 @@ private:
   MatchingOptions                               m_MatchingOptions{};
   bool                                          m_UseSphereResidual{ false };
   double                                        m_CorrespondenceSigma{ 0.0 };
+  bool                                          m_LinearVolume{ true };
 
   typename UnionOfSpheresType::ConstPointer m_SpheresA{};
   typename UnionOfSpheresType::ConstPointer m_SpheresB{};
@@ -300,6 +321,8 @@ private:
   DistanceMaps                              m_DistancesB{};
   std::vector<double>                       m_FadeDistances{};
   double                                    m_OutsideCap{ 0.0 };
+  double                                    m_VolumeA{ 0.0 };
+  double                                    m_VolumeB{ 0.0 };
   ModelParameters                           m_BuiltWith{};
   TimeStamp                                 m_BuildTime{};
   SizeValueType                             m_NumberOfModelBuilds{ 0 };

@@ -30,7 +30,10 @@
 #include "itkUnionOfSpheresSimplifyFilter.h"
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <set>
+#include <vector>
 
 namespace itk
 {
@@ -58,6 +61,33 @@ MaskOf(const TImage * image, TPredicate isShape, SizeValueType & count)
     count += inside;
   }
   return mask;
+}
+
+/** A level below which `count` of `values` lie: midway between the count-th smallest and the
+ * next, or, where they tie, the side of the tied values that comes nearer the count. */
+inline double
+LevelBelowWhich(std::vector<float> values, SizeValueType count)
+{
+  if (count == 0)
+  {
+    return -std::numeric_limits<double>::infinity();
+  }
+  if (count >= values.size())
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  const auto next = values.begin() + static_cast<std::ptrdiff_t>(count);
+  std::nth_element(values.begin(), next, values.end());
+  const float above = *next;
+  const float below = *std::max_element(values.begin(), next);
+  if (below < above)
+  {
+    return 0.5 * (static_cast<double>(below) + static_cast<double>(above));
+  }
+  const auto less =
+    static_cast<SizeValueType>(std::count_if(values.begin(), next, [below](float v) { return v < below; }));
+  const auto tied = static_cast<SizeValueType>(std::count(values.begin(), values.end(), below));
+  return less + tied - count < count - less ? std::nextafter(below, std::numeric_limits<float>::infinity()) : below;
 }
 
 /** A signed distance map sampled at a physical point (multilinear); beyond the image it grows by
@@ -157,6 +187,14 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateInputRequested
 }
 
 template <typename TLabelImage>
+void
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::EnlargeOutputRequestedRegion(DataObject * output)
+{
+  Superclass::EnlargeOutputRequestedRegion(output);
+  output->SetRequestedRegionToLargestPossibleRegion();
+}
+
+template <typename TLabelImage>
 auto
 UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GetModelParameters() const -> ModelParameters
 {
@@ -199,6 +237,23 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapeMask(const ImageT
                                                                                                : m_Label));
   }
   return mask;
+}
+
+template <typename TLabelImage>
+double
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapeVolume(const MaskType * mask)
+{
+  SizeValueType pixels = 0;
+  for (ImageRegionConstIterator<MaskType> it(mask, mask->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    pixels += it.Get() != 0;
+  }
+  double volume = static_cast<double>(pixels);
+  for (unsigned int d = 0; d < ImageDimension; ++d)
+  {
+    volume *= mask->GetSpacing()[d];
+  }
+  return volume;
 }
 
 template <typename TLabelImage>
@@ -409,6 +464,8 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModels()
   const auto         maskB = this->ShapeMask(b);
   const SphereArrays pixelsA = ShapePixels(maskA);
   const SphereArrays pixelsB = ShapePixels(maskB);
+  m_VolumeA = ShapeVolume(maskA);
+  m_VolumeB = ShapeVolume(maskB);
   try
   {
     const SphereAlignment alignment = this->ComputeAlignment(a, b, pixelsA, pixelsB);
@@ -521,10 +578,13 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
     typename ImageType::IndexType index;
     return image->TransformPhysicalPointToIndex(point, index) ? image->GetPixel(index) : m_BackgroundValue;
   };
+  // Pass 1: each pixel's blend of the whole shape's distances, and the label it takes if inside.
   using RegionType = typename ImageType::RegionType;
+  const RegionType & whole = output->GetBufferedRegion();
+  std::vector<float> shapeBlend(whole.GetNumberOfPixels());
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
-    output->GetRequestedRegion(),
+    whole,
     [&](const RegionType & region) {
       typename ImageType::PointType x;
       typename ImageType::PointType inA;
@@ -533,11 +593,13 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
       {
         output->TransformIndexToPhysicalPoint(it.GetIndex(), x);
         m_Correspondence->Track(x.GetDataPointer(), t, inA.GetDataPointer(), inB.GetDataPointer());
+        const double shape = blend(numberOfLabels, inA, inB);
+        shapeBlend[output->ComputeOffset(it.GetIndex())] = static_cast<float>(shape);
         PixelType       label = m_BackgroundValue;
         const PixelType labelA = labelAt(imageA, inA);
-        if (blend(numberOfLabels, inA, inB) >= 0.0)
+        if (shape >= m_OutsideCap)
         {
-          // Outside the shape.
+          // Far outside the shape, whatever the cut.
         }
         else if (labelA != m_BackgroundValue && labelA == labelAt(imageB, inB) &&
                  std::binary_search(m_Labels.begin(), m_Labels.end(), labelA))
@@ -563,7 +625,30 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
         it.Set(label);
       }
     },
-    this);
+    nullptr);
+  this->UpdateProgress(0.8f);
+
+  // Pass 2: the shape is where the blend is below the cut: 0, or with LinearVolume the level below
+  // which the pixels make up (1 - t) V_A + t V_B. A fraction of a pixel's shift of the boundary,
+  // which also takes out the lattice's steps in the voxel count as the shape moves.
+  double pixelVolume = 1.0;
+  for (unsigned int d = 0; d < ImageDimension; ++d)
+  {
+    pixelVolume *= output->GetSpacing()[d];
+  }
+  const double cut =
+    m_LinearVolume
+      ? UnionOfSpheresShapes::LevelBelowWhich(
+          shapeBlend, static_cast<SizeValueType>(std::round(((1.0 - t) * m_VolumeA + t * m_VolumeB) / pixelVolume)))
+      : 0.0;
+  SizeValueType pixel = 0;
+  for (ImageRegionIterator<ImageType> it(output, whole); !it.IsAtEnd(); ++it, ++pixel)
+  {
+    if (!(shapeBlend[pixel] < cut))
+    {
+      it.Set(m_BackgroundValue);
+    }
+  }
   m_RenderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   this->UpdateProgress(1.0f);
 }
@@ -589,6 +674,7 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream
      << m_MatchingOptions.ExtraSpheresGrow << std::endl;
   os << indent << "UseSphereResidual: " << m_UseSphereResidual << std::endl;
   os << indent << "CorrespondenceSigma: " << m_CorrespondenceSigma << " (0 = automatic)" << std::endl;
+  os << indent << "LinearVolume: " << m_LinearVolume << std::endl;
   os << indent << "NumberOfModelBuilds: " << m_NumberOfModelBuilds << std::endl;
 }
 

@@ -185,22 +185,25 @@ TEST(UnionOfSpheresShapes, ABallBecomesAMovedEllipsoidGradually)
   filter->SetInput1(ball);
   filter->SetInput2(ellipsoid);
   filter->SetAlignByMoments(false);
-  double previous = 0.0;
+  const double ballCount = Measure<Image3>(ball, 1).Count;
+  const double ellipsoidCount = Measure<Image3>(ellipsoid, 1).Count;
+  double       previous = 0.0;
   for (unsigned int i = 0; i <= 10; ++i)
   {
     const double t = i / 10.0;
     const auto   frame = Frame<Image3>(filter, t);
     const auto   figures = Measure<Image3>(frame, 1);
     EXPECT_EQ(figures.Components, 1u) << "t = " << t;
-    // The ideal in-between: the ellipsoid with semi-axes 10 (2, 1, 0.6)^t moved by 15 t. Shapes only
-    // 12 voxels tall gain or lose a whole layer of voxels as they slide: the volume grows but for
-    // steps of that size.
+    // The ideal in-between: the ellipsoid with semi-axes 10 (2, 1, 0.6)^t moved by 15 t.
     const auto ideal =
       MakeEllipsoid({ { 22 + 15 * t, 20, 16 } }, { { 10 * std::pow(2.0, t), 10, 10 * std::pow(0.6, t) } });
     const double idealCount = Measure<Image3>(ideal, 1).Count;
     const double dice = 1.0 - CountDifferences<Image3>(frame, ideal) / (figures.Count + idealCount);
     EXPECT_GE(dice, 0.95) << "t = " << t;
-    EXPECT_GE(figures.Count, previous - 0.07 * previous) << "t = " << t;
+    // The volume goes linearly from the ball's to the ellipsoid's (LinearVolume), to within the
+    // voxels that tie at the cut.
+    EXPECT_GT(figures.Count, previous) << "t = " << t;
+    EXPECT_NEAR(figures.Count, (1 - t) * ballCount + t * ellipsoidCount, 0.02 * ballCount) << "t = " << t;
     previous = figures.Count;
     if (i == 0 || i == 10)
     {
@@ -214,6 +217,18 @@ TEST(UnionOfSpheresShapes, ABallBecomesAMovedEllipsoidGradually)
     }
     std::cout << "t = " << t << ": " << figures.Count << " voxels, ideal " << idealCount << ", Dice " << dice << "\n";
   }
+  // Cut at 0 instead, shapes only 12 voxels tall gain or lose a whole layer of voxels as they
+  // slide: the count steps back somewhere.
+  filter->LinearVolumeOff();
+  bool stepsBack = false;
+  previous = 0.0;
+  for (unsigned int i = 0; i <= 10; ++i)
+  {
+    const double count = Measure<Image3>(Frame<Image3>(filter, i / 10.0), 1).Count;
+    stepsBack = stepsBack || count < previous;
+    previous = count;
+  }
+  EXPECT_TRUE(stepsBack);
   EXPECT_EQ(filter->GetNumberOfModelBuilds(), 1u);
 }
 
@@ -284,13 +299,13 @@ TEST(UnionOfSpheresShapes, LabelsKeepTheirVolumesThroughARotation)
   const auto & m = filter->GetMatching().Alignment.Matrix;
   const double degrees = std::atan2(m[3], m[0]) * 180.0 / 3.14159265358979323846;
   EXPECT_NEAR(degrees, -20.0, 0.5);
-  EXPECT_LE(byMoments, 0.035);
+  EXPECT_LE(byMoments, 0.03);
   // Given the true turn, what is left is the sharing out of the head among its labels.
   const auto inverse = itk::Euler3DTransform<double>::New();
   rotation->GetInverse(inverse);
   filter->SetAlignmentTransform(inverse);
   const double given = worstVolumeError();
-  EXPECT_LE(given, 0.035);
+  EXPECT_LE(given, 0.03);
   std::cout << "turn " << degrees << " degrees; worst label volume error: aligned " << byMoments << ", given the turn "
             << given << "\n";
 }
