@@ -578,59 +578,37 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
     typename ImageType::IndexType index;
     return image->TransformPhysicalPointToIndex(point, index) ? image->GetPixel(index) : m_BackgroundValue;
   };
-  // Pass 1: each pixel's blend of the whole shape's distances, and the label it takes if inside.
+  // Each pixel of the output tracked to A and B, in parallel.
   using RegionType = typename ImageType::RegionType;
   const RegionType & whole = output->GetBufferedRegion();
-  std::vector<float> shapeBlend(whole.GetNumberOfPixels());
+  const auto         forEachPixel = [&](auto && visit) {
+    this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
+      whole,
+      [&](const RegionType & region) {
+        typename ImageType::PointType x;
+        typename ImageType::PointType inA;
+        typename ImageType::PointType inB;
+        for (ImageRegionIteratorWithIndex<ImageType> it(output, region); !it.IsAtEnd(); ++it)
+        {
+          output->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+          m_Correspondence->Track(x.GetDataPointer(), t, inA.GetDataPointer(), inB.GetDataPointer());
+          visit(it, inA, inB);
+        }
+      },
+      nullptr);
+  };
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
-    whole,
-    [&](const RegionType & region) {
-      typename ImageType::PointType x;
-      typename ImageType::PointType inA;
-      typename ImageType::PointType inB;
-      for (ImageRegionIteratorWithIndex<ImageType> it(output, region); !it.IsAtEnd(); ++it)
-      {
-        output->TransformIndexToPhysicalPoint(it.GetIndex(), x);
-        m_Correspondence->Track(x.GetDataPointer(), t, inA.GetDataPointer(), inB.GetDataPointer());
-        const double shape = blend(numberOfLabels, inA, inB);
-        shapeBlend[output->ComputeOffset(it.GetIndex())] = static_cast<float>(shape);
-        PixelType       label = m_BackgroundValue;
-        const PixelType labelA = labelAt(imageA, inA);
-        if (shape >= m_OutsideCap)
-        {
-          // Far outside the shape, whatever the cut.
-        }
-        else if (labelA != m_BackgroundValue && labelA == labelAt(imageB, inB) &&
-                 std::binary_search(m_Labels.begin(), m_Labels.end(), labelA))
-        {
-          // Both inputs have the same label where the point comes from and goes to: it keeps it, as
-          // thin labels do under nearest-neighbour resampling (blended distances would thin them).
-          label = labelA;
-        }
-        else
-        {
-          // Where they differ: the label that is deepest, or least far, at this point.
-          double deepest = std::numeric_limits<double>::max();
-          for (SizeValueType k = 0; k < numberOfLabels; ++k)
-          {
-            const double blended = blend(k, inA, inB);
-            if (blended < deepest)
-            {
-              deepest = blended;
-              label = m_Labels[k];
-            }
-          }
-        }
-        it.Set(label);
-      }
-    },
-    nullptr);
-  this->UpdateProgress(0.8f);
 
-  // Pass 2: the shape is where the blend is below the cut: 0, or with LinearVolume the level below
-  // which the pixels make up (1 - t) V_A + t V_B. A fraction of a pixel's shift of the boundary,
-  // which also takes out the lattice's steps in the voxel count as the shape moves.
+  // The blend of the whole shape's distances at every pixel.
+  std::vector<float> shapeBlend(whole.GetNumberOfPixels());
+  forEachPixel([&](const auto & it, const auto & inA, const auto & inB) {
+    shapeBlend[output->ComputeOffset(it.GetIndex())] = static_cast<float>(blend(numberOfLabels, inA, inB));
+  });
+  this->UpdateProgress(0.4f);
+
+  // The shape is where the blend is below the cut: 0, or with LinearVolume the level below which
+  // the pixels make up (1 - t) V_A + t V_B: a shift of the boundary by a fraction of a pixel, which
+  // takes out the lattice's steps in the voxel count as the shape moves.
   double pixelVolume = 1.0;
   for (unsigned int d = 0; d < ImageDimension; ++d)
   {
@@ -641,14 +619,38 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
       ? UnionOfSpheresShapes::LevelBelowWhich(
           shapeBlend, static_cast<SizeValueType>(std::round(((1.0 - t) * m_VolumeA + t * m_VolumeB) / pixelVolume)))
       : 0.0;
-  SizeValueType pixel = 0;
-  for (ImageRegionIterator<ImageType> it(output, whole); !it.IsAtEnd(); ++it, ++pixel)
-  {
-    if (!(shapeBlend[pixel] < cut))
+
+  // The labels of the shape's pixels.
+  forEachPixel([&](auto & it, const auto & inA, const auto & inB) {
+    PixelType       label = m_BackgroundValue;
+    const PixelType labelA = labelAt(imageA, inA);
+    if (!(shapeBlend[output->ComputeOffset(it.GetIndex())] < cut))
     {
-      it.Set(m_BackgroundValue);
+      // Outside the shape.
     }
-  }
+    else if (labelA != m_BackgroundValue && labelA == labelAt(imageB, inB) &&
+             std::binary_search(m_Labels.begin(), m_Labels.end(), labelA))
+    {
+      // Both inputs have the same label where the point comes from and goes to: it keeps it, as
+      // thin labels do under nearest-neighbour resampling (blended distances would thin them).
+      label = labelA;
+    }
+    else
+    {
+      // Where they differ: the label that is deepest, or least far, at this point.
+      double deepest = std::numeric_limits<double>::max();
+      for (SizeValueType k = 0; k < numberOfLabels; ++k)
+      {
+        const double blended = blend(k, inA, inB);
+        if (blended < deepest)
+        {
+          deepest = blended;
+          label = m_Labels[k];
+        }
+      }
+    }
+    it.Set(label);
+  });
   m_RenderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   this->UpdateProgress(1.0f);
 }
