@@ -148,9 +148,10 @@ struct UnionOfSpheres_EXPORT TrackingGrid
  * pixel to its point in A and then in B; NaN where no sphere covers the pixel, and on the side
  * where the point is hidden (SurfaceTracker::Track()). With `medianRadius` > 0, each component is
  * the median over the pixels of the (2 medianRadius + 1)^2 window around the pixel, clipped to the
- * buffer, that have that side, so one wrong match among good ones does not move the sample (a rendering refinement, not
- * in the paper). Rows are split over `threader` when not null; the result does not depend on the number of threads.
- * Throws std::invalid_argument for a region outside the buffer. */
+ * buffer, that have that side, so one wrong match among good ones does not move the sample (a
+ * rendering refinement, not in the paper). Rows are split over `threader` when not null; the
+ * result does not depend on the number of threads. Throws std::invalid_argument for a region
+ * outside the buffer. */
 UnionOfSpheres_EXPORT std::vector<double>
 TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, const IndexValueType regionIndex[2],
                    const SizeValueType regionSize[2], unsigned int medianRadius, MultiThreaderBase * threader);

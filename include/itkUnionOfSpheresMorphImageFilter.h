@@ -74,8 +74,9 @@ namespace itk
  *   than this many radii of its sphere under that union's surface is hidden there: it was covered
  *   by something else, so that image's sample at it would show the wrong thing (a fading copy of
  *   an object that moved away). The pixel then takes the other image's sample for both; where both
- *   are hidden, the plain blend. Not in the paper. On neighbouring slices it costs a little (0.03 dB
- *   on the bundled MR slices at 1), so it is off by default.
+ *   are hidden, the plain blend. Not in the paper. On neighbouring slices it costs a little (slice
+ *   interpolation of the bundled MR volume scored 0.03 dB less with it at 1), so it is off by
+ *   default.
  * - ResampleInput2 (off): resample B onto A's grid instead of throwing when the grids differ.
  * - Interpolator: how A and B are sampled; default LinearInterpolateImageFunction.
  *

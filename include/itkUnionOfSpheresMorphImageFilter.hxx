@@ -185,6 +185,10 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
   {
     itkExceptionMacro("no Interpolator set");
   }
+  if (!(m_OcclusionMargin >= 0.0))
+  {
+    itkExceptionMacro("OcclusionMargin must be >= 0 (infinity: off), not " << m_OcclusionMargin);
+  }
   const ImageType * a = this->GetInput(0);
   this->UpdateProgress(0.0f);
   if (ModelsAreOutOfDate({ this->GetInput(0), this->GetInput(1) },

@@ -118,7 +118,8 @@ InterpolateSpheres(const SphereArrays & a, const SphereArrays & b, const SphereM
 }
 
 /** Sphere indices per cell of a regular grid over the spheres' footprints in the image plane
- * (CSR, in increasing order): the highest sphere above a point in time independent of their number. */
+ * (CSR, in increasing order): it finds the highest sphere above a point at a cost that does not grow
+ * with their number. */
 struct SurfaceTracker::Grid
 {
   explicit Grid(const SphereArrays & spheres)

@@ -468,4 +468,7 @@ TEST(UnionOfSpheresMorph, MismatchedGridsThrowUnlessResampling)
   bad->SetInput1(a);
   bad->SetInput2(nan);
   EXPECT_THROW(MorphAt(bad, 0.5), itk::ExceptionObject);
+
+  morph->SetOcclusionMargin(-1.0);
+  EXPECT_THROW(MorphAt(morph, 0.5), itk::ExceptionObject);
 }
