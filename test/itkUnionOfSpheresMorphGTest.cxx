@@ -184,6 +184,20 @@ MorphAt(Morph * morph, double t)
   frame->DisconnectPipeline();
   return frame;
 }
+/** A matching that pairs sphere i of A with sphere i of B, for n spheres. */
+itk::SphereMatching
+PairInOrder(unsigned int n)
+{
+  itk::SphereMatching matching;
+  matching.Pairs.resize(n);
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    matching.Pairs[i].A = i;
+    matching.Pairs[i].B = i;
+  }
+  return matching;
+}
+
 } // namespace
 
 TEST(UnionOfSpheresInterpolation, CentresRadiiAndRotationsAtT)
@@ -253,13 +267,7 @@ TEST(UnionOfSpheresInterpolation, TracksSurfacePointsToBothPartners)
   itk::SphereArrays b;
   b.Centers = { 10, 0, 0, 30, 0, -2 };
   b.Radii = { 5, 5 };
-  itk::SphereMatching matching;
-  matching.Pairs.resize(2);
-  for (unsigned int i = 0; i < 2; ++i)
-  {
-    matching.Pairs[i].A = i;
-    matching.Pairs[i].B = i;
-  }
+  const itk::SphereMatching matching = PairInOrder(2);
   const auto                at = itk::InterpolateSpheres(a, b, matching, 0.5, itk::InterpolationOptions{});
   const itk::SurfaceTracker tracker(a, b, matching, at);
   const double              p[2] = { 6, 1 };
@@ -284,13 +292,7 @@ TEST(UnionOfSpheresInterpolation, HiddenSurfacePointsAreMarked)
   itk::SphereArrays b;
   b.Centers = { 0, 0, 0, 20, 0, 0 };
   b.Radii = { 1, 5 };
-  itk::SphereMatching matching;
-  matching.Pairs.resize(2);
-  for (unsigned int i = 0; i < 2; ++i)
-  {
-    matching.Pairs[i].A = i;
-    matching.Pairs[i].B = i;
-  }
+  const itk::SphereMatching matching = PairInOrder(2);
   const auto                at = itk::InterpolateSpheres(a, b, matching, 0.5, itk::InterpolationOptions{});
   const double              p[2] = { 0, 0 };
   double                    inA[2];
