@@ -195,34 +195,38 @@ BlendTracked(const TImage * a, const TImage * b, const InterpolateImageFunction<
     const double * move = &moves[4 * offset];
     const bool     seenInA = !std::isnan(move[0]);
     const bool     seenInB = !std::isnan(move[2]);
-    PointType      p;
-    output->TransformIndexToPhysicalPoint(index, p);
-    // The tracked sample of one side, or nothing when its point is hidden or off the image.
-    const auto sample =
-      [&p](const InterpolateImageFunction<TImage, double> & interpolator, const double * shift, double & value) {
-        PointType q = p;
-        q[0] += shift[0];
-        q[1] += shift[1];
-        if (std::isnan(shift[0]) || !interpolator.IsInsideBuffer(q))
-        {
-          return false;
-        }
-        value = interpolator.Evaluate(q);
-        return true;
-      };
-    double     trackedA = 0.0;
-    double     trackedB = 0.0;
-    const bool inA = sample(interpolatorA, move, trackedA);
-    const bool inB = sample(interpolatorB, move + 2, trackedB);
-    // A side whose point is hidden takes the other side's sample.
-    if ((inA || inB) && (inA || !seenInA) && (inB || !seenInB))
+    if (seenInA || seenInB)
     {
-      trackedA = inA ? trackedA : trackedB;
-      trackedB = inB ? trackedB : trackedA;
-      if (!consistencyFallback || std::abs(trackedA - trackedB) <= std::abs(valueA - valueB))
+      PointType p;
+      output->TransformIndexToPhysicalPoint(index, p);
+      // The tracked sample of one side, or nothing when its point is hidden or off the image.
+      const auto sample =
+        [&p](const InterpolateImageFunction<TImage, double> & interpolator, const double * shift, double & value) {
+          PointType q = p;
+          q[0] += shift[0];
+          q[1] += shift[1];
+          if (std::isnan(shift[0]) || !interpolator.IsInsideBuffer(q))
+          {
+            return false;
+          }
+          value = interpolator.Evaluate(q);
+          return true;
+        };
+      double     trackedA = 0.0;
+      double     trackedB = 0.0;
+      const bool inA = sample(interpolatorA, move, trackedA);
+      const bool inB = sample(interpolatorB, move + 2, trackedB);
+      // A side whose point is hidden takes the other side's sample; a seen point off its image
+      // leaves the plain blend.
+      if ((inA || !seenInA) && (inB || !seenInB))
       {
-        valueA = trackedA;
-        valueB = trackedB;
+        trackedA = inA ? trackedA : trackedB;
+        trackedB = inB ? trackedB : trackedA;
+        if (!consistencyFallback || std::abs(trackedA - trackedB) <= std::abs(valueA - valueB))
+        {
+          valueA = trackedA;
+          valueB = trackedB;
+        }
       }
     }
     it.Set(ToPixel<typename TImage::PixelType>((1.0 - t) * valueA + t * valueB));

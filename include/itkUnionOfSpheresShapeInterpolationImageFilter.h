@@ -267,15 +267,16 @@ private:
 
   ModelParameters
   GetModelParameters() const;
-  /** 1 on an input's shape (Label, or every label), 0 elsewhere; throws for NaN pixels or no shape. */
+  /** 1 on an input's shape (Label, or every label), 0 elsewhere, and the shape's physical volume
+   * (area in 2D); throws for NaN pixels or no shape. */
   typename MaskType::Pointer
-  ShapeMask(const ImageType * image) const;
+  ShapeMask(const ImageType * image, double & volume) const;
   /** The physical centres of the pixels of a shape mask (radii 1), for its moments. */
   static SphereArrays
   ShapePixels(const MaskType * mask);
-  /** The physical volume (area in 2D) of a shape mask's pixels. */
+  /** The physical volume (area in 2D) of one pixel of an image. */
   static double
-  ShapeVolume(const MaskType * mask);
+  PixelVolume(const ImageBase<ImageDimension> * image);
   void
   BuildModels();
   /** The simplified union of one input's shape. */

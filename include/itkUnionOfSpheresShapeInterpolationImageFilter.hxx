@@ -213,7 +213,7 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GetModelParameters() c
 
 template <typename TLabelImage>
 auto
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapeMask(const ImageType * image) const ->
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapeMask(const ImageType * image, double & volume) const ->
   typename MaskType::Pointer
 {
   bool          hasNaN = false;
@@ -236,22 +236,18 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapeMask(const ImageT
                       << static_cast<typename NumericTraits<PixelType>::PrintType>(m_AllLabels ? m_BackgroundValue
                                                                                                : m_Label));
   }
+  volume = static_cast<double>(inside) * PixelVolume(image);
   return mask;
 }
 
 template <typename TLabelImage>
 double
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::ShapeVolume(const MaskType * mask)
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::PixelVolume(const ImageBase<ImageDimension> * image)
 {
-  SizeValueType pixels = 0;
-  for (ImageRegionConstIterator<MaskType> it(mask, mask->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
-  {
-    pixels += it.Get() != 0;
-  }
-  double volume = static_cast<double>(pixels);
+  double volume = 1.0;
   for (unsigned int d = 0; d < ImageDimension; ++d)
   {
-    volume *= mask->GetSpacing()[d];
+    volume *= image->GetSpacing()[d];
   }
   return volume;
 }
@@ -460,12 +456,10 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModels()
   const ImageType * a = this->GetInput(0);
   const ImageType * b = this->GetInput(1);
   // Each input's shape mask, once for the moments, the models and the whole-shape distances.
-  const auto         maskA = this->ShapeMask(a);
-  const auto         maskB = this->ShapeMask(b);
+  const auto         maskA = this->ShapeMask(a, m_VolumeA);
+  const auto         maskB = this->ShapeMask(b, m_VolumeB);
   const SphereArrays pixelsA = ShapePixels(maskA);
   const SphereArrays pixelsB = ShapePixels(maskB);
-  m_VolumeA = ShapeVolume(maskA);
-  m_VolumeB = ShapeVolume(maskB);
   try
   {
     const SphereAlignment alignment = this->ComputeAlignment(a, b, pixelsA, pixelsB);
@@ -578,10 +572,10 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
     typename ImageType::IndexType index;
     return image->TransformPhysicalPointToIndex(point, index) ? image->GetPixel(index) : m_BackgroundValue;
   };
-  // Each pixel of the output tracked to A and B, in parallel.
+  // Each pixel of the output that `wanted` takes (by its offset) tracked to A and B, in parallel.
   using RegionType = typename ImageType::RegionType;
   const RegionType & whole = output->GetBufferedRegion();
-  const auto         forEachPixel = [&](auto && visit) {
+  const auto         forEachPixel = [&](auto && wanted, auto && visit) {
     this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
       whole,
       [&](const RegionType & region) {
@@ -590,9 +584,14 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
         typename ImageType::PointType inB;
         for (ImageRegionIteratorWithIndex<ImageType> it(output, region); !it.IsAtEnd(); ++it)
         {
+          const OffsetValueType offset = output->ComputeOffset(it.GetIndex());
+          if (!wanted(offset))
+          {
+            continue;
+          }
           output->TransformIndexToPhysicalPoint(it.GetIndex(), x);
           m_Correspondence->Track(x.GetDataPointer(), t, inA.GetDataPointer(), inB.GetDataPointer());
-          visit(it, inA, inB);
+          visit(it, offset, inA, inB);
         }
       },
       nullptr);
@@ -601,56 +600,51 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
 
   // The blend of the whole shape's distances at every pixel.
   std::vector<float> shapeBlend(whole.GetNumberOfPixels());
-  forEachPixel([&](const auto & it, const auto & inA, const auto & inB) {
-    shapeBlend[output->ComputeOffset(it.GetIndex())] = static_cast<float>(blend(numberOfLabels, inA, inB));
-  });
+  forEachPixel([](OffsetValueType) { return true; },
+               [&](const auto &, OffsetValueType offset, const auto & inA, const auto & inB) {
+                 shapeBlend[offset] = static_cast<float>(blend(numberOfLabels, inA, inB));
+               });
   this->UpdateProgress(0.4f);
 
   // The shape is where the blend is below the cut: 0, or with LinearVolume the level below which
   // the pixels make up (1 - t) V_A + t V_B: a shift of the boundary by a fraction of a pixel, which
   // takes out the lattice's steps in the voxel count as the shape moves.
-  double pixelVolume = 1.0;
-  for (unsigned int d = 0; d < ImageDimension; ++d)
-  {
-    pixelVolume *= output->GetSpacing()[d];
-  }
   const double cut =
     m_LinearVolume
       ? UnionOfSpheresShapes::LevelBelowWhich(
-          shapeBlend, static_cast<SizeValueType>(std::round(((1.0 - t) * m_VolumeA + t * m_VolumeB) / pixelVolume)))
+          shapeBlend,
+          static_cast<SizeValueType>(std::round(((1.0 - t) * m_VolumeA + t * m_VolumeB) / PixelVolume(output))))
       : 0.0;
 
-  // The labels of the shape's pixels.
-  forEachPixel([&](auto & it, const auto & inA, const auto & inB) {
-    PixelType       label = m_BackgroundValue;
-    const PixelType labelA = labelAt(imageA, inA);
-    if (!(shapeBlend[output->ComputeOffset(it.GetIndex())] < cut))
-    {
-      // Outside the shape.
-    }
-    else if (labelA != m_BackgroundValue && labelA == labelAt(imageB, inB) &&
-             std::binary_search(m_Labels.begin(), m_Labels.end(), labelA))
-    {
-      // Both inputs have the same label where the point comes from and goes to: it keeps it, as
-      // thin labels do under nearest-neighbour resampling (blended distances would thin them).
-      label = labelA;
-    }
-    else
-    {
-      // Where they differ: the label that is deepest, or least far, at this point.
-      double deepest = std::numeric_limits<double>::max();
-      for (SizeValueType k = 0; k < numberOfLabels; ++k)
-      {
-        const double blended = blend(k, inA, inB);
-        if (blended < deepest)
-        {
-          deepest = blended;
-          label = m_Labels[k];
-        }
-      }
-    }
-    it.Set(label);
-  });
+  // The labels of the shape's pixels; the rest is background.
+  output->FillBuffer(m_BackgroundValue);
+  forEachPixel([&](OffsetValueType offset) { return shapeBlend[offset] < cut; },
+               [&](auto & it, OffsetValueType, const auto & inA, const auto & inB) {
+                 PixelType       label = m_BackgroundValue;
+                 const PixelType labelA = labelAt(imageA, inA);
+                 if (labelA != m_BackgroundValue && labelA == labelAt(imageB, inB) &&
+                     std::binary_search(m_Labels.begin(), m_Labels.end(), labelA))
+                 {
+                   // Both inputs have the same label where the point comes from and goes to: it keeps it, as
+                   // thin labels do under nearest-neighbour resampling (blended distances would thin them).
+                   label = labelA;
+                 }
+                 else
+                 {
+                   // Where they differ: the label that is deepest, or least far, at this point.
+                   double deepest = std::numeric_limits<double>::max();
+                   for (SizeValueType k = 0; k < numberOfLabels; ++k)
+                   {
+                     const double blended = blend(k, inA, inB);
+                     if (blended < deepest)
+                     {
+                       deepest = blended;
+                       label = m_Labels[k];
+                     }
+                   }
+                 }
+                 it.Set(label);
+               });
   m_RenderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   this->UpdateProgress(1.0f);
 }

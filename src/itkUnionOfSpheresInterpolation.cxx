@@ -379,6 +379,10 @@ TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, co
     for (IndexValueType x = regionIndex[0]; x < regionIndex[0] + static_cast<IndexValueType>(regionSize[0]); ++x)
     {
       const double * own = fieldAt(x, y);
+      if (std::isnan(own[0]) && std::isnan(own[2]))
+      {
+        continue; // not covered, or hidden on both sides: nothing to take the median of
+      }
       for (auto & values : window)
       {
         values.clear();
