@@ -108,6 +108,149 @@ MortonOrder(unsigned int dimension, const std::vector<double> & p, const double 
   return order;
 }
 
+/** A k-d tree over points of 1 to 4 coordinates: exact k nearest neighbours, ordered by squared
+ * distance and then by index, so ties always resolve the same way. Unlike a uniform grid it adapts
+ * to points that fill only a thin part of their box (the spheres of a height field in the space of
+ * centres and radii), where a grid's cells are mostly empty and searches visit thousands. */
+class PointTree
+{
+public:
+  PointTree(unsigned int dimension, const std::vector<double> & points)
+    : m_Dimension(dimension)
+    , m_Points(points)
+    , m_Order(points.size() / dimension)
+  {
+    std::iota(m_Order.begin(), m_Order.end(), SizeValueType{ 0 });
+    if (!m_Order.empty())
+    {
+      Build(0, m_Order.size());
+    }
+  }
+
+  /** The k nearest points of q (fewer if there are fewer points), nearest first. */
+  void
+  FindNearest(const double * q, SizeValueType k, std::vector<std::pair<double, SizeValueType>> & found) const
+  {
+    found.clear();
+    if (!m_Nodes.empty() && k > 0)
+    {
+      Search(0, q, k, found);
+    }
+    std::sort_heap(found.begin(), found.end());
+  }
+
+private:
+  static constexpr SizeValueType LeafSize = 8;
+  static constexpr SizeValueType NoChild = ~SizeValueType{ 0 };
+  struct Node
+  {
+    SizeValueType Begin;
+    SizeValueType End;
+    unsigned int  Axis;
+    double        Split;
+    SizeValueType Low;
+    SizeValueType High;
+  };
+
+  double
+  Coordinate(SizeValueType point, unsigned int axis) const
+  {
+    return m_Points[point * m_Dimension + axis];
+  }
+
+  /** Splits [begin, end) of m_Order at the median of its widest axis; returns the node's index. */
+  SizeValueType
+  Build(SizeValueType begin, SizeValueType end)
+  {
+    const SizeValueType index = m_Nodes.size();
+    m_Nodes.push_back({ begin, end, 0, 0.0, NoChild, NoChild });
+    if (end - begin <= LeafSize)
+    {
+      return index;
+    }
+    unsigned int axis = 0;
+    double       widest = -1.0;
+    for (unsigned int d = 0; d < m_Dimension; ++d)
+    {
+      double lo = std::numeric_limits<double>::infinity();
+      double hi = -lo;
+      for (SizeValueType e = begin; e < end; ++e)
+      {
+        lo = std::min(lo, Coordinate(m_Order[e], d));
+        hi = std::max(hi, Coordinate(m_Order[e], d));
+      }
+      if (hi - lo > widest)
+      {
+        widest = hi - lo;
+        axis = d;
+      }
+    }
+    const SizeValueType middle = begin + (end - begin) / 2;
+    std::nth_element(m_Order.begin() + begin,
+                     m_Order.begin() + middle,
+                     m_Order.begin() + end,
+                     [this, axis](SizeValueType a, SizeValueType b) {
+                       const double ca = Coordinate(a, axis);
+                       const double cb = Coordinate(b, axis);
+                       return ca < cb || (ca == cb && a < b);
+                     });
+    const double split = Coordinate(m_Order[middle], axis);
+    const auto   low = Build(begin, middle);
+    const auto   high = Build(middle, end);
+    m_Nodes[index].Axis = axis;
+    m_Nodes[index].Split = split;
+    m_Nodes[index].Low = low;
+    m_Nodes[index].High = high;
+    return index;
+  }
+
+  /** `found` is a max-heap of the best k so far. Points on the splitting plane may lie on either
+   * side, so the far side is searched unless it is strictly farther than the k-th best. */
+  void
+  Search(SizeValueType index, const double * q, SizeValueType k,
+         std::vector<std::pair<double, SizeValueType>> & found) const
+  {
+    const Node & node = m_Nodes[index];
+    if (node.Low == NoChild)
+    {
+      for (SizeValueType e = node.Begin; e < node.End; ++e)
+      {
+        const SizeValueType j = m_Order[e];
+        double              d2 = 0.0;
+        for (unsigned int d = 0; d < m_Dimension; ++d)
+        {
+          const double diff = q[d] - Coordinate(j, d);
+          d2 += diff * diff;
+        }
+        const std::pair<double, SizeValueType> candidate(d2, j);
+        if (found.size() < k)
+        {
+          found.push_back(candidate);
+          std::push_heap(found.begin(), found.end());
+        }
+        else if (candidate < found.front())
+        {
+          std::pop_heap(found.begin(), found.end());
+          found.back() = candidate;
+          std::push_heap(found.begin(), found.end());
+        }
+      }
+      return;
+    }
+    const double offset = q[node.Axis] - node.Split;
+    Search(offset < 0.0 ? node.Low : node.High, q, k, found);
+    if (found.size() < k || offset * offset <= found.front().first)
+    {
+      Search(offset < 0.0 ? node.High : node.Low, q, k, found);
+    }
+  }
+
+  unsigned int                m_Dimension;
+  const std::vector<double> & m_Points;
+  std::vector<SizeValueType>  m_Order;
+  std::vector<Node>           m_Nodes;
+};
+
 } // namespace
 
 std::vector<double>
@@ -198,74 +341,25 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
     throw std::invalid_argument("NearestCandidates: more queries than points cannot all be assigned");
   }
   k = std::min(k, np);
-  double lower[MaximumDimension];
-  double extent[MaximumDimension];
-  for (unsigned int d = 0; d < D; ++d)
-  {
-    lower[d] = std::numeric_limits<double>::infinity();
-    double upper = -lower[d];
-    for (const auto * set : { &queries, &points })
-    {
-      for (SizeValueType i = 0; i < set->size() / D; ++i)
-      {
-        lower[d] = std::min(lower[d], (*set)[i * D + d]);
-        upper = std::max(upper, (*set)[i * D + d]);
-      }
-    }
-    extent[d] = upper - lower[d];
-  }
-  // A grid of about one point per cell over the box of both sets (flat axes count as one cell).
-  double       volume = 1.0;
-  unsigned int spread = 0;
-  double       largest = 0.0;
-  for (unsigned int d = 0; d < D; ++d)
-  {
-    largest = std::max(largest, extent[d]);
-  }
-  for (unsigned int d = 0; d < D; ++d)
-  {
-    if (extent[d] > 1e-9 * largest)
-    {
-      volume *= extent[d];
-      ++spread;
-    }
-  }
-  const double  cellSize = std::max(spread ? std::pow(volume / static_cast<double>(np), 1.0 / spread) : 1.0, 1e-12);
-  SizeValueType cells[MaximumDimension];
-  SizeValueType stride[MaximumDimension];
-  SizeValueType numberOfCells = 1;
-  for (unsigned int d = 0; d < D; ++d)
-  {
-    cells[d] = static_cast<SizeValueType>(extent[d] / cellSize) + 1;
-    stride[d] = numberOfCells;
-    numberOfCells *= cells[d];
-  }
-  const auto cellIndex = [&](const double * p, unsigned int d) {
-    return std::min(cells[d] - 1, static_cast<SizeValueType>(std::max(0.0, (p[d] - lower[d]) / cellSize)));
-  };
-  std::vector<SizeValueType> offsets(numberOfCells + 1, 0);
-  std::vector<SizeValueType> cellOf(np, 0);
-  for (SizeValueType j = 0; j < np; ++j)
-  {
-    for (unsigned int d = 0; d < D; ++d)
-    {
-      cellOf[j] += stride[d] * cellIndex(&points[j * D], d);
-    }
-    ++offsets[cellOf[j] + 1];
-  }
-  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-  std::vector<SizeValueType> items(np);
-  {
-    std::vector<SizeValueType> fill(offsets.begin(), offsets.end() - 1);
-    for (SizeValueType j = 0; j < np; ++j)
-    {
-      items[fill[cellOf[j]]++] = j;
-    }
-  }
-
   std::vector<SizeValueType> partner;
   if (guaranteeAssignment)
   {
+    double lower[MaximumDimension];
+    double extent[MaximumDimension];
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      lower[d] = std::numeric_limits<double>::infinity();
+      double upper = -lower[d];
+      for (const auto * set : { &queries, &points })
+      {
+        for (SizeValueType i = 0; i < set->size() / D; ++i)
+        {
+          lower[d] = std::min(lower[d], (*set)[i * D + d]);
+          upper = std::max(upper, (*set)[i * D + d]);
+        }
+      }
+      extent[d] = upper - lower[d];
+    }
     const auto queryOrder = MortonOrder(D, queries, lower, extent);
     const auto pointOrder = MortonOrder(D, points, lower, extent);
     partner.resize(nq);
@@ -283,78 +377,18 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
     }
     return d2;
   };
-  SparseCosts                                   result;
-  std::vector<std::pair<double, SizeValueType>> found;
+  const PointTree tree(D, points);
+  SparseCosts     result;
   result.Offsets.push_back(0);
-  long maximumRing = 0;
-  for (unsigned int d = 0; d < D; ++d)
-  {
-    maximumRing = std::max(maximumRing, static_cast<long>(cells[d]));
-  }
+  std::vector<std::pair<double, SizeValueType>> found;
   for (SizeValueType i = 0; i < nq; ++i)
   {
     const double * q = &queries[i * D];
-    long           c[MaximumDimension];
-    for (unsigned int d = 0; d < D; ++d)
+    tree.FindNearest(q, k, found);
+    for (const auto & neighbor : found)
     {
-      c[d] = static_cast<long>(cellIndex(q, d));
-    }
-    found.clear();
-    // Shells of cells at growing Chebyshev distance, until k points are found and none of a
-    // farther shell can be nearer.
-    for (long ring = 0; ring <= maximumRing; ++ring)
-    {
-      long offset[MaximumDimension];
-      std::fill(offset, offset + D, -ring);
-      for (bool more = true; more;)
-      {
-        bool          onShell = false;
-        bool          inside = true;
-        SizeValueType cell = 0;
-        for (unsigned int d = 0; d < D; ++d)
-        {
-          onShell = onShell || std::abs(offset[d]) == ring;
-          const long x = c[d] + offset[d];
-          inside = inside && x >= 0 && x < static_cast<long>(cells[d]);
-          cell += inside ? stride[d] * static_cast<SizeValueType>(x) : 0;
-        }
-        if (onShell && inside)
-        {
-          for (SizeValueType e = offsets[cell]; e < offsets[cell + 1]; ++e)
-          {
-            found.emplace_back(squaredDistance(q, items[e]), items[e]);
-          }
-        }
-        // Next offset in [-ring, ring]^D, the first axis fastest.
-        more = false;
-        for (unsigned int d = 0; d < D && !more; ++d)
-        {
-          if (offset[d] < ring)
-          {
-            ++offset[d];
-            more = true;
-          }
-          else
-          {
-            offset[d] = -ring;
-          }
-        }
-      }
-      if (found.size() >= k)
-      {
-        std::nth_element(found.begin(), found.begin() + (k - 1), found.end());
-        const double reach = static_cast<double>(ring) * cellSize;
-        if (found[k - 1].first <= reach * reach)
-        {
-          break;
-        }
-      }
-    }
-    std::partial_sort(found.begin(), found.begin() + k, found.end());
-    for (SizeValueType e = 0; e < k; ++e)
-    {
-      result.Columns.push_back(found[e].second);
-      result.Costs.push_back(found[e].first);
+      result.Columns.push_back(neighbor.second);
+      result.Costs.push_back(neighbor.first);
     }
     if (guaranteeAssignment)
     {
