@@ -247,8 +247,11 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   result.NumberOfCells = Traits::NumberOfCells(dt);
 
   // Circumsphere of every finite cell; keep those whose centre the caller accepts.
+  // Reserved up front: growing them cell by cell cost more than computing the spheres.
   std::vector<double> centers;
   std::vector<double> radii;
+  centers.reserve(result.NumberOfCells * VDimension);
+  radii.reserve(result.NumberOfCells);
   for (auto cell : Traits::Cells(dt))
   {
     cell->info() = NotKept;
@@ -263,7 +266,10 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
       continue;
     }
     cell->info() = radii.size();
-    centers.insert(centers.end(), center, center + VDimension);
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      centers.push_back(center[d]);
+    }
     radii.push_back(std::sqrt(CGAL::to_double(CGAL::squared_distance(c, cell->vertex(0)->point()))));
   }
   result.NumberOfKeptCells = radii.size();
@@ -305,6 +311,8 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
 
   // Number the merged spheres in order of their first cell.
   std::vector<SizeValueType> sphereOfCell(radii.size());
+  result.Spheres.Radii.reserve(radii.size());
+  result.Spheres.Centers.reserve(centers.size());
   for (SizeValueType i = 0; i < radii.size(); ++i)
   {
     const SizeValueType root = sets.Find(i);
@@ -312,8 +320,10 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
     {
       sphereOfCell[i] = result.Spheres.Radii.size();
       result.Spheres.Radii.push_back(radii[i]);
-      result.Spheres.Centers.insert(
-        result.Spheres.Centers.end(), &centers[i * VDimension], &centers[i * VDimension] + VDimension);
+      for (unsigned int d = 0; d < VDimension; ++d)
+      {
+        result.Spheres.Centers.push_back(centers[i * VDimension + d]);
+      }
     }
     else
     {
