@@ -105,24 +105,26 @@ MappingRMS(const Image * image, const TA * a, const TB * b)
   return std::sqrt(sum / static_cast<double>(region.GetNumberOfPixels()));
 }
 
+/** One level: the images binned `shrink` x `shrink`, every start, or only `initial` if given. */
+Rigid2D::Pointer
+RegisterLevel(const Image * fixed, const Image * moving, unsigned int shrink, const Rigid2D * initial = nullptr)
+{
+  auto method = itk::UnionOfSpheresRegistrationMethod<Spheres, Spheres, Rigid2D>::New();
+  method->SetFixedSpheres(RegistrationSpheres(fixed, shrink));
+  method->SetMovingSpheres(RegistrationSpheres(moving, shrink));
+  method->SetInitialTransform(initial);
+  method->Update();
+  auto result = Rigid2D::New();
+  result->SetFixedParameters(method->GetTransform()->GetFixedParameters());
+  result->SetParameters(method->GetTransform()->GetParameters());
+  return result;
+}
+
 /** Coarse to fine: all starts on images binned 2 x 2, then one on the full images. */
 Rigid2D::Pointer
 Register(const Image * fixed, const Image * moving)
 {
-  Rigid2D::ConstPointer found;
-  for (const unsigned int shrink : { 2u, 1u })
-  {
-    auto method = itk::UnionOfSpheresRegistrationMethod<Spheres, Spheres, Rigid2D>::New();
-    method->SetFixedSpheres(RegistrationSpheres(fixed, shrink));
-    method->SetMovingSpheres(RegistrationSpheres(moving, shrink));
-    method->SetInitialTransform(found);
-    method->Update();
-    found = method->GetTransform();
-  }
-  auto result = Rigid2D::New();
-  result->SetFixedParameters(found->GetFixedParameters());
-  result->SetParameters(found->GetParameters());
-  return result;
+  return RegisterLevel(fixed, moving, 1, RegisterLevel(fixed, moving, 2));
 }
 } // namespace
 
@@ -142,7 +144,8 @@ TEST(UnionOfSpheresRegistration, RecoversRotationsOfAnySize)
     shift[1] = 17;
     truth->SetTranslation(shift);
     const auto   moving = Moved(fixed, truth);
-    const auto   found = Register(fixed, moving);
+    const auto   coarse = RegisterLevel(fixed, moving, 2);
+    const auto   found = RegisterLevel(fixed, moving, 1, coarse);
     const double angle = std::remainder(found->GetAngle() * DegreesPerRadian - degrees, 360.0);
     std::cout << degrees << " degrees: angle error " << angle << ", mapping RMS "
               << MappingRMS(fixed.GetPointer(), found.GetPointer(), truth.GetPointer()) << " mm" << std::endl;
@@ -153,6 +156,15 @@ TEST(UnionOfSpheresRegistration, RecoversRotationsOfAnySize)
     const double refinedError = std::remainder(refined->GetAngle() * DegreesPerRadian - degrees, 360.0);
     std::cout << "  refined by intensity: angle error " << refinedError << std::endl;
     EXPECT_NEAR(refinedError, 0.0, 0.05) << degrees << " degrees";
+    // uos register --refine: the binned images' spheres only, then the intensity registration.
+    const auto fromCoarse =
+      itk::RefineTransformByIntensity(fixed.GetPointer(), moving.GetPointer(), coarse.GetPointer());
+    const double fromCoarseError = std::remainder(fromCoarse->GetAngle() * DegreesPerRadian - degrees, 360.0);
+    std::cout << "  refined by intensity from the binned images' spheres: angle error " << fromCoarseError
+              << ", mapping RMS " << MappingRMS(fixed.GetPointer(), fromCoarse.GetPointer(), truth.GetPointer())
+              << " mm" << std::endl;
+    EXPECT_NEAR(fromCoarseError, 0.0, 0.05) << degrees << " degrees";
+    EXPECT_LT(MappingRMS(fixed.GetPointer(), fromCoarse.GetPointer(), truth.GetPointer()), 0.5) << degrees;
   }
 }
 
