@@ -330,9 +330,14 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
       sphereOfCell[i] = sphereOfCell[root];
     }
   }
+  // Freed before the neighbour lists are made, while the triangulation still holds its memory.
+  centers = {};
+  radii = {};
+  sets = DisjointSets(0);
 
   // Neighbours: the spheres of face-adjacent cells. Count, fill, then sort and deduplicate each
-  // (short) list: linear in the number of faces, unlike sorting all pairs.
+  // (short) list in place, packing the lists to the front of the one array: linear in the number of
+  // faces, unlike sorting all pairs, and no second copy of the pairs.
   const SizeValueType numberOfSpheres = result.Spheres.Radii.size();
   const auto          forEachNeighborPair = [&](auto visit) {
     for (auto cell : Traits::Cells(dt))
@@ -355,20 +360,23 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   std::vector<SizeValueType> fill(numberOfSpheres + 1, 0);
   forEachNeighborPair([&fill](SizeValueType a, SizeValueType) { ++fill[a + 1]; });
   std::partial_sum(fill.begin(), fill.end(), fill.begin());
-  std::vector<SizeValueType>       items(fill.back());
-  const std::vector<SizeValueType> offsets(fill);
+  std::vector<SizeValueType> items(fill.back());
   forEachNeighborPair([&](SizeValueType a, SizeValueType b) { items[fill[a]++] = b; });
+  // Filled, fill[s] is where list s ends.
   UnionOfSpheresIndexLists & neighbors = result.Neighbors;
   neighbors.Offsets.assign(1, 0);
-  neighbors.Items.reserve(items.size());
+  neighbors.Offsets.reserve(numberOfSpheres + 1);
   for (SizeValueType s = 0; s < numberOfSpheres; ++s)
   {
-    const auto first = items.begin() + offsets[s];
-    const auto last = items.begin() + offsets[s + 1];
+    const auto first = items.begin() + (s == 0 ? 0 : fill[s - 1]);
+    const auto last = items.begin() + fill[s];
     std::sort(first, last);
-    neighbors.Items.insert(neighbors.Items.end(), first, std::unique(first, last));
-    neighbors.Offsets.push_back(neighbors.Items.size());
+    const auto uniqueEnd = std::unique(first, last);
+    const auto packed = items.begin() + neighbors.Offsets.back(); // never after first
+    neighbors.Offsets.push_back((packed == first ? uniqueEnd : std::move(first, uniqueEnd, packed)) - items.begin());
   }
+  items.resize(neighbors.Offsets.back());
+  neighbors.Items = std::move(items);
   result.SphereSeconds = std::chrono::duration<double>(Clock::now() - triangulated).count();
   report(1.0f);
   return result;
