@@ -54,7 +54,8 @@ FeatureDistance(unsigned int dimension, const double * tipsA, const double * tip
  * `k` nearest points of every query (squared distances as costs, nearest first). With
  * `guaranteeAssignment` (queries <= points), one more edge per query goes to the point of the same
  * rank in Z order (ranks spread evenly when there are more points), so the edges always admit an
- * assignment of every query. Deterministic. Throws std::invalid_argument for bad arrays. */
+ * assignment of every query. Exact, ties ordered by index (a k-d tree). Deterministic. Throws
+ * std::invalid_argument for bad arrays and non-finite coordinates. */
 UnionOfSpheres_EXPORT SparseCosts
 NearestCandidates(unsigned int dimension, const std::vector<double> & queries, const std::vector<double> & points,
                   SizeValueType k, bool guaranteeAssignment);

@@ -334,6 +334,11 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
   {
     throw std::invalid_argument("NearestCandidates: bad dimension, arrays or k");
   }
+  const auto finite = [](double x) { return std::isfinite(x); };
+  if (!std::all_of(queries.begin(), queries.end(), finite) || !std::all_of(points.begin(), points.end(), finite))
+  {
+    throw std::invalid_argument("NearestCandidates: coordinates must be finite");
+  }
   const SizeValueType nq = queries.size() / D;
   const SizeValueType np = points.size() / D;
   if (guaranteeAssignment && nq > np)

@@ -24,6 +24,7 @@
 #include "itkUnionOfSpheresMatcher.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -388,4 +389,66 @@ TEST(UnionOfSpheresMatcher, BadInputThrows)
   auto noNeighbors = SpheresType::New();
   noNeighbors->AddSphere(bad, 1.0);
   EXPECT_THROW(match(noNeighbors, 1, 1, 1, 1), itk::ExceptionObject) << "no neighbour lists";
+}
+
+TEST(UnionOfSpheresMatching, NearestCandidatesAreTheExactNearestTiesByIndex)
+{
+  // Points on a coarse lattice, so that many distances tie; every dimension, k below and above n.
+  std::mt19937                       random(7);
+  std::uniform_int_distribution<int> lattice(0, 6);
+  for (unsigned int dimension = 1; dimension <= 4; ++dimension)
+  {
+    std::vector<double> points(300 * dimension);
+    std::vector<double> queries(120 * dimension);
+    for (auto * set : { &points, &queries })
+    {
+      for (auto & x : *set)
+      {
+        x = 0.5 * lattice(random);
+      }
+    }
+    for (const itk::SizeValueType k : { 1, 7, 400 })
+    {
+      const auto        found = itk::NearestCandidates(dimension, queries, points, k, false);
+      const auto        guaranteed = itk::NearestCandidates(dimension, queries, points, k, true);
+      const auto        expectedCount = std::min<itk::SizeValueType>(k, 300);
+      std::vector<bool> partnerUsed(300, false);
+      for (itk::SizeValueType q = 0; q < 120; ++q)
+      {
+        std::vector<std::pair<double, itk::SizeValueType>> all;
+        for (itk::SizeValueType p = 0; p < 300; ++p)
+        {
+          double d2 = 0.0;
+          for (unsigned int d = 0; d < dimension; ++d)
+          {
+            d2 += (queries[q * dimension + d] - points[p * dimension + d]) *
+                  (queries[q * dimension + d] - points[p * dimension + d]);
+          }
+          all.emplace_back(d2, p);
+        }
+        std::sort(all.begin(), all.end());
+        ASSERT_EQ(found.Offsets[q + 1] - found.Offsets[q], expectedCount);
+        ASSERT_EQ(guaranteed.Offsets[q + 1] - guaranteed.Offsets[q], expectedCount + 1);
+        for (itk::SizeValueType e = 0; e < expectedCount; ++e)
+        {
+          EXPECT_EQ(found.Columns[found.Offsets[q] + e], all[e].second) << dimension << "D, k " << k;
+          EXPECT_EQ(found.Costs[found.Offsets[q] + e], all[e].first);
+          EXPECT_EQ(guaranteed.Columns[guaranteed.Offsets[q] + e], all[e].second);
+        }
+        // The guarantee edge: a distinct point for every query.
+        const auto partner = guaranteed.Columns[guaranteed.Offsets[q + 1] - 1];
+        ASSERT_LT(partner, 300u);
+        EXPECT_FALSE(partnerUsed[partner]);
+        partnerUsed[partner] = true;
+      }
+    }
+  }
+  const std::vector<double> one{ 0.0, 0.0 };
+  const std::vector<double> nan{ 0.0, std::numeric_limits<double>::quiet_NaN() };
+  EXPECT_THROW(itk::NearestCandidates(2, nan, one, 1, false), std::invalid_argument);
+  EXPECT_THROW(itk::NearestCandidates(2, one, nan, 1, false), std::invalid_argument);
+  EXPECT_THROW(itk::NearestCandidates(5, std::vector<double>(5), std::vector<double>(5), 1, false),
+               std::invalid_argument);
+  EXPECT_THROW(itk::NearestCandidates(2, one, {}, 1, false), std::invalid_argument);
+  EXPECT_THROW(itk::NearestCandidates(2, std::vector<double>(4), one, 1, true), std::invalid_argument);
 }
