@@ -139,6 +139,19 @@ public:
     std::sort_heap(found.begin(), found.end());
   }
 
+  /** Squared distance from q to point j. */
+  double
+  SquaredDistance(const double * q, SizeValueType j) const
+  {
+    double d2 = 0.0;
+    for (unsigned int d = 0; d < m_Dimension; ++d)
+    {
+      const double diff = q[d] - Coordinate(j, d);
+      d2 += diff * diff;
+    }
+    return d2;
+  }
+
 private:
   static constexpr SizeValueType LeafSize = 8;
   static constexpr SizeValueType NoChild = ~SizeValueType{ 0 };
@@ -215,14 +228,8 @@ private:
     {
       for (SizeValueType e = node.Begin; e < node.End; ++e)
       {
-        const SizeValueType j = m_Order[e];
-        double              d2 = 0.0;
-        for (unsigned int d = 0; d < m_Dimension; ++d)
-        {
-          const double diff = q[d] - Coordinate(j, d);
-          d2 += diff * diff;
-        }
-        const std::pair<double, SizeValueType> candidate(d2, j);
+        const SizeValueType                    j = m_Order[e];
+        const std::pair<double, SizeValueType> candidate(SquaredDistance(q, j), j);
         if (found.size() < k)
         {
           found.push_back(candidate);
@@ -374,14 +381,6 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
     }
   }
 
-  const auto squaredDistance = [&](const double * q, SizeValueType j) {
-    double d2 = 0.0;
-    for (unsigned int d = 0; d < D; ++d)
-    {
-      d2 += (q[d] - points[j * D + d]) * (q[d] - points[j * D + d]);
-    }
-    return d2;
-  };
   const PointTree tree(D, points);
   SparseCosts     result;
   result.Offsets.push_back(0);
@@ -398,7 +397,7 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
     if (guaranteeAssignment)
     {
       result.Columns.push_back(partner[i]);
-      result.Costs.push_back(squaredDistance(q, partner[i]));
+      result.Costs.push_back(tree.SquaredDistance(q, partner[i]));
     }
     result.Offsets.push_back(result.Columns.size());
   }
