@@ -16,88 +16,75 @@
  *
  *=========================================================================*/
 #include "itkAffineTransform.h"
-#include "itkBinShrinkImageFilter.h"
 #include "itkCastImageFilter.h"
 #include "itkImageFileWriter.h"
-#include "itkUnionOfSpheresMorphStages.h"
 #include "itkResampleImageFilter.h"
 #include "itkSimilarity2DTransform.h"
 #include "itkSimilarity3DTransform.h"
 #include "itkTransformFileWriter.h"
 #include "itkUnionOfSpheresIntensityRefinement.h"
+#include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkVersorRigid3DTransform.h"
 #include "itkEuler2DTransform.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
-#include "uosRegister.h"
 #include "uosSpheres.h"
 
 #include <cmath>
-#include <future>
 #include <iostream>
 
 namespace uos
 {
-
-GreySpheres::Pointer
-BuildRegistrationSpheres(const GreyImage * image, double lo, double hi, unsigned int shrink, const Arguments & args,
-                         Json & json)
-{
-  GreyImage::ConstPointer input = image;
-  Stopwatch               watch;
-  if (shrink > 1)
-  {
-    auto shrinker = itk::BinShrinkImageFilter<GreyImage, GreyImage>::New();
-    shrinker->SetInput(image);
-    shrinker->SetShrinkFactors(shrink);
-    shrinker->Update();
-    input = shrinker->GetOutput();
-  }
-  auto builder = GreyBuilder::New();
-  builder->SetInput(input);
-  builder->SetHeightScale(args.GetNumber("height-scale", 0.0));
-  builder->SetInvertIntensity(args.Has("invert"));
-  builder->SetIntensityWindow(lo, hi);
-  auto simplifier = itk::UnionOfSpheresSimplifyFilter<GreySpheres>::New();
-  simplifier->SetInput(builder->GetOutput());
-  simplifier->SetSphericity(args.GetNumber("sphericity", 0.65));
-  simplifier->Update();
-  json.Add("spheres", static_cast<double>(simplifier->GetOutput()->GetNumberOfSpheres()));
-  json.Add("seconds", watch.Seconds());
-  GreySpheres::Pointer spheres = simplifier->GetOutput();
-  spheres->DisconnectPipeline();
-  return spheres;
-}
-
 namespace
 {
 
-template <typename TTransform, typename TSpheres>
-typename TTransform::Pointer
-RunRegistration(const TSpheres * fixed, const TSpheres * moving, const TTransform * initial, const Arguments & args,
-                Json & json)
+/** The sphere registration's parameters from --weights and --no-surface-refine. */
+template <typename TMethod>
+void
+ConfigureSphereRegistration(TMethod * method, const Arguments & args)
 {
-  using Method = itk::UnionOfSpheresRegistrationMethod<TSpheres, TSpheres, TTransform>;
-  auto                  method = Method::New();
   const MatchingWeights weights = ParseMatchingWeights(args);
-  method->SetFixedSpheres(fixed);
-  method->SetMovingSpheres(moving);
-  method->SetInitialTransform(initial);
   method->SetPositionWeight(weights.Position);
   method->SetRadiusWeight(weights.Radius);
   method->SetHeightWeight(weights.Height);
   method->SetRefineBySurfaces(!args.Has("no-surface-refine"));
+}
+
+/** iterations, pairs_kept and rms of a registration. */
+void
+ReportFit(unsigned int iterations, itk::SizeValueType pairsKept, double rms, Json & json)
+{
+  json.Add("iterations", iterations);
+  json.Add("pairs_kept", static_cast<double>(pairsKept));
+  json.Add("rms", rms);
+}
+
+/** A copy of `transform`, to hand on after its method is gone. */
+template <typename TTransform>
+typename TTransform::Pointer
+CopyOf(const TTransform * transform)
+{
+  auto copy = TTransform::New();
+  copy->SetFixedParameters(transform->GetFixedParameters());
+  copy->SetParameters(transform->GetParameters());
+  return copy;
+}
+
+template <typename TTransform, typename TSpheres>
+typename TTransform::Pointer
+RunRegistration(const TSpheres * fixed, const TSpheres * moving, const Arguments & args, Json & json)
+{
+  using Method = itk::UnionOfSpheresRegistrationMethod<TSpheres, TSpheres, TTransform>;
+  auto method = Method::New();
+  method->SetFixedSpheres(fixed);
+  method->SetMovingSpheres(moving);
+  ConfigureSphereRegistration(method.GetPointer(), args);
   Stopwatch watch;
   method->Update();
   json.Add("register_seconds", watch.Seconds());
-  auto transform = TTransform::New();
-  transform->SetFixedParameters(method->GetTransform()->GetFixedParameters());
-  transform->SetParameters(method->GetTransform()->GetParameters());
-  json.Add("iterations", method->GetNumberOfIterations());
-  json.Add("pairs_kept", static_cast<double>(method->GetNumberOfPairsKept()));
-  json.Add("rms", method->GetRMS());
-  return transform;
+  ReportFit(method->GetNumberOfIterations(), method->GetNumberOfPairsKept(), method->GetRMS(), json);
+  return CopyOf(method->GetTransform());
 }
 
 /** matrix, offset, angle_degrees (2D) and scale of a transform. */
@@ -182,46 +169,54 @@ WriteResampled(const TImage * fixed, const TImage * moving, const TTransform * t
   writer->Update();
 }
 
-/** Coarse to fine: every start on the images binned --shrink F (default 2), then, unless
- * `coarseOnly`, one on the full images. */
+/** Coarse to fine (UnionOfSpheresImageRegistrationMethod): every start on the images binned
+ * --shrink F (default 2), then, unless `coarseOnly`, one on the full images. */
 template <typename TTransform>
 typename TTransform::Pointer
 RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Arguments & args, Json & json,
                    bool coarseOnly = false)
 {
-  const auto   range = itk::UnionOfSpheresMorph::JointIntensityRange<GreyImage>({ fixed, moving });
   const double shrink = args.GetNumber("shrink", 2);
   if (shrink < 1 || shrink != std::floor(shrink))
   {
     throw std::invalid_argument("--shrink takes a whole factor, at least 1");
   }
-  typename TTransform::Pointer transform;
-  std::vector<unsigned int>    levels{ static_cast<unsigned int>(shrink) };
+  std::vector<unsigned int> levels{ static_cast<unsigned int>(shrink) };
   if (shrink > 1 && !coarseOnly)
   {
     levels.push_back(1);
   }
+  auto method = itk::UnionOfSpheresImageRegistrationMethod<GreyImage, TTransform>::New();
+  method->SetFixedImage(fixed);
+  method->SetMovingImage(moving);
+  method->SetShrinkFactorsPerLevel(levels);
+  itk::HeightFieldModelOptions model;
+  model.HeightScale = args.GetNumber("height-scale", 0.0);
+  model.InvertIntensity = args.Has("invert");
+  model.Sphericity = args.GetNumber("sphericity", 0.65);
+  method->SetModelOptions(model);
+  ConfigureSphereRegistration(method->GetModifiableSphereRegistration(), args);
+  method->Update();
+
   std::string levelFigures;
-  for (const unsigned int level : levels)
+  for (const auto & level : method->GetLevelResults())
   {
     Json figures;
     Json a;
     Json b;
-    // The two unions are independent: built side by side (CGAL's triangulation is single-threaded).
-    auto       buildingMoving = std::async(std::launch::async, [&]() {
-      return BuildRegistrationSpheres(moving, range.first, range.second, level, args, b);
-    });
-    const auto spheresFixed = BuildRegistrationSpheres(fixed, range.first, range.second, level, args, a);
-    const auto spheresMoving = buildingMoving.get();
-    figures.Add("shrink", level);
+    a.Add("spheres", static_cast<double>(level.NumberOfFixedSpheres));
+    a.Add("seconds", level.FixedModelSeconds);
+    b.Add("spheres", static_cast<double>(level.NumberOfMovingSpheres));
+    b.Add("seconds", level.MovingModelSeconds);
+    figures.Add("shrink", level.ShrinkFactor);
     figures.AddRaw("fixed", a.Str());
     figures.AddRaw("moving", b.Str());
-    transform = RunRegistration<TTransform>(
-      spheresFixed.GetPointer(), spheresMoving.GetPointer(), transform.GetPointer(), args, figures);
+    figures.Add("register_seconds", level.RegistrationSeconds);
+    ReportFit(level.NumberOfIterations, level.NumberOfPairsKept, level.RMS, figures);
     levelFigures += (levelFigures.empty() ? "[" : ", ") + figures.Str();
   }
   json.AddRaw("levels", levelFigures + "]");
-  return transform;
+  return CopyOf(method->GetTransform());
 }
 
 template <typename TTransform>
@@ -260,8 +255,7 @@ RegisterBinary(const Arguments & args, Json & json)
   const auto spheresMoving = BuildBinarySpheres<VDimension>(args.Positionals()[1], args, b);
   json.AddRaw("fixed", a.Str());
   json.AddRaw("moving", b.Str());
-  const auto transform =
-    RunRegistration<TTransform>(spheresFixed.GetPointer(), spheresMoving.GetPointer(), nullptr, args, json);
+  const auto transform = RunRegistration<TTransform>(spheresFixed.GetPointer(), spheresMoving.GetPointer(), args, json);
   ReportTransform(transform.GetPointer(), args, json);
   if (args.Has("resampled"))
   {

@@ -15,7 +15,6 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#include "itkBinShrinkImageFilter.h"
 #include "itkBinaryImageToUnionOfSpheresFilter.h"
 #include "itkGradientDescentOptimizerv4.h"
 #include "itkImageRegistrationMethodv4.h"
@@ -31,13 +30,14 @@
 #include "itkUnionOfSpheresIntensityRefinement.h"
 #include "itkEuler2DTransform.h"
 #include "itkImageFileReader.h"
-#include "itkImageToUnionOfSpheresFilter.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
+#include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
 #include <gtest/gtest.h>
 #include <cmath>
+#include <sstream>
 #include <tuple>
 #include <vector>
 
@@ -56,24 +56,6 @@ ReadInput(const std::string & name)
   reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/" + name);
   reader->Update();
   return reader->GetOutput();
-}
-
-/** The simplified height-field union of an image binned `shrink` x `shrink`, over [0, 255]. */
-Spheres::Pointer
-RegistrationSpheres(const Image * image, unsigned int shrink)
-{
-  auto binned = itk::BinShrinkImageFilter<Image, Image>::New();
-  binned->SetInput(image);
-  binned->SetShrinkFactors(shrink);
-  auto builder = itk::ImageToUnionOfSpheresFilter<Image, Spheres>::New();
-  builder->SetInput(binned->GetOutput());
-  builder->SetIntensityWindow(0, 255);
-  auto simplifier = itk::UnionOfSpheresSimplifyFilter<Spheres>::New();
-  simplifier->SetInput(builder->GetOutput());
-  simplifier->Update();
-  Spheres::Pointer spheres = simplifier->GetOutput();
-  spheres->DisconnectPipeline();
-  return spheres;
 }
 
 /** `image` moved by `truth` (fixed to moving points): the moving image whose content at
@@ -105,13 +87,16 @@ MappingRMS(const Image * image, const TA * a, const TB * b)
   return std::sqrt(sum / static_cast<double>(region.GetNumberOfPixels()));
 }
 
-/** One level: the images binned `shrink` x `shrink`, every start, or only `initial` if given. */
+/** The image registration at the levels of `shrinkFactors`: every start on the first, or only
+ * `initial` if given, each later level from the one before. */
 Rigid2D::Pointer
-RegisterLevel(const Image * fixed, const Image * moving, unsigned int shrink, const Rigid2D * initial = nullptr)
+RegisterLevels(const Image * fixed, const Image * moving, const std::vector<unsigned int> & shrinkFactors,
+               const Rigid2D * initial = nullptr)
 {
-  auto method = itk::UnionOfSpheresRegistrationMethod<Spheres, Spheres, Rigid2D>::New();
-  method->SetFixedSpheres(RegistrationSpheres(fixed, shrink));
-  method->SetMovingSpheres(RegistrationSpheres(moving, shrink));
+  auto method = itk::UnionOfSpheresImageRegistrationMethod<Image, Rigid2D>::New();
+  method->SetFixedImage(fixed);
+  method->SetMovingImage(moving);
+  method->SetShrinkFactorsPerLevel(shrinkFactors);
   method->SetInitialTransform(initial);
   method->Update();
   auto result = Rigid2D::New();
@@ -120,11 +105,12 @@ RegisterLevel(const Image * fixed, const Image * moving, unsigned int shrink, co
   return result;
 }
 
-/** Coarse to fine: all starts on images binned 2 x 2, then one on the full images. */
+/** Coarse to fine, the method's default: every start on images binned 2 x 2, then one on the full
+ * images. */
 Rigid2D::Pointer
 Register(const Image * fixed, const Image * moving)
 {
-  return RegisterLevel(fixed, moving, 1, RegisterLevel(fixed, moving, 2));
+  return RegisterLevels(fixed, moving, { 2, 1 });
 }
 } // namespace
 
@@ -144,8 +130,8 @@ TEST(UnionOfSpheresRegistration, RecoversRotationsOfAnySize)
     shift[1] = 17;
     truth->SetTranslation(shift);
     const auto   moving = Moved(fixed, truth);
-    const auto   coarse = RegisterLevel(fixed, moving, 2);
-    const auto   found = RegisterLevel(fixed, moving, 1, coarse);
+    const auto   coarse = RegisterLevels(fixed, moving, { 2 });
+    const auto   found = RegisterLevels(fixed, moving, { 1 }, coarse);
     const double angle = std::remainder(found->GetAngle() * DegreesPerRadian - degrees, 360.0);
     std::cout << degrees << " degrees: angle error " << angle << ", mapping RMS "
               << MappingRMS(fixed.GetPointer(), found.GetPointer(), truth.GetPointer()) << " mm" << std::endl;
@@ -203,6 +189,66 @@ TEST(UnionOfSpheresRegistration, RealRotatedAndShiftedPairs)
       EXPECT_NEAR(refined->GetAngle() * DegreesPerRadian, 0.0, 0.05);
     }
   }
+}
+
+TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAndReRunsOnlyWhenChanged)
+{
+  const auto                fixed = ReadInput("BrainProtonDensitySliceBorder20.png");
+  const auto                moving = ReadInput("BrainProtonDensitySliceShifted13x17y.png");
+  auto                      truth = Rigid2D::New();
+  Rigid2D::OutputVectorType shift;
+  shift[0] = 13;
+  shift[1] = 17;
+  truth->SetTranslation(shift);
+  using Method = itk::UnionOfSpheresImageRegistrationMethod<Image, Rigid2D>;
+  auto method = Method::New();
+  method->SetFixedImage(fixed);
+  method->SetMovingImage(moving);
+  method->SetShrinkFactorsPerLevel({ 4, 2 });
+  unsigned int runs = 0;
+  method->AddObserver(itk::StartEvent(), [&runs](const itk::EventObject &) { ++runs; });
+  method->Update();
+  ASSERT_EQ(method->GetLevelResults().size(), 2u);
+  for (unsigned int l = 0; l < 2; ++l)
+  {
+    const auto & level = method->GetLevelResults()[l];
+    EXPECT_EQ(level.ShrinkFactor, 4u >> l);
+    EXPECT_GT(level.NumberOfFixedSpheres, 100u);
+    EXPECT_GT(level.NumberOfMovingSpheres, 100u);
+    EXPECT_GT(level.NumberOfPairsKept, level.NumberOfFixedSpheres / 2);
+    EXPECT_GE(level.NumberOfIterations, 1u);
+  }
+  // The finer level has about four times the spheres of the coarser and lands closer to the truth.
+  EXPECT_GT(method->GetLevelResults()[1].NumberOfFixedSpheres, 2 * method->GetLevelResults()[0].NumberOfFixedSpheres);
+  auto found = Rigid2D::New();
+  found->SetParameters(method->GetTransform()->GetParameters());
+  const double rms = MappingRMS(fixed.GetPointer(), found.GetPointer(), truth.GetPointer());
+  std::cout << "levels 4, 2: angle " << found->GetAngle() * DegreesPerRadian << ", mapping RMS " << rms << " mm"
+            << std::endl;
+  EXPECT_NEAR(found->GetAngle() * DegreesPerRadian, 0.0, 0.5);
+  EXPECT_LT(rms, 1.5);
+
+  // Nothing changed: no new run. A parameter of the sphere registration is a change.
+  method->Update();
+  EXPECT_EQ(runs, 1u);
+  method->GetModifiableSphereRegistration()->SetMaximumNumberOfIterations(1);
+  method->Update();
+  EXPECT_EQ(runs, 2u);
+  EXPECT_EQ(method->GetLevelResults()[1].NumberOfIterations, 1u);
+
+  std::ostringstream printed;
+  method->Print(printed);
+  EXPECT_NE(printed.str().find("ShrinkFactorsPerLevel: 4 2"), std::string::npos);
+  EXPECT_NE(printed.str().find("MaximumNumberOfIterations: 1"), std::string::npos);
+
+  // Bad input: no levels, a zero factor, a binning that leaves less than 2x2 pixels, no moving image.
+  EXPECT_THROW(method->SetShrinkFactorsPerLevel({}), itk::ExceptionObject);
+  EXPECT_THROW(method->SetShrinkFactorsPerLevel({ 2, 0 }), itk::ExceptionObject);
+  method->SetShrinkFactorsPerLevel({ 200 });
+  EXPECT_THROW(method->Update(), itk::ExceptionObject);
+  auto alone = Method::New();
+  alone->SetFixedImage(fixed);
+  EXPECT_THROW(alone->Update(), itk::ExceptionObject);
 }
 
 TEST(UnionOfSpheresRegistration, ClosedFormFitsRecoverKnownMaps)

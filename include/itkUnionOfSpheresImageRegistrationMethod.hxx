@@ -1,0 +1,235 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresImageRegistrationMethod_hxx
+#define itkUnionOfSpheresImageRegistrationMethod_hxx
+
+#include "itkUnionOfSpheresImageRegistrationMethod.h"
+#include "itkBinShrinkImageFilter.h"
+#include <future>
+
+namespace itk
+{
+
+template <typename TImage, typename TTransform>
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::UnionOfSpheresImageRegistrationMethod()
+  : m_SphereRegistration(SphereRegistrationType::New())
+{
+  this->SetNumberOfRequiredInputs(2);
+  this->SetNumberOfRequiredOutputs(1);
+  this->SetNthOutput(0, this->MakeOutput(0));
+}
+
+template <typename TImage, typename TTransform>
+DataObject::Pointer
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::MakeOutput(DataObjectPointerArraySizeType)
+{
+  auto output = DecoratedTransformType::New();
+  output->Set(TransformType::New());
+  return output.GetPointer();
+}
+
+template <typename TImage, typename TTransform>
+void
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetFixedImage(const ImageType * image)
+{
+  this->SetNthInput(0, const_cast<ImageType *>(image));
+}
+
+template <typename TImage, typename TTransform>
+auto
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetFixedImage() const -> const ImageType *
+{
+  return itkDynamicCastInDebugMode<const ImageType *>(this->GetInput(0));
+}
+
+template <typename TImage, typename TTransform>
+void
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetMovingImage(const ImageType * image)
+{
+  this->SetNthInput(1, const_cast<ImageType *>(image));
+}
+
+template <typename TImage, typename TTransform>
+auto
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetMovingImage() const -> const ImageType *
+{
+  return itkDynamicCastInDebugMode<const ImageType *>(this->GetInput(1));
+}
+
+template <typename TImage, typename TTransform>
+void
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetShrinkFactorsPerLevel(
+  const std::vector<unsigned int> & factors)
+{
+  if (factors.empty() || std::find(factors.begin(), factors.end(), 0u) != factors.end())
+  {
+    itkExceptionMacro("ShrinkFactorsPerLevel needs at least one level, and every factor at least 1");
+  }
+  if (factors != m_ShrinkFactorsPerLevel)
+  {
+    m_ShrinkFactorsPerLevel = factors;
+    this->Modified();
+  }
+}
+
+template <typename TImage, typename TTransform>
+void
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetModelOptions(const HeightFieldModelOptions & options)
+{
+  if (options != m_ModelOptions)
+  {
+    m_ModelOptions = options;
+    this->Modified();
+  }
+}
+
+template <typename TImage, typename TTransform>
+ModifiedTimeType
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetMTime() const
+{
+  // A parameter set on the sphere registration is a change of this method. (The inputs each level
+  // gives it are set during the update, before the output's update time.)
+  return std::max(Superclass::GetMTime(), m_SphereRegistration->GetMTime());
+}
+
+template <typename TImage, typename TTransform>
+auto
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetTransformOutput() -> DecoratedTransformType *
+{
+  return static_cast<DecoratedTransformType *>(this->GetOutput(0));
+}
+
+template <typename TImage, typename TTransform>
+auto
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetTransform() const -> const TransformType *
+{
+  return static_cast<const DecoratedTransformType *>(this->GetOutput(0))->Get();
+}
+
+template <typename TImage, typename TTransform>
+auto
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::BuildModel(const ImageType * image,
+                                                                      unsigned int shrinkFactor, double lo, double hi,
+                                                                      double & seconds) const ->
+  typename UnionOfSpheresType::Pointer
+{
+  const auto                       start = std::chrono::steady_clock::now();
+  typename ImageType::ConstPointer input = image;
+  if (shrinkFactor > 1)
+  {
+    const auto size = image->GetLargestPossibleRegion().GetSize();
+    if (size[0] < 2 * shrinkFactor || size[1] < 2 * shrinkFactor)
+    {
+      itkExceptionMacro("an image of " << size << " pixels binned by " << shrinkFactor
+                                       << " is smaller than the 2x2 pixels a union needs");
+    }
+    const auto binned = BinShrinkImageFilter<ImageType, ImageType>::New();
+    binned->SetInput(image);
+    binned->SetShrinkFactors(shrinkFactor);
+    // One thread: the other image's union is built beside it.
+    binned->SetNumberOfWorkUnits(1);
+    binned->Update();
+    input = binned->GetOutput();
+  }
+  double buildSeconds = 0.0;
+  double simplifySeconds = 0.0;
+  auto   spheres =
+    UnionOfSpheresMorph::BuildHeightFieldUnion<ImageType>(input, lo, hi, m_ModelOptions, buildSeconds, simplifySeconds);
+  seconds = UnionOfSpheresMorph::SecondsSince(start);
+  return spheres;
+}
+
+template <typename TImage, typename TTransform>
+void
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
+{
+  const ImageType * fixed = this->GetFixedImage();
+  const ImageType * moving = this->GetMovingImage();
+  const auto [lo, hi] = UnionOfSpheresMorph::JointIntensityRange<ImageType>({ fixed, moving });
+  m_LevelResults.clear();
+  typename TransformType::ConstPointer start = m_InitialTransform;
+  for (const unsigned int factor : m_ShrinkFactorsPerLevel)
+  {
+    LevelResult level;
+    level.ShrinkFactor = factor;
+    // The two unions are independent: built side by side (CGAL's triangulation is single-threaded).
+    auto buildingMoving = std::async(std::launch::async, [&, lo = lo, hi = hi]() {
+      return BuildModel(moving, factor, lo, hi, level.MovingModelSeconds);
+    });
+    // (Should this throw, the future's destructor still waits for the moving one, which refers to
+    // this frame.)
+    const auto fixedSpheres = BuildModel(fixed, factor, lo, hi, level.FixedModelSeconds);
+    const auto movingSpheres = buildingMoving.get();
+    level.NumberOfFixedSpheres = fixedSpheres->GetNumberOfSpheres();
+    level.NumberOfMovingSpheres = movingSpheres->GetNumberOfSpheres();
+
+    const auto registrationStart = std::chrono::steady_clock::now();
+    m_SphereRegistration->SetFixedSpheres(fixedSpheres);
+    m_SphereRegistration->SetMovingSpheres(movingSpheres);
+    m_SphereRegistration->SetInitialTransform(start);
+    m_SphereRegistration->Update();
+    level.RegistrationSeconds = UnionOfSpheresMorph::SecondsSince(registrationStart);
+    level.NumberOfIterations = m_SphereRegistration->GetNumberOfIterations();
+    level.NumberOfPairsKept = m_SphereRegistration->GetNumberOfPairsKept();
+    level.RMS = m_SphereRegistration->GetRMS();
+    m_LevelResults.push_back(level);
+
+    auto found = TransformType::New();
+    found->SetFixedParameters(m_SphereRegistration->GetTransform()->GetFixedParameters());
+    found->SetParameters(m_SphereRegistration->GetTransform()->GetParameters());
+    start = found;
+    this->UpdateProgress(static_cast<float>(m_LevelResults.size()) /
+                         static_cast<float>(m_ShrinkFactorsPerLevel.size()));
+  }
+  // The levels' unions are not kept: they are large, and the sphere registration is set up anew.
+  m_SphereRegistration->SetFixedSpheres(nullptr);
+  m_SphereRegistration->SetMovingSpheres(nullptr);
+  m_SphereRegistration->SetInitialTransform(nullptr);
+
+  this->GetTransformOutput()->Set(start); // the last level's, a copy of its own
+}
+
+template <typename TImage, typename TTransform>
+void
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "ShrinkFactorsPerLevel:";
+  for (const unsigned int factor : m_ShrinkFactorsPerLevel)
+  {
+    os << " " << factor;
+  }
+  os << std::endl;
+  os << indent << "ModelOptions: HeightScale " << m_ModelOptions.HeightScale << ", HeightOffset "
+     << m_ModelOptions.HeightOffset << ", InvertIntensity " << m_ModelOptions.InvertIntensity << ", BottomSampleStride "
+     << m_ModelOptions.BottomSampleStride << ", Sphericity " << m_ModelOptions.Sphericity << ", TargetNumberOfSpheres "
+     << m_ModelOptions.TargetNumberOfSpheres << std::endl;
+  os << indent << "InitialTransform: " << m_InitialTransform.GetPointer() << std::endl;
+  os << indent << "SphereRegistration:" << std::endl;
+  m_SphereRegistration->Print(os, indent.GetNextIndent());
+  for (const auto & level : m_LevelResults)
+  {
+    os << indent << "Level (shrink " << level.ShrinkFactor << "): " << level.NumberOfFixedSpheres << " and "
+       << level.NumberOfMovingSpheres << " spheres, " << level.NumberOfIterations << " iterations, "
+       << level.NumberOfPairsKept << " pairs kept, RMS " << level.RMS << std::endl;
+  }
+}
+
+} // end namespace itk
+
+#endif
