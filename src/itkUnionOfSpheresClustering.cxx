@@ -17,7 +17,7 @@
  *=========================================================================*/
 #include "itkUnionOfSpheresClustering.h"
 
-#include <CGAL/Cartesian.h>
+#include <CGAL/Simple_cartesian.h>
 #include <CGAL/Min_sphere_of_spheres_d.h>
 #include <CGAL/Min_sphere_of_spheres_d_traits_2.h>
 #include <CGAL/Min_sphere_of_spheres_d_traits_3.h>
@@ -32,7 +32,8 @@ namespace itk
 {
 namespace
 {
-using Kernel = CGAL::Cartesian<double>;
+// Plain values (CGAL::Cartesian points are reference-counted handles, copied for every trial ball).
+using Kernel = CGAL::Simple_cartesian<double>;
 
 template <unsigned int VDimension>
 struct MinSphereTraits;
