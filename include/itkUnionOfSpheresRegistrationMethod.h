@@ -63,7 +63,7 @@ namespace itk
  * - TryAxisAmbiguities (on): off starts only from the principal axes as computed.
  * - InitialTransform (none): if set, the only start; refine a registration of coarse unions (binned
  *   images) on finer ones this way: the coarse one finds the rotation, the fine one the last tenth
- *   of a degree.
+ *   of a degree (UnionOfSpheresImageRegistrationMethod does this for two grey images).
  * - PositionWeight (1), RadiusWeight (1), HeightWeight (1): the matching cost's terms, as in
  *   UnionOfSpheresMatcher, by which each mapped fixed sphere finds its partner.
  * - RefineBySurfaces (on): the closest-point refinement on the unions' boundaries (at most
