@@ -104,18 +104,22 @@ public:
   {
     /** The level's binning. */
     unsigned int ShrinkFactor{ 1 };
-    /** Spheres of the simplified unions. */
+    /** Spheres of the simplified fixed union. */
     SizeValueType NumberOfFixedSpheres{ 0 };
+    /** Spheres of the simplified moving union. */
     SizeValueType NumberOfMovingSpheres{ 0 };
-    /** Seconds of binning, building and simplifying each union (built side by side). */
+    /** Seconds of binning, building and simplifying the fixed union (built beside the moving one). */
     double FixedModelSeconds{ 0.0 };
+    /** Seconds of binning, building and simplifying the moving union. */
     double MovingModelSeconds{ 0.0 };
     /** Seconds of the sphere registration. */
     double RegistrationSeconds{ 0.0 };
-    /** The sphere registration's results (see UnionOfSpheresRegistrationMethod). */
-    unsigned int  NumberOfIterations{ 0 };
+    /** Iterations of the sphere registration's winning start. */
+    unsigned int NumberOfIterations{ 0 };
+    /** Matched pairs of its last fit, after trimming. */
     SizeValueType NumberOfPairsKept{ 0 };
-    double        RMS{ 0.0 };
+    /** Root mean square distance of those pairs' centres under the level's transform, physical units. */
+    double RMS{ 0.0 };
   };
 
   /**@{*/
@@ -154,8 +158,10 @@ public:
   itkSetConstObjectMacro(InitialTransform, TransformType);
   itkGetConstObjectMacro(InitialTransform, TransformType);
   /**@}*/
+  /**@{*/
   /** The sphere registration each level runs, to set its parameters on. */
   itkGetModifiableObjectMacro(SphereRegistration, SphereRegistrationType);
+  /**@}*/
   /** The later of this method's and the sphere registration's modification times. */
   ModifiedTimeType
   GetMTime() const override;
