@@ -60,8 +60,7 @@ namespace itk
  * ResampleImageFilter takes it) and GetLevelResults(), one LevelResult per level. Progress is
  * reported per level. The two images' unions of a level are built side by side, on two threads;
  * the result does not depend on it. Throws itk::ExceptionObject for missing inputs, an empty or zero
- * shrink factor, images too small for a level's binning, and whatever the stages refuse (constant
- * images are valid but give nothing to register: too few spheres).
+ * shrink factor, images too small for a level's binning, and whatever the stages refuse.
  *
  * \par References
  * S. K. Tam and A. Fournier, "Image interpolation using unions of spheres", The Visual Computer,
