@@ -60,7 +60,8 @@ namespace itk
  * ResampleImageFilter takes it) and GetLevelResults(), one LevelResult per level. Progress is
  * reported per level. The two images' unions of a level are built side by side, on two threads;
  * the result does not depend on it. Throws itk::ExceptionObject for missing inputs, an empty or zero
- * shrink factor, images too small for a level's binning, and whatever the stages refuse.
+ * shrink factor, a constant image (its union is a flat slab that any rotation maps onto itself),
+ * images too small for a level's binning, and whatever the stages refuse.
  *
  * \par References
  * S. K. Tam and A. Fournier, "Image interpolation using unions of spheres", The Visual Computer,

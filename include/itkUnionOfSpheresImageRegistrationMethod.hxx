@@ -20,7 +20,9 @@
 
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkBinShrinkImageFilter.h"
+#include <algorithm>
 #include <future>
+#include <utility>
 
 namespace itk
 {
@@ -160,7 +162,18 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
 {
   const ImageType * fixed = this->GetFixedImage();
   const ImageType * moving = this->GetMovingImage();
-  const auto [lo, hi] = UnionOfSpheresMorph::JointIntensityRange<ImageType>({ fixed, moving });
+  const auto        fixedRange = UnionOfSpheresMorph::JointIntensityRange<ImageType>({ fixed });
+  const auto        movingRange = UnionOfSpheresMorph::JointIntensityRange<ImageType>({ moving });
+  // A constant image's union is a flat slab, which any rotation maps onto itself: no answer.
+  for (const auto & [name, range] : { std::make_pair("fixed", fixedRange), std::make_pair("moving", movingRange) })
+  {
+    if (range.first == range.second)
+    {
+      itkExceptionMacro("the " << name << " image is constant (" << range.first << "): nothing to register");
+    }
+  }
+  const double lo = std::min(fixedRange.first, movingRange.first);
+  const double hi = std::max(fixedRange.second, movingRange.second);
   m_LevelResults.clear();
   typename TransformType::ConstPointer start = m_InitialTransform;
   for (const unsigned int factor : m_ShrinkFactorsPerLevel)
@@ -168,9 +181,8 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
     LevelResult level;
     level.ShrinkFactor = factor;
     // The two unions are independent: built side by side (CGAL's triangulation is single-threaded).
-    auto buildingMoving = std::async(std::launch::async, [&, lo = lo, hi = hi]() {
-      return BuildModel(moving, factor, lo, hi, level.MovingModelSeconds);
-    });
+    auto buildingMoving =
+      std::async(std::launch::async, [&]() { return BuildModel(moving, factor, lo, hi, level.MovingModelSeconds); });
     // (Should this throw, the future's destructor still waits for the moving one, which refers to
     // this frame.)
     const auto fixedSpheres = BuildModel(fixed, factor, lo, hi, level.FixedModelSeconds);

@@ -249,6 +249,14 @@ TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAndReRunsOnlyWhenChange
   auto alone = Method::New();
   alone->SetFixedImage(fixed);
   EXPECT_THROW(alone->Update(), itk::ExceptionObject);
+  // A constant image: any rotation maps its flat union onto itself, so there is no answer to give.
+  auto blank = Image::New();
+  blank->CopyInformation(fixed);
+  blank->SetRegions(fixed->GetLargestPossibleRegion());
+  blank->Allocate();
+  blank->FillBuffer(9.0f);
+  alone->SetMovingImage(blank);
+  EXPECT_THROW(alone->Update(), itk::ExceptionObject);
 }
 
 TEST(UnionOfSpheresRegistration, ClosedFormFitsRecoverKnownMaps)
