@@ -60,19 +60,9 @@ ReportFit(unsigned int iterations, itk::SizeValueType pairsKept, double rms, Jso
   json.Add("rms", rms);
 }
 
-/** A copy of `transform`, to hand on after its method is gone. */
-template <typename TTransform>
-typename TTransform::Pointer
-CopyOf(const TTransform * transform)
-{
-  auto copy = TTransform::New();
-  copy->SetFixedParameters(transform->GetFixedParameters());
-  copy->SetParameters(transform->GetParameters());
-  return copy;
-}
-
+/** The transform each update of a registration method makes anew: it outlives the method. */
 template <typename TTransform, typename TSpheres>
-typename TTransform::Pointer
+typename TTransform::ConstPointer
 RunRegistration(const TSpheres * fixed, const TSpheres * moving, const Arguments & args, Json & json)
 {
   using Method = itk::UnionOfSpheresRegistrationMethod<TSpheres, TSpheres, TTransform>;
@@ -84,7 +74,7 @@ RunRegistration(const TSpheres * fixed, const TSpheres * moving, const Arguments
   method->Update();
   json.Add("register_seconds", watch.Seconds());
   ReportFit(method->GetNumberOfIterations(), method->GetNumberOfPairsKept(), method->GetRMS(), json);
-  return CopyOf(method->GetTransform());
+  return method->GetTransform();
 }
 
 /** matrix, offset, angle_degrees (2D) and scale of a transform. */
@@ -172,7 +162,7 @@ WriteResampled(const TImage * fixed, const TImage * moving, const TTransform * t
 /** Coarse to fine (UnionOfSpheresImageRegistrationMethod): every start on the images binned
  * --shrink F (default 2), then, unless `coarseOnly`, one on the full images. */
 template <typename TTransform>
-typename TTransform::Pointer
+typename TTransform::ConstPointer
 RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Arguments & args, Json & json,
                    bool coarseOnly = false)
 {
@@ -216,7 +206,7 @@ RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Argu
     levelFigures += (levelFigures.empty() ? "[" : ", ") + figures.Str();
   }
   json.AddRaw("levels", levelFigures + "]");
-  return CopyOf(method->GetTransform());
+  return method->GetTransform();
 }
 
 template <typename TTransform>

@@ -201,10 +201,8 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
     level.RMS = m_SphereRegistration->GetRMS();
     m_LevelResults.push_back(level);
 
-    auto found = TransformType::New();
-    found->SetFixedParameters(m_SphereRegistration->GetTransform()->GetFixedParameters());
-    found->SetParameters(m_SphereRegistration->GetTransform()->GetParameters());
-    start = found;
+    // Each update of the sphere registration makes a new transform, so this one stays as it is.
+    start = m_SphereRegistration->GetTransform();
     this->UpdateProgress(static_cast<float>(m_LevelResults.size()) /
                          static_cast<float>(m_ShrinkFactorsPerLevel.size()));
   }
@@ -213,7 +211,7 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
   m_SphereRegistration->SetMovingSpheres(nullptr);
   m_SphereRegistration->SetInitialTransform(nullptr);
 
-  this->GetTransformOutput()->Set(start); // the last level's, a copy of its own
+  this->GetTransformOutput()->Set(start);
 }
 
 template <typename TImage, typename TTransform>

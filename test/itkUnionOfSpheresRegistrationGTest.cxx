@@ -89,7 +89,7 @@ MappingRMS(const Image * image, const TA * a, const TB * b)
 
 /** The image registration at the levels of `shrinkFactors`: every start on the first, or only
  * `initial` if given, each later level from the one before. */
-Rigid2D::Pointer
+Rigid2D::ConstPointer
 RegisterLevels(const Image * fixed, const Image * moving, const std::vector<unsigned int> & shrinkFactors,
                const Rigid2D * initial = nullptr)
 {
@@ -99,15 +99,12 @@ RegisterLevels(const Image * fixed, const Image * moving, const std::vector<unsi
   method->SetShrinkFactorsPerLevel(shrinkFactors);
   method->SetInitialTransform(initial);
   method->Update();
-  auto result = Rigid2D::New();
-  result->SetFixedParameters(method->GetTransform()->GetFixedParameters());
-  result->SetParameters(method->GetTransform()->GetParameters());
-  return result;
+  return method->GetTransform(); // made anew by each update, so it outlives the method
 }
 
 /** Coarse to fine, the method's default: every start on images binned 2 x 2, then one on the full
  * images. */
-Rigid2D::Pointer
+Rigid2D::ConstPointer
 Register(const Image * fixed, const Image * moving)
 {
   return RegisterLevels(fixed, moving, { 2, 1 });
