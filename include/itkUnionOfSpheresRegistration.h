@@ -60,8 +60,9 @@ struct UnionOfSpheres_EXPORT RegistrationOptions
   double Tolerance{ 1e-5 };
   /** Fraction of the pairs with the largest residuals left out of each fit, [0, 0.9]. */
   double TrimFraction{ 0.2 };
-  /** Start from every principal-axis ambiguity (sign flips; in 2D the four quarter turns) and keep
-   * the best; off, only the moments alignment with the axes as found. */
+  /** Start also from the other orientations and keep the best: in 3D the principal axes' sign
+   * flips, in 2D the lowest local minima of the mean cost over rotations every 10 degrees; off,
+   * only the moments alignment with the axes as found. */
   bool TryAxisAmbiguities{ true };
   /**@{*/
   /** Start only from this map (fixed to moving, of the fit dimension), when set: to refine the result
@@ -98,8 +99,8 @@ struct UnionOfSpheres_EXPORT RegistrationResult
   /** Root mean square distance between the mapped fixed and the moving centres of those pairs,
    * under the final (refined) map. */
   double RMS{ 0.0 };
-  /** Mean cost of the pairs (position, radius and height terms, physical units squared) at the last
-   * matching, weighted as the fit weighs them: what the starts are ranked by. */
+  /** Mean cost of the kept pairs (position, radius and height terms, physical units squared) at the
+   * last matching, weighted as the fit weighs them: what the starts are ranked by. */
   double MeanCost{ 0.0 };
   /** Number of starts tried. */
   unsigned int Starts{ 0 };
@@ -109,9 +110,10 @@ struct UnionOfSpheres_EXPORT RegistrationResult
  * repeated matching (each fixed sphere, mapped, with the moving sphere nearest by the position,
  * radius and height terms of the matching cost), weighted least-squares fit to the matched centres
  * (weights r^D, for height fields times the relief, so the flat background counts for nothing) and
- * trimming of the worst matches, until the map settles; from each principal-axis ambiguity, keeping
- * the start with the lowest mean cost, so rotations of any size are found without a starting
- * guess. (The optimal one-to-one assignment is not used here: it must also transport the
+ * trimming of the worst matches, until the map settles; from the moments' alignment and the other
+ * orientations (3D: the principal axes' sign flips; 2D: a sweep of the rotation), keeping the start
+ * whose kept matches have the lowest mean cost, so rotations of any size are found without a
+ * starting guess. (The optimal one-to-one assignment is not used here: it must also transport the
  * background and the parts that have no counterpart, which biases the fit; nearest partners do
  * not.) Deterministic. Throws std::invalid_argument for empty or mismatched models, bad options, or
  * matches too few or degenerate for the transform. */

@@ -31,15 +31,18 @@ namespace itk
  * affine, in 2D or 3D, with no starting guess.
  *
  * Starts from the alignment of the central moments (centres of mass, principal axes; for
- * similarity and affine transforms also the spread), from each principal-axis ambiguity (in 2D the
- * four quarter turns, in 3D the four sign flips that keep the frame right-handed), then repeats:
+ * similarity and affine transforms also the spread) and from the other orientations: in 3D the
+ * principal axes' other three sign flips that keep the frame right-handed; in 2D the four lowest
+ * local minima of the mean matching cost over rotations about the centres of mass every 10
+ * degrees (principal axes say little about a nearly round slice, and content that one image shows
+ * and the other does not moves them). Then it repeats:
  * match the spheres (each fixed sphere, mapped by the current transform, with the moving sphere of
  * least matching cost by position, radius and height), fit the transform to the matched centres by
  * weighted least squares (weights: the sphere volumes, for height fields times their relief; closed
  * form: Umeyama's SVD solution for rigid and similarity, the normal equations for affine), and
  * leave out the worst matches, until no corner of the fixed model's bounding box
- * moves by more than Tolerance of its diagonal. The start with the lowest mean matching cost wins,
- * so rotations of any size are found. For unions of the transform's dimension (binary shapes), the
+ * moves by more than Tolerance of its diagonal. The start whose kept matches have the lowest mean
+ * cost wins, so rotations of any size are found. For unions of the transform's dimension (binary shapes), the
  * winner is then refined by iterative closest points between samples of the two unions' boundaries
  * (RefineBySurfaces), with the same kind of fit.
  *
@@ -60,7 +63,8 @@ namespace itk
  * - Tolerance (1e-5, > 0): the convergence threshold, a fraction of the bounding box's diagonal.
  * - TrimFraction (0.2, [0, 0.9]): share of the matches with the largest residuals left out of each
  *   fit.
- * - TryAxisAmbiguities (on): off starts only from the principal axes as computed.
+ * - TryAxisAmbiguities (on): the other orientations above; off, only the principal axes as
+ *   computed.
  * - InitialTransform (none): if set, the only start; refine a registration of coarse unions (binned
  *   images) on finer ones this way: the coarse one finds the rotation, the fine one the last tenth
  *   of a degree (UnionOfSpheresImageRegistrationMethod does this for two grey images).
@@ -168,8 +172,8 @@ public:
   itkGetConstMacro(TrimFraction, double);
   /**@}*/
   /**@{*/
-  /** Start from every principal-axis ambiguity and keep the best (default on); off, only from the
-   * axes as computed. */
+  /** Start also from the other orientations (3D: the axes' sign flips; 2D: the rotation sweep's
+   * minima) and keep the best (default on); off, only from the axes as computed. */
   itkSetMacro(TryAxisAmbiguities, bool);
   itkGetConstMacro(TryAxisAmbiguities, bool);
   itkBooleanMacro(TryAxisAmbiguities);
@@ -225,7 +229,7 @@ public:
   /** Root mean square distance between the mapped fixed and the moving centres of the kept pairs,
    * under the final transform, physical units. */
   itkGetConstMacro(RMS, double);
-  /** Mean matching cost of the winning start, by which the starts were ranked. */
+  /** Mean matching cost of the winning start's kept pairs, by which the starts were ranked. */
   itkGetConstMacro(MeanCost, double);
 
   /** Index type of the outputs. */

@@ -139,28 +139,39 @@ ComputeMoments(const SphereArrays & s, unsigned int fd)
   return m;
 }
 
-/** The proper rotations between the principal frames that the axes' signs (and in 2D their order)
- * leave open. */
+/** The proper rotations between the principal frames of 3D models that the axes' signs leave
+ * open: the four sign flips that keep the frame right-handed, or with `all` off only the identity. */
 std::vector<Matrix>
-AxisAmbiguities(unsigned int fd, bool all)
+AxisAmbiguities3D(bool all)
 {
+  const double        signs[4][3] = { { 1, 1, 1 }, { 1, -1, -1 }, { -1, 1, -1 }, { -1, -1, 1 } };
   std::vector<Matrix> result;
-  if (fd == 2)
-  {
-    for (int quarter = 0; quarter < (all ? 4 : 1); ++quarter)
-    {
-      const double c = std::round(std::cos(quarter * 1.5707963267948966));
-      const double s = std::round(std::sin(quarter * 1.5707963267948966));
-      Matrix       q(2, 2);
-      q << c, -s, s, c;
-      result.push_back(q);
-    }
-    return result;
-  }
-  const double signs[4][3] = { { 1, 1, 1 }, { 1, -1, -1 }, { -1, 1, -1 }, { -1, -1, 1 } };
   for (int k = 0; k < (all ? 4 : 1); ++k)
   {
     result.push_back(Eigen::Vector3d(signs[k][0], signs[k][1], signs[k][2]).asDiagonal());
+  }
+  return result;
+}
+
+/** The indices of the `count` lowest local minima of a cyclic sequence (a value no higher than the
+ * one before it and lower than the one after it), lowest first, ties by index. */
+std::vector<SizeValueType>
+LowestCyclicMinima(const std::vector<double> & values, SizeValueType count)
+{
+  const SizeValueType                           n = values.size();
+  std::vector<std::pair<double, SizeValueType>> minima;
+  for (SizeValueType k = 0; k < n; ++k)
+  {
+    if (values[k] <= values[(k + n - 1) % n] && values[k] < values[(k + 1) % n])
+    {
+      minima.emplace_back(values[k], k);
+    }
+  }
+  std::sort(minima.begin(), minima.end());
+  std::vector<SizeValueType> result;
+  for (SizeValueType i = 0; i < std::min(count, static_cast<SizeValueType>(minima.size())); ++i)
+  {
+    result.push_back(minima[i].second);
   }
   return result;
 }
@@ -266,6 +277,18 @@ FitTransform(unsigned int dimension, UnionOfSpheresTransformKind kind, const dou
   return ToAlignment(map, kind, D);
 }
 
+namespace
+{
+/** One matching of a registration: every fixed sphere's partner, the pairs kept for the fit, and
+ * their mean cost. */
+struct TrimmedMatches
+{
+  std::vector<SizeValueType> Partners;
+  std::vector<SizeValueType> Kept;
+  double                     MeanCost{ 0.0 };
+};
+} // namespace
+
 RegistrationResult
 RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options)
 {
@@ -313,13 +336,51 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   // relief, so the flat background, which matches itself under any transform, does not hold the
   // transform where it is.
   const std::vector<double> fitWeights = MomentWeights(fixed, fd);
-  const double              totalWeight = std::accumulate(fitWeights.begin(), fitWeights.end(), 0.0);
   MatchingOptions           weights;
   weights.PositionWeight = options.PositionWeight;
   weights.RadiusWeight = options.RadiusWeight;
   weights.HeightWeight = options.HeightWeight;
   const std::vector<double> embeddedMoving = EmbedSpheres(moving, weights);
-  RegistrationResult        best;
+  // Each fixed sphere, mapped, with its cheapest moving sphere by the matching cost's position,
+  // height and radius terms; the pairs with the largest residuals under the map are trimmed, and
+  // the kept ones' mean cost ranks maps (a trimmed mean, so that what one image shows and the
+  // other does not, such as content cut off by the field of view, does not decide).
+  const auto matchUnder = [&](const Affine & map) {
+    const SparseCosts nearest =
+      NearestCandidates(D + 1,
+                        EmbedSpheres(TransformSpheres(fixed, ToAlignment(map, options.Kind, D)), weights),
+                        embeddedMoving,
+                        1,
+                        false);
+    std::vector<std::pair<double, SizeValueType>> residuals;
+    for (SizeValueType i = 0; i < fixed.GetNumberOfSpheres(); ++i)
+    {
+      const Vector x = Eigen::Map<const Vector>(&fixed.Centers[i * D], fd);
+      const Vector y = Eigen::Map<const Vector>(&moving.Centers[nearest.Columns[i] * D], fd);
+      residuals.emplace_back((map.M * x + map.o - y).squaredNorm(), i);
+    }
+    const auto kept = std::max<SizeValueType>(
+      needed, static_cast<SizeValueType>(std::ceil((1.0 - options.TrimFraction) * residuals.size())));
+    if (kept > residuals.size())
+    {
+      throw std::invalid_argument("RegisterSpheres: too few matched spheres for the transform");
+    }
+    std::sort(residuals.begin(), residuals.end());
+    TrimmedMatches matches;
+    matches.Partners = nearest.Columns;
+    double cost = 0.0;
+    double weight = 0.0;
+    for (SizeValueType r = 0; r < kept; ++r)
+    {
+      const SizeValueType i = residuals[r].second;
+      matches.Kept.push_back(i);
+      cost += fitWeights[i] * nearest.Costs[i];
+      weight += fitWeights[i];
+    }
+    matches.MeanCost = weight > 0.0 ? cost / weight : 0.0;
+    return matches;
+  };
+  RegistrationResult best;
   best.MeanCost = std::numeric_limits<double>::infinity();
   std::vector<double> bestFixed; // the kept pairs of the best start
   std::vector<double> bestMoving;
@@ -334,12 +395,38 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   }
   else
   {
-    for (const Matrix & ambiguity : AxisAmbiguities(fd, options.TryAxisAmbiguities))
+    // The moments' alignment; in 3D also its other sign flips.
+    for (const Matrix & ambiguity :
+         fd == 3 ? AxisAmbiguities3D(options.TryAxisAmbiguities) : std::vector<Matrix>{ Matrix::Identity(2, 2) })
     {
       Affine map;
       map.M = startScale * mm.axes * ambiguity * mf.axes.transpose();
       map.o = mm.center - map.M * mf.center;
       starts.push_back(map);
+    }
+    // In 2D, the rotations about the centres of mass every 10 degrees, ranked by their matches' mean
+    // cost: the lowest local minima are the other starts. The principal axes' quarter turns would be
+    // four of them, but near-isotropic models (a round organ) have ill-defined axes, and content
+    // that one image shows and the other does not moves them.
+    if (fd == 2 && options.TryAxisAmbiguities)
+    {
+      constexpr SizeValueType steps = 36;
+      constexpr SizeValueType sweptStarts = 4;
+      std::vector<Affine>     swept(steps);
+      std::vector<double>     costs(steps);
+      for (SizeValueType k = 0; k < steps; ++k)
+      {
+        const double angle = 2.0 * Math::pi * static_cast<double>(k) / static_cast<double>(steps);
+        swept[k].M = Matrix(2, 2);
+        swept[k].M << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+        swept[k].M *= startScale;
+        swept[k].o = mm.center - swept[k].M * mf.center;
+        costs[k] = matchUnder(swept[k]).MeanCost;
+      }
+      for (const SizeValueType k : LowestCyclicMinima(costs, sweptStarts))
+      {
+        starts.push_back(swept[k]);
+      }
     }
   }
   for (Affine map : starts)
@@ -350,48 +437,23 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
     std::vector<double> w;
     for (result.Iterations = 1; result.Iterations <= options.MaximumNumberOfIterations; ++result.Iterations)
     {
-      // Each fixed sphere, mapped, with its cheapest moving sphere by the matching cost's position,
-      // height and radius terms.
-      const SparseCosts nearest =
-        NearestCandidates(D + 1,
-                          EmbedSpheres(TransformSpheres(fixed, ToAlignment(map, options.Kind, D)), weights),
-                          embeddedMoving,
-                          1,
-                          false);
-      // The pairs by residual under the current map; the worst are trimmed.
-      std::vector<std::pair<double, SizeValueType>> residuals;
-      double                                        totalCost = 0.0;
-      for (SizeValueType i = 0; i < fixed.GetNumberOfSpheres(); ++i)
-      {
-        const Vector x = Eigen::Map<const Vector>(&fixed.Centers[i * D], fd);
-        const Vector y = Eigen::Map<const Vector>(&moving.Centers[nearest.Columns[i] * D], fd);
-        residuals.emplace_back((map.M * x + map.o - y).squaredNorm(), i);
-        totalCost += fitWeights[i] * nearest.Costs[i];
-      }
-      const auto kept = std::max<SizeValueType>(
-        needed, static_cast<SizeValueType>(std::ceil((1.0 - options.TrimFraction) * residuals.size())));
-      if (kept > residuals.size())
-      {
-        throw std::invalid_argument("RegisterSpheres: too few matched spheres for the transform");
-      }
-      std::sort(residuals.begin(), residuals.end());
-      residuals.resize(kept);
+      const TrimmedMatches matches = matchUnder(map);
       f.clear();
       m.clear();
       w.clear();
-      for (const auto & residual : residuals)
+      for (const SizeValueType i : matches.Kept)
       {
-        const SizeValueType i = residual.second;
-        const SizeValueType j = nearest.Columns[i];
+        const SizeValueType j = matches.Partners[i];
         f.insert(f.end(), &fixed.Centers[i * D], &fixed.Centers[i * D] + fd);
         m.insert(m.end(), &moving.Centers[j * D], &moving.Centers[j * D] + fd);
         w.push_back(fitWeights[i]);
       }
+      const SizeValueType   kept = matches.Kept.size();
       const SphereAlignment fitted = FitTransform(fd, options.Kind, f.data(), m.data(), w.data(), kept);
       const Affine          next = FromAlignment(fitted);
       const double          change = Change(map, next, lower, upper);
       map = next;
-      result.MeanCost = totalCost / totalWeight;
+      result.MeanCost = matches.MeanCost;
       result.PairsKept = kept;
       if (change < options.Tolerance)
       {

@@ -36,6 +36,7 @@
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
 #include <gtest/gtest.h>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <tuple>
@@ -185,6 +186,37 @@ TEST(UnionOfSpheresRegistration, RealRotatedAndShiftedPairs)
     {
       EXPECT_NEAR(refined->GetAngle() * DegreesPerRadian, 0.0, 0.05);
     }
+  }
+}
+
+TEST(UnionOfSpheresRegistration, RecoversRotationsOfARoundSliceWithIllDefinedPrincipalAxes)
+{
+  // The rat chest fills its frame and is nearly round, so its principal axes say little about its
+  // orientation: from the four quarter turns of the moments' alignment alone, 150 degrees ended
+  // 120 degrees off. The starts of the rotation sweep find every turn. Shifted by (13, 17) mm, a
+  // sixth of the chest leaves the frame; ranked by the mean cost of all matches instead of the kept
+  // ones, a start that ended 61 degrees off won (and 150 degrees unshifted ended 6 degrees off).
+  const auto              fixed = ReadInput("RatLungSlice1.mha");
+  Rigid2D::InputPointType center;
+  center[0] = 63.5;
+  center[1] = 63.5;
+  for (const auto & turn :
+       std::vector<std::array<double, 3>>{ { 30, 0, 0 }, { 150, 0, 0 }, { 270, 0, 0 }, { 30, 13, 17 } })
+  {
+    auto truth = Rigid2D::New();
+    truth->SetCenter(center);
+    truth->SetAngle(turn[0] / DegreesPerRadian);
+    Rigid2D::OutputVectorType shift;
+    shift[0] = turn[1];
+    shift[1] = turn[2];
+    truth->SetTranslation(shift);
+    const auto   found = Register(fixed, Moved(fixed, truth));
+    const double angle = std::remainder(found->GetAngle() * DegreesPerRadian - turn[0], 360.0);
+    const double rms = MappingRMS(fixed.GetPointer(), found.GetPointer(), truth.GetPointer());
+    std::cout << turn[0] << " degrees, shift (" << turn[1] << ", " << turn[2] << "): angle error " << angle
+              << ", mapping RMS " << rms << " mm" << std::endl;
+    EXPECT_NEAR(angle, 0.0, 0.5) << turn[0] << " degrees";
+    EXPECT_LT(rms, 0.5) << turn[0] << " degrees";
   }
 }
 
