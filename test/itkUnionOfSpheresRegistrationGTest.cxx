@@ -26,6 +26,7 @@
 #include "itkEuler3DTransform.h"
 #include "itkAffineTransform.h"
 #include "itkImageRegionIterator.h"
+#include "itkMultiThreaderBase.h"
 #include "itkUnionOfSpheresPointSetToPointSetMetricv4.h"
 #include "itkUnionOfSpheresIntensityRefinement.h"
 #include "itkEuler2DTransform.h"
@@ -220,7 +221,7 @@ TEST(UnionOfSpheresRegistration, RecoversRotationsOfARoundSliceWithIllDefinedPri
   }
 }
 
-TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAndReRunsOnlyWhenChanged)
+TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAlikeOnAnyThreadCountAndReRunsOnlyWhenChanged)
 {
   const auto                fixed = ReadInput("BrainProtonDensitySliceBorder20.png");
   const auto                moving = ReadInput("BrainProtonDensitySliceShifted13x17y.png");
@@ -256,6 +257,19 @@ TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAndReRunsOnlyWhenChange
             << std::endl;
   EXPECT_NEAR(found->GetAngle() * DegreesPerRadian, 0.0, 0.5);
   EXPECT_LT(rms, 1.5);
+
+  // The same transform, to the last bit, when the filters inside (binning, building, simplifying)
+  // have one thread.
+  const auto before = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
+  auto single = Method::New();
+  single->SetFixedImage(fixed);
+  single->SetMovingImage(moving);
+  single->SetShrinkFactorsPerLevel({ 4, 2 });
+  single->Update();
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(before);
+  EXPECT_EQ(single->GetTransform()->GetParameters(), method->GetTransform()->GetParameters());
+  EXPECT_EQ(single->GetTransform()->GetFixedParameters(), method->GetTransform()->GetFixedParameters());
 
   // Nothing changed: no new run. A parameter of the sphere registration is a change.
   method->Update();
