@@ -25,6 +25,10 @@ if(BUILD_TESTING)
     COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DA=${PROJECT_SOURCE_DIR}/test/Input/ShapeC.png
       -DB=${PROJECT_SOURCE_DIR}/test/Input/ShapeCircle.png -DOUT=${CMAKE_CURRENT_BINARY_DIR}/uos-sphere-frames
       -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckSphereFrames.cmake)
+  add_test(NAME uos.mirror.ConstantImageIsRefused
+    COMMAND uos mirror ${PROJECT_SOURCE_DIR}/test/Input/Constant32x32.mha)
+  set_tests_properties(uos.mirror.ConstantImageIsRefused PROPERTIES
+    PASS_REGULAR_EXPRESSION "uos mirror: the image is constant \\(7.000000\\): every line through it is a symmetry line")
   set_tests_properties(uos.slices.FactorZeroIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "--factor takes a whole number, at least 1")
   set_tests_properties(uos.slices.TwoDimensionalImageIsRefused PROPERTIES

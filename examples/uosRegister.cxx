@@ -396,9 +396,15 @@ Mirror(int argc, char ** argv)
   {
     throw std::invalid_argument("uos mirror takes a 2D image");
   }
-  Json                            json;
-  Stopwatch                       total;
-  const auto                      image = ReadImage<GreyImage>(args.Positionals()[0]);
+  Json       json;
+  Stopwatch  total;
+  const auto image = ReadImage<GreyImage>(args.Positionals()[0]);
+  const auto range = itk::UnionOfSpheresMorph::JointIntensityRange<GreyImage>({ image });
+  if (range.first == range.second)
+  {
+    throw std::invalid_argument("the image is constant (" + std::to_string(range.first) +
+                                "): every line through it is a symmetry line");
+  }
   const auto                      size = image->GetLargestPossibleRegion().GetSize();
   itk::ContinuousIndex<double, 2> middle;
   for (unsigned int d = 0; d < 2; ++d)
