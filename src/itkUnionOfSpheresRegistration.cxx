@@ -28,6 +28,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace itk
 {
@@ -317,7 +318,10 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   const SizeValueType needed = options.Kind == UnionOfSpheresTransformKind::Affine ? fd + 1 : fd;
   if (std::min(fixed.GetNumberOfSpheres(), moving.GetNumberOfSpheres()) < needed)
   {
-    throw std::invalid_argument("RegisterSpheres: too few spheres for the transform's degrees of freedom");
+    throw std::invalid_argument("RegisterSpheres: too few spheres for the transform's degrees of freedom (fixed " +
+                                std::to_string(fixed.GetNumberOfSpheres()) + ", moving " +
+                                std::to_string(moving.GetNumberOfSpheres()) + "; " + std::to_string(needed) +
+                                " each are needed: simplify less)");
   }
 
   Vector lower = Vector::Constant(fd, std::numeric_limits<double>::infinity());
