@@ -32,17 +32,17 @@ namespace itk
  *
  * Starts from the alignment of the central moments (centres of mass, principal axes; for
  * similarity and affine transforms also the spread) and from the other orientations: in 3D the
- * principal axes' other three sign flips that keep the frame right-handed; in 2D the four lowest
- * local minima of the mean matching cost over rotations about the centres of mass every 10
+ * principal axes' other three sign flips that keep the frame right-handed; in 2D the (up to) four
+ * lowest local minima of the mean matching cost over rotations about the centres of mass every 10
  * degrees (principal axes say little about a nearly round slice, and content that one image shows
  * and the other does not moves them). Then it repeats:
  * match the spheres (each fixed sphere, mapped by the current transform, with the moving sphere of
  * least matching cost by position, radius and height), fit the transform to the matched centres by
  * weighted least squares (weights: the sphere volumes, for height fields times their relief; closed
  * form: Umeyama's SVD solution for rigid and similarity, the normal equations for affine), and
- * leave out the worst matches, until no corner of the fixed model's bounding box
- * moves by more than Tolerance of its diagonal. The start whose kept matches have the lowest mean
- * cost wins, so rotations of any size are found. For unions of the transform's dimension (binary shapes), the
+ * leave out the worst matches, until no corner of the fixed model's bounding box moves by more than
+ * Tolerance of its diagonal. The start whose kept matches have the lowest mean cost wins, so
+ * rotations of any size are found. For unions of the transform's dimension (binary shapes), the
  * winner is then refined by iterative closest points between samples of the two unions' boundaries
  * (RefineBySurfaces), with the same kind of fit.
  *
