@@ -43,11 +43,18 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
 constexpr SizeValueType NotKept = std::numeric_limits<SizeValueType>::max();
 
+/** What a cell (a face in 2D) stands for: first its kept sphere, then the merged sphere; NotKept
+ * until set, so infinite cells are never kept and need no test of their own. */
+struct CellSphere
+{
+  SizeValueType Index{ NotKept };
+};
+
 using Tds2 = CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_2<Kernel>,
-                                                  CGAL::Triangulation_face_base_with_info_2<SizeValueType, Kernel>>;
+                                                  CGAL::Triangulation_face_base_with_info_2<CellSphere, Kernel>>;
 using Delaunay2 = CGAL::Delaunay_triangulation_2<Kernel, Tds2>;
 using Tds3 = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_3<Kernel>,
-                                                  CGAL::Triangulation_cell_base_with_info_3<SizeValueType, Kernel>>;
+                                                  CGAL::Triangulation_cell_base_with_info_3<CellSphere, Kernel>>;
 using Delaunay3 = CGAL::Delaunay_triangulation_3<Kernel, Tds3>;
 
 /** A cell's circumcentre. The floating-point construction divides by the cell's volume, so for a
@@ -61,7 +68,7 @@ RobustCircumcenter(double size, double longest, const TPoints &... points)
 {
   constexpr double flatness = 1e-9;
   constexpr int    dimension = sizeof...(TPoints) - 1;
-  if (std::abs(size) > flatness * std::pow(longest, 0.5 * dimension))
+  if (std::abs(size) > flatness * (dimension == 2 ? longest : longest * std::sqrt(longest)))
   {
     return CGAL::circumcenter(points...);
   }
@@ -119,11 +126,6 @@ struct DelaunayTraits<2>
     const std::array<Point, 3> p{ { c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point() } };
     return RobustCircumcenter(2.0 * CGAL::area(p[0], p[1], p[2]), LongestSquaredEdge(p), p[0], p[1], p[2]);
   }
-  static bool
-  IsInfinite(const Triangulation & dt, const CellHandle & c)
-  {
-    return dt.is_infinite(c);
-  }
 };
 
 template <>
@@ -157,11 +159,6 @@ struct DelaunayTraits<3>
     };
     return RobustCircumcenter(
       6.0 * CGAL::volume(p[0], p[1], p[2], p[3]), LongestSquaredEdge(p), p[0], p[1], p[2], p[3]);
-  }
-  static bool
-  IsInfinite(const Triangulation & dt, const CellHandle & c)
-  {
-    return dt.is_infinite(c);
   }
 };
 
@@ -254,7 +251,6 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   radii.reserve(result.NumberOfCells);
   for (auto cell : Traits::Cells(dt))
   {
-    cell->info() = NotKept;
     const auto c = Traits::Circumcenter(cell);
     double     center[VDimension];
     for (unsigned int d = 0; d < VDimension; ++d)
@@ -265,7 +261,7 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
     {
       continue;
     }
-    cell->info() = radii.size();
+    cell->info().Index = radii.size();
     for (unsigned int d = 0; d < VDimension; ++d)
     {
       centers.push_back(center[d]);
@@ -290,21 +286,17 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   DisjointSets sets(radii.size());
   for (auto cell : Traits::Cells(dt))
   {
-    const SizeValueType a = cell->info();
+    const SizeValueType a = cell->info().Index;
     if (a == NotKept)
     {
       continue;
     }
     for (int f = 0; f < Traits::FacesPerCell; ++f)
     {
-      const auto neighbor = cell->neighbor(f);
-      if (Traits::IsInfinite(dt, neighbor) || neighbor->info() == NotKept)
+      const SizeValueType b = cell->neighbor(f)->info().Index;
+      if (b != NotKept && sameSphere(a, b))
       {
-        continue;
-      }
-      if (sameSphere(a, neighbor->info()))
-      {
-        sets.Unite(a, neighbor->info());
+        sets.Unite(a, b);
       }
     }
   }
@@ -330,10 +322,19 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
       sphereOfCell[i] = sphereOfCell[root];
     }
   }
-  // Freed before the neighbour lists are made, while the triangulation still holds its memory.
+  // Each kept cell now stands for its merged sphere. Freed before the neighbour lists are made,
+  // while the triangulation still holds its memory.
+  for (auto cell : Traits::Cells(dt))
+  {
+    if (cell->info().Index != NotKept)
+    {
+      cell->info().Index = sphereOfCell[cell->info().Index];
+    }
+  }
   centers = {};
   radii = {};
   sets = DisjointSets(0);
+  sphereOfCell = {};
 
   // Neighbours: the spheres of face-adjacent cells. Count, fill, then sort and deduplicate each
   // (short) list in place, packing the lists to the front of the one array: linear in the number of
@@ -342,17 +343,17 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   const auto          forEachNeighborPair = [&](auto visit) {
     for (auto cell : Traits::Cells(dt))
     {
-      if (cell->info() == NotKept)
+      const SizeValueType a = cell->info().Index;
+      if (a == NotKept)
       {
         continue;
       }
-      const SizeValueType a = sphereOfCell[cell->info()];
       for (int f = 0; f < Traits::FacesPerCell; ++f)
       {
-        const auto neighbor = cell->neighbor(f);
-        if (!Traits::IsInfinite(dt, neighbor) && neighbor->info() != NotKept && sphereOfCell[neighbor->info()] != a)
+        const SizeValueType b = cell->neighbor(f)->info().Index;
+        if (b != NotKept && b != a)
         {
-          visit(a, sphereOfCell[neighbor->info()]);
+          visit(a, b);
         }
       }
     }
