@@ -61,8 +61,9 @@ struct UnionOfSpheres_EXPORT RegistrationOptions
   /** Fraction of the pairs with the largest residuals left out of each fit, [0, 0.9]. */
   double TrimFraction{ 0.2 };
   /** Start also from the other orientations and keep the best: in 3D the principal axes' sign
-   * flips, in 2D the lowest local minima of the mean cost over rotations every 10 degrees; off,
-   * only the moments alignment with the axes as found. */
+   * flips, in 2D the lowest local minima of the mean cost over rotations every 10 degrees (each
+   * with the translation that the spheres vote for); off, only the moments alignment with the axes
+   * as found. */
   bool TryAxisAmbiguities{ true };
   /**@{*/
   /** Start only from this map (fixed to moving, of the fit dimension), when set: to refine the result
@@ -111,12 +112,12 @@ struct UnionOfSpheres_EXPORT RegistrationResult
  * radius and height terms of the matching cost), weighted least-squares fit to the matched centres
  * (weights r^D, for height fields times the relief, so the flat background counts for nothing) and
  * trimming of the worst matches, until the map settles; from the moments' alignment and the other
- * orientations (3D: the principal axes' sign flips; 2D: a sweep of the rotation), keeping the start
- * whose kept matches have the lowest mean cost, so rotations of any size are found without a
- * starting guess. (The optimal one-to-one assignment is not used here: it must also transport the
- * background and the parts that have no counterpart, which biases the fit; nearest partners do
- * not.) Deterministic. Throws std::invalid_argument for empty or mismatched models, bad options, or
- * matches too few or degenerate for the transform. */
+ * orientations (3D: the principal axes' sign flips; 2D: a sweep of the rotation, each angle with
+ * the translation most pairs of like spheres vote for), keeping the start whose kept matches have
+ * the lowest mean cost, so rotations of any size are found without a starting guess. (The optimal
+ * one-to-one assignment is not used here: it must also transport the background and the parts
+ * that have no counterpart, which biases the fit; nearest partners do not.) Deterministic. Throws std::invalid_argument
+ * for empty or mismatched models, bad options, or matches too few or degenerate for the transform. */
 UnionOfSpheres_EXPORT RegistrationResult
 RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options);
 

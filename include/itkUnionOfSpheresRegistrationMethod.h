@@ -33,9 +33,13 @@ namespace itk
  * Starts from the alignment of the central moments (centres of mass, principal axes; for
  * similarity and affine transforms also the spread) and from the other orientations: in 3D the
  * principal axes' other three sign flips that keep the frame right-handed; in 2D the (up to) four
- * lowest local minima of the mean matching cost over rotations about the centres of mass every 10
- * degrees (principal axes say little about a nearly round slice, and content that one image shows
- * and the other does not moves them). Then it repeats:
+ * lowest local minima of the mean matching cost over rotations every 10 degrees, each placed by
+ * the translation it needs, found by vote: the 400 fixed spheres of most relief (or volume), each
+ * against its 16 nearest moving spheres by height and radius, vote for the translation that would
+ * bring one onto the other, and the densest votes win (a generalised Hough transform). Principal
+ * axes say little about a nearly round slice, and content that one image shows and the other does
+ * not moves them and the centres of mass; the votes of the content both show still agree. Then it
+ * repeats:
  * match the spheres (each fixed sphere, mapped by the current transform, with the moving sphere of
  * least matching cost by position, radius and height), fit the transform to the matched centres by
  * weighted least squares (weights: the sphere volumes, for height fields times their relief; closed

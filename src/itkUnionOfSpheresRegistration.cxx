@@ -23,6 +23,7 @@
 #include ITK_EIGEN(Dense)
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -88,6 +89,21 @@ struct Moments
   Matrix covariance;
   Matrix axes; // eigenvectors by decreasing eigenvalue, right-handed
 };
+
+/** The lower and upper corners of the box around the spheres' centres, in their first `fd`
+ * coordinates. */
+std::pair<Vector, Vector>
+CenterBounds(const SphereArrays & s, unsigned int fd)
+{
+  Vector lower = Vector::Constant(fd, std::numeric_limits<double>::infinity());
+  Vector upper = -lower;
+  for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+  {
+    lower = lower.cwiseMin(Eigen::Map<const Vector>(&s.Centers[i * s.Dimension], fd));
+    upper = upper.cwiseMax(Eigen::Map<const Vector>(&s.Centers[i * s.Dimension], fd));
+  }
+  return { lower, upper };
+}
 
 /** Weight of each sphere in the moments: its volume; for height-field models (fit dimension below
  * the models') also its top's rise above the lowest top, so the flat background counts for nothing
@@ -280,6 +296,139 @@ FitTransform(unsigned int dimension, UnionOfSpheresTransformKind kind, const dou
 
 namespace
 {
+/** The translation that a planar linear map (a swept rotation) needs, by vote: each of the fixed
+ * spheres with the most fit weight (relief, or volume), mapped, against each of the moving spheres
+ * nearest to it by the height and radius terms of the matching cost (wherever they lie), votes for
+ * the translation that would put it there; the densest 3 x 3 bins of the votes give the
+ * translation (the mean of their votes). A generalised Hough transform: unlike the centres of
+ * mass, it does not move with content that only one image shows, and unlike nearest-partner
+ * iterations, it finds a shift of any size. Deterministic (ties: the first vote). */
+class TranslationVotes
+{
+public:
+  TranslationVotes(const SphereArrays & fixed, const SphereArrays & moving, const std::vector<double> & fixedWeights,
+                   const RegistrationOptions & options, double scale)
+    : m_Fixed(fixed)
+    , m_Moving(moving)
+  {
+    constexpr unsigned int  fd = 2;
+    constexpr SizeValueType voters = 400;
+    constexpr SizeValueType candidatesPerVoter = 16;
+    constexpr double        maximumBinsPerAxis = 512;
+    const unsigned int      D = fixed.Dimension;
+    m_Voters.resize(fixed.GetNumberOfSpheres());
+    std::iota(m_Voters.begin(), m_Voters.end(), SizeValueType{ 0 });
+    std::stable_sort(m_Voters.begin(), m_Voters.end(), [&fixedWeights](SizeValueType a, SizeValueType b) {
+      return fixedWeights[a] > fixedWeights[b];
+    });
+    // Spheres of no weight (the flat background) vote for nothing in particular.
+    const auto weighted = std::count_if(fixedWeights.begin(), fixedWeights.end(), [](double w) { return w > 0.0; });
+    m_Voters.resize(std::min<SizeValueType>(voters, static_cast<SizeValueType>(weighted)));
+    // The features: height (height fields) and radius, scaled as the matching cost scales them.
+    const auto features = [&](const SphereArrays & model, SizeValueType i, std::vector<double> & out) {
+      if (fd < D)
+      {
+        out.push_back(std::sqrt(options.PositionWeight * options.HeightWeight) * model.Centers[i * D + D - 1]);
+      }
+      out.push_back(std::sqrt(options.RadiusWeight) * model.Radii[i]);
+    };
+    std::vector<double> voterFeatures;
+    std::vector<double> movingFeatures;
+    for (const SizeValueType i : m_Voters)
+    {
+      features(fixed, i, voterFeatures);
+    }
+    for (SizeValueType j = 0; j < moving.GetNumberOfSpheres(); ++j)
+    {
+      features(moving, j, movingFeatures);
+    }
+    m_Candidates = NearestCandidates(
+      D - fd + 1, voterFeatures, movingFeatures, std::min(candidatesPerVoter, moving.GetNumberOfSpheres()), false);
+    // Bins of the fixed spheres' mean radius, but no more than maximumBinsPerAxis across the
+    // translations there can be (the moving extent plus the scaled fixed diagonal).
+    const auto   fixedBounds = CenterBounds(fixed, fd);
+    const auto   movingBounds = CenterBounds(moving, fd);
+    const double span =
+      (movingBounds.second - movingBounds.first).maxCoeff() + scale * (fixedBounds.second - fixedBounds.first).norm();
+    const double meanRadius =
+      std::accumulate(fixed.Radii.begin(), fixed.Radii.end(), 0.0) / static_cast<double>(fixed.GetNumberOfSpheres());
+    m_Bin = std::max(meanRadius, span / maximumBinsPerAxis);
+  }
+
+  /** The voted translation for the linear part `linear` (2 x 2). */
+  Vector
+  Translation(const Matrix & linear) const
+  {
+    const unsigned int           D = m_Fixed.Dimension;
+    const Eigen::Matrix2d        M = linear;
+    std::vector<Eigen::Vector2d> votes;
+    votes.reserve(m_Candidates.Columns.size());
+    for (SizeValueType v = 0; v < m_Voters.size(); ++v)
+    {
+      const Eigen::Vector2d mapped = M * Eigen::Map<const Eigen::Vector2d>(&m_Fixed.Centers[m_Voters[v] * D]);
+      for (SizeValueType e = m_Candidates.Offsets[v]; e < m_Candidates.Offsets[v + 1]; ++e)
+      {
+        votes.push_back(Eigen::Map<const Eigen::Vector2d>(&m_Moving.Centers[m_Candidates.Columns[e] * D]) - mapped);
+      }
+    }
+    // A dense grid over the votes' bins, with a bin of margin around them.
+    using Bin = std::array<long, 2>;
+    Bin              first{ { std::numeric_limits<long>::max(), std::numeric_limits<long>::max() } };
+    Bin              last{ { std::numeric_limits<long>::min(), std::numeric_limits<long>::min() } };
+    std::vector<Bin> bins(votes.size());
+    for (SizeValueType k = 0; k < votes.size(); ++k)
+    {
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        bins[k][d] = static_cast<long>(std::floor(votes[k][d] / m_Bin));
+        first[d] = std::min(first[d], bins[k][d] - 1);
+        last[d] = std::max(last[d], bins[k][d] + 1);
+      }
+    }
+    const long width = last[0] - first[0] + 1;
+    const auto cell = [&](long x, long y) { return static_cast<std::size_t>((y - first[1]) * width + (x - first[0])); };
+    std::vector<unsigned> counts(static_cast<std::size_t>(width * (last[1] - first[1] + 1)), 0);
+    for (const Bin & bin : bins)
+    {
+      ++counts[cell(bin[0], bin[1])];
+    }
+    SizeValueType peak = 0;
+    unsigned      peakCount = 0;
+    for (SizeValueType k = 0; k < bins.size(); ++k)
+    {
+      unsigned count = 0;
+      for (long dy = -1; dy <= 1; ++dy)
+      {
+        for (long dx = -1; dx <= 1; ++dx)
+        {
+          count += counts[cell(bins[k][0] + dx, bins[k][1] + dy)];
+        }
+      }
+      if (count > peakCount)
+      {
+        peakCount = count;
+        peak = k;
+      }
+    }
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (SizeValueType k = 0; k < bins.size(); ++k)
+    {
+      if (std::abs(bins[k][0] - bins[peak][0]) <= 1 && std::abs(bins[k][1] - bins[peak][1]) <= 1)
+      {
+        sum += votes[k];
+      }
+    }
+    return sum / static_cast<double>(peakCount);
+  }
+
+private:
+  const SphereArrays &       m_Fixed;
+  const SphereArrays &       m_Moving;
+  std::vector<SizeValueType> m_Voters;
+  SparseCosts                m_Candidates;
+  double                     m_Bin{ 1.0 };
+};
+
 /** One matching of a registration: every fixed sphere's partner, the pairs kept for the fit, and
  * their mean cost. */
 struct TrimmedMatches
@@ -324,13 +473,7 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
                                 " each are needed: simplify less)");
   }
 
-  Vector lower = Vector::Constant(fd, std::numeric_limits<double>::infinity());
-  Vector upper = -lower;
-  for (SizeValueType i = 0; i < fixed.GetNumberOfSpheres(); ++i)
-  {
-    lower = lower.cwiseMin(Eigen::Map<const Vector>(&fixed.Centers[i * D], fd));
-    upper = upper.cwiseMax(Eigen::Map<const Vector>(&fixed.Centers[i * D], fd));
-  }
+  const auto [lower, upper] = CenterBounds(fixed, fd);
   const Moments mf = ComputeMoments(fixed, fd);
   const Moments mm = ComputeMoments(moving, fd);
   const double  startScale =
@@ -408,14 +551,15 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
       map.o = mm.center - map.M * mf.center;
       starts.push_back(map);
     }
-    // In 2D, the rotations about the centres of mass every 10 degrees, ranked by their matches' mean
-    // cost: the lowest local minima are the other starts. The principal axes' quarter turns would be
-    // four of them, but near-isotropic models (a round organ) have ill-defined axes, and content
-    // that one image shows and the other does not moves them.
+    // In 2D, rotations every 10 degrees, each with its voted translation, ranked by their matches'
+    // mean cost: the lowest local minima are the other starts. The principal axes' quarter turns
+    // would be four of them, but near-isotropic models (a round organ) have ill-defined axes, and
+    // content that one image shows and the other does not moves them and the centres of mass.
     if (fd == 2 && options.TryAxisAmbiguities)
     {
       constexpr SizeValueType steps = 36;
       constexpr SizeValueType sweptStarts = 4;
+      const TranslationVotes  votes(fixed, moving, fitWeights, options, startScale);
       std::vector<Affine>     swept(steps);
       std::vector<double>     costs(steps);
       for (SizeValueType k = 0; k < steps; ++k)
@@ -424,7 +568,7 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
         swept[k].M = Matrix(2, 2);
         swept[k].M << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
         swept[k].M *= startScale;
-        swept[k].o = mm.center - swept[k].M * mf.center;
+        swept[k].o = votes.Translation(swept[k].M);
         costs[k] = matchUnder(swept[k]).MeanCost;
       }
       for (const SizeValueType k : LowestCyclicMinima(costs, sweptStarts))
