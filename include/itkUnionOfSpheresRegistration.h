@@ -60,6 +60,10 @@ struct UnionOfSpheres_EXPORT RegistrationOptions
   double Tolerance{ 1e-5 };
   /** Fraction of the pairs with the largest residuals left out of each fit, [0, 0.9]. */
   double TrimFraction{ 0.2 };
+  /** Pairs whose residual is more than this many times the median residual are left out too, but
+   * never more than half of the pairs: what one image shows and the other does not (content
+   * leaving the frame) finds no true partner, and its share varies with the pose. 0: off, else >= 1. */
+  double OutlierFactor{ 2.0 };
   /** Start also from the other orientations and keep the best: in 3D the principal axes' sign
    * flips, in 2D the lowest local minima of the mean cost over rotations every 10 degrees (each
    * with the translation that the spheres vote for); off, only the moments alignment with the axes

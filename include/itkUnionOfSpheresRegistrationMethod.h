@@ -67,6 +67,10 @@ namespace itk
  * - Tolerance (1e-5, > 0): the convergence threshold, a fraction of the bounding box's diagonal.
  * - TrimFraction (0.2, [0, 0.9]): share of the matches with the largest residuals left out of each
  *   fit.
+ * - OutlierFactor (2, >= 1, or 0: off): matches whose residual is more than this many times the
+ *   median residual are left out too, down to half of the matches: content that only one image
+ *   shows has no true partner, and its share varies with the pose (RatLungSlice1 turned and shifted
+ *   so that part of its chest leaves the frame: 0.66 mm off without, 0.15 mm with).
  * - TryAxisAmbiguities (on): the other orientations above; off, only the principal axes as
  *   computed.
  * - InitialTransform (none): if set, the only start; refine a registration of coarse unions (binned
@@ -176,6 +180,12 @@ public:
   itkGetConstMacro(TrimFraction, double);
   /**@}*/
   /**@{*/
+  /** Matches whose residual is more than this many times the median residual are also left out,
+   * down to half of the matches; >= 1, or 0 for off (default 2). */
+  itkSetMacro(OutlierFactor, double);
+  itkGetConstMacro(OutlierFactor, double);
+  /**@}*/
+  /**@{*/
   /** Start also from the other orientations (3D: the axes' sign flips; 2D: the rotation sweep's
    * minima) and keep the best (default on); off, only from the axes as computed. */
   itkSetMacro(TryAxisAmbiguities, bool);
@@ -258,6 +268,7 @@ private:
   unsigned int                         m_MaximumNumberOfIterations{ 30 };
   double                               m_Tolerance{ 1e-5 };
   double                               m_TrimFraction{ 0.2 };
+  double                               m_OutlierFactor{ 2.0 };
   bool                                 m_TryAxisAmbiguities{ true };
   double                               m_PositionWeight{ 1.0 };
   double                               m_RadiusWeight{ 1.0 };

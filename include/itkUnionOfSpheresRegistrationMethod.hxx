@@ -149,6 +149,7 @@ UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::Gen
   options.MaximumNumberOfIterations = m_MaximumNumberOfIterations;
   options.Tolerance = m_Tolerance;
   options.TrimFraction = m_TrimFraction;
+  options.OutlierFactor = m_OutlierFactor;
   options.TryAxisAmbiguities = m_TryAxisAmbiguities;
   options.PositionWeight = m_PositionWeight;
   options.RadiusWeight = m_RadiusWeight;
@@ -191,6 +192,7 @@ UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::Pri
   os << indent << "MaximumNumberOfIterations: " << m_MaximumNumberOfIterations << std::endl;
   os << indent << "Tolerance: " << m_Tolerance << std::endl;
   os << indent << "TrimFraction: " << m_TrimFraction << std::endl;
+  os << indent << "OutlierFactor: " << m_OutlierFactor << std::endl;
   os << indent << "TryAxisAmbiguities: " << m_TryAxisAmbiguities << std::endl;
   os << indent << "PositionWeight: " << m_PositionWeight << std::endl;
   os << indent << "RadiusWeight: " << m_RadiusWeight << std::endl;

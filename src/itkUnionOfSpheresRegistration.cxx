@@ -459,10 +459,11 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   }
   if (options.MaximumNumberOfIterations < 1 || !(options.Tolerance > 0.0) ||
       !(options.TrimFraction >= 0.0 && options.TrimFraction <= 0.9) ||
+      !(options.OutlierFactor == 0.0 || (options.OutlierFactor >= 1.0 && std::isfinite(options.OutlierFactor))) ||
       (options.RefineBySurfaces && options.NumberOfSurfaceSamples == 0))
   {
     throw std::invalid_argument("RegisterSpheres: bad options (iterations >= 1, tolerance > 0, trim in [0, 0.9], "
-                                "surface samples >= 1)");
+                                "outlier factor 0 or >= 1, surface samples >= 1)");
   }
   const SizeValueType needed = options.Kind == UnionOfSpheresTransformKind::Affine ? fd + 1 : fd;
   if (std::min(fixed.GetNumberOfSpheres(), moving.GetNumberOfSpheres()) < needed)
@@ -506,13 +507,23 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
       const Vector y = Eigen::Map<const Vector>(&moving.Centers[nearest.Columns[i] * D], fd);
       residuals.emplace_back((map.M * x + map.o - y).squaredNorm(), i);
     }
-    const auto kept = std::max<SizeValueType>(
+    auto kept = std::max<SizeValueType>(
       needed, static_cast<SizeValueType>(std::ceil((1.0 - options.TrimFraction) * residuals.size())));
     if (kept > residuals.size())
     {
       throw std::invalid_argument("RegisterSpheres: too few matched spheres for the transform");
     }
     std::sort(residuals.begin(), residuals.end());
+    if (options.OutlierFactor > 0.0)
+    {
+      // Residuals are squared distances, so the limit is the factor squared times their median.
+      const double        limit = options.OutlierFactor * options.OutlierFactor * residuals[residuals.size() / 2].first;
+      const SizeValueType fewest = std::max<SizeValueType>(needed, (residuals.size() + 1) / 2);
+      while (kept > fewest && residuals[kept - 1].first > limit)
+      {
+        --kept;
+      }
+    }
     TrimmedMatches matches;
     matches.Partners = nearest.Columns;
     double cost = 0.0;

@@ -199,31 +199,42 @@ TEST(UnionOfSpheresRegistration, RecoversRotationsOfARoundSliceWithIllDefinedPri
   // ones, a start that ended 61 degrees off won (and 150 degrees unshifted ended 6 degrees off).
   // With the swept rotations placed by the centres of mass instead of by the translation votes,
   // which that lost content moves, 150 and -60 degrees shifted ended 2.8 and 8.5 degrees off and
-  // 120 degrees shifted by (-20, 10) mm 9.2 degrees off. What leaves the frame still biases the
-  // full images' fit there by up to 0.7 mm.
-  const auto              fixed = ReadInput("RatLungSlice1.mha");
-  Rigid2D::InputPointType center;
-  center[0] = 63.5;
-  center[1] = 63.5;
-  for (const auto & turn : std::vector<std::array<double, 3>>{
-         { 30, 0, 0 }, { 150, 0, 0 }, { 30, 13, 17 }, { 150, 13, 17 }, { -60, 13, 17 }, { 120, -20, 10 } })
-  {
-    auto truth = Rigid2D::New();
+  // 120 degrees shifted by (-20, 10) mm 9.2 degrees off. Without the outlier factor (only the
+  // worst fifth of the matches trimmed), what leaves the frame biased the fit by up to 0.66 mm.
+  const auto fixed = ReadInput("RatLungSlice1.mha");
+  const auto turned = [](const std::array<double, 3> & turn) {
+    auto                    truth = Rigid2D::New();
+    Rigid2D::InputPointType center;
+    center.Fill(63.5);
     truth->SetCenter(center);
     truth->SetAngle(turn[0] / DegreesPerRadian);
     Rigid2D::OutputVectorType shift;
     shift[0] = turn[1];
     shift[1] = turn[2];
     truth->SetTranslation(shift);
+    return truth;
+  };
+  for (const auto & turn : std::vector<std::array<double, 3>>{
+         { 30, 0, 0 }, { 150, 0, 0 }, { 30, 13, 17 }, { 150, 13, 17 }, { -60, 13, 17 }, { 120, -20, 10 } })
+  {
+    const auto   truth = turned(turn);
     const auto   found = Register(fixed, Moved(fixed, truth));
     const double angle = std::remainder(found->GetAngle() * DegreesPerRadian - turn[0], 360.0);
     const double rms = MappingRMS(fixed.GetPointer(), found.GetPointer(), truth.GetPointer());
     std::cout << turn[0] << " degrees, shift (" << turn[1] << ", " << turn[2] << "): angle error " << angle
               << ", mapping RMS " << rms << " mm" << std::endl;
-    const bool shifted = turn[1] != 0.0 || turn[2] != 0.0;
     EXPECT_NEAR(angle, 0.0, 0.5) << turn[0] << " degrees";
-    EXPECT_LT(rms, shifted ? 0.75 : 0.5) << turn[0] << " degrees";
+    EXPECT_LT(rms, 0.5) << turn[0] << " degrees";
   }
+  const auto truth = turned({ -60, 13, 17 });
+  auto       method = itk::UnionOfSpheresImageRegistrationMethod<Image, Rigid2D>::New();
+  method->SetFixedImage(fixed);
+  method->SetMovingImage(Moved(fixed, truth));
+  method->GetModifiableSphereRegistration()->SetOutlierFactor(0.0);
+  method->Update();
+  const double rms = MappingRMS(fixed.GetPointer(), method->GetTransform(), truth.GetPointer());
+  std::cout << "-60 degrees, shift (13, 17), no outlier factor: mapping RMS " << rms << " mm" << std::endl;
+  EXPECT_GT(rms, 0.5);
 }
 
 TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAlikeOnAnyThreadCountAndReRunsOnlyWhenChanged)
@@ -368,6 +379,9 @@ TEST(UnionOfSpheresRegistration, BadInputThrows)
   itk::RegistrationOptions threeInTwo;
   threeInTwo.FitDimension = 3;
   EXPECT_THROW(itk::RegisterSpheres(plane2D, plane2D, threeInTwo), std::invalid_argument);
+  itk::RegistrationOptions belowMedian;
+  belowMedian.OutlierFactor = 0.5; // would leave out the median pair itself
+  EXPECT_THROW(itk::RegisterSpheres(solid3D, solid3D, belowMedian), std::invalid_argument);
 
   auto empty = Spheres::New();
   auto method = itk::UnionOfSpheresRegistrationMethod<Spheres, Spheres, Rigid2D>::New();
