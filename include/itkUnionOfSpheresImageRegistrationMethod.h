@@ -45,9 +45,9 @@ namespace itk
  * Parameters (defaults, ranges):
  * - ShrinkFactorsPerLevel ({2, 1}; not empty, each >= 1): the binning of each level, coarse to fine.
  *   On the tests' brain slices (221 x 257 pixels; the rotated and shifted pairs and the slice turned
- *   by 30 to 180 degrees), {4, 1} is as accurate (within 0.07 degree and 0.11 mm) in about three
- *   quarters of the time; {2} alone takes about a quarter of the time and is within 0.75 degree and
- *   1.4 mm.
+ *   by 30 to 180 degrees), {2, 1} and {4, 1} are both within 0.07 degree and 0.14 mm, {4, 1} a
+ *   little quicker (1.6 to 2.0 s against 1.7 to 2.3 s on two cores); {2} alone takes 0.7 s and is
+ *   within 0.5 degree and 0.9 mm.
  * - ModelOptions (HeightFieldModelOptions's defaults): height scale and offset, inversion, bottom
  *   sample stride, sphericity and target count of the simplification, the same at every level
  *   (the height scale is in physical units, so a binned level keeps the full images' relief).
