@@ -43,8 +43,9 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
 constexpr SizeValueType NotKept = std::numeric_limits<SizeValueType>::max();
 
-/** What a cell (a face in 2D) stands for: first its kept sphere, then the merged sphere; NotKept
- * until set, so infinite cells are never kept and need no test of their own. */
+/** What a cell (a face in 2D) stands for: first the index of its kept circumsphere, then that of
+ * its merged sphere; NotKept until set, so infinite cells are never kept and need no test of
+ * their own. */
 struct CellSphere
 {
   SizeValueType Index{ NotKept };

@@ -298,7 +298,8 @@ namespace
 {
 /** The translation that a planar linear map (a swept rotation) needs, by vote: each of the fixed
  * spheres with the most fit weight (relief, or volume), mapped, against each of the moving spheres
- * nearest to it by the height and radius terms of the matching cost (wherever they lie), votes for
+ * nearest to it by the height and radius terms of the matching cost (wherever they lie: the
+ * coordinates of EmbedSpheres() after the planar ones), votes for
  * the translation that would put it there; the densest 3 x 3 bins of the votes give the
  * translation (the mean of their votes). A generalised Hough transform: unlike the centres of
  * mass, it does not move with content that only one image shows, and unlike nearest-partner
@@ -306,8 +307,9 @@ namespace
 class TranslationVotes
 {
 public:
-  TranslationVotes(const SphereArrays & fixed, const SphereArrays & moving, const std::vector<double> & fixedWeights,
-                   const RegistrationOptions & options, double scale)
+  TranslationVotes(const SphereArrays & fixed, const std::vector<double> & embeddedFixed,
+                   const std::vector<double> & fixedWeights, const SphereArrays & moving,
+                   const std::vector<double> & embeddedMoving, double scale)
     : m_Fixed(fixed)
     , m_Moving(moving)
   {
@@ -316,6 +318,7 @@ public:
     constexpr SizeValueType candidatesPerVoter = 16;
     constexpr double        maximumBinsPerAxis = 512;
     const unsigned int      D = fixed.Dimension;
+    const unsigned int      E = D + 1; // embedded coordinates per sphere
     m_Voters.resize(fixed.GetNumberOfSpheres());
     std::iota(m_Voters.begin(), m_Voters.end(), SizeValueType{ 0 });
     std::stable_sort(m_Voters.begin(), m_Voters.end(), [&fixedWeights](SizeValueType a, SizeValueType b) {
@@ -324,26 +327,23 @@ public:
     // Spheres of no weight (the flat background) vote for nothing in particular.
     const auto weighted = std::count_if(fixedWeights.begin(), fixedWeights.end(), [](double w) { return w > 0.0; });
     m_Voters.resize(std::min<SizeValueType>(voters, static_cast<SizeValueType>(weighted)));
-    // The features: height (height fields) and radius, scaled as the matching cost scales them.
-    const auto features = [&](const SphereArrays & model, SizeValueType i, std::vector<double> & out) {
-      if (fd < D)
-      {
-        out.push_back(std::sqrt(options.PositionWeight * options.HeightWeight) * model.Centers[i * D + D - 1]);
-      }
-      out.push_back(std::sqrt(options.RadiusWeight) * model.Radii[i]);
+    // The features: the embedded coordinates after the planar ones (height, for height fields, and
+    // radius), scaled as the matching cost scales them.
+    const auto features = [fd, E](const std::vector<double> & embedded, SizeValueType i, std::vector<double> & out) {
+      out.insert(out.end(), &embedded[i * E + fd], &embedded[i * E + E]);
     };
     std::vector<double> voterFeatures;
     std::vector<double> movingFeatures;
     for (const SizeValueType i : m_Voters)
     {
-      features(fixed, i, voterFeatures);
+      features(embeddedFixed, i, voterFeatures);
     }
     for (SizeValueType j = 0; j < moving.GetNumberOfSpheres(); ++j)
     {
-      features(moving, j, movingFeatures);
+      features(embeddedMoving, j, movingFeatures);
     }
     m_Candidates = NearestCandidates(
-      D - fd + 1, voterFeatures, movingFeatures, std::min(candidatesPerVoter, moving.GetNumberOfSpheres()), false);
+      E - fd, voterFeatures, movingFeatures, std::min(candidatesPerVoter, moving.GetNumberOfSpheres()), false);
     // Bins of the fixed spheres' mean radius, but no more than maximumBinsPerAxis across the
     // translations there can be (the moving extent plus the scaled fixed diagonal).
     const auto   fixedBounds = CenterBounds(fixed, fd);
@@ -570,9 +570,9 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
     {
       constexpr SizeValueType steps = 36;
       constexpr SizeValueType sweptStarts = 4;
-      const TranslationVotes  votes(fixed, moving, fitWeights, options, startScale);
-      std::vector<Affine>     swept(steps);
-      std::vector<double>     costs(steps);
+      const TranslationVotes votes(fixed, EmbedSpheres(fixed, weights), fitWeights, moving, embeddedMoving, startScale);
+      std::vector<Affine>    swept(steps);
+      std::vector<double>    costs(steps);
       for (SizeValueType k = 0; k < steps; ++k)
       {
         const double angle = 2.0 * Math::pi * static_cast<double>(k) / static_cast<double>(steps);
