@@ -29,6 +29,11 @@ if(BUILD_TESTING)
     COMMAND uos mirror ${PROJECT_SOURCE_DIR}/test/Input/Constant32x32.mha)
   set_tests_properties(uos.mirror.ConstantImageIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "uos mirror: the image is constant \\(7.000000\\): every line through it is a symmetry line")
+  add_test(NAME uos.register.OutlierFactorBelowOneIsRefused
+    COMMAND uos register ${PROJECT_SOURCE_DIR}/test/Input/RatLungSlice1.mha
+      ${PROJECT_SOURCE_DIR}/test/Input/RatLungSlice2.mha --outlier-factor 0.5)
+  set_tests_properties(uos.register.OutlierFactorBelowOneIsRefused PROPERTIES
+    PASS_REGULAR_EXPRESSION "RegisterSpheres: bad options .*outlier factor 0 or >= 1")
   set_tests_properties(uos.slices.FactorZeroIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "--factor takes a whole number, at least 1")
   set_tests_properties(uos.slices.TwoDimensionalImageIsRefused PROPERTIES

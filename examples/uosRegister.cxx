@@ -49,6 +49,8 @@ ConfigureSphereRegistration(TMethod * method, const Arguments & args)
   method->SetRadiusWeight(weights.Radius);
   method->SetHeightWeight(weights.Height);
   method->SetRefineBySurfaces(!args.Has("no-surface-refine"));
+  method->SetTrimFraction(args.GetNumber("trim", method->GetTrimFraction()));
+  method->SetOutlierFactor(args.GetNumber("outlier-factor", method->GetOutlierFactor()));
 }
 
 /** iterations, pairs_kept and rms of a registration. */
@@ -267,7 +269,8 @@ Register(int argc, char ** argv)
   {
     std::cout << "usage: uos register FIXED MOVING --transform rigid|similarity|affine [--out T.tfm]\n"
                  "                   [--resampled OUT] [--refine] [--binary | --label V] [--shrink F]\n"
-                 "                   [--sphericity S] [--weights wp,ws,wf,wz] [--no-surface-refine] [--json]\n"
+                 "                   [--sphericity S] [--weights wp,ws,wf,wz] [--trim F] [--outlier-factor K]\n"
+                 "                   [--no-surface-refine] [--json]\n"
                  "Registers two images by matching their unions of spheres, with no starting guess: moments,\n"
                  "then matching, least-squares fit and trimming repeated, from every orientation the\n"
                  "axes leave open (2D: a sweep of the rotation, each angle placed where like spheres vote).\n"
@@ -277,6 +280,10 @@ Register(int argc, char ** argv)
                  "the unions' boundaries. --weights as in uos match (wf does not apply: partners are the\n"
                  "nearest by position, radius and height).\n"
                  "  --sphericity S    how much the unions are simplified (default 0.65; up to 1, least)\n"
+                 "  --trim F          share of the matches with the largest residuals each fit leaves out\n"
+                 "                    (default 0.2, 0 to 0.9)\n"
+                 "  --outlier-factor K  each fit also leaves out matches more than K times the median\n"
+                 "                    residual off, down to half of them (default 2, at least 1; 0: off)\n"
                  "  --no-surface-refine  (binary) the spheres' fit as it is\n"
                  "  --out T.tfm       the transform as an ITK transform file\n"
                  "  --resampled OUT   the moving image resampled onto the fixed grid\n"
@@ -302,6 +309,8 @@ Register(int argc, char ** argv)
                 "height-scale",
                 "invert",
                 "weights",
+                "trim",
+                "outlier-factor",
                 "no-surface-refine",
                 "json" });
   const std::string kind = args.Get("transform", "rigid");
@@ -375,18 +384,30 @@ Mirror(int argc, char ** argv)
   Arguments args(argc, argv, 2, { "invert", "json", "help" });
   if (args.Has("help"))
   {
-    std::cout << "usage: uos mirror IMAGE [--axis x|y] [--overlay FILE.png] [--shrink F] [--sphericity S] [--json]\n"
+    std::cout << "usage: uos mirror IMAGE [--axis x|y] [--overlay FILE.png] [--shrink F] [--sphericity S]\n"
+                 "                 [--trim F] [--outlier-factor K] [--json]\n"
                  "Finds the mirror symmetry of a 2D image (one leg against the other): reflects the image about\n"
                  "its centre line (--axis x, default: left-right, the line along y; y: top-bottom), registers\n"
                  "the image to its reflection with a rigid transform by matching their spheres, and reports\n"
                  "the symmetry line and the rigid motion that brings one side onto the other.\n"
                  "  --overlay FILE.png  the image and its reflection superimposed, before and after\n"
+                 "  --trim, --outlier-factor  the fit's trimming, as in uos register\n"
                  "  --json  symmetry_angle_degrees (the line's angle from the image's y axis, or x axis\n"
                  "          with --axis y), symmetry_point (a point on the line, physical), matrix, offset\n"
                  "          and angle_degrees of the rigid motion (fixed: the image, moving: the reflection)\n";
     return 0;
   }
-  args.Expect(1, { "axis", "overlay", "shrink", "sphericity", "height-scale", "invert", "weights", "json" });
+  args.Expect(1,
+              { "axis",
+                "overlay",
+                "shrink",
+                "sphericity",
+                "height-scale",
+                "invert",
+                "weights",
+                "trim",
+                "outlier-factor",
+                "json" });
   args.SetDefault("sphericity", "0.65");
   const std::string axis = args.Get("axis", "x");
   if (axis != "x" && axis != "y")
