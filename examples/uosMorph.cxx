@@ -68,6 +68,7 @@ MorphFrames(const Arguments & args, Json & json)
   morph->SetHeightWeight(weights.Height);
   morph->SetCandidatesPerSphere(weights.Candidates);
   morph->SetExtraSpheresGrow(!args.Has("fade"));
+  morph->SetCrossFadeLimit(args.GetNumber("cross-fade-limit", morph->GetCrossFadeLimit()));
   morph->SetRadiusInterpolation(args.Has("volume") ? itk::UnionOfSpheresRadiusInterpolation::Volume
                                                    : itk::UnionOfSpheresRadiusInterpolation::Linear);
   morph->SetUseFeatureRotations(!args.Has("no-rotations"));
@@ -104,7 +105,7 @@ Morph(int argc, char ** argv)
     std::cout << "usage: uos morph A B OUT_PATTERN --frames N [--montage FILE.png] [--json]\n"
                  "                [--height-scale H] [--height-offset O] [--invert] [--sphericity S | --target N]\n"
                  "                [--weights wp,ws,wf,wz] [--candidates K] [--fade] [--volume] [--no-rotations]\n"
-                 "                [--resample] [--large-motion]\n"
+                 "                [--cross-fade-limit L] [--resample] [--large-motion]\n"
                  "Morphs 2D image A into B through matched unions of spheres and writes frames 0..N-1\n"
                  "(t = i / (N - 1)) to OUT_PATTERN, a printf pattern such as out/frame%02d.png, in the pixel\n"
                  "type of A. The models are built once; each frame renders by pixel tracking.\n"
@@ -113,6 +114,8 @@ Morph(int argc, char ** argv)
                  "  --sphericity S (default 0.65) | --target N  simplification\n"
                  "  --weights, --candidates  matching, as in uos match\n"
                  "  --fade  extra spheres fade in place instead of growing out of a partner\n"
+                 "  --cross-fade-limit L  a pair whose intensities differ by more than L of the window\n"
+                 "      is re-paired with partners of like intensity (default 0.6; 0: off)\n"
                  "  --volume  radii interpolated so that sphere volumes change linearly\n"
                  "  --no-rotations  spheres do not turn with their feature rotations\n"
                  "  --resample  resample B onto A's grid when the grids differ (else an error)\n"
@@ -133,6 +136,7 @@ Morph(int argc, char ** argv)
                 "weights",
                 "candidates",
                 "fade",
+                "cross-fade-limit",
                 "volume",
                 "no-rotations",
                 "resample",

@@ -37,12 +37,12 @@ namespace
 {
 using SliceFilter = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume>;
 
-const std::vector<std::string> sliceOptions{ "factor",     "spacing",       "axis",   "labels",
-                                             "sphericity", "height-scale",  "median", "weights",
-                                             "candidates", "bottom-stride", "json" };
+const std::vector<std::string> sliceOptions{ "factor",           "spacing", "axis",    "labels",     "sphericity",
+                                             "height-scale",     "median",  "weights", "candidates", "bottom-stride",
+                                             "cross-fade-limit", "json" };
 
 /** The slice filter with the options of the command line (--axis, --labels, --sphericity,
- * --height-scale, --bottom-stride, --median, --weights, --candidates). */
+ * --height-scale, --bottom-stride, --median, --weights, --candidates, --cross-fade-limit). */
 SliceFilter::Pointer
 MakeSliceFilter(const Arguments & args, const Volume * input)
 {
@@ -78,6 +78,7 @@ MakeSliceFilter(const Arguments & args, const Volume * input)
   matching.FeatureWeight = weights.Feature;
   matching.HeightWeight = weights.Height;
   matching.CandidatesPerSphere = weights.Candidates;
+  matching.CrossFadeLimit = args.GetNumber("cross-fade-limit", defaults.CrossFadeLimit);
   filter->SetMatchingOptions(matching);
   const double median = args.GetNumber("median", 2);
   if (median < 0 || median != std::floor(median))
@@ -323,7 +324,7 @@ Slices(int argc, char ** argv)
   {
     std::cout << "usage: uos slices IN OUT (--factor N | --spacing S) [--axis A] [--labels] [--sagittal FILE.png]\n"
                  "                  [--sphericity S] [--height-scale H] [--median R] [--weights wp,ws,wf,wz]\n"
-                 "                  [--candidates K] [--bottom-stride N] [--json]\n\n"
+                 "                  [--candidates K] [--bottom-stride N] [--cross-fade-limit L] [--json]\n\n"
                  "New slices between the slices of a volume. IN: a volume file or a DICOM series directory.\n"
                  "OUT: any ITK image file, or a directory for a DICOM series (new series, patient and study kept).\n"
                  "--factor N: N - 1 new slices per gap. --spacing S: the nearest whole factor to that spacing.\n"

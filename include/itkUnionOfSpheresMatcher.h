@@ -40,11 +40,13 @@ namespace itk
  * kept per pair for interpolation). With NormalizeLengths (default) lengths are in units of the
  * mean radius of both models, so the weights mean the same on any image. The larger model's extra
  * spheres go to the partner of their nearest matched neighbour (they grow out of it) or, with
- * ExtraSpheresGrow off, get no partner (they fade).
+ * ExtraSpheresGrow off, get no partner (they fade). For height fields, CrossFadeLimit re-pairs the
+ * spheres of a bright-to-dark pair with partners of like intensity (see MatchingOptions).
  *
  * Parameters (defaults): PositionWeight wp (1), RadiusWeight ws (1), FeatureWeight wf (0.5),
  * HeightWeight wz (1), all >= 0 and not all 0; NormalizeLengths (on); CandidatesPerSphere (16; 0
- * solves dense, for up to a few thousand spheres); ExtraSpheresGrow (on); Alignment: None
+ * solves dense, for up to a few thousand spheres); ExtraSpheresGrow (on); CrossFadeLimit (0: off;
+ * a share in [0, 1] of the range of the spheres' tops, for height fields); Alignment: None
  * (default), Moments or Given (SetGivenAlignment()). The neighbour lists of both unions are
  * needed (any builder or the simplify filter sets them).
  *
@@ -141,6 +143,13 @@ public:
   itkBooleanMacro(ExtraSpheresGrow);
   /**@}*/
   /**@{*/
+  /** Height fields: a one-to-one pair whose tops differ by more than this share of the range of all
+   * tops is re-paired, each sphere with a cheaper partner of like top (MatchingOptions::
+   * CrossFadeLimit). Default 0 (off, as for shapes); range [0, 1]. */
+  itkSetMacro(CrossFadeLimit, double);
+  itkGetConstMacro(CrossFadeLimit, double);
+  /**@}*/
+  /**@{*/
   /** How A is brought onto B before the costs: None (default), Moments or Given
    * (SetGivenAlignment()). */
   itkSetEnumMacro(Alignment, AlignmentMode);
@@ -180,6 +189,7 @@ private:
   bool                                      m_NormalizeLengths{ true };
   SizeValueType                             m_CandidatesPerSphere{ 16 };
   bool                                      m_ExtraSpheresGrow{ true };
+  double                                    m_CrossFadeLimit{ 0.0 };
   AlignmentMode                             m_Alignment{ AlignmentMode::None };
   SphereAlignment                           m_GivenAlignment{};
   SphereMatching                            m_Matching{};

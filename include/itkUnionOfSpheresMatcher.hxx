@@ -63,6 +63,7 @@ UnionOfSpheresMatcher<TUnionOfSpheres>::Compute()
   options.NormalizeLengths = m_NormalizeLengths;
   options.CandidatesPerSphere = m_CandidatesPerSphere;
   options.ExtraSpheresGrow = m_ExtraSpheresGrow;
+  options.CrossFadeLimit = m_CrossFadeLimit;
   try
   {
     SphereAlignment alignment;
@@ -97,6 +98,7 @@ UnionOfSpheresMatcher<TUnionOfSpheres>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "NormalizeLengths: " << m_NormalizeLengths << std::endl;
   os << indent << "CandidatesPerSphere: " << m_CandidatesPerSphere << " (0 = all, dense)" << std::endl;
   os << indent << "ExtraSpheresGrow: " << m_ExtraSpheresGrow << std::endl;
+  os << indent << "CrossFadeLimit: " << m_CrossFadeLimit << " (0 = off)" << std::endl;
   os << indent << "Alignment: "
      << (m_Alignment == AlignmentMode::None      ? "None"
          : m_Alignment == AlignmentMode::Moments ? "Moments"

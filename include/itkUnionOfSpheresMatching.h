@@ -105,6 +105,14 @@ struct UnionOfSpheres_EXPORT MatchingOptions
   /** Extra spheres of the larger model go to the partner of their nearest matched neighbour
    * (true, default: they grow out of it) or get no partner (false: they fade in place). */
   bool ExtraSpheresGrow{ true };
+  /** Height fields (3D unions whose last coordinate is height): a one-to-one pair whose tops (height
+   * plus radius, the intensity) differ by more than this share of the range of all tops would
+   * cross-fade a bright sphere into a dark one; each of its spheres is paired instead with its
+   * cheapest partner of like top (within half this share) among its 32 nearest by the position,
+   * height and radius terms, when both find one cheaper than the pair (extra pairs: a blob that
+   * grows takes its new rim from the blob, not from the dark ground that lay there). Default 0:
+   * off, as for shapes, whose last coordinate is not an intensity. Range [0, 1]. */
+  double CrossFadeLimit{ 0.0 };
 
   /**@{*/
   /** Equal when every option is. */
@@ -114,7 +122,7 @@ struct UnionOfSpheres_EXPORT MatchingOptions
     return PositionWeight == other.PositionWeight && RadiusWeight == other.RadiusWeight &&
            FeatureWeight == other.FeatureWeight && HeightWeight == other.HeightWeight &&
            NormalizeLengths == other.NormalizeLengths && CandidatesPerSphere == other.CandidatesPerSphere &&
-           ExtraSpheresGrow == other.ExtraSpheresGrow;
+           ExtraSpheresGrow == other.ExtraSpheresGrow && CrossFadeLimit == other.CrossFadeLimit;
   }
   bool
   operator!=(const MatchingOptions & other) const
@@ -141,7 +149,8 @@ struct UnionOfSpheres_EXPORT SpherePair
   /** Index of the sphere in model B, or None. */
   SizeValueType B{ None };
   /** False for the optimal one-to-one pairs; true for an extra sphere of the larger model (its
-   * partner may be None when extra spheres fade). */
+   * partner may be None when extra spheres fade) and for the re-pairs of a cross-fade (see
+   * MatchingOptions::CrossFadeLimit). */
   bool Extra{ false };
   /** The pair's matching cost (0 for a pair with None). */
   double Cost{ 0.0 };
@@ -152,7 +161,8 @@ struct UnionOfSpheres_EXPORT SpherePair
 /** \brief The result of MatchSpheres(). */
 struct UnionOfSpheres_EXPORT SphereMatching
 {
-  /** Every pair: first the one-to-one pairs, then the extra spheres'. */
+  /** Every pair: first the one-to-one pairs, then the re-pairs of cross-fades, then the extra
+   * spheres'. */
   std::vector<SpherePair> Pairs{};
   /** Sum of the costs of the one-to-one pairs. */
   double TotalCost{ 0.0 };

@@ -62,6 +62,12 @@ namespace itk
  *   UnionOfSpheresSimplifyFilter.
  * - PositionWeight (1), RadiusWeight (1), FeatureWeight (0.5), HeightWeight (1),
  *   CandidatesPerSphere (16), ExtraSpheresGrow (on): as in UnionOfSpheresMatcher (no alignment).
+ * - CrossFadeLimit (0.6, [0, 1], 0 off): a matched pair whose intensities (sphere tops) differ by
+ *   more than this share of the window is re-paired, each sphere with a cheaper partner of like
+ *   intensity (MatchingOptions::CrossFadeLimit), so a blob that grows pushes its rim outwards
+ *   instead of fading a halo in (radius 4 to 8 px, area above half brightness at t = 0, 0.1, ..., 1:
+ *   49 49 71 80 90 104 122 141 153 188 197 px; off: 49 49 62 72 83 95 143 154 175 197 197, and a
+ *   half-bright halo of 96 px at t = 0.5 instead of a rim of 59).
  * - RadiusInterpolation (Linear) and UseFeatureRotations (off: on, each sphere's texture turns
  *   with its feature rotation as in the paper, which measured 2.6 dB worse on real MR slices).
  * - DisplacementMedianRadius (2, >= 0): the tracked displacements to A and B are replaced by their
@@ -194,6 +200,12 @@ public:
   itkBooleanMacro(ExtraSpheresGrow);
   /**@}*/
   /**@{*/
+  /** A pair whose tops differ by more than this share of their range is re-paired with partners of
+   * like intensity (default 0.6; 0: off; range [0, 1]). */
+  itkSetMacro(CrossFadeLimit, double);
+  itkGetConstMacro(CrossFadeLimit, double);
+  /**@}*/
+  /**@{*/
   /** How radii go from A to B: Linear (default) or VolumeLinear. */
   itkSetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
@@ -277,8 +289,8 @@ protected:
   GenerateData() override;
 
 private:
-  using ModelParameters =
-    std::tuple<double, double, bool, double, SizeValueType, double, double, double, double, SizeValueType, bool, bool>;
+  using ModelParameters = std::tuple<double, double, bool, double, SizeValueType, double, double, double, double,
+                                     SizeValueType, bool, double, bool>;
   ModelParameters
   GetModelParameters() const;
   void
@@ -298,6 +310,7 @@ private:
   double                                    m_HeightWeight{ 1.0 };
   SizeValueType                             m_CandidatesPerSphere{ 16 };
   bool                                      m_ExtraSpheresGrow{ true };
+  double                                    m_CrossFadeLimit{ 0.6 };
   UnionOfSpheresRadiusInterpolation         m_RadiusInterpolation{ UnionOfSpheresRadiusInterpolation::Linear };
   bool                                      m_UseFeatureRotations{ false };
   unsigned int                              m_DisplacementMedianRadius{ 2 };

@@ -114,6 +114,7 @@ UnionOfSpheresMorphImageFilter<TImage>::GetModelParameters() const -> ModelParam
                          m_HeightWeight,
                          m_CandidatesPerSphere,
                          m_ExtraSpheresGrow,
+                         m_CrossFadeLimit,
                          m_ResampleInput2);
 }
 
@@ -164,6 +165,7 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const I
   matcher->SetHeightWeight(m_HeightWeight);
   matcher->SetCandidatesPerSphere(m_CandidatesPerSphere);
   matcher->SetExtraSpheresGrow(m_ExtraSpheresGrow);
+  matcher->SetCrossFadeLimit(m_CrossFadeLimit);
   matcher->Compute();
   m_MatchSeconds = UnionOfSpheresMorph::SecondsSince(start);
 
@@ -254,6 +256,7 @@ UnionOfSpheresMorphImageFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "HeightWeight: " << m_HeightWeight << std::endl;
   os << indent << "CandidatesPerSphere: " << m_CandidatesPerSphere << " (0 = all, dense)" << std::endl;
   os << indent << "ExtraSpheresGrow: " << m_ExtraSpheresGrow << std::endl;
+  os << indent << "CrossFadeLimit: " << m_CrossFadeLimit << " (0 = off)" << std::endl;
   os << indent << "RadiusInterpolation: "
      << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
   os << indent << "UseFeatureRotations: " << m_UseFeatureRotations << std::endl;

@@ -667,7 +667,7 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream
      << m_MatchingOptions.RadiusWeight << ", feature " << m_MatchingOptions.FeatureWeight << ", height "
      << m_MatchingOptions.HeightWeight << ", normalized lengths " << m_MatchingOptions.NormalizeLengths
      << ", candidates " << m_MatchingOptions.CandidatesPerSphere << ", extra spheres grow "
-     << m_MatchingOptions.ExtraSpheresGrow << std::endl;
+     << m_MatchingOptions.ExtraSpheresGrow << ", CrossFadeLimit " << m_MatchingOptions.CrossFadeLimit << std::endl;
   os << indent << "UseSphereResidual: " << m_UseSphereResidual << std::endl;
   os << indent << "CorrespondenceSigma: " << m_CorrespondenceSigma << " (0 = automatic)" << std::endl;
   os << indent << "LinearVolume: " << m_LinearVolume << std::endl;

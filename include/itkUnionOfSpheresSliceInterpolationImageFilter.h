@@ -69,7 +69,8 @@ namespace itk
  *   Defaults as there, except that HeightScale 0 means 8 mean in-plane spacings here (half the
  *   single-image default) and BottomSampleStride is 6 (see below).
  * - MatchingOptions, grey mode: the weights and candidates of MatchSpheres(), no alignment.
- *   Defaults: PositionWeight 1, RadiusWeight 4, FeatureWeight 0, HeightWeight 4, 16 candidates.
+ *   Defaults: PositionWeight 1, RadiusWeight 4, FeatureWeight 0, HeightWeight 4, 16 candidates,
+ *   CrossFadeLimit 0.6 (bright-to-dark pairs re-paired with partners of like intensity).
  * The grey defaults come from the leave-out protocol (uos evaluate) on the KmeansTest T1 volume,
  * checked on BrainProtonDensity3Slices. Against the single-image defaults, the height scale and
  * weights gain 0.02 dB at K = 2 and 0.07 dB at K = 3 on the T1 volume and take about 30% less time
@@ -168,7 +169,7 @@ public:
   /**@}*/
   /**@{*/
   /** Grey mode: the matching's weights and candidates (defaults: PositionWeight 1, RadiusWeight 4,
-   * FeatureWeight 0, HeightWeight 4, 16 candidates). */
+   * FeatureWeight 0, HeightWeight 4, 16 candidates, CrossFadeLimit 0.6). */
   void
   SetMatchingOptions(const MatchingOptions & options);
   itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);

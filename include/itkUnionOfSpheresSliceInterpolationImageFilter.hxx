@@ -80,6 +80,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultM
   options.RadiusWeight = 4.0;
   options.FeatureWeight = 0.0;
   options.HeightWeight = 4.0;
+  options.CrossFadeLimit = 0.6;
   return options;
 }
 
@@ -654,7 +655,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
      << m_MatchingOptions.RadiusWeight << ", FeatureWeight " << m_MatchingOptions.FeatureWeight << ", HeightWeight "
      << m_MatchingOptions.HeightWeight << ", NormalizeLengths " << m_MatchingOptions.NormalizeLengths
      << ", CandidatesPerSphere " << m_MatchingOptions.CandidatesPerSphere << " (0 = all, dense), ExtraSpheresGrow "
-     << m_MatchingOptions.ExtraSpheresGrow << std::endl;
+     << m_MatchingOptions.ExtraSpheresGrow << ", CrossFadeLimit " << m_MatchingOptions.CrossFadeLimit << std::endl;
   os << indent << "RadiusInterpolation: "
      << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
   os << indent << "DisplacementMedianRadius: " << m_DisplacementMedianRadius << std::endl;

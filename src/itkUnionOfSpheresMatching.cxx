@@ -593,6 +593,108 @@ EmbedSpheres(const SphereArrays & spheres, const MatchingOptions & options)
   return points;
 }
 
+namespace
+{
+/** The re-pairs of RepairCrossFades(): per row its new column, per column its new row, None where
+ * the one-to-one pair stays. */
+struct CrossFadeRepairs
+{
+  std::vector<SizeValueType> ColumnOfRow{};
+  std::vector<SizeValueType> RowOfColumn{};
+};
+
+/** Height fields: a one-to-one pair whose tops (last coordinate plus radius: the intensity) differ
+ * by more than `limit` times the range of all tops would cross-fade a bright sphere into a dark
+ * one. Where the assignment had to make such pairs (a blob that grows has too few spheres of its
+ * own for its new rim, which takes the dark ground that was there), each side takes instead its
+ * cheapest partner of like top (within half the limit) among its nearest by the position, height
+ * and radius terms, shared with that partner's own pair, when both sides find one cheaper than
+ * the pair. So the rim grows out of the blob. */
+template <typename TPairCost>
+CrossFadeRepairs
+RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSpheres,
+                 const std::vector<double> & embeddedRows, const std::vector<double> & embeddedColumns,
+                 const std::vector<SizeValueType> & columnOfRow, double limit, const TPairCost & pairCost)
+{
+  constexpr SizeValueType candidates = 32;
+  const unsigned int      D = rowSpheres.Dimension;
+  const auto top = [D](const SphereArrays & s, SizeValueType i) { return s.Centers[i * D + D - 1] + s.Radii[i]; };
+  double     lowest = std::numeric_limits<double>::infinity();
+  double     highest = -lowest;
+  for (const SphereArrays * s : { &rowSpheres, &columnSpheres })
+  {
+    for (SizeValueType i = 0; i < s->GetNumberOfSpheres(); ++i)
+    {
+      lowest = std::min(lowest, top(*s, i));
+      highest = std::max(highest, top(*s, i));
+    }
+  }
+  const double               crossFade = limit * (highest - lowest);
+  const SizeValueType        rows = rowSpheres.GetNumberOfSpheres();
+  std::vector<SizeValueType> crossRows;
+  std::vector<double>        rowQueries;
+  std::vector<double>        columnQueries;
+  for (SizeValueType i = 0; i < rows; ++i)
+  {
+    const SizeValueType j = columnOfRow[i];
+    if (std::abs(top(rowSpheres, i) - top(columnSpheres, j)) > crossFade)
+    {
+      crossRows.push_back(i);
+      rowQueries.insert(rowQueries.end(), &embeddedRows[i * (D + 1)], &embeddedRows[(i + 1) * (D + 1)]);
+      columnQueries.insert(columnQueries.end(), &embeddedColumns[j * (D + 1)], &embeddedColumns[(j + 1) * (D + 1)]);
+    }
+  }
+  CrossFadeRepairs repairs;
+  if (crossRows.empty())
+  {
+    return repairs;
+  }
+  const SparseCosts forRows = NearestCandidates(D + 1, rowQueries, embeddedColumns, candidates, false);
+  const SparseCosts forColumns = NearestCandidates(D + 1, columnQueries, embeddedRows, candidates, false);
+  // The cheapest candidate of like top, cheaper than `bound`; None if there is none.
+  const auto likeTop = [&](const SparseCosts &  edges,
+                           SizeValueType        e,
+                           double               ownTop,
+                           const SphereArrays & others,
+                           double               bound,
+                           const auto &         costWith) {
+    SizeValueType best = SpherePair::None;
+    for (SizeValueType k = edges.Offsets[e]; k < edges.Offsets[e + 1]; ++k)
+    {
+      const SizeValueType other = edges.Columns[k];
+      if (std::abs(top(others, other) - ownTop) <= 0.5 * crossFade)
+      {
+        const double cost = costWith(other);
+        if (cost < bound)
+        {
+          bound = cost;
+          best = other;
+        }
+      }
+    }
+    return best;
+  };
+  repairs.ColumnOfRow.assign(rows, SpherePair::None);
+  repairs.RowOfColumn.assign(columnSpheres.GetNumberOfSpheres(), SpherePair::None);
+  for (SizeValueType e = 0; e < crossRows.size(); ++e)
+  {
+    const SizeValueType i = crossRows[e];
+    const SizeValueType j = columnOfRow[i];
+    const double        pair = pairCost(i, j, nullptr);
+    const SizeValueType column = likeTop(
+      forRows, e, top(rowSpheres, i), columnSpheres, pair, [&](SizeValueType c) { return pairCost(i, c, nullptr); });
+    const SizeValueType row = likeTop(
+      forColumns, e, top(columnSpheres, j), rowSpheres, pair, [&](SizeValueType r) { return pairCost(r, j, nullptr); });
+    if (column != SpherePair::None && row != SpherePair::None)
+    {
+      repairs.ColumnOfRow[i] = column;
+      repairs.RowOfColumn[j] = row;
+    }
+  }
+  return repairs;
+}
+} // namespace
+
 SphereMatching
 MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA, const SphereArrays & b,
              const UnionOfSpheresIndexLists & neighborsB, const SphereAlignment & alignment,
@@ -619,6 +721,10 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
   if (!anyWeight)
   {
     throw std::invalid_argument("MatchSpheres: all weights are 0");
+  }
+  if (!(options.CrossFadeLimit >= 0.0 && options.CrossFadeLimit <= 1.0))
+  {
+    throw std::invalid_argument("MatchSpheres: CrossFadeLimit must be in [0, 1]");
   }
   const unsigned int D = a.Dimension;
   const SphereArrays aligned = TransformSpheres(a, alignment);
@@ -655,6 +761,14 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
   const auto          pairCost = [&](SizeValueType row, SizeValueType column, double * rotation) {
     return aIsRows ? cost(row, column, rotation) : cost(column, row, rotation);
   };
+  const bool          repairCrossFades = options.CrossFadeLimit > 0.0 && D == 3;
+  std::vector<double> embeddedRows;
+  std::vector<double> embeddedColumns;
+  if (options.CandidatesPerSphere > 0 || repairCrossFades)
+  {
+    embeddedRows = EmbedSpheres(aIsRows ? aligned : b, options);
+    embeddedColumns = EmbedSpheres(aIsRows ? b : aligned, options);
+  }
   Assignment assignment;
   if (options.CandidatesPerSphere == 0)
   {
@@ -672,11 +786,7 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
   {
     // d without the feature term is a squared distance in the embedded space (up to the unit, the
     // same for all): the nearest there are the cheapest partners, however far the centres lie apart.
-    SparseCosts edges = NearestCandidates(D + 1,
-                                          EmbedSpheres(aIsRows ? aligned : b, options),
-                                          EmbedSpheres(aIsRows ? b : aligned, options),
-                                          options.CandidatesPerSphere,
-                                          true);
+    SparseCosts edges = NearestCandidates(D + 1, embeddedRows, embeddedColumns, options.CandidatesPerSphere, true);
     for (SizeValueType i = 0; i < rows; ++i)
     {
       for (SizeValueType e = edges.Offsets[i]; e < edges.Offsets[i + 1]; ++e)
@@ -697,16 +807,38 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
     pair.Cost = pairCost(row, column, pair.Rotation.data());
     return pair;
   };
-  std::vector<bool> columnUsed(columns, false);
+  std::vector<SizeValueType> rowOfColumn(columns, SpherePair::None);
+  for (SizeValueType i = 0; i < rows; ++i)
+  {
+    rowOfColumn[assignment.ColumnOfRow[i]] = i;
+  }
+  const CrossFadeRepairs  repairs = repairCrossFades ? RepairCrossFades(aIsRows ? aligned : b,
+                                                                       aIsRows ? b : aligned,
+                                                                       embeddedRows,
+                                                                       embeddedColumns,
+                                                                       assignment.ColumnOfRow,
+                                                                       options.CrossFadeLimit,
+                                                                       pairCost)
+                                                     : CrossFadeRepairs{};
+  std::vector<SpherePair> repairedPairs;
+  SizeValueType           oneToOne = 0;
   for (SizeValueType i = 0; i < rows; ++i)
   {
     const SizeValueType j = assignment.ColumnOfRow[i];
-    columnUsed[j] = true;
+    if (!repairs.ColumnOfRow.empty() && repairs.ColumnOfRow[i] != SpherePair::None)
+    {
+      repairedPairs.push_back(makePair(i, repairs.ColumnOfRow[i], true));
+      repairedPairs.push_back(makePair(repairs.RowOfColumn[j], j, true));
+      rowOfColumn[j] = repairs.RowOfColumn[j];
+      continue;
+    }
     result.Pairs.push_back(makePair(i, j, false));
     result.TotalCost += result.Pairs.back().Cost;
     result.MeanDisplacement += (CenterOf(a, result.Pairs.back().A) - CenterOf(b, result.Pairs.back().B)).norm();
+    ++oneToOne;
   }
-  result.MeanDisplacement /= static_cast<double>(rows);
+  result.MeanDisplacement /= static_cast<double>(std::max<SizeValueType>(oneToOne, 1));
+  result.Pairs.insert(result.Pairs.end(), repairedPairs.begin(), repairedPairs.end());
 
   // Extra spheres of the larger model: the partner of their nearest matched neighbour, or none.
   const SphereArrays &       larger = aIsRows ? b : aligned;
@@ -716,17 +848,13 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
   std::vector<SizeValueType> matchedColumns;
   for (SizeValueType j = 0; j < columns; ++j)
   {
-    auto & centers = columnUsed[j] ? matchedCenters : extraCenters;
-    (columnUsed[j] ? matchedColumns : extraColumns).push_back(j);
+    const bool matched = rowOfColumn[j] != SpherePair::None;
+    auto &     centers = matched ? matchedCenters : extraCenters;
+    (matched ? matchedColumns : extraColumns).push_back(j);
     centers.insert(centers.end(), &larger.Centers[j * D], &larger.Centers[j * D] + D);
   }
   if (!extraColumns.empty())
   {
-    std::vector<SizeValueType> rowOfColumn(columns, SpherePair::None);
-    for (SizeValueType i = 0; i < rows; ++i)
-    {
-      rowOfColumn[assignment.ColumnOfRow[i]] = i;
-    }
     const SparseCosts nearest = NearestCandidates(D, extraCenters, matchedCenters, 1, false);
     for (SizeValueType e = 0; e < extraColumns.size(); ++e)
     {

@@ -25,6 +25,7 @@
 #include "itkUnionOfSpheresSimplifyFilter.h"
 #include <gtest/gtest.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -364,6 +365,59 @@ TEST(UnionOfSpheresMatcher, DeterministicForAnyThreadCount)
   EXPECT_EQ(results[0].TotalCost, results[1].TotalCost);
 }
 
+/** Spheres (x, height, radius) on a line, with empty neighbour lists. */
+SpheresType::Pointer
+SpheresOnALine(const std::vector<std::array<double, 3>> & spheres)
+{
+  auto                          out = SpheresType::New();
+  itk::UnionOfSpheresIndexLists neighbors;
+  for (const auto & s : spheres)
+  {
+    SpheresType::PointType center;
+    center[0] = s[0];
+    center[1] = 0.0;
+    center[2] = s[1];
+    out->AddSphere(center, s[2]);
+    neighbors.StartList();
+  }
+  out->SetNeighbors(neighbors);
+  return out;
+}
+
+TEST(UnionOfSpheresMatcher, CrossFadesArePairedAnewWithPartnersOfLikeTop)
+{
+  // A: one tall sphere (top 6) at x = 0, ground spheres (top 1) at 2 and 6. B: tall ones at 0 and
+  // 2, ground at 5. One to one, B's second tall sphere can only take A's ground sphere under it.
+  const auto a = SpheresOnALine({ { { 0, 3, 3 } }, { { 2, 0.5, 0.5 } }, { { 6, 0.5, 0.5 } } });
+  const auto b = SpheresOnALine({ { { 0, 3, 3 } }, { { 2, 3, 3 } }, { { 5, 0.5, 0.5 } } });
+  for (const double limit : { 0.0, 0.6 })
+  {
+    auto matcher = MatcherType::New();
+    matcher->SetSpheresA(a);
+    matcher->SetSpheresB(b);
+    matcher->SetFeatureWeight(0.0);
+    matcher->SetCandidatesPerSphere(0);
+    matcher->SetCrossFadeLimit(limit);
+    matcher->Compute();
+    std::vector<std::pair<itk::SizeValueType, itk::SizeValueType>> pairs;
+    for (const auto & pair : matcher->GetMatching().Pairs)
+    {
+      pairs.emplace_back(pair.A, pair.B);
+    }
+    std::sort(pairs.begin(), pairs.end());
+    using Pairs = decltype(pairs);
+    if (limit == 0.0)
+    {
+      EXPECT_EQ(pairs, (Pairs{ { 0, 0 }, { 1, 1 }, { 2, 2 } })) << "the cross-fade of ground 1 into tall 1";
+    }
+    else
+    {
+      // Tall 1 of B grows out of A's tall sphere, A's ground 1 slides to B's ground.
+      EXPECT_EQ(pairs, (Pairs{ { 0, 0 }, { 0, 1 }, { 1, 2 }, { 2, 2 } }));
+    }
+  }
+}
+
 TEST(UnionOfSpheresMatcher, BadInputThrows)
 {
   const auto a = LungSpheres();
@@ -389,6 +443,11 @@ TEST(UnionOfSpheresMatcher, BadInputThrows)
   auto noNeighbors = SpheresType::New();
   noNeighbors->AddSphere(bad, 1.0);
   EXPECT_THROW(match(noNeighbors, 1, 1, 1, 1), itk::ExceptionObject) << "no neighbour lists";
+  auto matcher = MatcherType::New();
+  matcher->SetSpheresA(a);
+  matcher->SetSpheresB(a);
+  matcher->SetCrossFadeLimit(1.5);
+  EXPECT_THROW(matcher->Compute(), itk::ExceptionObject) << "cross-fade limit above 1";
 }
 
 TEST(UnionOfSpheresMatching, NearestCandidatesAreTheExactNearestTiesByIndex)

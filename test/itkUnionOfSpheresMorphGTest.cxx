@@ -23,6 +23,7 @@
 #include <gtest/gtest.h>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace
 {
@@ -403,6 +404,18 @@ Crop(const Image * image, const Image::RegionType & region)
   return part;
 }
 
+/** Pixels of `region` of `image` strictly between `low` and `high`. */
+unsigned int
+CountBetween(const Image * image, const Image::RegionType & region, float low, float high)
+{
+  unsigned int count = 0;
+  for (itk::ImageRegionConstIterator<Image> it(image, region); !it.IsAtEnd(); ++it)
+  {
+    count += it.Get() > low && it.Get() < high;
+  }
+  return count;
+}
+
 TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually)
 {
   // Two small blobs (radius 3) 30 px apart come to 12 px apart; a third one grows from radius 4
@@ -419,6 +432,8 @@ TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually
   const double            endArea = FindBlobs(Crop(b, lower), 100.0f).Area;
   double                  previousArea = startArea;
   double                  worstStray = 0;
+  std::ostringstream      growth;
+  unsigned int            crossFadeHalo = 0;
   for (unsigned int i = 1; i < 10; ++i)
   {
     const double t = i / 10.0;
@@ -440,8 +455,27 @@ TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually
     const auto growing = FindBlobs(Crop(frame, lower), 100.0f);
     EXPECT_EQ(growing.Count, 1u) << "t = " << t;
     EXPECT_GE(growing.Area, previousArea - 2.0) << "t = " << t;
+    // Growing, not cross-fading: the area follows a radius that grows linearly, and only a rim about
+    // a pixel wide is half bright (a cross-fade turns the whole new ring half bright at once).
+    const double idealArea = std::pow((1 - t) * std::sqrt(startArea) + t * std::sqrt(endArea), 2);
+    const auto   halo = CountBetween(frame, lower, 25.0f, 175.0f);
+    growth << " " << growing.Area << " (" << idealArea << ", halo " << halo << ")";
+    EXPECT_NEAR(growing.Area, idealArea, 12.0) << "t = " << t;
+    EXPECT_LE(halo, 70u) << "t = " << t;
     previousArea = growing.Area;
+    if (i == 5)
+    {
+      // Without the re-pairing of cross-fades, the blob's new ring is paired with the dark ground
+      // it covers and fades in: half bright all round at t = 0.5.
+      morph->SetCrossFadeLimit(0.0);
+      crossFadeHalo = CountBetween(MorphAt(morph, t), lower, 25.0f, 175.0f);
+      morph->SetCrossFadeLimit(0.6);
+    }
   }
+  std::cout << "growing blob: area above half brightness (radius growing linearly), pixels between an eighth "
+               "and seven eighths of its brightness:"
+            << growth.str() << "; the halo at t = 0.5 without the re-pairing: " << crossFadeHalo << std::endl;
+  EXPECT_GT(crossFadeHalo, 80u);
   std::cout << "worst share of the blobs' brightness away from their path: " << worstStray << std::endl;
   EXPECT_LT(worstStray, 0.12);
   EXPECT_GT(previousArea, startArea + 0.8 * (endArea - startArea)); // at t = 0.9
