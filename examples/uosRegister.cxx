@@ -39,7 +39,16 @@ namespace uos
 namespace
 {
 
-/** The sphere registration's parameters from --weights and --no-surface-refine. */
+/** `own` and the options of the grey images' registration, which uos register and uos mirror share. */
+std::vector<std::string>
+WithGreyRegistrationOptions(std::vector<std::string> own)
+{
+  own.insert(own.end(), { "shrink", "sphericity", "height-scale", "invert", "weights", "trim", "outlier-factor" });
+  return own;
+}
+
+/** The sphere registration's parameters from --weights, --trim, --outlier-factor and
+ * --no-surface-refine. */
 template <typename TMethod>
 void
 ConfigureSphereRegistration(TMethod * method, const Arguments & args)
@@ -298,21 +307,8 @@ Register(int argc, char ** argv)
     return 0;
   }
   args.Expect(2,
-              { "transform",
-                "out",
-                "refine",
-                "resampled",
-                "binary",
-                "label",
-                "shrink",
-                "sphericity",
-                "height-scale",
-                "invert",
-                "weights",
-                "trim",
-                "outlier-factor",
-                "no-surface-refine",
-                "json" });
+              WithGreyRegistrationOptions(
+                { "transform", "out", "refine", "resampled", "binary", "label", "no-surface-refine", "json" }));
   const std::string kind = args.Get("transform", "rigid");
   if (kind != "rigid" && kind != "similarity" && kind != "affine")
   {
@@ -397,17 +393,7 @@ Mirror(int argc, char ** argv)
                  "          and angle_degrees of the rigid motion (fixed: the image, moving: the reflection)\n";
     return 0;
   }
-  args.Expect(1,
-              { "axis",
-                "overlay",
-                "shrink",
-                "sphericity",
-                "height-scale",
-                "invert",
-                "weights",
-                "trim",
-                "outlier-factor",
-                "json" });
+  args.Expect(1, WithGreyRegistrationOptions({ "axis", "overlay", "json" }));
   args.SetDefault("sphericity", "0.65");
   const std::string axis = args.Get("axis", "x");
   if (axis != "x" && axis != "y")
