@@ -596,20 +596,20 @@ EmbedSpheres(const SphereArrays & spheres, const MatchingOptions & options)
 namespace
 {
 /** The re-pairs of RepairCrossFades(): per row its new column, per column its new row, None where
- * the one-to-one pair stays. */
+ * the one-to-one pair stays (everywhere when there is nothing to repair). */
 struct CrossFadeRepairs
 {
   std::vector<SizeValueType> ColumnOfRow{};
   std::vector<SizeValueType> RowOfColumn{};
 };
 
-/** Height fields: a one-to-one pair whose tops (last coordinate plus radius: the intensity) differ
- * by more than `limit` times the range of all tops would cross-fade a bright sphere into a dark
- * one. Where the assignment had to make such pairs (a blob that grows has too few spheres of its
- * own for its new rim, which takes the dark ground that was there), each side takes instead its
- * cheapest partner of like top (within half the limit) among its nearest by the position, height
- * and radius terms, shared with that partner's own pair, when both sides find one cheaper than
- * the pair. So the rim grows out of the blob. */
+/** Height fields (`limit` > 0; other models are left as they are): a one-to-one pair whose tops
+ * (last coordinate plus radius: the intensity) differ by more than `limit` times the range of all
+ * tops would cross-fade a bright sphere into a dark one. Where the assignment had to make such
+ * pairs (a blob that grows has too few spheres of its own for its new rim, which takes the dark
+ * ground that was there), each side takes instead its cheapest partner of like top (within half the
+ * limit) among its nearest by the position, height and radius terms, shared with that partner's own
+ * pair, when both sides find one cheaper than the pair. So the rim grows out of the blob. */
 template <typename TPairCost>
 CrossFadeRepairs
 RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSpheres,
@@ -618,6 +618,14 @@ RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSph
 {
   constexpr SizeValueType candidates = 32;
   const unsigned int      D = rowSpheres.Dimension;
+  const SizeValueType     rows = rowSpheres.GetNumberOfSpheres();
+  CrossFadeRepairs        repairs;
+  repairs.ColumnOfRow.assign(rows, SpherePair::None);
+  repairs.RowOfColumn.assign(columnSpheres.GetNumberOfSpheres(), SpherePair::None);
+  if (!(limit > 0.0 && D == 3))
+  {
+    return repairs;
+  }
   const auto top = [D](const SphereArrays & s, SizeValueType i) { return s.Centers[i * D + D - 1] + s.Radii[i]; };
   double     lowest = std::numeric_limits<double>::infinity();
   double     highest = -lowest;
@@ -630,7 +638,6 @@ RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSph
     }
   }
   const double               crossFade = limit * (highest - lowest);
-  const SizeValueType        rows = rowSpheres.GetNumberOfSpheres();
   std::vector<SizeValueType> crossRows;
   std::vector<double>        rowQueries;
   std::vector<double>        columnQueries;
@@ -644,7 +651,6 @@ RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSph
       columnQueries.insert(columnQueries.end(), &embeddedColumns[j * (D + 1)], &embeddedColumns[(j + 1) * (D + 1)]);
     }
   }
-  CrossFadeRepairs repairs;
   if (crossRows.empty())
   {
     return repairs;
@@ -674,8 +680,6 @@ RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSph
     }
     return best;
   };
-  repairs.ColumnOfRow.assign(rows, SpherePair::None);
-  repairs.RowOfColumn.assign(columnSpheres.GetNumberOfSpheres(), SpherePair::None);
   for (SizeValueType e = 0; e < crossRows.size(); ++e)
   {
     const SizeValueType i = crossRows[e];
@@ -761,15 +765,10 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
   const auto          pairCost = [&](SizeValueType row, SizeValueType column, double * rotation) {
     return aIsRows ? cost(row, column, rotation) : cost(column, row, rotation);
   };
-  const bool          repairCrossFades = options.CrossFadeLimit > 0.0 && D == 3;
-  std::vector<double> embeddedRows;
-  std::vector<double> embeddedColumns;
-  if (options.CandidatesPerSphere > 0 || repairCrossFades)
-  {
-    embeddedRows = EmbedSpheres(aIsRows ? aligned : b, options);
-    embeddedColumns = EmbedSpheres(aIsRows ? b : aligned, options);
-  }
-  Assignment assignment;
+  // The sparse candidates and the repair of cross-fades search here (linear, beside the solver).
+  const std::vector<double> embeddedRows = EmbedSpheres(aIsRows ? aligned : b, options);
+  const std::vector<double> embeddedColumns = EmbedSpheres(aIsRows ? b : aligned, options);
+  Assignment                assignment;
   if (options.CandidatesPerSphere == 0)
   {
     std::vector<double> dense(rows * columns);
@@ -812,20 +811,19 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
   {
     rowOfColumn[assignment.ColumnOfRow[i]] = i;
   }
-  const CrossFadeRepairs  repairs = repairCrossFades ? RepairCrossFades(aIsRows ? aligned : b,
-                                                                       aIsRows ? b : aligned,
-                                                                       embeddedRows,
-                                                                       embeddedColumns,
-                                                                       assignment.ColumnOfRow,
-                                                                       options.CrossFadeLimit,
-                                                                       pairCost)
-                                                     : CrossFadeRepairs{};
+  const CrossFadeRepairs repairs = RepairCrossFades(aIsRows ? aligned : b,
+                                                    aIsRows ? b : aligned,
+                                                    embeddedRows,
+                                                    embeddedColumns,
+                                                    assignment.ColumnOfRow,
+                                                    options.CrossFadeLimit,
+                                                    pairCost);
   std::vector<SpherePair> repairedPairs;
   SizeValueType           oneToOne = 0;
   for (SizeValueType i = 0; i < rows; ++i)
   {
     const SizeValueType j = assignment.ColumnOfRow[i];
-    if (!repairs.ColumnOfRow.empty() && repairs.ColumnOfRow[i] != SpherePair::None)
+    if (repairs.ColumnOfRow[i] != SpherePair::None)
     {
       repairedPairs.push_back(makePair(i, repairs.ColumnOfRow[i], true));
       repairedPairs.push_back(makePair(repairs.RowOfColumn[j], j, true));

@@ -467,9 +467,10 @@ TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually
     {
       // Without the re-pairing of cross-fades, the blob's new ring is paired with the dark ground
       // it covers and fades in: half bright all round at t = 0.5.
+      const double limit = morph->GetCrossFadeLimit();
       morph->SetCrossFadeLimit(0.0);
       crossFadeHalo = CountBetween(MorphAt(morph, t), lower, 25.0f, 175.0f);
-      morph->SetCrossFadeLimit(0.6);
+      morph->SetCrossFadeLimit(limit);
     }
   }
   std::cout << "growing blob: area above half brightness (radius growing linearly), pixels between an eighth "
