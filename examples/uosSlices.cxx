@@ -18,6 +18,7 @@
 // uos slices (upsampling a volume or DICOM series between its slices) and uos evaluate (the
 // leave-out protocol: UoS against linear interpolation on slices whose truth is known).
 
+#include "itkDiffeomorphicDemonsRegistrationFilter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkLinearInterpolateImageFunction.h"
@@ -26,6 +27,7 @@
 #include "uosCommon.h"
 #include "uosVolumes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -37,9 +39,10 @@ namespace
 {
 using SliceFilter = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume>;
 
-const std::vector<std::string> sliceOptions{ "factor",           "spacing", "axis",    "labels",     "sphericity",
-                                             "height-scale",     "median",  "weights", "candidates", "bottom-stride",
-                                             "cross-fade-limit", "json" };
+const std::vector<std::string> sliceOptions{
+  "factor",  "spacing",    "axis",          "labels",           "sphericity",     "height-scale", "median",
+  "weights", "candidates", "bottom-stride", "cross-fade-limit", "pixel-tracking", "json"
+};
 
 /** The slice filter with the options of the command line (--axis, --labels, --sphericity,
  * --height-scale, --bottom-stride, --median, --weights, --candidates, --cross-fade-limit). */
@@ -55,6 +58,8 @@ MakeSliceFilter(const Arguments & args, const Volume * input)
   }
   filter->SetSliceAxis(static_cast<unsigned int>(axis));
   filter->SetLabelMode(args.Has("labels"));
+  filter->SetRenderMode(args.Has("pixel-tracking") ? itk::UnionOfSpheresRenderMode::PixelTracking
+                                                   : itk::UnionOfSpheresRenderMode::CorrespondenceField);
   itk::HeightFieldModelOptions model = filter->GetModelOptions();
   model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
   model.HeightScale = args.GetNumber("height-scale", model.HeightScale);
@@ -100,6 +105,155 @@ LinearOnto(const Volume * input, const Volume * grid)
   resampler->SetInterpolator(itk::LinearInterpolateImageFunction<Volume, double>::New());
   resampler->Update();
   return resampler->GetOutput();
+}
+
+/** The in-plane axes of slices across `axis`, in order. */
+std::array<unsigned int, 2>
+InPlaneAxes(unsigned int axis)
+{
+  return { { axis == 0 ? 1u : 0u, axis == 2 ? 1u : 2u } };
+}
+
+/** Slice `index` across `axis` as plain floats (buffer order of the in-plane axes). */
+itk::PlaneImage
+PlaneOf(const Volume * volume, unsigned int axis, itk::IndexValueType index)
+{
+  const auto      axes = InPlaneAxes(axis);
+  auto            region = volume->GetLargestPossibleRegion();
+  itk::PlaneImage plane;
+  plane.Width = region.GetSize(axes[0]);
+  plane.Height = region.GetSize(axes[1]);
+  plane.Pixels.resize(plane.Width * plane.Height);
+  region.SetIndex(axis, index);
+  region.SetSize(axis, 1);
+  const auto first = region.GetIndex();
+  for (itk::ImageRegionConstIterator<Volume> it(volume, region); !it.IsAtEnd(); ++it)
+  {
+    const auto & at = it.GetIndex();
+    plane.Pixels[static_cast<std::size_t>(at[axes[0]] - first[axes[0]]) +
+                 plane.Width * static_cast<std::size_t>(at[axes[1]] - first[axes[1]])] = it.Get();
+  }
+  return plane;
+}
+
+/** Writes a plane into slice `index` across `axis` of `volume`. */
+void
+SetPlane(Volume * volume, unsigned int axis, itk::IndexValueType index, const itk::PlaneImage & plane)
+{
+  const auto axes = InPlaneAxes(axis);
+  auto       region = volume->GetLargestPossibleRegion();
+  region.SetIndex(axis, index);
+  region.SetSize(axis, 1);
+  const auto first = region.GetIndex();
+  for (itk::ImageRegionIterator<Volume> it(volume, region); !it.IsAtEnd(); ++it)
+  {
+    const auto & at = it.GetIndex();
+    it.Set(plane.Pixels[static_cast<std::size_t>(at[axes[0]] - first[axes[0]]) +
+                        plane.Width * static_cast<std::size_t>(at[axes[1]] - first[axes[1]])]);
+  }
+}
+
+/** A baseline of slice interpolation: `sparse` upsampled onto `grid` (sparse's slices every
+ * `factor` output slices), each new slice made by `render(pair, t)` from the planes of `sparse`. */
+template <typename TRender>
+Volume::Pointer
+UpsampleBy(const Volume * sparse, const Volume * grid, unsigned int axis, itk::IndexValueType factor,
+           const TRender & render)
+{
+  auto output = Volume::New();
+  output->CopyInformation(grid);
+  output->SetRegions(grid->GetLargestPossibleRegion());
+  output->Allocate();
+  const itk::IndexValueType sparseFirst = sparse->GetLargestPossibleRegion().GetIndex(axis);
+  const itk::IndexValueType outputFirst = grid->GetLargestPossibleRegion().GetIndex(axis);
+  const auto                slices = static_cast<itk::IndexValueType>(sparse->GetLargestPossibleRegion().GetSize(axis));
+  for (itk::IndexValueType k = 0; k < slices; ++k)
+  {
+    SetPlane(output, axis, outputFirst + k * factor, PlaneOf(sparse, axis, sparseFirst + k));
+  }
+  for (itk::IndexValueType k = 0; k + 1 < slices; ++k)
+  {
+    for (itk::IndexValueType j = 1; j < factor; ++j)
+    {
+      SetPlane(output,
+               axis,
+               outputFirst + k * factor + j,
+               render(sparseFirst + k, static_cast<double>(j) / static_cast<double>(factor)));
+    }
+  }
+  return output;
+}
+
+/** Catmull-Rom across slices, no registration (linear in the first and last gap). */
+Volume::Pointer
+CubicAcrossSlicesOnto(const Volume * sparse, const Volume * grid, unsigned int axis, itk::IndexValueType factor)
+{
+  const itk::IndexValueType first = sparse->GetLargestPossibleRegion().GetIndex(axis);
+  const itk::IndexValueType last =
+    first + static_cast<itk::IndexValueType>(sparse->GetLargestPossibleRegion().GetSize(axis)) - 1;
+  return UpsampleBy(sparse, grid, axis, factor, [&](itk::IndexValueType k, double t) {
+    const itk::PlaneImage a = PlaneOf(sparse, axis, k);
+    const itk::PlaneImage b = PlaneOf(sparse, axis, k + 1);
+    itk::PlaneField       still;
+    still.Width = a.Width;
+    still.Height = a.Height;
+    still.X.assign(a.Pixels.size(), 0.0f);
+    still.Y = still.X;
+    if (k == first || k + 1 == last)
+    {
+      return itk::RenderAlongField(a, b, still, t);
+    }
+    const itk::PlaneImage before = PlaneOf(sparse, axis, k - 1);
+    const itk::PlaneImage after = PlaneOf(sparse, axis, k + 2);
+    return itk::RenderAlongField(a, b, still, t, &before, &still, &after, &still);
+  });
+}
+
+/** Registration-based interpolation: ITK's diffeomorphic demons (50 iterations, field sigma 1.5)
+ * from each slice to the next, both warped part-way along the field and blended. */
+Volume::Pointer
+DemonsOnto(const Volume * sparse, const Volume * grid, unsigned int axis, itk::IndexValueType factor)
+{
+  using Plane = itk::Image<float, 2>;
+  using Field = itk::Image<itk::Vector<float, 2>, 2>;
+  const auto axes = InPlaneAxes(axis);
+  const auto toImage = [&](const itk::PlaneImage & plane) {
+    auto image = Plane::New();
+    image->SetRegions(Plane::SizeType{ { plane.Width, plane.Height } });
+    image->SetSpacing(itk::Vector<double, 2>{
+      std::array<double, 2>{ sparse->GetSpacing()[axes[0]], sparse->GetSpacing()[axes[1]] }.data() });
+    image->Allocate();
+    std::copy(plane.Pixels.begin(), plane.Pixels.end(), image->GetBufferPointer());
+    return image;
+  };
+  itk::IndexValueType cachedPair = -1;
+  itk::PlaneField     field;
+  return UpsampleBy(sparse, grid, axis, factor, [&](itk::IndexValueType k, double t) {
+    const itk::PlaneImage a = PlaneOf(sparse, axis, k);
+    const itk::PlaneImage b = PlaneOf(sparse, axis, k + 1);
+    if (k != cachedPair)
+    {
+      const auto demons = itk::DiffeomorphicDemonsRegistrationFilter<Plane, Plane, Field>::New();
+      demons->SetFixedImage(toImage(a));
+      demons->SetMovingImage(toImage(b));
+      demons->SetNumberOfIterations(50);
+      demons->SetStandardDeviations(1.5);
+      demons->Update();
+      const Field * moves = demons->GetOutput();
+      field.Width = a.Width;
+      field.Height = a.Height;
+      field.X.resize(a.Pixels.size());
+      field.Y.resize(a.Pixels.size());
+      const itk::Vector<float, 2> * buffer = moves->GetBufferPointer();
+      for (std::size_t p = 0; p < a.Pixels.size(); ++p)
+      {
+        field.X[p] = static_cast<float>(buffer[p][0] / sparse->GetSpacing()[axes[0]]);
+        field.Y[p] = static_cast<float>(buffer[p][1] / sparse->GetSpacing()[axes[1]]);
+      }
+      cachedPair = k;
+    }
+    return itk::RenderAlongField(a, b, field, t);
+  });
 }
 
 /** Slice `index` across `axis` as a 2D image at the volume's physical scale (rows: the other axes). */
@@ -239,6 +393,7 @@ struct Scores
   double                               Slices{ 0 };
   std::map<int, std::array<double, 3>> Overlap{}; // label -> (both, in truth, in result)
   double                               InventedVoxels{ 0 };
+  std::vector<float>                   AbsoluteErrors{};
 
   void
   AddSlice(const itk::Image<float, 2> * truth, const itk::Image<float, 2> * result, double range, bool labels,
@@ -251,6 +406,7 @@ struct Scores
       const double d = static_cast<double>(r.Get()) - t.Get();
       SquaredError += d * d;
       AbsoluteError += std::abs(d);
+      AbsoluteErrors.push_back(static_cast<float>(std::abs(d)));
       ++Voxels;
       if (labels)
       {
@@ -297,6 +453,10 @@ struct Scores
       json.Add(prefix + "psnr", 10 * std::log10(range * range / (SquaredError / Voxels)));
       json.Add(prefix + "ssim", Similarity / Slices);
       json.Add(prefix + "mae", AbsoluteError / Voxels);
+      std::vector<float> errors = AbsoluteErrors;
+      const auto at = errors.begin() + static_cast<std::ptrdiff_t>(0.999 * static_cast<double>(errors.size() - 1));
+      std::nth_element(errors.begin(), at, errors.end());
+      json.Add(prefix + "p999_abs_error", *at);
     }
     json.Add(prefix + "seconds", seconds);
   }
@@ -319,12 +479,13 @@ LabelsOf(const itk::Image<float, 2> * slice)
 int
 Slices(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "labels", "json", "help" });
+  Arguments args(argc, argv, 2, { "labels", "pixel-tracking", "json", "help" });
   if (args.Has("help"))
   {
     std::cout << "usage: uos slices IN OUT (--factor N | --spacing S) [--axis A] [--labels] [--sagittal FILE.png]\n"
                  "                  [--sphericity S] [--height-scale H] [--median R] [--weights wp,ws,wf,wz]\n"
-                 "                  [--candidates K] [--bottom-stride N] [--cross-fade-limit L] [--json]\n\n"
+                 "                  [--candidates K] [--bottom-stride N] [--cross-fade-limit L] [--pixel-tracking]\n"
+                 "                  [--json]\n\n"
                  "New slices between the slices of a volume. IN: a volume file or a DICOM series directory.\n"
                  "OUT: any ITK image file, or a directory for a DICOM series (new series, patient and study kept).\n"
                  "--factor N: N - 1 new slices per gap. --spacing S: the nearest whole factor to that spacing.\n"
@@ -400,14 +561,16 @@ Slices(int argc, char ** argv)
 int
 Evaluate(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "labels", "json", "help" });
+  Arguments args(argc, argv, 2, { "labels", "pixel-tracking", "json", "help" });
   if (args.Has("help"))
   {
     std::cout
       << "usage: uos evaluate VOLUME --keep K [--axis A] [--labels] [grey-mode options of uos slices] [--json]\n\n"
          "Leave-out test: keeps slices 0, K, 2K, ..., rebuilds the others from their two kept neighbours\n"
-         "with UoS and with linear interpolation, and scores only the rebuilt slices against the truth:\n"
-         "PSNR (peak = max - min of the volume), SSIM (Gaussian 11 x 11, sigma 1.5) and MAE; with\n"
+         "with UoS and, side by side, linear interpolation, a Catmull-Rom cubic across slices and ITK's\n"
+         "diffeomorphic demons (50 iterations, sigma 1.5, both slices warped part-way and blended), and\n"
+         "scores only the rebuilt slices against the truth: PSNR (peak = max - min of the volume), SSIM\n"
+         "(Gaussian 11 x 11, sigma 1.5), MAE and the 99.9th percentile of |error|, with seconds; with\n"
          "--labels, Dice per label, mean Dice and voxels of invented labels.\n";
     return 0;
   }
@@ -465,11 +628,28 @@ Evaluate(int argc, char ** argv)
     }
   }
   const double linearSeconds = linearWatch.Seconds();
+  // Grey volumes: the two other baselines a user would try, cubic across slices and
+  // registration-based interpolation.
+  Volume::Pointer cubic;
+  Volume::Pointer demons;
+  double          cubicSeconds = 0.0;
+  double          demonsSeconds = 0.0;
+  if (!labels)
+  {
+    Stopwatch cubicWatch;
+    cubic = CubicAcrossSlicesOnto(sparse, filter->GetOutput(), axis, factor);
+    cubicSeconds = cubicWatch.Seconds();
+    Stopwatch demonsWatch;
+    demons = DemonsOnto(sparse, filter->GetOutput(), axis, factor);
+    demonsSeconds = demonsWatch.Seconds();
+  }
 
   const auto [lo, hi] = itk::UnionOfSpheresMorph::JointIntensityRange<Volume>({ truth });
   const double              range = hi - lo;
   Scores                    uosScores;
   Scores                    linearScores;
+  Scores                    cubicScores;
+  Scores                    demonsScores;
   const itk::IndexValueType rebuiltStart = filter->GetOutput()->GetLargestPossibleRegion().GetIndex(axis);
   for (itk::IndexValueType j = 0; j < static_cast<itk::IndexValueType>((kept - 1) * keep); ++j)
   {
@@ -489,12 +669,22 @@ Evaluate(int argc, char ** argv)
     }
     uosScores.AddSlice(truthSlice, SliceOf(filter->GetOutput(), axis, rebuiltStart + j), range, labels, bracketing);
     linearScores.AddSlice(truthSlice, SliceOf(linear, axis, rebuiltStart + j), range, labels, bracketing);
+    if (!labels)
+    {
+      cubicScores.AddSlice(truthSlice, SliceOf(cubic, axis, rebuiltStart + j), range, labels, bracketing);
+      demonsScores.AddSlice(truthSlice, SliceOf(demons, axis, rebuiltStart + j), range, labels, bracketing);
+    }
   }
   Json json;
   json.Add("keep", keep);
   json.Add("rebuilt_slices", uosScores.Slices);
   uosScores.Report(json, "uos_", range, labels, uosSeconds);
   linearScores.Report(json, "linear_", range, labels, linearSeconds);
+  if (!labels)
+  {
+    cubicScores.Report(json, "cubic_", range, labels, cubicSeconds);
+    demonsScores.Report(json, "demons_", range, labels, demonsSeconds);
+  }
   json.Add("uos_model_seconds", filter->GetModelSeconds());
   json.Add("uos_match_seconds", filter->GetMatchSeconds());
   json.Add("uos_render_seconds", filter->GetRenderSeconds());

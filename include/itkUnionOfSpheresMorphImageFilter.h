@@ -21,6 +21,7 @@
 #include "itkImageToImageFilter.h"
 #include "itkInterpolateImageFunction.h"
 #include "itkUnionOfSpheres.h"
+#include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkUnionOfSpheresInterpolator.h"
 #include <limits>
 #include <tuple>
@@ -33,7 +34,22 @@ namespace itk
  *
  * Both images become unions of spheres through their height fields (ImageToUnionOfSpheresFilter,
  * one intensity window for both: their joint range), which are simplified
- * (UnionOfSpheresSimplifyFilter) and matched (UnionOfSpheresMatcher). The union at t
+ * (UnionOfSpheresSimplifyFilter) and matched (UnionOfSpheresMatcher).
+ *
+ * Two renderings (RenderMode). By default (PixelTracking), the paper's; see below. With
+ * CorrespondenceField the unions are matched after A's is aligned onto B's
+ * by the spheres' own affine registration of the images (UnionOfSpheresImageRegistrationMethod, on
+ * the images binned 2 x 2), so that a turn or a shift farther than the objects' size still pairs
+ * like with like, and the matched pairs are samples of one smooth
+ * displacement field u between A and B: a robust multi-level fit of their moves
+ * (FitCorrespondenceField()) gives the large motion, symmetric demons iterations on the images
+ * (RefineCorrespondenceField()) the last pixel, and the frame at t is
+ * (1 - t) A(p - t u(p)) + t B(p + (1 - t) u(p)) (RenderAlongField()): no seams between spheres, and
+ * content only one image shows fades in place. The field is computed once per build; a new T only
+ * renders again. It does not yet carry an object farther than its own size, nor a turn of tens of
+ * degrees, which is why it is not the default here (it is in the slice filter).
+ *
+ * With PixelTracking the union at t
  * (UnionOfSpheresInterpolator) is rendered by pixel tracking (Tam & Fournier, Fig. 12): each
  * output pixel takes the sphere whose upper surface is highest above it, carries that surface
  * point to the sphere's partners in A and B, samples the images there (Interpolator, physical
@@ -48,7 +64,7 @@ namespace itk
  * direction), or, with ResampleInput2, B is resampled onto A's grid first (linear interpolation).
  * The output has input 1's grid. Integer pixel types are rounded and clamped.
  *
- * Large motions (an object moving farther than its own size, unlike neighbouring slices): raise
+ * Pixel tracking and large motions (an object moving farther than its own size): raise
  * RadiusWeight and HeightWeight (16, say) so tall spheres keep partners of their size, set
  * CandidatesPerSphere to 0 (dense, for images up to about 100 x 100) or raise it, turn
  * ConsistencyFallback off and set OcclusionMargin to 1, so the ground an object leaves (or covers)
@@ -68,8 +84,11 @@ namespace itk
  *   instead of fading a halo in (radius 4 to 8 px, area above half brightness at t = 0, 0.1, ..., 1:
  *   49 49 71 80 90 104 122 141 153 188 197 px; off: 49 49 62 72 83 95 143 154 175 197 197, and a
  *   half-bright halo of 96 px at t = 0.5 instead of a rim of 59).
+ * - RenderMode (PixelTracking) and FieldOptions (CorrespondenceFieldOptions, defaults as
+ *   there): see above.
  * - RadiusInterpolation (Linear) and UseFeatureRotations (off: on, each sphere's texture turns
  *   with its feature rotation as in the paper, which measured 2.6 dB worse on real MR slices).
+ * The following apply to PixelTracking (and the interpolator's pixel sampling, to both modes):
  * - DisplacementMedianRadius (2, >= 0): the tracked displacements to A and B are replaced by their
  *   median over a (2r + 1)^2 window, which removes the speckle of isolated wrong matches; 0 off.
  * - ConsistencyFallback (on): where the tracked samples disagree more than the plain ones,
@@ -206,12 +225,24 @@ public:
   itkGetConstMacro(CrossFadeLimit, double);
   /**@}*/
   /**@{*/
-  /** How radii go from A to B: Linear (default) or VolumeLinear. */
+  /** Render by pixel tracking (PixelTracking, default) or along a smooth correspondence field
+   * (CorrespondenceField). */
+  itkSetEnumMacro(RenderMode, UnionOfSpheresRenderMode);
+  itkGetEnumMacro(RenderMode, UnionOfSpheresRenderMode);
+  /**@}*/
+  /**@{*/
+  /** CorrespondenceField: the field's fit and refinement. */
+  void
+  SetFieldOptions(const CorrespondenceFieldOptions & options);
+  itkGetConstReferenceMacro(FieldOptions, CorrespondenceFieldOptions);
+  /**@}*/
+  /**@{*/
+  /** PixelTracking: how radii go from A to B, Linear (default) or Volume. */
   itkSetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   /**@}*/
   /**@{*/
-  /** Each sphere's texture turns with its feature rotation, as in the paper (default off: measured
+  /** PixelTracking: each sphere's texture turns with its feature rotation, as in the paper (default off: measured
    * 2.6 dB worse on real MR slices). */
   itkSetMacro(UseFeatureRotations, bool);
   itkGetConstMacro(UseFeatureRotations, bool);
@@ -267,7 +298,7 @@ public:
   itkGetConstMacro(BuildSeconds, double);
   /** Seconds of the last build's simplification (both images). */
   itkGetConstMacro(SimplifySeconds, double);
-  /** Seconds of the last build's matching. */
+  /** Seconds of the last build's matching (and, CorrespondenceField, the field's fit and refinement). */
   itkGetConstMacro(MatchSeconds, double);
   /** Seconds of the last rendering. */
   itkGetConstMacro(RenderSeconds, double);
@@ -289,12 +320,25 @@ protected:
   GenerateData() override;
 
 private:
-  using ModelParameters = std::tuple<double, double, bool, double, SizeValueType, double, double, double, double,
-                                     SizeValueType, bool, double, bool>;
+  using ModelParameters =
+    std::tuple<double, double, bool, double, SizeValueType, double, double, double, double, SizeValueType, bool, double,
+               bool, UnionOfSpheresRenderMode, CorrespondenceFieldOptions>;
   ModelParameters
   GetModelParameters() const;
   void
   BuildModels(const ImageType * a, const ImageType * b);
+  /** A's spheres onto B's by the spheres' affine registration of the images (identity if it fails). */
+  SphereAlignment
+  AffineAlignment(const ImageType * a, const ImageType * b) const;
+  /** The midpoint field of the last build's matching, refined by the images. */
+  void
+  ComputeField(const ImageType * a, const ImageType * b);
+  /** Renders the frame at T along the field into the requested region. */
+  void
+  RenderAlongCorrespondenceField();
+  /** Renders the frame at T by pixel tracking into the requested region. */
+  void
+  RenderByPixelTracking();
   typename UnionOfSpheresType::Pointer
   BuildModel(const ImageType * image, double lo, double hi);
 
@@ -317,6 +361,11 @@ private:
   bool                                      m_ConsistencyFallback{ true };
   double                                    m_OcclusionMargin{ std::numeric_limits<double>::infinity() };
   bool                                      m_ResampleInput2{ false };
+  UnionOfSpheresRenderMode                  m_RenderMode{ UnionOfSpheresRenderMode::PixelTracking };
+  CorrespondenceFieldOptions                m_FieldOptions{};
+  PlaneImage                                m_PlaneA{};
+  PlaneImage                                m_PlaneB{};
+  PlaneField                                m_Field{};
   typename InterpolatorType::Pointer        m_Interpolator{};
   typename UnionOfSpheresType::ConstPointer m_SpheresA{};
   typename UnionOfSpheresType::ConstPointer m_SpheresB{};

@@ -19,6 +19,9 @@
 #define itkUnionOfSpheresMorphImageFilter_hxx
 
 #include "itkUnionOfSpheresMorphImageFilter.h"
+#include "itkAffineTransform.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
 #include "itkUnionOfSpheresMorphStages.h"
@@ -115,7 +118,20 @@ UnionOfSpheresMorphImageFilter<TImage>::GetModelParameters() const -> ModelParam
                          m_CandidatesPerSphere,
                          m_ExtraSpheresGrow,
                          m_CrossFadeLimit,
-                         m_ResampleInput2);
+                         m_ResampleInput2,
+                         m_RenderMode,
+                         m_FieldOptions);
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::SetFieldOptions(const CorrespondenceFieldOptions & options)
+{
+  if (options != m_FieldOptions)
+  {
+    m_FieldOptions = options;
+    this->Modified();
+  }
 }
 
 template <typename TImage>
@@ -159,6 +175,13 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const I
   const auto matcher = UnionOfSpheresMatcher<UnionOfSpheresType>::New();
   matcher->SetSpheresA(m_SpheresA);
   matcher->SetSpheresB(m_SpheresB);
+  if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
+  {
+    // The field needs pairs across any motion: match in A's frame aligned onto B by the spheres'
+    // own affine registration (on the images binned 2 x 2), so a turn or a shift farther than the
+    // objects' size still pairs like with like.
+    matcher->SetGivenAlignment(this->AffineAlignment(a, m_ImageB));
+  }
   matcher->SetPositionWeight(m_PositionWeight);
   matcher->SetRadiusWeight(m_RadiusWeight);
   matcher->SetFeatureWeight(m_FeatureWeight);
@@ -167,16 +190,102 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const I
   matcher->SetExtraSpheresGrow(m_ExtraSpheresGrow);
   matcher->SetCrossFadeLimit(m_CrossFadeLimit);
   matcher->Compute();
-  m_MatchSeconds = UnionOfSpheresMorph::SecondsSince(start);
 
   m_SphereInterpolator->SetSpheresA(m_SpheresA);
   m_SphereInterpolator->SetSpheresB(m_SpheresB);
   m_SphereInterpolator->SetMatching(matcher->GetMatching());
   m_ArraysA = m_SpheresA->GetSphereArrays();
   m_ArraysB = m_SpheresB->GetSphereArrays();
+  if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
+  {
+    this->ComputeField(a, m_ImageB);
+  }
+  m_MatchSeconds = UnionOfSpheresMorph::SecondsSince(start);
   m_BuiltWith = this->GetModelParameters();
   m_BuildTime.Modified();
   ++m_NumberOfModelBuilds;
+}
+
+template <typename TImage>
+SphereAlignment
+UnionOfSpheresMorphImageFilter<TImage>::AffineAlignment(const ImageType * a, const ImageType * b) const
+{
+  using TransformType = AffineTransform<double, 2>;
+  const auto registration = UnionOfSpheresImageRegistrationMethod<ImageType, TransformType>::New();
+  registration->SetFixedImage(a);
+  registration->SetMovingImage(b);
+  registration->SetShrinkFactorsPerLevel({ 2 });
+  SphereAlignment alignment;
+  try
+  {
+    registration->Update();
+  }
+  catch (const ExceptionObject &)
+  {
+    // Images the registration cannot take (a constant one, one too small to bin) are matched
+    // where they lie.
+    alignment.Dimension = 3;
+    return alignment;
+  }
+  const TransformType * transform = registration->GetTransform();
+  alignment.Dimension = 3;
+  alignment.Matrix = { { transform->GetMatrix()[0][0],
+                         transform->GetMatrix()[0][1],
+                         0.0,
+                         transform->GetMatrix()[1][0],
+                         transform->GetMatrix()[1][1],
+                         0.0,
+                         0.0,
+                         0.0,
+                         1.0 } };
+  alignment.Offset = { { transform->GetOffset()[0], transform->GetOffset()[1], 0.0 } };
+  return alignment;
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::ComputeField(const ImageType * a, const ImageType * b)
+{
+  const auto & region = a->GetLargestPossibleRegion();
+  for (auto * plane : { &m_PlaneA, &m_PlaneB })
+  {
+    plane->Width = region.GetSize(0);
+    plane->Height = region.GetSize(1);
+    plane->Pixels.clear();
+    plane->Pixels.reserve(region.GetNumberOfPixels());
+  }
+  for (ImageRegionConstIterator<ImageType> itA(a, region), itB(b, region); !itA.IsAtEnd(); ++itA, ++itB)
+  {
+    m_PlaneA.Pixels.push_back(static_cast<float>(itA.Get()));
+    m_PlaneB.Pixels.push_back(static_cast<float>(itB.Get()));
+  }
+  const auto                     first = region.GetIndex();
+  const std::vector<FieldSample> samples = UnionOfSpheresMorph::FieldSamplesOf(
+    m_ArraysA, m_ArraysB, m_SphereInterpolator->GetMatching(), [&](const double * center, double * buffer) {
+      const typename ImageType::PointType point{ { center[0], center[1] } };
+      const auto                          index = a->template TransformPhysicalPointToContinuousIndex<double>(point);
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        buffer[d] = index[d] - static_cast<double>(first[d]);
+      }
+    });
+  m_Field = ComputeCorrespondenceField(m_PlaneA, m_PlaneB, samples, m_FieldOptions);
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::RenderAlongCorrespondenceField()
+{
+  ImageType *      output = this->GetOutput();
+  const PlaneImage frame = RenderAlongField(m_PlaneA, m_PlaneB, m_Field, m_T);
+  const auto       first = output->GetLargestPossibleRegion().GetIndex();
+  for (ImageRegionIteratorWithIndex<ImageType> it(output, output->GetRequestedRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto & index = it.GetIndex();
+    it.Set(UnionOfSpheresMorph::ToPixel<PixelType>(
+      frame.Pixels[static_cast<SizeValueType>(index[0] - first[0]) +
+                   frame.Width * static_cast<SizeValueType>(index[1] - first[1])]));
+  }
 }
 
 template <typename TImage>
@@ -191,7 +300,6 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
   {
     itkExceptionMacro("OcclusionMargin must be >= 0 (infinity: off), not " << m_OcclusionMargin);
   }
-  const ImageType * a = this->GetInput(0);
   this->UpdateProgress(0.0f);
   if (ModelsAreOutOfDate({ this->GetInput(0), this->GetInput(1) },
                          m_NumberOfModelBuilds,
@@ -199,10 +307,27 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
                          this->GetModelParameters(),
                          m_BuildTime))
   {
-    this->BuildModels(a, this->GetInput(1));
+    this->BuildModels(this->GetInput(0), this->GetInput(1));
   }
   const auto start = std::chrono::steady_clock::now();
   this->AllocateOutputs();
+  if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
+  {
+    this->RenderAlongCorrespondenceField();
+  }
+  else
+  {
+    this->RenderByPixelTracking();
+  }
+  m_RenderSeconds = UnionOfSpheresMorph::SecondsSince(start);
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::RenderByPixelTracking()
+{
+  const ImageType * a = this->GetInput(0);
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   ImageType *       output = this->GetOutput();
   const ImageType * b = m_ImageB;
@@ -235,8 +360,6 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
         a, b, *interpolatorA, *interpolatorB, moves, requested, region, m_T, m_ConsistencyFallback, output);
     },
     this);
-  m_RenderSeconds = UnionOfSpheresMorph::SecondsSince(start);
-  this->UpdateProgress(1.0f);
 }
 
 template <typename TImage>
@@ -257,6 +380,12 @@ UnionOfSpheresMorphImageFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "CandidatesPerSphere: " << m_CandidatesPerSphere << " (0 = all, dense)" << std::endl;
   os << indent << "ExtraSpheresGrow: " << m_ExtraSpheresGrow << std::endl;
   os << indent << "CrossFadeLimit: " << m_CrossFadeLimit << " (0 = off)" << std::endl;
+  os << indent << "RenderMode: "
+     << (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField ? "CorrespondenceField" : "PixelTracking")
+     << std::endl;
+  os << indent << "FieldOptions: FitSigma " << m_FieldOptions.FitSigma << ", RobustIterations "
+     << m_FieldOptions.RobustIterations << ", Levels " << m_FieldOptions.Levels << ", Iterations "
+     << m_FieldOptions.Iterations << ", FieldSigma " << m_FieldOptions.FieldSigma << std::endl;
   os << indent << "RadiusInterpolation: "
      << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
   os << indent << "UseFeatureRotations: " << m_UseFeatureRotations << std::endl;

@@ -21,6 +21,7 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkImageToUnionOfSpheresFilter.h"
 #include "itkInterpolateImageFunction.h"
+#include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkMinimumMaximumImageCalculator.h"
 #include "itkUnionOfSpheresInterpolation.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
@@ -231,6 +232,54 @@ BlendTracked(const TImage * a, const TImage * b, const InterpolateImageFunction<
     }
     it.Set(ToPixel<typename TImage::PixelType>((1.0 - t) * valueA + t * valueB));
   }
+}
+
+/** The matched pairs of two height-field unions as samples of the midpoint field between their
+ * images: at the midpoint of the two centres, the in-plane move from A's centre to B's, both in
+ * buffer pixels (`toBuffer(physical centre, buffer position)`, the first two coordinates), weighted
+ * 1 / (1 + cost / median cost) so that poor matches pull less. Pairs with a missing side give none. */
+template <typename TToBuffer>
+std::vector<FieldSample>
+FieldSamplesOf(const SphereArrays & a, const SphereArrays & b, const SphereMatching & matching,
+               const TToBuffer & toBuffer)
+{
+  std::vector<double> costs;
+  for (const SpherePair & pair : matching.Pairs)
+  {
+    if (pair.A != SpherePair::None && pair.B != SpherePair::None)
+    {
+      costs.push_back(pair.Cost);
+    }
+  }
+  std::vector<FieldSample> samples;
+  if (costs.empty())
+  {
+    return samples;
+  }
+  const auto middle = costs.begin() + static_cast<std::ptrdiff_t>(costs.size() / 2);
+  std::nth_element(costs.begin(), middle, costs.end());
+  const double typicalCost = std::max(*middle, 1e-12);
+  samples.reserve(costs.size());
+  for (const SpherePair & pair : matching.Pairs)
+  {
+    if (pair.A == SpherePair::None || pair.B == SpherePair::None)
+    {
+      continue;
+    }
+    double inA[2];
+    double inB[2];
+    toBuffer(&a.Centers[a.Dimension * pair.A], inA);
+    toBuffer(&b.Centers[b.Dimension * pair.B], inB);
+    FieldSample sample;
+    for (unsigned int d = 0; d < 2; ++d)
+    {
+      sample.Position[d] = 0.5 * (inA[d] + inB[d]);
+      sample.Displacement[d] = inB[d] - inA[d];
+    }
+    sample.Weight = 1.0 / (1.0 + pair.Cost / typicalCost);
+    samples.push_back(sample);
+  }
+  return samples;
 }
 
 /** The region of a 2D image as TrackDisplacements() takes it. */

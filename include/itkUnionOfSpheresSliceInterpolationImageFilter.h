@@ -20,6 +20,7 @@
 
 #include "itkImageToImageFilter.h"
 #include "itkUnionOfSpheres.h"
+#include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkUnionOfSpheresInterpolation.h"
 #include "itkUnionOfSpheresMorphStages.h"
 #include <array>
@@ -39,8 +40,15 @@ namespace itk
  * F = NumberOfIntermediateSlices + 1 is the slice factor.
  *
  * - Grey mode (default): each slice's height field becomes a simplified union of spheres (one
- *   intensity window for the whole volume), and the new slice is rendered by pixel tracking, as in
- *   UnionOfSpheresMorphImageFilter, with feature rotations off.
+ *   intensity window for the whole volume), and the unions of neighbouring slices are matched. By
+ *   default (RenderMode CorrespondenceField) the matched pairs' moves are fitted by a smooth
+ *   displacement field between the two slices, robustly, which symmetric demons iterations then
+ *   refine by the slices' intensities; the new slice at t takes slice A at p - t u(p) and slice B at
+ *   p + (1 - t) u(p). With CubicAcrossSlices the trajectory goes on through the slices before and
+ *   after the pair (their own fields) and the four samples are blended by a Catmull-Rom cubic, so
+ *   anatomy that changes unevenly from slice to slice is followed. RenderMode PixelTracking renders
+ *   by Tam & Fournier's pixel tracking instead, as UnionOfSpheresMorphImageFilter can, with feature
+ *   rotations off.
  * - Label mode (LabelMode on): each label of a slice becomes its own union of circles
  *   (BinaryImageToUnionOfSpheresFilter), and each union gives a depth field: depth(p) = the largest
  *   radius minus distance to the centre over its circles, positive inside the union, minus the
@@ -78,7 +86,15 @@ namespace itk
  * 0.06 dB less at K = 2, 0.01 dB less at K = 3, 0.5 dB less on BrainProtonDensity3Slices, about
  * half the time.
  * - RadiusInterpolation (Linear), grey mode: how radii go from A to B.
- * - DisplacementMedianRadius (2, >= 0) and ConsistencyFallback (on), grey mode: as in
+ * - RenderMode (CorrespondenceField), grey mode: see above.
+ * - FieldOptions, grey mode, CorrespondenceField: the field's fit and refinement
+ *   (CorrespondenceFieldOptions; defaults as there).
+ * - ModelShrinkFactor (2, 1 .. 64), grey mode, CorrespondenceField: the unions are built from the
+ *   slices binned by this factor (at most down to 16 pixels a side; the height scale kept in
+ *   spacings of the binned slice).
+ * - CubicAcrossSlices (on), grey mode, CorrespondenceField: the Catmull-Rom blend through four
+ *   slices (the first and last gap of the volume blend linearly).
+ * - DisplacementMedianRadius (2, >= 0) and ConsistencyFallback (on), grey mode, PixelTracking: as in
  *   UnionOfSpheresMorphImageFilter.
  *
  * Pairs are processed in parallel with the filter's multithreader, in groups of as many pairs as
@@ -181,13 +197,39 @@ public:
   itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   /**@}*/
   /**@{*/
-  /** Grey mode: radius r of the (2r + 1)^2 median window over the tracked displacements (default 2;
+  /** Grey mode: render along a smooth correspondence field (CorrespondenceField, default) or by
+   * pixel tracking (PixelTracking). */
+  itkSetEnumMacro(RenderMode, UnionOfSpheresRenderMode);
+  itkGetEnumMacro(RenderMode, UnionOfSpheresRenderMode);
+  /**@}*/
+  /**@{*/
+  /** Grey mode, CorrespondenceField: the field's fit and refinement. */
+  void
+  SetFieldOptions(const CorrespondenceFieldOptions & options);
+  itkGetConstReferenceMacro(FieldOptions, CorrespondenceFieldOptions);
+  /**@}*/
+  /**@{*/
+  /** Grey mode, CorrespondenceField: blend along trajectories through four slices by a Catmull-Rom
+   * cubic (default on), or linearly between the bracketing two. */
+  itkSetMacro(CubicAcrossSlices, bool);
+  itkGetConstMacro(CubicAcrossSlices, bool);
+  itkBooleanMacro(CubicAcrossSlices);
+  /**@}*/
+  /**@{*/
+  /** Grey mode, CorrespondenceField: the slices are binned by this factor (>= 1, default 2) before
+   * they become unions: the unions give the large motion, the refinement on the full slices the
+   * detail. */
+  itkSetClampMacro(ModelShrinkFactor, unsigned int, 1, 64);
+  itkGetConstMacro(ModelShrinkFactor, unsigned int);
+  /**@}*/
+  /**@{*/
+  /** Grey mode, PixelTracking: radius r of the (2r + 1)^2 median window over the tracked displacements (default 2;
    * 0: off). */
   itkSetMacro(DisplacementMedianRadius, unsigned int);
   itkGetConstMacro(DisplacementMedianRadius, unsigned int);
   /**@}*/
   /**@{*/
-  /** Grey mode: where the tracked samples disagree more than the plain ones, the pixel takes the
+  /** Grey mode, PixelTracking: where the tracked samples disagree more than the plain ones, the pixel takes the
    * plain blend (default on). */
   itkSetMacro(ConsistencyFallback, bool);
   itkGetConstMacro(ConsistencyFallback, bool);
@@ -199,7 +241,7 @@ public:
   itkGetConstMacro(NumberOfSliceModels, SizeValueType);
   /**@{*/
   /** Seconds of the last update summed over threads: building (and simplifying) the slices'
-   * unions, matching them, rendering the new slices. */
+   * unions, matching them (and fitting and refining the fields), rendering the new slices. */
   itkGetConstMacro(ModelSeconds, double);
   itkGetConstMacro(MatchSeconds, double);
   itkGetConstMacro(RenderSeconds, double);
@@ -218,7 +260,7 @@ protected:
    * intensity window is used). */
   void
   GenerateInputRequestedRegion() override;
-  /** The output is always produced whole. */
+  /** The requested region is rendered as it is (nothing to enlarge). */
   void
   EnlargeOutputRequestedRegion(DataObject * output) override;
   /** Does the work of Update(). */
@@ -252,6 +294,20 @@ private:
   CopyInputSlices();
   void
   InterpolatePair(const SliceModel & a, const SliceModel & b, IndexValueType pair, StageSeconds & seconds);
+  /** The output slices of `pair` (output slices pair F + 1 .. pair F + F - 1 within the request). */
+  std::pair<IndexValueType, IndexValueType>
+  OutputSlicesOf(IndexValueType pair) const;
+  /** Grey mode, CorrespondenceField: the midpoint field between two slices' planes. */
+  PlaneField
+  CorrespondenceFieldOf(const SliceModel & a, const SliceModel & b, StageSeconds & seconds) const;
+  /** Grey mode, CorrespondenceField: the whole update, pairs given. */
+  void
+  InterpolateAlongFields(const std::vector<IndexValueType> & pairs, double lo, double hi);
+  /** Runs job(j, seconds) for j < jobs on the filter's threader; sums the seconds and rethrows the
+   * first error as an itk::ExceptionObject. */
+  template <typename TJob>
+  void
+  RunInParallel(std::size_t jobs, const TJob & job);
   void
   RenderGrey(const SliceModel & a, const SliceModel & b, const SphereMatching & matching, IndexValueType outputSlice,
              double t, StageSeconds & seconds);
@@ -279,6 +335,10 @@ private:
   UnionOfSpheresRadiusInterpolation m_RadiusInterpolation{ UnionOfSpheresRadiusInterpolation::Linear };
   unsigned int                      m_DisplacementMedianRadius{ 2 };
   bool                              m_ConsistencyFallback{ true };
+  UnionOfSpheresRenderMode          m_RenderMode{ UnionOfSpheresRenderMode::CorrespondenceField };
+  CorrespondenceFieldOptions        m_FieldOptions{};
+  bool                              m_CubicAcrossSlices{ true };
+  unsigned int                      m_ModelShrinkFactor{ 2 };
   unsigned int                      m_SliceFactor{ 2 };
   SizeValueType                     m_NumberOfSliceModels{ 0 };
   double                            m_ModelSeconds{ 0.0 };

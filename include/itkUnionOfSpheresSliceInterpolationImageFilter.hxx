@@ -19,6 +19,7 @@
 #define itkUnionOfSpheresSliceInterpolationImageFilter_hxx
 
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
+#include "itkBinShrinkImageFilter.h"
 #include "itkBinaryImageToUnionOfSpheresFilter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
@@ -51,6 +52,8 @@ struct UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::S
   /** Grey mode: the height-field union and its neighbour lists. */
   SphereArrays             Grey{};
   UnionOfSpheresIndexLists GreyNeighbors{};
+  /** Grey mode, CorrespondenceField: the slice's pixels as floats. */
+  PlaneImage Plane{};
   /** Label mode: the circles of each label of the slice, by label value. */
   std::map<InputPixelType, SphereArrays> Labels{};
 };
@@ -104,6 +107,18 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetMatch
   if (options != m_MatchingOptions)
   {
     m_MatchingOptions = options;
+    this->Modified();
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetFieldOptions(
+  const CorrespondenceFieldOptions & options)
+{
+  if (options != m_FieldOptions)
+  {
+    m_FieldOptions = options;
     this->Modified();
   }
 }
@@ -235,12 +250,40 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
       const auto & spacing = model->Image->GetSpacing();
       options.HeightScale = 4.0 * (spacing[0] + spacing[1]);
     }
+    // The field's refinement gives the last pixel, so its unions need only the slice binned.
+    // The binned slice keeps at least 16 pixels a side.
+    typename SliceImageType::ConstPointer source = model->Image;
+    const auto &                          size = model->Image->GetLargestPossibleRegion().GetSize();
+    const unsigned int                    shrinkFactor =
+      std::max(1u, std::min(m_ModelShrinkFactor, static_cast<unsigned int>(std::min(size[0], size[1]) / 16)));
+    if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField && shrinkFactor > 1)
+    {
+      const auto shrink = BinShrinkImageFilter<SliceImageType, SliceImageType>::New();
+      shrink->SetInput(model->Image);
+      shrink->SetShrinkFactors(shrinkFactor);
+      shrink->SetNumberOfWorkUnits(1); // inside a job of this filter's threader
+      shrink->Update();
+      source = shrink->GetOutput();
+      options.HeightScale *= shrinkFactor;
+    }
     double     simplifySeconds = 0.0;
-    const auto spheres = UnionOfSpheresMorph::BuildHeightFieldUnion(
-      model->Image.GetPointer(), lo, hi, options, seconds.Model, simplifySeconds);
+    const auto spheres =
+      UnionOfSpheresMorph::BuildHeightFieldUnion(source.GetPointer(), lo, hi, options, seconds.Model, simplifySeconds);
     seconds.Model += simplifySeconds;
     model->Grey = spheres->GetSphereArrays();
     model->GreyNeighbors = spheres->GetNeighbors();
+    if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
+    {
+      model->Plane.Width = size[0];
+      model->Plane.Height = size[1];
+      model->Plane.Pixels.reserve(size[0] * size[1]);
+      for (ImageRegionConstIterator<SliceImageType> it(model->Image, model->Image->GetLargestPossibleRegion());
+           !it.IsAtEnd();
+           ++it)
+      {
+        model->Plane.Pixels.push_back(static_cast<float>(it.Get()));
+      }
+    }
     return model;
   }
   std::set<InputPixelType> labels;
@@ -474,18 +517,145 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderLa
 }
 
 template <typename TInputImage, typename TOutputImage>
+auto
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::OutputSlicesOf(IndexValueType pair) const
+  -> std::pair<IndexValueType, IndexValueType>
+{
+  const auto & requested = this->GetOutput()->GetRequestedRegion();
+  const auto   factor = static_cast<IndexValueType>(m_SliceFactor);
+  return { std::max(pair * factor + 1, requested.GetIndex(m_SliceAxis)),
+           std::min(pair * factor + factor - 1,
+                    requested.GetIndex(m_SliceAxis) + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) -
+                      1) };
+}
+
+template <typename TInputImage, typename TOutputImage>
+PlaneField
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::CorrespondenceFieldOf(
+  const SliceModel & a, const SliceModel & b, StageSeconds & seconds) const
+{
+  const auto      start = std::chrono::steady_clock::now();
+  SphereAlignment identity;
+  identity.Dimension = 3;
+  const SphereMatching matching =
+    MatchSpheres(a.Grey, a.GreyNeighbors, b.Grey, b.GreyNeighbors, identity, m_MatchingOptions);
+  // The slices' plane frame: physical = spacing * index, buffer = index - the region's first index.
+  const auto &                   spacing = a.Image->GetSpacing();
+  const auto &                   first = a.Image->GetLargestPossibleRegion().GetIndex();
+  const std::vector<FieldSample> samples =
+    UnionOfSpheresMorph::FieldSamplesOf(a.Grey, b.Grey, matching, [&](const double * center, double * buffer) {
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        buffer[d] = center[d] / spacing[d] - static_cast<double>(first[d]);
+      }
+    });
+  PlaneField field = ComputeCorrespondenceField(a.Plane, b.Plane, samples, m_FieldOptions);
+  seconds.Match += UnionOfSpheresMorph::SecondsSince(start);
+  return field;
+}
+
+template <typename TInputImage, typename TOutputImage>
+template <typename TJob>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RunInParallel(std::size_t  jobs,
+                                                                                      const TJob & job)
+{
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  std::vector<StageSeconds> seconds(jobs);
+  std::vector<std::string>  errors(jobs);
+  threader->ParallelizeArray(
+    0,
+    jobs,
+    [&](SizeValueType j) {
+      try
+      {
+        job(j, seconds[j]);
+      }
+      catch (const std::exception & e)
+      {
+        errors[j] = e.what();
+      }
+    },
+    nullptr);
+  for (std::size_t j = 0; j < jobs; ++j)
+  {
+    m_ModelSeconds += seconds[j].Model;
+    m_MatchSeconds += seconds[j].Match;
+    m_RenderSeconds += seconds[j].Render;
+    if (!errors[j].empty())
+    {
+      itkExceptionMacro(<< errors[j]);
+    }
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::InterpolateAlongFields(
+  const std::vector<IndexValueType> & pairs, double lo, double hi)
+{
+  // Fields for the rendered pairs and, for the cubic, their neighbours; models for their slices.
+  const IndexValueType inputBegin = this->GetInput()->GetLargestPossibleRegion().GetIndex(m_SliceAxis);
+  const IndexValueType lastPair =
+    inputBegin + static_cast<IndexValueType>(this->GetInput()->GetLargestPossibleRegion().GetSize(m_SliceAxis)) - 2;
+  const IndexValueType reach = m_CubicAcrossSlices ? 1 : 0;
+  const IndexValueType firstField = std::max(inputBegin, pairs.front() - reach);
+  const IndexValueType lastField = std::min(lastPair, pairs.back() + reach);
+  const auto           fieldCount = static_cast<std::size_t>(lastField - firstField + 1);
+
+  std::vector<std::unique_ptr<SliceModel>> models(fieldCount + 1);
+  this->RunInParallel(models.size(), [&](SizeValueType j, StageSeconds & stage) {
+    models[j] = this->BuildSliceModel(firstField + static_cast<IndexValueType>(j), lo, hi, stage);
+  });
+  m_NumberOfSliceModels += models.size();
+  this->UpdateProgress(0.4f);
+  std::vector<PlaneField> fields(fieldCount);
+  this->RunInParallel(fieldCount, [&](SizeValueType j, StageSeconds & stage) {
+    fields[j] = this->CorrespondenceFieldOf(*models[j], *models[j + 1], stage);
+  });
+  this->UpdateProgress(0.8f);
+
+  const auto factor = static_cast<IndexValueType>(m_SliceFactor);
+  const auto first = this->GetInput()->GetLargestPossibleRegion().GetIndex();
+  const auto inPlane = this->InPlaneAxes();
+  this->RunInParallel(pairs.size(), [&](SizeValueType j, StageSeconds & stage) {
+    const auto   start = std::chrono::steady_clock::now();
+    const auto   field = static_cast<std::size_t>(pairs[j] - firstField);
+    const bool   cubic = m_CubicAcrossSlices && field > 0 && field + 1 < fieldCount;
+    const auto & a = *models[field];
+    const auto & b = *models[field + 1];
+    const auto [firstSlice, lastSlice] = this->OutputSlicesOf(pairs[j]);
+    for (IndexValueType outputSlice = firstSlice; outputSlice <= lastSlice; ++outputSlice)
+    {
+      const double     t = static_cast<double>(outputSlice - pairs[j] * factor) / static_cast<double>(factor);
+      const PlaneImage frame = cubic ? RenderAlongField(a.Plane,
+                                                        b.Plane,
+                                                        fields[field],
+                                                        t,
+                                                        &models[field - 1]->Plane,
+                                                        &fields[field - 1],
+                                                        &models[field + 2]->Plane,
+                                                        &fields[field + 1])
+                                     : RenderAlongField(a.Plane, b.Plane, fields[field], t);
+      this->WriteSlice(outputSlice, [&](const typename SliceImageType::IndexType & index) {
+        return frame.Pixels[static_cast<SizeValueType>(index[0] - first[inPlane[0]]) +
+                            frame.Width * static_cast<SizeValueType>(index[1] - first[inPlane[1]])];
+      });
+    }
+    stage.Render += UnionOfSpheresMorph::SecondsSince(start);
+  });
+}
+
+template <typename TInputImage, typename TOutputImage>
 void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::InterpolatePair(const SliceModel & a,
                                                                                         const SliceModel & b,
                                                                                         IndexValueType     pair,
                                                                                         StageSeconds &     seconds)
 {
-  const auto &         requested = this->GetOutput()->GetRequestedRegion();
-  const auto           factor = static_cast<IndexValueType>(m_SliceFactor);
-  const IndexValueType first = std::max(pair * factor + 1, requested.GetIndex(m_SliceAxis));
-  const IndexValueType last =
-    std::min(pair * factor + factor - 1,
-             requested.GetIndex(m_SliceAxis) + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) - 1);
+  const auto factor = static_cast<IndexValueType>(m_SliceFactor);
+  const auto [first, last] = this->OutputSlicesOf(pair);
   const auto timeOf = [&](IndexValueType outputSlice) {
     return static_cast<double>(outputSlice - pair * factor) / static_cast<double>(factor);
   };
@@ -559,42 +729,17 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
     }
   }
 
+  if (!m_LabelMode && m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
+  {
+    this->InterpolateAlongFields(pairs, lo, hi);
+    this->UpdateProgress(1.0f);
+    return;
+  }
+
   // Groups of as many pairs as work units: the group's missing slice models are built in parallel,
   // then its pairs are interpolated in parallel; models no later pair needs are released.
-  MultiThreaderBase * threader = this->GetMultiThreader();
-  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   const auto groupSize = static_cast<std::size_t>(std::max(1u, this->GetNumberOfWorkUnits()));
   std::map<IndexValueType, std::unique_ptr<SliceModel>> models;
-  std::vector<StageSeconds>                             seconds;
-  std::vector<std::string>                              errors;
-  const auto                                            runInParallel = [&](std::size_t jobs, const auto & job) {
-    seconds.assign(jobs, StageSeconds{});
-    errors.assign(jobs, std::string());
-    threader->ParallelizeArray(
-      0,
-      jobs,
-      [&](SizeValueType j) {
-        try
-        {
-          job(j, seconds[j]);
-        }
-        catch (const std::exception & e)
-        {
-          errors[j] = e.what();
-        }
-      },
-      nullptr);
-    for (std::size_t j = 0; j < jobs; ++j)
-    {
-      m_ModelSeconds += seconds[j].Model;
-      m_MatchSeconds += seconds[j].Match;
-      m_RenderSeconds += seconds[j].Render;
-      if (!errors[j].empty())
-      {
-        itkExceptionMacro(<< errors[j]);
-      }
-    }
-  };
   for (std::size_t group = 0; group < pairs.size(); group += groupSize)
   {
     const std::size_t           groupEnd = std::min(pairs.size(), group + groupSize);
@@ -610,7 +755,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
       }
     }
     std::vector<std::unique_ptr<SliceModel>> built(missing.size());
-    runInParallel(missing.size(), [&](SizeValueType j, StageSeconds & stage) {
+    this->RunInParallel(missing.size(), [&](SizeValueType j, StageSeconds & stage) {
       built[j] = this->BuildSliceModel(missing[j], lo, hi, stage);
     });
     for (std::size_t j = 0; j < missing.size(); ++j)
@@ -618,7 +763,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
       models[missing[j]] = std::move(built[j]);
     }
     m_NumberOfSliceModels += missing.size();
-    runInParallel(groupEnd - group, [&](SizeValueType j, StageSeconds & stage) {
+    this->RunInParallel(groupEnd - group, [&](SizeValueType j, StageSeconds & stage) {
       const IndexValueType pair = pairs[group + j];
       this->InterpolatePair(*models.at(pair), *models.at(pair + 1), pair, stage);
     });
@@ -658,6 +803,14 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
      << m_MatchingOptions.ExtraSpheresGrow << ", CrossFadeLimit " << m_MatchingOptions.CrossFadeLimit << std::endl;
   os << indent << "RadiusInterpolation: "
      << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
+  os << indent << "RenderMode: "
+     << (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField ? "CorrespondenceField" : "PixelTracking")
+     << std::endl;
+  os << indent << "FieldOptions: FitSigma " << m_FieldOptions.FitSigma << ", RobustIterations "
+     << m_FieldOptions.RobustIterations << ", Levels " << m_FieldOptions.Levels << ", Iterations "
+     << m_FieldOptions.Iterations << ", FieldSigma " << m_FieldOptions.FieldSigma << std::endl;
+  os << indent << "CubicAcrossSlices: " << m_CubicAcrossSlices << std::endl;
+  os << indent << "ModelShrinkFactor: " << m_ModelShrinkFactor << std::endl;
   os << indent << "DisplacementMedianRadius: " << m_DisplacementMedianRadius << std::endl;
   os << indent << "ConsistencyFallback: " << m_ConsistencyFallback << std::endl;
   os << indent << "NumberOfSliceModels: " << m_NumberOfSliceModels << std::endl;

@@ -4,6 +4,7 @@ find_package(CGAL REQUIRED)
 set(UnionOfSpheres_SRCS
   itkUnionOfSpheresAssignment.cxx
   itkUnionOfSpheresClustering.cxx
+  itkUnionOfSpheresCorrespondenceField.cxx
   itkUnionOfSpheresDelaunay.cxx
   itkUnionOfSpheresInterpolation.cxx
   itkUnionOfSpheresMatching.cxx

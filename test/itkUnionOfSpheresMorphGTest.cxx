@@ -32,12 +32,12 @@ using Morph = itk::UnionOfSpheresMorphImageFilter<Image>;
 
 constexpr double Pi = 3.14159265358979323846;
 
-/** Bright discs (value `brightness`, radius, centre x, y) on a dark 128 x 64 background. */
+/** Bright discs (value `brightness`, radius, centre x, y) on a dark background of 128 x `height`. */
 Image::Pointer
-MakeDiscs(const std::vector<std::array<double, 3>> & discs, float brightness = 200.0f)
+MakeDiscs(const std::vector<std::array<double, 3>> & discs, float brightness = 200.0f, itk::SizeValueType height = 64)
 {
   auto image = Image::New();
-  image->SetRegions(Image::SizeType{ { 128, 64 } });
+  image->SetRegions(Image::SizeType{ { 128, height } });
   image->Allocate();
   for (itk::ImageRegionIterator<Image> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
   {
@@ -160,13 +160,15 @@ ReadInput(const std::string & name)
   return reader->GetOutput();
 }
 
-/** A morph with the settings the filter documents for motions larger than the objects. */
+/** A pixel-tracking morph with the settings the filter documents for motions larger than the
+ * objects. */
 Morph::Pointer
 LargeMotionMorph(const Image * a, const Image * b)
 {
   auto morph = Morph::New();
   morph->SetInput1(a);
   morph->SetInput2(b);
+  morph->SetRenderMode(itk::UnionOfSpheresRenderMode::PixelTracking);
   morph->SetRadiusWeight(16);
   morph->SetHeightWeight(16);
   morph->SetFeatureWeight(0);
@@ -480,6 +482,36 @@ TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually
   std::cout << "worst share of the blobs' brightness away from their path: " << worstStray << std::endl;
   EXPECT_LT(worstStray, 0.12);
   EXPECT_GT(previousArea, startArea + 0.8 * (endArea - startArea)); // at t = 0.9
+}
+
+TEST(UnionOfSpheresMorph, EightBlobsTurnedAndSqueezedStaySeparate)
+{
+  // Two rows of four blobs (radius 4, 20 px apart), turned 20 degrees and squeezed to 80% across
+  // the rows, morphed along the correspondence field: every frame shows eight separate blobs,
+  // none merged and none lost.
+  std::vector<std::array<double, 3>> before;
+  std::vector<std::array<double, 3>> after;
+  const double                       angle = 20.0 * Pi / 180.0;
+  for (int row = 0; row < 2; ++row)
+  {
+    for (int column = 0; column < 4; ++column)
+    {
+      const double x = 20.0 * column - 30.0;
+      const double y = 20.0 * row - 10.0;
+      before.push_back({ 4, 64 + x, 64 + y });
+      const double sx = 0.8 * x;
+      after.push_back(
+        { 4, 64 + std::cos(angle) * sx - std::sin(angle) * y, 64 + std::sin(angle) * sx + std::cos(angle) * y });
+    }
+  }
+  auto morph = Morph::New();
+  morph->SetRenderMode(itk::UnionOfSpheresRenderMode::CorrespondenceField);
+  morph->SetInput1(MakeDiscs(before, 200.0f, 128));
+  morph->SetInput2(MakeDiscs(after, 200.0f, 128));
+  for (unsigned int i = 0; i <= 10; ++i)
+  {
+    EXPECT_EQ(FindBlobs(MorphAt(morph, i / 10.0), 100.0f).Count, 8u) << "t = " << i / 10.0;
+  }
 }
 
 TEST(UnionOfSpheresMorph, MismatchedGridsThrowUnlessResampling)

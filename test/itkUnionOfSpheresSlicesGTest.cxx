@@ -325,6 +325,98 @@ TEST(UnionOfSpheresSliceInterpolation, RealMRIBeatsLinearInterpolationOnLeftOutS
   EXPECT_GT(gain, 1.0);
 }
 
+TEST(UnionOfSpheresSliceInterpolation, ThinBrightShellIsRebuiltBetterThanByTracking)
+{
+  // A CT-like phantom: a thin bright shell (1000 over soft tissue 40, 2 px thick) round an ellipse
+  // that shifts 2 px and grows 1.5 px per slice. Every other slice is kept and the rest rebuilt:
+  // the field must rebuild the bone closer to the truth than linear interpolation and pixel
+  // tracking, and with no more speckle than tracking.
+  const auto shell = [](double x, double y, double z) {
+    const double semiX = 24.0 + 1.5 * z;
+    const double semiY = 16.0 + 1.5 * z;
+    const double radial = std::hypot((x - 40.0 - 2.0 * z) / semiX, (y - 48.0) / semiY);
+    const double depth = (1.0 - radial) * std::min(semiX, semiY); // about the distance to the rim
+    return depth >= 0.0 && depth < 2.0 ? 1000.0f : (depth >= 0.0 ? 40.0f : 0.0f);
+  };
+  constexpr unsigned int slices = 9;
+  auto                   truth = Volume::New();
+  truth->SetRegions(Volume::SizeType{ { 96, 96, slices } });
+  truth->Allocate();
+  auto kept = Volume::New();
+  kept->SetRegions(Volume::SizeType{ { 96, 96, (slices + 1) / 2 } });
+  const double keptSpacing[3] = { 1.0, 1.0, 2.0 };
+  kept->SetSpacing(keptSpacing);
+  kept->Allocate();
+  for (itk::ImageRegionIterator<Volume> it(truth, truth->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto & index = it.GetIndex();
+    it.Set(shell(index[0], index[1], index[2]));
+    if (index[2] % 2 == 0)
+    {
+      kept->SetPixel({ { index[0], index[1], index[2] / 2 } }, it.Get());
+    }
+  }
+  // Squared error over the rebuilt slices, and pixels far off (> 400) whose eight neighbours are
+  // all close (< 150): speckle.
+  const auto score = [&](itk::UnionOfSpheresRenderMode mode, double & squaredError, unsigned int & isolated) {
+    auto filter = GreySlices::New();
+    filter->SetInput(kept);
+    filter->SetRenderMode(mode);
+    filter->Update();
+    const Volume * output = filter->GetOutput();
+    squaredError = 0;
+    isolated = 0;
+    for (itk::IndexValueType z = 1; z < static_cast<itk::IndexValueType>(slices); z += 2)
+    {
+      const auto errorAt = [&](itk::IndexValueType x, itk::IndexValueType y) {
+        return std::abs(output->GetPixel({ { x, y, z } }) - truth->GetPixel({ { x, y, z } }));
+      };
+      for (itk::IndexValueType y = 1; y < 95; ++y)
+      {
+        for (itk::IndexValueType x = 1; x < 95; ++x)
+        {
+          const double error = errorAt(x, y);
+          squaredError += error * error;
+          bool neighboursRight = true;
+          for (itk::IndexValueType dy = -1; dy <= 1; ++dy)
+          {
+            for (itk::IndexValueType dx = -1; dx <= 1; ++dx)
+            {
+              neighboursRight = neighboursRight && ((dx == 0 && dy == 0) || errorAt(x + dx, y + dy) < 150.0);
+            }
+          }
+          isolated += error > 400.0 && neighboursRight;
+        }
+      }
+    }
+  };
+  double linearError = 0;
+  for (itk::IndexValueType z = 1; z < static_cast<itk::IndexValueType>(slices); z += 2)
+  {
+    for (itk::IndexValueType y = 1; y < 95; ++y)
+    {
+      for (itk::IndexValueType x = 1; x < 95; ++x)
+      {
+        const double linear = 0.5 * (truth->GetPixel({ { x, y, z - 1 } }) + truth->GetPixel({ { x, y, z + 1 } })) -
+                              truth->GetPixel({ { x, y, z } });
+        linearError += linear * linear;
+      }
+    }
+  }
+  double       fieldError = 0;
+  double       trackingError = 0;
+  unsigned int fieldIsolated = 0;
+  unsigned int trackingIsolated = 0;
+  score(itk::UnionOfSpheresRenderMode::CorrespondenceField, fieldError, fieldIsolated);
+  score(itk::UnionOfSpheresRenderMode::PixelTracking, trackingError, trackingIsolated);
+  std::cout << "thin shell over linear: field " << 10 * std::log10(linearError / fieldError) << " dB, " << fieldIsolated
+            << " isolated outliers; pixel tracking " << 10 * std::log10(linearError / trackingError) << " dB, "
+            << trackingIsolated << " isolated outliers" << std::endl;
+  EXPECT_GT(10 * std::log10(linearError / fieldError), 3.0);
+  EXPECT_LT(fieldError, trackingError);
+  EXPECT_LE(fieldIsolated, trackingIsolated);
+}
+
 TEST(UnionOfSpheresSliceInterpolation, OutputSliceSpacingRoundsToAWholeFactor)
 {
   auto filter = GreySlices::New();

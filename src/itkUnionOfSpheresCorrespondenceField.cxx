@@ -1,0 +1,721 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkUnionOfSpheresCorrespondenceField.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace itk
+{
+namespace
+{
+
+/** A scalar grid, row by row. */
+struct Grid
+{
+  long               Width{ 0 };
+  long               Height{ 0 };
+  std::vector<float> Values{};
+
+  Grid() = default;
+  Grid(long width, long height, float value = 0.0f)
+    : Width(width)
+    , Height(height)
+    , Values(static_cast<std::size_t>(width * height), value)
+  {}
+
+  float &
+  At(long x, long y)
+  {
+    return Values[static_cast<std::size_t>(x + Width * y)];
+  }
+  float
+  At(long x, long y) const
+  {
+    return Values[static_cast<std::size_t>(x + Width * y)];
+  }
+
+  /** Bilinear value at (x, y) in grid cells, clamped at the border. */
+  double
+  Sample(double x, double y) const
+  {
+    x = std::min(std::max(x, 0.0), static_cast<double>(Width - 1));
+    y = std::min(std::max(y, 0.0), static_cast<double>(Height - 1));
+    const long   x0 = std::min(static_cast<long>(x), Width - 2 < 0 ? 0 : Width - 2);
+    const long   y0 = std::min(static_cast<long>(y), Height - 2 < 0 ? 0 : Height - 2);
+    const long   x1 = std::min(x0 + 1, Width - 1);
+    const long   y1 = std::min(y0 + 1, Height - 1);
+    const double fx = x - static_cast<double>(x0);
+    const double fy = y - static_cast<double>(y0);
+    const double top = (1.0 - fx) * At(x0, y0) + fx * At(x1, y0);
+    const double bottom = (1.0 - fx) * At(x0, y1) + fx * At(x1, y1);
+    return (1.0 - fy) * top + fy * bottom;
+  }
+};
+
+std::vector<float>
+GaussianKernel(double sigma)
+{
+  const long         radius = std::max(1L, static_cast<long>(std::ceil(3.0 * sigma)));
+  std::vector<float> kernel(static_cast<std::size_t>(2 * radius + 1));
+  for (long k = -radius; k <= radius; ++k)
+  {
+    kernel[static_cast<std::size_t>(k + radius)] =
+      static_cast<float>(std::exp(-0.5 * static_cast<double>(k * k) / (sigma * sigma)));
+  }
+  return kernel;
+}
+
+/** Separable Gaussian smoothing in place; at the border the kernel is renormalised over the pixels
+ * inside, so a constant stays constant. */
+void
+Blur(Grid & grid, double sigma)
+{
+  if (!(sigma > 0.0))
+  {
+    return;
+  }
+  const std::vector<float> kernel = GaussianKernel(sigma);
+  const long               radius = static_cast<long>(kernel.size() / 2);
+  std::vector<float>       line;
+  const auto               pass = [&](long count, long length, long stride, long step) {
+    line.resize(static_cast<std::size_t>(length));
+    for (long c = 0; c < count; ++c)
+    {
+      float * values = grid.Values.data() + c * stride;
+      for (long i = 0; i < length; ++i)
+      {
+        const long begin = std::max(0L, i - radius);
+        const long end = std::min(length - 1, i + radius);
+        float      sum = 0.0f;
+        float      weight = 0.0f;
+        for (long j = begin; j <= end; ++j)
+        {
+          const float w = kernel[static_cast<std::size_t>(j - i + radius)];
+          sum += w * values[j * step];
+          weight += w;
+        }
+        line[static_cast<std::size_t>(i)] = sum / weight;
+      }
+      for (long i = 0; i < length; ++i)
+      {
+        values[i * step] = line[static_cast<std::size_t>(i)];
+      }
+    }
+  };
+  pass(grid.Height, grid.Width, grid.Width, 1);
+  pass(grid.Width, grid.Height, 1, grid.Width);
+}
+
+/** One level of the fit: the residuals of the samples, smoothed on a grid of `step` pixels. */
+struct FitLevel
+{
+  double Step{ 1.0 };
+  Grid   X{};
+  Grid   Y{};
+
+  double
+  SampleX(double x, double y) const
+  {
+    return X.Sample(x / Step, y / Step);
+  }
+  double
+  SampleY(double x, double y) const
+  {
+    return Y.Sample(x / Step, y / Step);
+  }
+};
+
+/** Normalised convolution of weighted residuals at scale sigma: sum(w K r) / (sum(w K) + damping),
+ * on a grid coarse enough for the scale. */
+FitLevel
+FitResiduals(const std::vector<FieldSample> & samples, const std::vector<double> & weights,
+             const std::vector<double> & residuals, SizeValueType width, SizeValueType height, double sigma,
+             double relativeDamping)
+{
+  FitLevel level;
+  level.Step = std::max(1.0, std::floor(sigma / 2.0));
+  const long cellsX = static_cast<long>(std::ceil(static_cast<double>(width - 1) / level.Step)) + 1;
+  const long cellsY = static_cast<long>(std::ceil(static_cast<double>(height - 1) / level.Step)) + 1;
+  Grid       mass(cellsX, cellsY);
+  level.X = Grid(cellsX, cellsY);
+  level.Y = Grid(cellsX, cellsY);
+  double total = 0.0;
+  for (std::size_t s = 0; s < samples.size(); ++s)
+  {
+    const double x = std::min(std::max(samples[s].Position[0] / level.Step, 0.0), static_cast<double>(cellsX - 1));
+    const double y = std::min(std::max(samples[s].Position[1] / level.Step, 0.0), static_cast<double>(cellsY - 1));
+    const long   x0 = std::min(static_cast<long>(x), std::max(0L, cellsX - 2));
+    const long   y0 = std::min(static_cast<long>(y), std::max(0L, cellsY - 2));
+    const double fx = x - static_cast<double>(x0);
+    const double fy = y - static_cast<double>(y0);
+    for (int corner = 0; corner < 4; ++corner)
+    {
+      const long   cx = std::min(x0 + (corner & 1), cellsX - 1);
+      const long   cy = std::min(y0 + (corner >> 1), cellsY - 1);
+      const double share = ((corner & 1) ? fx : 1.0 - fx) * ((corner >> 1) ? fy : 1.0 - fy) * weights[s];
+      mass.At(cx, cy) += static_cast<float>(share);
+      level.X.At(cx, cy) += static_cast<float>(share * residuals[2 * s]);
+      level.Y.At(cx, cy) += static_cast<float>(share * residuals[2 * s + 1]);
+    }
+    total += weights[s];
+  }
+  const double cellSigma = sigma / level.Step;
+  Blur(mass, cellSigma);
+  Blur(level.X, cellSigma);
+  Blur(level.Y, cellSigma);
+  // The damping shrinks the level's correction where samples are sparse, relative to their mean
+  // density over the grid (the blur keeps the total mass per cell count).
+  const double damping = relativeDamping * total / static_cast<double>(cellsX * cellsY) + 1e-30;
+  for (std::size_t c = 0; c < mass.Values.size(); ++c)
+  {
+    const double denominator = static_cast<double>(mass.Values[c]) + damping;
+    level.X.Values[c] = static_cast<float>(level.X.Values[c] / denominator);
+    level.Y.Values[c] = static_cast<float>(level.Y.Values[c] / denominator);
+  }
+  return level;
+}
+
+/** The value below which half of the total weight lies. */
+double
+WeightedMedian(const std::vector<double> & values, const std::vector<double> & weights)
+{
+  std::vector<std::size_t> order(values.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+  {
+    order[i] = i;
+  }
+  std::sort(order.begin(), order.end(), [&values](std::size_t i, std::size_t j) { return values[i] < values[j]; });
+  double total = 0.0;
+  for (const double w : weights)
+  {
+    total += w;
+  }
+  double below = 0.0;
+  for (const std::size_t i : order)
+  {
+    below += weights[i];
+    if (below >= 0.5 * total)
+    {
+      return values[i];
+    }
+  }
+  return order.empty() ? 0.0 : values[order.back()];
+}
+
+/** An affine displacement d(x, y) = (X[0] + X[1] x + X[2] y, Y[0] + Y[1] x + Y[2] y). */
+struct AffineDisplacement
+{
+  double X[3]{ 0.0, 0.0, 0.0 };
+  double Y[3]{ 0.0, 0.0, 0.0 };
+
+  void
+  At(double x, double y, double & dx, double & dy) const
+  {
+    dx = X[0] + X[1] * x + X[2] * y;
+    dy = Y[0] + Y[1] * x + Y[2] * y;
+  }
+};
+
+/** The weighted least-squares affine fit of the samples' moves (a turn, a shear, a scaling and a
+ * shift are fitted exactly, which smoothing alone would shrink); a constant move where the samples
+ * do not fix one. */
+AffineDisplacement
+FitAffine(const std::vector<FieldSample> & samples, const std::vector<double> & weights)
+{
+  double normal[3][3]{};
+  double rightX[3]{};
+  double rightY[3]{};
+  double total = 0.0;
+  for (std::size_t s = 0; s < samples.size(); ++s)
+  {
+    const double basis[3] = { 1.0, samples[s].Position[0], samples[s].Position[1] };
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        normal[i][j] += weights[s] * basis[i] * basis[j];
+      }
+      rightX[i] += weights[s] * basis[i] * samples[s].Displacement[0];
+      rightY[i] += weights[s] * basis[i] * samples[s].Displacement[1];
+    }
+    total += weights[s];
+  }
+  AffineDisplacement affine;
+  const double       determinant = normal[0][0] * (normal[1][1] * normal[2][2] - normal[1][2] * normal[2][1]) -
+                             normal[0][1] * (normal[1][0] * normal[2][2] - normal[1][2] * normal[2][0]) +
+                             normal[0][2] * (normal[1][0] * normal[2][1] - normal[1][1] * normal[2][0]);
+  // Positions spread over less than about a pixel fix no linear part.
+  if (!(total > 0.0) || !(std::abs(determinant) > 1e-6 * total * total * total))
+  {
+    affine.X[0] = total > 0.0 ? rightX[0] / total : 0.0;
+    affine.Y[0] = total > 0.0 ? rightY[0] / total : 0.0;
+    return affine;
+  }
+  // Cramer's rule, column by column.
+  for (int k = 0; k < 3; ++k)
+  {
+    double columnX[3][3];
+    double columnY[3][3];
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        columnX[i][j] = j == k ? rightX[i] : normal[i][j];
+        columnY[i][j] = j == k ? rightY[i] : normal[i][j];
+      }
+    }
+    const auto det = [](const double m[3][3]) {
+      return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+             m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    };
+    affine.X[k] = det(columnX) / determinant;
+    affine.Y[k] = det(columnY) / determinant;
+  }
+  return affine;
+}
+
+/** The fit: an affine part, then Gaussian levels coarse to fine over what it leaves. */
+struct FieldFit
+{
+  AffineDisplacement    Affine{};
+  std::vector<FitLevel> Levels{};
+
+  void
+  At(double x, double y, double & dx, double & dy) const
+  {
+    Affine.At(x, y, dx, dy);
+    for (const FitLevel & level : Levels)
+    {
+      dx += level.SampleX(x, y);
+      dy += level.SampleY(x, y);
+    }
+  }
+};
+
+/** The fit for the given sample weights. */
+FieldFit
+FitLevels(const std::vector<FieldSample> & samples, const std::vector<double> & weights, SizeValueType width,
+          SizeValueType height, double finestSigma)
+{
+  FieldFit                fit;
+  std::vector<FitLevel> & levels = fit.Levels;
+  fit.Affine = FitAffine(samples, weights);
+  std::vector<double> residuals(2 * samples.size());
+  for (std::size_t s = 0; s < samples.size(); ++s)
+  {
+    double dx = 0.0;
+    double dy = 0.0;
+    fit.Affine.At(samples[s].Position[0], samples[s].Position[1], dx, dy);
+    residuals[2 * s] = samples[s].Displacement[0] - dx;
+    residuals[2 * s + 1] = samples[s].Displacement[1] - dy;
+  }
+  const double coarsest = std::max(finestSigma, static_cast<double>(std::max(width, height)) / 4.0);
+  for (double sigma = coarsest;; sigma /= 2.0)
+  {
+    sigma = std::max(sigma, finestSigma);
+    // Each level corrects only where samples are; elsewhere the affine part holds.
+    levels.push_back(FitResiduals(samples, weights, residuals, width, height, sigma, 0.1));
+    const FitLevel & level = levels.back();
+    for (std::size_t s = 0; s < samples.size(); ++s)
+    {
+      residuals[2 * s] -= level.SampleX(samples[s].Position[0], samples[s].Position[1]);
+      residuals[2 * s + 1] -= level.SampleY(samples[s].Position[0], samples[s].Position[1]);
+    }
+    if (sigma <= finestSigma)
+    {
+      break;
+    }
+  }
+  return fit;
+}
+
+void
+CheckGrid(SizeValueType width, SizeValueType height, std::size_t values, const char * what)
+{
+  if (width == 0 || height == 0 || values != width * height)
+  {
+    throw std::invalid_argument(std::string(what) + " does not match its grid of " + std::to_string(width) + " x " +
+                                std::to_string(height));
+  }
+}
+
+Grid
+ToGrid(const PlaneImage & image)
+{
+  Grid grid;
+  grid.Width = static_cast<long>(image.Width);
+  grid.Height = static_cast<long>(image.Height);
+  grid.Values = image.Pixels;
+  return grid;
+}
+
+/** 2 x 2 box average (an odd last row or column averaged with itself). */
+Grid
+HalfSize(const Grid & grid)
+{
+  Grid half((grid.Width + 1) / 2, (grid.Height + 1) / 2);
+  for (long y = 0; y < half.Height; ++y)
+  {
+    for (long x = 0; x < half.Width; ++x)
+    {
+      const long x1 = std::min(2 * x + 1, grid.Width - 1);
+      const long y1 = std::min(2 * y + 1, grid.Height - 1);
+      half.At(x, y) = 0.25f * (grid.At(2 * x, 2 * y) + grid.At(x1, 2 * y) + grid.At(2 * x, y1) + grid.At(x1, y1));
+    }
+  }
+  return half;
+}
+
+/** A displacement component resampled from one pyramid level to another `factor` times as fine
+ * (pixel centres: fine x = factor * coarse x + (factor - 1) / 2). */
+Grid
+Rescale(const Grid & component, long width, long height, double factor)
+{
+  Grid         result(width, height);
+  const double shift = (factor - 1.0) / 2.0;
+  for (long y = 0; y < height; ++y)
+  {
+    for (long x = 0; x < width; ++x)
+    {
+      result.At(x, y) = static_cast<float>(factor * component.Sample((static_cast<double>(x) - shift) / factor,
+                                                                     (static_cast<double>(y) - shift) / factor));
+    }
+  }
+  return result;
+}
+
+/** Central differences, one-sided at the border. */
+void
+Gradient(const Grid & image, Grid & dx, Grid & dy)
+{
+  dx = Grid(image.Width, image.Height);
+  dy = Grid(image.Width, image.Height);
+  for (long y = 0; y < image.Height; ++y)
+  {
+    for (long x = 0; x < image.Width; ++x)
+    {
+      const long x0 = std::max(0L, x - 1);
+      const long x1 = std::min(image.Width - 1, x + 1);
+      const long y0 = std::max(0L, y - 1);
+      const long y1 = std::min(image.Height - 1, y + 1);
+      dx.At(x, y) = x1 > x0 ? (image.At(x1, y) - image.At(x0, y)) / static_cast<float>(x1 - x0) : 0.0f;
+      dy.At(x, y) = y1 > y0 ? (image.At(x, y1) - image.At(x, y0)) / static_cast<float>(y1 - y0) : 0.0f;
+    }
+  }
+}
+
+/** Symmetric demons iterations on one pyramid level. */
+void
+RefineLevel(const Grid & a, const Grid & b, unsigned int iterations, double fieldSigma, Grid & ux, Grid & uy)
+{
+  Grid ax;
+  Grid ay;
+  Grid bx;
+  Grid by;
+  Gradient(a, ax, ay);
+  Gradient(b, bx, by);
+  const auto [aLow, aHigh] = std::minmax_element(a.Values.begin(), a.Values.end());
+  const auto [bLow, bHigh] = std::minmax_element(b.Values.begin(), b.Values.end());
+  const double range = std::max(*aHigh, *bHigh) - std::min(*aLow, *bLow);
+  const double flat = 1e-12 * range * range;
+  for (unsigned int iteration = 0; iteration < iterations; ++iteration)
+  {
+    for (long y = 0; y < a.Height; ++y)
+    {
+      for (long x = 0; x < a.Width; ++x)
+      {
+        float &      vx = ux.At(x, y);
+        float &      vy = uy.At(x, y);
+        const double xa = static_cast<double>(x) - 0.5 * vx;
+        const double ya = static_cast<double>(y) - 0.5 * vy;
+        const double xb = static_cast<double>(x) + 0.5 * vx;
+        const double yb = static_cast<double>(y) + 0.5 * vy;
+        const double difference = b.Sample(xb, yb) - a.Sample(xa, ya);
+        const double gx = 0.5 * (ax.Sample(xa, ya) + bx.Sample(xb, yb));
+        const double gy = 0.5 * (ay.Sample(xa, ya) + by.Sample(xb, yb));
+        // Gauss-Newton on (B(p + u/2) - A(p - u/2))^2, damped by the difference itself so that no
+        // step exceeds half a pixel (the demons' normalisation).
+        const double denominator = gx * gx + gy * gy + difference * difference;
+        if (denominator > flat)
+        {
+          vx -= static_cast<float>(difference * gx / denominator);
+          vy -= static_cast<float>(difference * gy / denominator);
+        }
+      }
+    }
+    Blur(ux, fieldSigma);
+    Blur(uy, fieldSigma);
+  }
+}
+
+/** |gradient| smoothed at `sigma` pixels: how much structure lies about each pixel. */
+Grid
+StructureOf(const Grid & image, double sigma)
+{
+  Grid dx;
+  Grid dy;
+  Gradient(image, dx, dy);
+  for (std::size_t p = 0; p < dx.Values.size(); ++p)
+  {
+    dx.Values[p] = std::hypot(dx.Values[p], dy.Values[p]);
+  }
+  Blur(dx, sigma);
+  return dx;
+}
+
+} // namespace
+
+void
+WeighSamplesByStructure(const PlaneImage & a, const PlaneImage & b, double sigma, std::vector<FieldSample> & samples)
+{
+  CheckGrid(a.Width, a.Height, a.Pixels.size(), "image A");
+  CheckGrid(a.Width, a.Height, b.Pixels.size(), "image B");
+  const Grid          structureA = StructureOf(ToGrid(a), sigma);
+  const Grid          structureB = StructureOf(ToGrid(b), sigma);
+  std::vector<double> shared(samples.size());
+  double              most = 0.0;
+  for (std::size_t s = 0; s < samples.size(); ++s)
+  {
+    const FieldSample & sample = samples[s];
+    const double        inA = structureA.Sample(sample.Position[0] - 0.5 * sample.Displacement[0],
+                                         sample.Position[1] - 0.5 * sample.Displacement[1]);
+    const double        inB = structureB.Sample(sample.Position[0] + 0.5 * sample.Displacement[0],
+                                         sample.Position[1] + 0.5 * sample.Displacement[1]);
+    shared[s] = std::min(inA, inB);
+    most = std::max(most, shared[s]);
+  }
+  // A small floor keeps flat images' samples (no structure anywhere) in the fit.
+  for (std::size_t s = 0; s < samples.size(); ++s)
+  {
+    samples[s].Weight *= most > 0.0 ? 0.01 + shared[s] / most : 1.0;
+  }
+}
+
+PlaneField
+ComputeCorrespondenceField(const PlaneImage & a, const PlaneImage & b, std::vector<FieldSample> samples,
+                           const CorrespondenceFieldOptions & options)
+{
+  WeighSamplesByStructure(a, b, 0.5 * options.FitSigma, samples);
+  PlaneField field = FitCorrespondenceField(samples, a.Width, a.Height, options);
+  RefineCorrespondenceField(a, b, options, field);
+  return field;
+}
+
+PlaneField
+FitCorrespondenceField(const std::vector<FieldSample> & samples, SizeValueType width, SizeValueType height,
+                       const CorrespondenceFieldOptions & options)
+{
+  if (width == 0 || height == 0)
+  {
+    throw std::invalid_argument("the correspondence field needs a grid of at least one pixel");
+  }
+  if (!(options.FitSigma > 0.0) || !std::isfinite(options.FitSigma))
+  {
+    throw std::invalid_argument("FitSigma must be a positive number of pixels");
+  }
+  std::vector<double> prior(samples.size());
+  for (std::size_t s = 0; s < samples.size(); ++s)
+  {
+    const FieldSample & sample = samples[s];
+    if (!(sample.Weight > 0.0) || !std::isfinite(sample.Weight) || !std::isfinite(sample.Position[0]) ||
+        !std::isfinite(sample.Position[1]) || !std::isfinite(sample.Displacement[0]) ||
+        !std::isfinite(sample.Displacement[1]))
+    {
+      throw std::invalid_argument("correspondence samples need finite positions and moves and positive weights");
+    }
+    prior[s] = sample.Weight;
+  }
+  PlaneField field;
+  field.Width = width;
+  field.Height = height;
+  field.X.assign(width * height, 0.0f);
+  field.Y.assign(width * height, 0.0f);
+  if (samples.empty())
+  {
+    return field;
+  }
+  std::vector<double> weights = prior;
+  FieldFit            fit;
+  const auto          evaluate = [&fit](double x, double y, double & dx, double & dy) { fit.At(x, y, dx, dy); };
+  for (unsigned int round = 0;; ++round)
+  {
+    fit = FitLevels(samples, weights, width, height, options.FitSigma);
+    if (round == options.RobustIterations)
+    {
+      break;
+    }
+    std::vector<double> residuals(samples.size());
+    for (std::size_t s = 0; s < samples.size(); ++s)
+    {
+      double dx = 0.0;
+      double dy = 0.0;
+      evaluate(samples[s].Position[0], samples[s].Position[1], dx, dy);
+      residuals[s] = std::hypot(samples[s].Displacement[0] - dx, samples[s].Displacement[1] - dy);
+    }
+    const double scale = std::max(1.0, 2.5 * WeightedMedian(residuals, weights));
+    for (std::size_t s = 0; s < samples.size(); ++s)
+    {
+      const double r = residuals[s] / scale;
+      weights[s] = prior[s] / (1.0 + r * r);
+    }
+  }
+  for (SizeValueType y = 0; y < height; ++y)
+  {
+    for (SizeValueType x = 0; x < width; ++x)
+    {
+      double dx = 0.0;
+      double dy = 0.0;
+      evaluate(static_cast<double>(x), static_cast<double>(y), dx, dy);
+      field.X[x + width * y] = static_cast<float>(dx);
+      field.Y[x + width * y] = static_cast<float>(dy);
+    }
+  }
+  return field;
+}
+
+void
+RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const CorrespondenceFieldOptions & options,
+                          PlaneField & field)
+{
+  CheckGrid(a.Width, a.Height, a.Pixels.size(), "image A");
+  CheckGrid(a.Width, a.Height, b.Pixels.size(), "image B");
+  CheckGrid(a.Width, a.Height, field.X.size(), "the field");
+  CheckGrid(a.Width, a.Height, field.Y.size(), "the field");
+  if (field.Width != a.Width || field.Height != a.Height || b.Width != a.Width || b.Height != a.Height)
+  {
+    throw std::invalid_argument("images A and B and the field must share one grid");
+  }
+  if (options.Iterations == 0)
+  {
+    return;
+  }
+  // The pyramid, finest first; a level is halved while both sides stay at least 16 pixels.
+  std::vector<std::pair<Grid, Grid>> pyramid{ { ToGrid(a), ToGrid(b) } };
+  while (pyramid.size() < std::max(1u, options.Levels) && pyramid.back().first.Width >= 32 &&
+         pyramid.back().first.Height >= 32)
+  {
+    pyramid.emplace_back(HalfSize(pyramid.back().first), HalfSize(pyramid.back().second));
+  }
+  Grid ux;
+  ux.Width = static_cast<long>(field.Width);
+  ux.Height = static_cast<long>(field.Height);
+  ux.Values = field.X;
+  Grid uy = ux;
+  uy.Values = field.Y;
+  const double coarsestFactor = std::pow(2.0, static_cast<double>(pyramid.size() - 1));
+  const auto & coarsest = pyramid.back().first;
+  Grid         vx = Rescale(ux, coarsest.Width, coarsest.Height, 1.0 / coarsestFactor);
+  Grid         vy = Rescale(uy, coarsest.Width, coarsest.Height, 1.0 / coarsestFactor);
+  for (std::size_t level = pyramid.size(); level-- > 0;)
+  {
+    const Grid & levelA = pyramid[level].first;
+    if (vx.Width != levelA.Width || vx.Height != levelA.Height)
+    {
+      vx = Rescale(vx, levelA.Width, levelA.Height, 2.0);
+      vy = Rescale(vy, levelA.Width, levelA.Height, 2.0);
+    }
+    RefineLevel(levelA, pyramid[level].second, options.Iterations, options.FieldSigma, vx, vy);
+  }
+  field.X = std::move(vx.Values);
+  field.Y = std::move(vy.Values);
+}
+
+PlaneImage
+RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & field, double t,
+                 const PlaneImage * before, const PlaneField * fieldBefore, const PlaneImage * after,
+                 const PlaneField * fieldAfter)
+{
+  CheckGrid(a.Width, a.Height, a.Pixels.size(), "image A");
+  CheckGrid(a.Width, a.Height, b.Pixels.size(), "image B");
+  CheckGrid(a.Width, a.Height, field.X.size(), "the field");
+  CheckGrid(a.Width, a.Height, field.Y.size(), "the field");
+  const bool cubic = before && fieldBefore && after && fieldAfter;
+  if (cubic)
+  {
+    CheckGrid(a.Width, a.Height, before->Pixels.size(), "the image before A");
+    CheckGrid(a.Width, a.Height, after->Pixels.size(), "the image after B");
+    CheckGrid(a.Width, a.Height, fieldBefore->X.size(), "the field before A");
+    CheckGrid(a.Width, a.Height, fieldAfter->X.size(), "the field after B");
+  }
+  const Grid gridA = ToGrid(a);
+  const Grid gridB = ToGrid(b);
+  Grid       gridBefore;
+  Grid       gridAfter;
+  Grid       beforeX;
+  Grid       beforeY;
+  Grid       afterX;
+  Grid       afterY;
+  if (cubic)
+  {
+    gridBefore = ToGrid(*before);
+    gridAfter = ToGrid(*after);
+    beforeX = Grid(gridA.Width, gridA.Height);
+    beforeY = beforeX;
+    afterX = beforeX;
+    afterY = beforeX;
+    beforeX.Values = fieldBefore->X;
+    beforeY.Values = fieldBefore->Y;
+    afterX.Values = fieldAfter->X;
+    afterY.Values = fieldAfter->Y;
+  }
+  // Catmull-Rom weights of the four samples at t (before, A, B, after).
+  const double t2 = t * t;
+  const double t3 = t2 * t;
+  const double weights[4] = {
+    0.5 * (-t3 + 2.0 * t2 - t), 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0), 0.5 * (-3.0 * t3 + 4.0 * t2 + t), 0.5 * (t3 - t2)
+  };
+  PlaneImage frame;
+  frame.Width = a.Width;
+  frame.Height = a.Height;
+  frame.Pixels.resize(a.Pixels.size());
+  for (long y = 0; y < gridA.Height; ++y)
+  {
+    for (long x = 0; x < gridA.Width; ++x)
+    {
+      const std::size_t p = static_cast<std::size_t>(x + gridA.Width * y);
+      const double      xa = static_cast<double>(x) - t * field.X[p];
+      const double      ya = static_cast<double>(y) - t * field.Y[p];
+      const double      xb = static_cast<double>(x) + (1.0 - t) * field.X[p];
+      const double      yb = static_cast<double>(y) + (1.0 - t) * field.Y[p];
+      // Exact at the ends: A's and B's own pixels, not a resampling of them.
+      const double valueA = t == 0.0 ? a.Pixels[p] : gridA.Sample(xa, ya);
+      const double valueB = t == 1.0 ? b.Pixels[p] : gridB.Sample(xb, yb);
+      double       value = (1.0 - t) * valueA + t * valueB;
+      if (cubic && t > 0.0 && t < 1.0)
+      {
+        // The trajectory goes on from A's point by the field before A (its value there stands for
+        // the value at that field's own midpoint) and from B's point by the field after B.
+        const double valueBefore = gridBefore.Sample(xa - beforeX.Sample(xa, ya), ya - beforeY.Sample(xa, ya));
+        const double valueAfter = gridAfter.Sample(xb + afterX.Sample(xb, yb), yb + afterY.Sample(xb, yb));
+        const double cubicValue =
+          weights[0] * valueBefore + weights[1] * valueA + weights[2] * valueB + weights[3] * valueAfter;
+        const double low = std::min(std::min(valueBefore, valueAfter), std::min(valueA, valueB));
+        const double high = std::max(std::max(valueBefore, valueAfter), std::max(valueA, valueB));
+        value = std::min(high, std::max(low, cubicValue));
+      }
+      frame.Pixels[p] = static_cast<float>(value);
+    }
+  }
+  return frame;
+}
+
+} // end namespace itk
