@@ -154,7 +154,8 @@ SetPlane(Volume * volume, unsigned int axis, itk::IndexValueType index, const it
 }
 
 /** A baseline of slice interpolation: `sparse` upsampled onto `grid` (sparse's slices every
- * `factor` output slices), each new slice made by `render(pair, t)` from the planes of `sparse`. */
+ * `factor` output slices), each new slice made by `render(planes, k, t)` from the planes of
+ * `sparse` (k: the pair of planes k and k + 1). */
 template <typename TRender>
 Volume::Pointer
 UpsampleBy(const Volume * sparse, const Volume * grid, unsigned int axis, itk::IndexValueType factor,
@@ -164,21 +165,22 @@ UpsampleBy(const Volume * sparse, const Volume * grid, unsigned int axis, itk::I
   output->CopyInformation(grid);
   output->SetRegions(grid->GetLargestPossibleRegion());
   output->Allocate();
-  const itk::IndexValueType sparseFirst = sparse->GetLargestPossibleRegion().GetIndex(axis);
-  const itk::IndexValueType outputFirst = grid->GetLargestPossibleRegion().GetIndex(axis);
-  const auto                slices = static_cast<itk::IndexValueType>(sparse->GetLargestPossibleRegion().GetSize(axis));
-  for (itk::IndexValueType k = 0; k < slices; ++k)
+  const itk::IndexValueType    sparseFirst = sparse->GetLargestPossibleRegion().GetIndex(axis);
+  const itk::IndexValueType    outputFirst = grid->GetLargestPossibleRegion().GetIndex(axis);
+  std::vector<itk::PlaneImage> planes(sparse->GetLargestPossibleRegion().GetSize(axis));
+  for (std::size_t k = 0; k < planes.size(); ++k)
   {
-    SetPlane(output, axis, outputFirst + k * factor, PlaneOf(sparse, axis, sparseFirst + k));
+    planes[k] = PlaneOf(sparse, axis, sparseFirst + static_cast<itk::IndexValueType>(k));
+    SetPlane(output, axis, outputFirst + static_cast<itk::IndexValueType>(k) * factor, planes[k]);
   }
-  for (itk::IndexValueType k = 0; k + 1 < slices; ++k)
+  for (std::size_t k = 0; k + 1 < planes.size(); ++k)
   {
     for (itk::IndexValueType j = 1; j < factor; ++j)
     {
       SetPlane(output,
                axis,
-               outputFirst + k * factor + j,
-               render(sparseFirst + k, static_cast<double>(j) / static_cast<double>(factor)));
+               outputFirst + static_cast<itk::IndexValueType>(k) * factor + j,
+               render(planes, k, static_cast<double>(j) / static_cast<double>(factor)));
     }
   }
   return output;
@@ -188,25 +190,23 @@ UpsampleBy(const Volume * sparse, const Volume * grid, unsigned int axis, itk::I
 Volume::Pointer
 CubicAcrossSlicesOnto(const Volume * sparse, const Volume * grid, unsigned int axis, itk::IndexValueType factor)
 {
-  const itk::IndexValueType first = sparse->GetLargestPossibleRegion().GetIndex(axis);
-  const itk::IndexValueType last =
-    first + static_cast<itk::IndexValueType>(sparse->GetLargestPossibleRegion().GetSize(axis)) - 1;
-  return UpsampleBy(sparse, grid, axis, factor, [&](itk::IndexValueType k, double t) {
-    const itk::PlaneImage a = PlaneOf(sparse, axis, k);
-    const itk::PlaneImage b = PlaneOf(sparse, axis, k + 1);
-    itk::PlaneField       still;
-    still.Width = a.Width;
-    still.Height = a.Height;
-    still.X.assign(a.Pixels.size(), 0.0f);
-    still.Y = still.X;
-    if (k == first || k + 1 == last)
-    {
-      return itk::RenderAlongField(a, b, still, t);
-    }
-    const itk::PlaneImage before = PlaneOf(sparse, axis, k - 1);
-    const itk::PlaneImage after = PlaneOf(sparse, axis, k + 2);
-    return itk::RenderAlongField(a, b, still, t, &before, &still, &after, &still);
-  });
+  itk::PlaneField still;
+  return UpsampleBy(
+    sparse, grid, axis, factor, [&](const std::vector<itk::PlaneImage> & planes, std::size_t k, double t) {
+      const itk::PlaneImage & a = planes[k];
+      if (still.X.size() != a.Pixels.size())
+      {
+        still.Width = a.Width;
+        still.Height = a.Height;
+        still.X.assign(a.Pixels.size(), 0.0f);
+        still.Y = still.X;
+      }
+      if (k == 0 || k + 2 == planes.size())
+      {
+        return itk::RenderAlongField(a, planes[k + 1], still, t);
+      }
+      return itk::RenderAlongField(a, planes[k + 1], still, t, &planes[k - 1], &still, &planes[k + 2], &still);
+    });
 }
 
 /** Registration-based interpolation: ITK's diffeomorphic demons (50 iterations, field sigma 1.5)
@@ -226,34 +226,33 @@ DemonsOnto(const Volume * sparse, const Volume * grid, unsigned int axis, itk::I
     std::copy(plane.Pixels.begin(), plane.Pixels.end(), image->GetBufferPointer());
     return image;
   };
-  itk::IndexValueType cachedPair = -1;
-  itk::PlaneField     field;
-  return UpsampleBy(sparse, grid, axis, factor, [&](itk::IndexValueType k, double t) {
-    const itk::PlaneImage a = PlaneOf(sparse, axis, k);
-    const itk::PlaneImage b = PlaneOf(sparse, axis, k + 1);
-    if (k != cachedPair)
-    {
-      const auto demons = itk::DiffeomorphicDemonsRegistrationFilter<Plane, Plane, Field>::New();
-      demons->SetFixedImage(toImage(a));
-      demons->SetMovingImage(toImage(b));
-      demons->SetNumberOfIterations(50);
-      demons->SetStandardDeviations(1.5);
-      demons->Update();
-      const Field * moves = demons->GetOutput();
-      field.Width = a.Width;
-      field.Height = a.Height;
-      field.X.resize(a.Pixels.size());
-      field.Y.resize(a.Pixels.size());
-      const itk::Vector<float, 2> * buffer = moves->GetBufferPointer();
-      for (std::size_t p = 0; p < a.Pixels.size(); ++p)
+  std::size_t     fieldPair = ~std::size_t{ 0 };
+  itk::PlaneField field;
+  return UpsampleBy(
+    sparse, grid, axis, factor, [&](const std::vector<itk::PlaneImage> & planes, std::size_t k, double t) {
+      const itk::PlaneImage & a = planes[k];
+      if (k != fieldPair)
       {
-        field.X[p] = static_cast<float>(buffer[p][0] / sparse->GetSpacing()[axes[0]]);
-        field.Y[p] = static_cast<float>(buffer[p][1] / sparse->GetSpacing()[axes[1]]);
+        const auto demons = itk::DiffeomorphicDemonsRegistrationFilter<Plane, Plane, Field>::New();
+        demons->SetFixedImage(toImage(a));
+        demons->SetMovingImage(toImage(planes[k + 1]));
+        demons->SetNumberOfIterations(50);
+        demons->SetStandardDeviations(1.5);
+        demons->Update();
+        const itk::Vector<float, 2> * moves = demons->GetOutput()->GetBufferPointer();
+        field.Width = a.Width;
+        field.Height = a.Height;
+        field.X.resize(a.Pixels.size());
+        field.Y.resize(a.Pixels.size());
+        for (std::size_t p = 0; p < a.Pixels.size(); ++p)
+        {
+          field.X[p] = static_cast<float>(moves[p][0] / sparse->GetSpacing()[axes[0]]);
+          field.Y[p] = static_cast<float>(moves[p][1] / sparse->GetSpacing()[axes[1]]);
+        }
+        fieldPair = k;
       }
-      cachedPair = k;
-    }
-    return itk::RenderAlongField(a, b, field, t);
-  });
+      return itk::RenderAlongField(a, planes[k + 1], field, t);
+    });
 }
 
 /** Slice `index` across `axis` as a 2D image at the volume's physical scale (rows: the other axes). */
@@ -406,9 +405,12 @@ struct Scores
       const double d = static_cast<double>(r.Get()) - t.Get();
       SquaredError += d * d;
       AbsoluteError += std::abs(d);
-      AbsoluteErrors.push_back(static_cast<float>(std::abs(d)));
       ++Voxels;
-      if (labels)
+      if (!labels)
+      {
+        AbsoluteErrors.push_back(static_cast<float>(std::abs(d)));
+      }
+      else
       {
         const int truthLabel = static_cast<int>(std::lround(t.Get()));
         const int resultLabel = static_cast<int>(std::lround(r.Get()));

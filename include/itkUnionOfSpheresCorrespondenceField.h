@@ -20,6 +20,7 @@
 
 #include "UnionOfSpheresExport.h"
 #include "itkIntTypes.h"
+#include <ostream>
 #include <vector>
 
 namespace itk
@@ -116,6 +117,21 @@ enum class UnionOfSpheresRenderMode
   /** Tam & Fournier's pixel tracking: every pixel moves with the sphere on top of it. */
   PixelTracking
 };
+
+/** Prints the options as `FitSigma 4, RobustIterations 3, ...` (for PrintSelf). */
+inline std::ostream &
+operator<<(std::ostream & os, const CorrespondenceFieldOptions & options)
+{
+  return os << "FitSigma " << options.FitSigma << ", RobustIterations " << options.RobustIterations << ", Levels "
+            << options.Levels << ", Iterations " << options.Iterations << ", FieldSigma " << options.FieldSigma;
+}
+
+/** Prints the mode's name. */
+inline std::ostream &
+operator<<(std::ostream & os, UnionOfSpheresRenderMode mode)
+{
+  return os << (mode == UnionOfSpheresRenderMode::CorrespondenceField ? "CorrespondenceField" : "PixelTracking");
+}
 
 /** \brief The smooth displacement field over a Width x Height grid that best fits weighted sparse
  * samples: a multi-level normalised Gaussian convolution (each level fits what the coarser ones left,

@@ -20,7 +20,6 @@
 
 #include "itkUnionOfSpheresMorphImageFilter.h"
 #include "itkAffineTransform.h"
-#include "itkImageRegionConstIterator.h"
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
@@ -246,19 +245,9 @@ template <typename TImage>
 void
 UnionOfSpheresMorphImageFilter<TImage>::ComputeField(const ImageType * a, const ImageType * b)
 {
-  const auto & region = a->GetLargestPossibleRegion();
-  for (auto * plane : { &m_PlaneA, &m_PlaneB })
-  {
-    plane->Width = region.GetSize(0);
-    plane->Height = region.GetSize(1);
-    plane->Pixels.clear();
-    plane->Pixels.reserve(region.GetNumberOfPixels());
-  }
-  for (ImageRegionConstIterator<ImageType> itA(a, region), itB(b, region); !itA.IsAtEnd(); ++itA, ++itB)
-  {
-    m_PlaneA.Pixels.push_back(static_cast<float>(itA.Get()));
-    m_PlaneB.Pixels.push_back(static_cast<float>(itB.Get()));
-  }
+  m_PlaneA = UnionOfSpheresMorph::PlaneOf(a);
+  m_PlaneB = UnionOfSpheresMorph::PlaneOf(b);
+  const auto &                   region = a->GetLargestPossibleRegion();
   const auto                     first = region.GetIndex();
   const std::vector<FieldSample> samples = UnionOfSpheresMorph::FieldSamplesOf(
     m_ArraysA, m_ArraysB, m_SphereInterpolator->GetMatching(), [&](const double * center, double * buffer) {
@@ -380,12 +369,8 @@ UnionOfSpheresMorphImageFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "CandidatesPerSphere: " << m_CandidatesPerSphere << " (0 = all, dense)" << std::endl;
   os << indent << "ExtraSpheresGrow: " << m_ExtraSpheresGrow << std::endl;
   os << indent << "CrossFadeLimit: " << m_CrossFadeLimit << " (0 = off)" << std::endl;
-  os << indent << "RenderMode: "
-     << (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField ? "CorrespondenceField" : "PixelTracking")
-     << std::endl;
-  os << indent << "FieldOptions: FitSigma " << m_FieldOptions.FitSigma << ", RobustIterations "
-     << m_FieldOptions.RobustIterations << ", Levels " << m_FieldOptions.Levels << ", Iterations "
-     << m_FieldOptions.Iterations << ", FieldSigma " << m_FieldOptions.FieldSigma << std::endl;
+  os << indent << "RenderMode: " << m_RenderMode << std::endl;
+  os << indent << "FieldOptions: " << m_FieldOptions << std::endl;
   os << indent << "RadiusInterpolation: "
      << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
   os << indent << "UseFeatureRotations: " << m_UseFeatureRotations << std::endl;

@@ -18,6 +18,7 @@
 #ifndef itkUnionOfSpheresMorphStages_h
 #define itkUnionOfSpheresMorphStages_h
 
+#include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkImageToUnionOfSpheresFilter.h"
 #include "itkInterpolateImageFunction.h"
@@ -232,6 +233,24 @@ BlendTracked(const TImage * a, const TImage * b, const InterpolateImageFunction<
     }
     it.Set(ToPixel<typename TImage::PixelType>((1.0 - t) * valueA + t * valueB));
   }
+}
+
+/** A 2D image's pixels (its largest region) as floats, for the correspondence field. */
+template <typename TImage>
+PlaneImage
+PlaneOf(const TImage * image)
+{
+  static_assert(TImage::ImageDimension == 2, "a plane is a 2D image");
+  const auto & region = image->GetLargestPossibleRegion();
+  PlaneImage   plane;
+  plane.Width = region.GetSize(0);
+  plane.Height = region.GetSize(1);
+  plane.Pixels.reserve(region.GetNumberOfPixels());
+  for (ImageRegionConstIterator<TImage> it(image, region); !it.IsAtEnd(); ++it)
+  {
+    plane.Pixels.push_back(static_cast<float>(it.Get()));
+  }
+  return plane;
 }
 
 /** The matched pairs of two height-field unions as samples of the midpoint field between their

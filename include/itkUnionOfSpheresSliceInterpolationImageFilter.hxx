@@ -92,11 +92,7 @@ void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetModelOptions(
   const HeightFieldModelOptions & options)
 {
-  if (options != m_ModelOptions)
-  {
-    m_ModelOptions = options;
-    this->Modified();
-  }
+  this->SetOptions(m_ModelOptions, options);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -104,11 +100,7 @@ void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetMatchingOptions(
   const MatchingOptions & options)
 {
-  if (options != m_MatchingOptions)
-  {
-    m_MatchingOptions = options;
-    this->Modified();
-  }
+  this->SetOptions(m_MatchingOptions, options);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -116,11 +108,7 @@ void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetFieldOptions(
   const CorrespondenceFieldOptions & options)
 {
-  if (options != m_FieldOptions)
-  {
-    m_FieldOptions = options;
-    this->Modified();
-  }
+  this->SetOptions(m_FieldOptions, options);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -274,15 +262,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
     model->GreyNeighbors = spheres->GetNeighbors();
     if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
     {
-      model->Plane.Width = size[0];
-      model->Plane.Height = size[1];
-      model->Plane.Pixels.reserve(size[0] * size[1]);
-      for (ImageRegionConstIterator<SliceImageType> it(model->Image, model->Image->GetLargestPossibleRegion());
-           !it.IsAtEnd();
-           ++it)
-      {
-        model->Plane.Pixels.push_back(static_cast<float>(it.Get()));
-      }
+      model->Plane = UnionOfSpheresMorph::PlaneOf(model->Image.GetPointer());
     }
     return model;
   }
@@ -614,6 +594,13 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
   this->RunInParallel(fieldCount, [&](SizeValueType j, StageSeconds & stage) {
     fields[j] = this->CorrespondenceFieldOf(*models[j], *models[j + 1], stage);
   });
+  // Rendering needs only the planes and the fields.
+  for (auto & model : models)
+  {
+    model->Grey = SphereArrays{};
+    model->GreyNeighbors = UnionOfSpheresIndexLists{};
+    model->Image = nullptr;
+  }
   this->UpdateProgress(0.8f);
 
   const auto factor = static_cast<IndexValueType>(m_SliceFactor);
@@ -803,12 +790,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
      << m_MatchingOptions.ExtraSpheresGrow << ", CrossFadeLimit " << m_MatchingOptions.CrossFadeLimit << std::endl;
   os << indent << "RadiusInterpolation: "
      << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
-  os << indent << "RenderMode: "
-     << (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField ? "CorrespondenceField" : "PixelTracking")
-     << std::endl;
-  os << indent << "FieldOptions: FitSigma " << m_FieldOptions.FitSigma << ", RobustIterations "
-     << m_FieldOptions.RobustIterations << ", Levels " << m_FieldOptions.Levels << ", Iterations "
-     << m_FieldOptions.Iterations << ", FieldSigma " << m_FieldOptions.FieldSigma << std::endl;
+  os << indent << "RenderMode: " << m_RenderMode << std::endl;
+  os << indent << "FieldOptions: " << m_FieldOptions << std::endl;
   os << indent << "CubicAcrossSlices: " << m_CubicAcrossSlices << std::endl;
   os << indent << "ModelShrinkFactor: " << m_ModelShrinkFactor << std::endl;
   os << indent << "DisplacementMedianRadius: " << m_DisplacementMedianRadius << std::endl;

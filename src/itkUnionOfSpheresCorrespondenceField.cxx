@@ -55,21 +55,31 @@ struct Grid
 
   /** Bilinear value at (x, y) in grid cells, clamped at the border. */
   double
-  Sample(double x, double y) const
-  {
-    x = std::min(std::max(x, 0.0), static_cast<double>(Width - 1));
-    y = std::min(std::max(y, 0.0), static_cast<double>(Height - 1));
-    const long   x0 = std::min(static_cast<long>(x), Width - 2 < 0 ? 0 : Width - 2);
-    const long   y0 = std::min(static_cast<long>(y), Height - 2 < 0 ? 0 : Height - 2);
-    const long   x1 = std::min(x0 + 1, Width - 1);
-    const long   y1 = std::min(y0 + 1, Height - 1);
-    const double fx = x - static_cast<double>(x0);
-    const double fy = y - static_cast<double>(y0);
-    const double top = (1.0 - fx) * At(x0, y0) + fx * At(x1, y0);
-    const double bottom = (1.0 - fx) * At(x0, y1) + fx * At(x1, y1);
-    return (1.0 - fy) * top + fy * bottom;
-  }
+  Sample(double x, double y) const;
 };
+
+/** Bilinear value at (x, y) of a width x height array (row by row), clamped at the border. */
+double
+BilinearAt(const float * values, long width, long height, double x, double y)
+{
+  x = std::min(std::max(x, 0.0), static_cast<double>(width - 1));
+  y = std::min(std::max(y, 0.0), static_cast<double>(height - 1));
+  const long   x0 = std::min(static_cast<long>(x), std::max(0L, width - 2));
+  const long   y0 = std::min(static_cast<long>(y), std::max(0L, height - 2));
+  const long   x1 = std::min(x0 + 1, width - 1);
+  const long   y1 = std::min(y0 + 1, height - 1);
+  const double fx = x - static_cast<double>(x0);
+  const double fy = y - static_cast<double>(y0);
+  const double top = (1.0 - fx) * values[x0 + width * y0] + fx * values[x1 + width * y0];
+  const double bottom = (1.0 - fx) * values[x0 + width * y1] + fx * values[x1 + width * y1];
+  return (1.0 - fy) * top + fy * bottom;
+}
+
+double
+Grid::Sample(double x, double y) const
+{
+  return BilinearAt(Values.data(), Width, Height, x, y);
+}
 
 std::vector<float>
 GaussianKernel(double sigma)
@@ -654,29 +664,15 @@ RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & 
     CheckGrid(a.Width, a.Height, before->Pixels.size(), "the image before A");
     CheckGrid(a.Width, a.Height, after->Pixels.size(), "the image after B");
     CheckGrid(a.Width, a.Height, fieldBefore->X.size(), "the field before A");
+    CheckGrid(a.Width, a.Height, fieldBefore->Y.size(), "the field before A");
     CheckGrid(a.Width, a.Height, fieldAfter->X.size(), "the field after B");
+    CheckGrid(a.Width, a.Height, fieldAfter->Y.size(), "the field after B");
   }
-  const Grid gridA = ToGrid(a);
-  const Grid gridB = ToGrid(b);
-  Grid       gridBefore;
-  Grid       gridAfter;
-  Grid       beforeX;
-  Grid       beforeY;
-  Grid       afterX;
-  Grid       afterY;
-  if (cubic)
-  {
-    gridBefore = ToGrid(*before);
-    gridAfter = ToGrid(*after);
-    beforeX = Grid(gridA.Width, gridA.Height);
-    beforeY = beforeX;
-    afterX = beforeX;
-    afterY = beforeX;
-    beforeX.Values = fieldBefore->X;
-    beforeY.Values = fieldBefore->Y;
-    afterX.Values = fieldAfter->X;
-    afterY.Values = fieldAfter->Y;
-  }
+  const long width = static_cast<long>(a.Width);
+  const long height = static_cast<long>(a.Height);
+  const auto sample = [width, height](const std::vector<float> & values, double x, double y) {
+    return BilinearAt(values.data(), width, height, x, y);
+  };
   // Catmull-Rom weights of the four samples at t (before, A, B, after).
   const double t2 = t * t;
   const double t3 = t2 * t;
@@ -687,25 +683,27 @@ RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & 
   frame.Width = a.Width;
   frame.Height = a.Height;
   frame.Pixels.resize(a.Pixels.size());
-  for (long y = 0; y < gridA.Height; ++y)
+  for (long y = 0; y < height; ++y)
   {
-    for (long x = 0; x < gridA.Width; ++x)
+    for (long x = 0; x < width; ++x)
     {
-      const std::size_t p = static_cast<std::size_t>(x + gridA.Width * y);
+      const std::size_t p = static_cast<std::size_t>(x + width * y);
       const double      xa = static_cast<double>(x) - t * field.X[p];
       const double      ya = static_cast<double>(y) - t * field.Y[p];
       const double      xb = static_cast<double>(x) + (1.0 - t) * field.X[p];
       const double      yb = static_cast<double>(y) + (1.0 - t) * field.Y[p];
       // Exact at the ends: A's and B's own pixels, not a resampling of them.
-      const double valueA = t == 0.0 ? a.Pixels[p] : gridA.Sample(xa, ya);
-      const double valueB = t == 1.0 ? b.Pixels[p] : gridB.Sample(xb, yb);
+      const double valueA = t == 0.0 ? a.Pixels[p] : sample(a.Pixels, xa, ya);
+      const double valueB = t == 1.0 ? b.Pixels[p] : sample(b.Pixels, xb, yb);
       double       value = (1.0 - t) * valueA + t * valueB;
       if (cubic && t > 0.0 && t < 1.0)
       {
         // The trajectory goes on from A's point by the field before A (its value there stands for
         // the value at that field's own midpoint) and from B's point by the field after B.
-        const double valueBefore = gridBefore.Sample(xa - beforeX.Sample(xa, ya), ya - beforeY.Sample(xa, ya));
-        const double valueAfter = gridAfter.Sample(xb + afterX.Sample(xb, yb), yb + afterY.Sample(xb, yb));
+        const double valueBefore =
+          sample(before->Pixels, xa - sample(fieldBefore->X, xa, ya), ya - sample(fieldBefore->Y, xa, ya));
+        const double valueAfter =
+          sample(after->Pixels, xb + sample(fieldAfter->X, xb, yb), yb + sample(fieldAfter->Y, xb, yb));
         const double cubicValue =
           weights[0] * valueBefore + weights[1] * valueA + weights[2] * valueB + weights[3] * valueAfter;
         const double low = std::min(std::min(valueBefore, valueAfter), std::min(valueA, valueB));
