@@ -73,8 +73,8 @@ MorphFrames(const Arguments & args, Json & json)
                                                    : itk::UnionOfSpheresRadiusInterpolation::Linear);
   morph->SetUseFeatureRotations(!args.Has("no-rotations"));
   morph->SetResampleInput2(args.Has("resample"));
-  morph->SetRenderMode(args.Has("field") ? itk::UnionOfSpheresRenderMode::CorrespondenceField
-                                         : itk::UnionOfSpheresRenderMode::PixelTracking);
+  morph->SetRenderMode(args.Has("pixel-tracking") || largeMotion ? itk::UnionOfSpheresRenderMode::PixelTracking
+                                                                 : itk::UnionOfSpheresRenderMode::CorrespondenceField);
   if (largeMotion)
   {
     morph->ConsistencyFallbackOff();
@@ -101,16 +101,21 @@ int
 Morph(int argc, char ** argv)
 {
   Arguments args(
-    argc, argv, 2, { "invert", "fade", "volume", "no-rotations", "resample", "large-motion", "field", "json", "help" });
+    argc,
+    argv,
+    2,
+    { "invert", "fade", "volume", "no-rotations", "resample", "large-motion", "pixel-tracking", "json", "help" });
   if (args.Has("help"))
   {
     std::cout << "usage: uos morph A B OUT_PATTERN --frames N [--montage FILE.png] [--json]\n"
                  "                [--height-scale H] [--height-offset O] [--invert] [--sphericity S | --target N]\n"
                  "                [--weights wp,ws,wf,wz] [--candidates K] [--fade] [--volume] [--no-rotations]\n"
-                 "                [--cross-fade-limit L] [--resample] [--large-motion] [--field]\n"
+                 "                [--cross-fade-limit L] [--resample] [--pixel-tracking [--large-motion]]\n"
                  "Morphs 2D image A into B through matched unions of spheres and writes frames 0..N-1\n"
                  "(t = i / (N - 1)) to OUT_PATTERN, a printf pattern such as out/frame%02d.png, in the pixel\n"
-                 "type of A. The models are built once; each frame renders by pixel tracking.\n"
+                 "type of A. The models, their matching and the motion they give (a global affine part and a\n"
+                 "smooth residual field refined by the images) are made once; each frame carries A and B\n"
+                 "part-way along the motion and blends them.\n"
                  "  --montage FILE.png  all frames side by side, scaled to 8 bits\n"
                  "  --height-scale/--height-offset/--invert  the height field (defaults: 16 and 1 spacings)\n"
                  "  --sphericity S (default 0.65) | --target N  simplification\n"
@@ -121,9 +126,8 @@ Morph(int argc, char ** argv)
                  "  --volume  radii interpolated so that sphere volumes change linearly\n"
                  "  --no-rotations  spheres do not turn with their feature rotations\n"
                  "  --resample  resample B onto A's grid when the grids differ (else an error)\n"
-                 "  --field  render along the smooth correspondence field of the matched spheres, refined by\n"
-                 "      the images (as uos slices does), instead of by pixel tracking\n"
-                 "  --large-motion  for objects that move farther than their own size: weights\n"
+                 "  --pixel-tracking  render by pixel tracking (Tam & Fournier) instead\n"
+                 "  --large-motion  pixel tracking of objects that move farther than their own size: weights\n"
                  "      1,16,0,16 and --candidates 0 (dense; images up to about 100 x 100) unless given,\n"
                  "      no consistency fallback, and hidden surface points take the other image's sample\n"
                  "  --json  frames, spheres_a, spheres_b, model_builds, seconds per stage\n";
@@ -145,7 +149,7 @@ Morph(int argc, char ** argv)
                 "no-rotations",
                 "resample",
                 "large-motion",
-                "field",
+                "pixel-tracking",
                 "json" });
   if (ImageDimensionOf(args.Positionals()[0]) != 2 || ImageDimensionOf(args.Positionals()[1]) != 2)
   {

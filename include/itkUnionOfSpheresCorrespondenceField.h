@@ -80,7 +80,7 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
    * quarter of the larger image side; each level halves it. */
   double FitSigma{ 4.0 };
   /** Fit: rounds of robust reweighting (default 3, >= 0): samples far off the fitted field lose their
-   * pull (Cauchy weights at 2.5 times the weighted median residual, at least a pixel). */
+   * pull (Tukey's biweight, zero beyond 2.5 times the weighted median residual, at least a pixel). */
   unsigned int RobustIterations{ 3 };
   /** Refinement: pyramid levels (default 3, >= 1; fewer where the image is small), coarse to fine. */
   unsigned int Levels{ 3 };
@@ -158,11 +158,77 @@ RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const Corr
 UnionOfSpheres_EXPORT void
 WeighSamplesByStructure(const PlaneImage & a, const PlaneImage & b, double sigma, std::vector<FieldSample> & samples);
 
-/** \brief The midpoint field between `a` and `b` from sparse samples: WeighSamplesByStructure() (at
- * half the FitSigma), FitCorrespondenceField(), then RefineCorrespondenceField(). */
+/** \brief An affine map of buffer positions, x -> Matrix x + Offset (Matrix row-major, 2 x 2).
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT PlaneAffine
+{
+  /** The linear part, row-major. */
+  double Matrix[4]{ 1.0, 0.0, 0.0, 1.0 };
+  /** The translation, pixels. */
+  double Offset[2]{ 0.0, 0.0 };
+
+  /** Whether the map is the identity. */
+  bool
+  IsIdentity() const
+  {
+    return Matrix[0] == 1.0 && Matrix[1] == 0.0 && Matrix[2] == 0.0 && Matrix[3] == 1.0 && Offset[0] == 0.0 &&
+           Offset[1] == 0.0;
+  }
+};
+
+/** \brief The motion from image A to image B: a global affine part (A's positions to B's), the point
+ * of A whose path is straight, and a residual midpoint field in B's frame between A mapped by the
+ * affine part and B.
+ *
+ * Along the path a point x of A is at G_t(x) = M_t (x - c) + c + t (G(c) - c), where M_t turns by t
+ * times the angle of M's rotation and blends its stretch linearly (the polar decomposition; a linear
+ * blend of the matrices where M reflects), so a turn of tens of degrees goes round an arc instead
+ * of shrinking along the chords.
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT PlaneMotion
+{
+  /** G: A's buffer positions to B's. */
+  PlaneAffine Global{};
+  /** c: the point of A that moves straight: G's fixed point where it has one within four image
+   * diagonals, else the weighted centre of the samples' ends in A. */
+  double Centre[2]{ 0.0, 0.0 };
+  /** The midpoint field between A mapped by G and B, on B's grid. */
+  PlaneField Residual{};
+};
+
+/** \brief The mean squared difference between B and A mapped by `global` onto B's frame
+ * (A(G^-1(y)) against B(y), bilinear, clamped at the border): how well a global motion explains B. */
+UnionOfSpheres_EXPORT double
+MeanSquaredDifferenceAligned(const PlaneImage & a, const PlaneImage & b, const PlaneAffine & global);
+
+/** \brief The shift that carries the centroid of A's intensities above its minimum onto B's. */
+UnionOfSpheres_EXPORT PlaneAffine
+CentroidShift(const PlaneImage & a, const PlaneImage & b);
+
+/** \brief The motion from `a` to `b` from sparse samples (moves in buffer pixels, unaligned) and a
+ * global affine part `global` (for example a registration's): A is resampled by the affine part onto
+ * the grid, the samples are expressed in that frame, WeighSamplesByStructure() (at half the
+ * FitSigma), FitCorrespondenceField() and RefineCorrespondenceField() give the residual. With the
+ * identity the residual is the whole midpoint field. Throws std::invalid_argument for mismatched
+ * grids or a singular affine part. */
+UnionOfSpheres_EXPORT PlaneMotion
+ComputeCorrespondenceMotion(const PlaneImage & a, const PlaneImage & b, std::vector<FieldSample> samples,
+                            const PlaneAffine & global, const CorrespondenceFieldOptions & options);
+
+/** \brief The midpoint field between `a` and `b` from sparse samples:
+ * ComputeCorrespondenceMotion() with no global part. */
 UnionOfSpheres_EXPORT PlaneField
 ComputeCorrespondenceField(const PlaneImage & a, const PlaneImage & b, std::vector<FieldSample> samples,
                            const CorrespondenceFieldOptions & options);
+
+/** \brief The frame at t in [0, 1] along a motion: a point p at t comes from q = G(G_t^-1(p)) in B's
+ * frame, and the frame is (1 - t) A(G^-1(q - t r(q))) + t B(q + (1 - t) r(q)), r the residual.
+ * t = 0 gives A and t = 1 gives B exactly. With the identity as global part it is RenderAlongField()
+ * of the residual. Throws std::invalid_argument for mismatched grids. */
+UnionOfSpheres_EXPORT PlaneImage
+RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion & motion, double t);
 
 /** \brief The frame at t in [0, 1] of the midpoint field u between `a` and `b`:
  * (1 - t) A(p - t u(p)) + t B(p + (1 - t) u(p)), bilinear samples (clamped at the border). t = 0 gives A

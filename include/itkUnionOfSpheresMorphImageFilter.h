@@ -36,20 +36,19 @@ namespace itk
  * one intensity window for both: their joint range), which are simplified
  * (UnionOfSpheresSimplifyFilter) and matched (UnionOfSpheresMatcher).
  *
- * Two renderings (RenderMode). By default (PixelTracking), the paper's; see below. With
- * CorrespondenceField the unions are matched after A's is aligned onto B's
- * by the spheres' own affine registration of the images (UnionOfSpheresImageRegistrationMethod, on
- * the images binned 2 x 2), so that a turn or a shift farther than the objects' size still pairs
- * like with like, and the matched pairs are samples of one smooth
- * displacement field u between A and B: a robust multi-level fit of their moves
- * (FitCorrespondenceField()) gives the large motion, symmetric demons iterations on the images
- * (RefineCorrespondenceField()) the last pixel, and the frame at t is
- * (1 - t) A(p - t u(p)) + t B(p + (1 - t) u(p)) (RenderAlongField()): no seams between spheres, and
- * content only one image shows fades in place. The field is computed once per build; a new T only
- * renders again. It does not yet carry an object farther than its own size, nor a turn of tens of
- * degrees, which is why it is not the default here (it is in the slice filter).
+ * Two renderings (RenderMode). By default (CorrespondenceField), the unions are matched after A's
+ * is aligned onto B's by a global motion: the spheres' own affine registration of the images
+ * (UnionOfSpheresImageRegistrationMethod, on the images binned 2 x 2), or no move or the shift of
+ * the intensity centroids where either explains B within 10% as well (a disc fits a half turn as
+ * well as a shift). The matched pairs, in that frame, are samples of a smooth residual field
+ * (FitCorrespondenceField(), robust), which symmetric demons iterations on A mapped by the global
+ * motion and B refine (RefineCorrespondenceField()). The frame at t follows the global motion along
+ * its constant-velocity path (a turn goes round an arc about its fixed point) plus the residual
+ * part-way, and blends A and B: see PlaneMotion and RenderAlongMotion(). No seams between spheres;
+ * content only one image shows fades in place; an object farther than its own size, or turned by
+ * any angle, moves as a whole. The motion is computed once per build; a new T only renders again.
  *
- * With PixelTracking the union at t
+ * With PixelTracking (the paper's rendering) the union at t
  * (UnionOfSpheresInterpolator) is rendered by pixel tracking (Tam & Fournier, Fig. 12): each
  * output pixel takes the sphere whose upper surface is highest above it, carries that surface
  * point to the sphere's partners in A and B, samples the images there (Interpolator, physical
@@ -64,7 +63,7 @@ namespace itk
  * direction), or, with ResampleInput2, B is resampled onto A's grid first (linear interpolation).
  * The output has input 1's grid. Integer pixel types are rounded and clamped.
  *
- * Pixel tracking and large motions (an object moving farther than its own size): raise
+ * Pixel tracking of large motions (an object moving farther than its own size): raise
  * RadiusWeight and HeightWeight (16, say) so tall spheres keep partners of their size, set
  * CandidatesPerSphere to 0 (dense, for images up to about 100 x 100) or raise it, turn
  * ConsistencyFallback off and set OcclusionMargin to 1, so the ground an object leaves (or covers)
@@ -84,7 +83,7 @@ namespace itk
  *   instead of fading a halo in (radius 4 to 8 px, area above half brightness at t = 0, 0.1, ..., 1:
  *   49 49 71 80 90 104 122 141 153 188 197 px; off: 49 49 62 72 83 95 143 154 175 197 197, and a
  *   half-bright halo of 96 px at t = 0.5 instead of a rim of 59).
- * - RenderMode (PixelTracking) and FieldOptions (CorrespondenceFieldOptions, defaults as
+ * - RenderMode (CorrespondenceField) and FieldOptions (CorrespondenceFieldOptions, defaults as
  *   there): see above.
  * - RadiusInterpolation (Linear) and UseFeatureRotations (off: on, each sphere's texture turns
  *   with its feature rotation as in the paper, which measured 2.6 dB worse on real MR slices).
@@ -225,8 +224,8 @@ public:
   itkGetConstMacro(CrossFadeLimit, double);
   /**@}*/
   /**@{*/
-  /** Render by pixel tracking (PixelTracking, default) or along a smooth correspondence field
-   * (CorrespondenceField). */
+  /** Render along the motion of the matched spheres (CorrespondenceField, default) or by pixel
+   * tracking (PixelTracking). */
   itkSetEnumMacro(RenderMode, UnionOfSpheresRenderMode);
   itkGetEnumMacro(RenderMode, UnionOfSpheresRenderMode);
   /**@}*/
@@ -330,9 +329,16 @@ private:
   /** A's spheres onto B's by the spheres' affine registration of the images (identity if it fails). */
   SphereAlignment
   AffineAlignment(const ImageType * a, const ImageType * b) const;
-  /** The midpoint field of the last build's matching, refined by the images. */
+  /** `alignment` (physical) as a map of A's buffer positions. */
+  static PlaneAffine
+  InBufferPixels(const ImageType * image, const SphereAlignment & alignment);
+  /** No move or the centroids' shift where either explains B within 10% of the registered motion's
+   * mean squared difference; else the registered motion (physical, as the matcher takes it). */
+  SphereAlignment
+  SimplestGlobalMotion(const ImageType * a, const SphereAlignment & registered) const;
+  /** The motion of the last build's matching with `global` as its affine part, refined by the images. */
   void
-  ComputeField(const ImageType * a, const ImageType * b);
+  ComputeField(const ImageType * a, const PlaneAffine & global);
   /** Renders the frame at T along the field into the requested region. */
   void
   RenderAlongCorrespondenceField();
@@ -361,11 +367,11 @@ private:
   bool                                      m_ConsistencyFallback{ true };
   double                                    m_OcclusionMargin{ std::numeric_limits<double>::infinity() };
   bool                                      m_ResampleInput2{ false };
-  UnionOfSpheresRenderMode                  m_RenderMode{ UnionOfSpheresRenderMode::PixelTracking };
+  UnionOfSpheresRenderMode                  m_RenderMode{ UnionOfSpheresRenderMode::CorrespondenceField };
   CorrespondenceFieldOptions                m_FieldOptions{};
   PlaneImage                                m_PlaneA{};
   PlaneImage                                m_PlaneB{};
-  PlaneField                                m_Field{};
+  PlaneMotion                               m_Motion{};
   typename InterpolatorType::Pointer        m_Interpolator{};
   typename UnionOfSpheresType::ConstPointer m_SpheresA{};
   typename UnionOfSpheresType::ConstPointer m_SpheresB{};

@@ -174,12 +174,16 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const I
   const auto matcher = UnionOfSpheresMatcher<UnionOfSpheresType>::New();
   matcher->SetSpheresA(m_SpheresA);
   matcher->SetSpheresB(m_SpheresB);
+  SphereAlignment alignment;
   if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
   {
     // The field needs pairs across any motion: match in A's frame aligned onto B by the spheres'
     // own affine registration (on the images binned 2 x 2), so a turn or a shift farther than the
-    // objects' size still pairs like with like.
-    matcher->SetGivenAlignment(this->AffineAlignment(a, m_ImageB));
+    // objects' size still pairs like with like; the motion keeps the alignment as its global part.
+    m_PlaneA = UnionOfSpheresMorph::PlaneOf(a);
+    m_PlaneB = UnionOfSpheresMorph::PlaneOf(m_ImageB.GetPointer());
+    alignment = this->SimplestGlobalMotion(a, this->AffineAlignment(a, m_ImageB));
+    matcher->SetGivenAlignment(alignment);
   }
   matcher->SetPositionWeight(m_PositionWeight);
   matcher->SetRadiusWeight(m_RadiusWeight);
@@ -197,7 +201,7 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const I
   m_ArraysB = m_SpheresB->GetSphereArrays();
   if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
   {
-    this->ComputeField(a, m_ImageB);
+    this->ComputeField(a, InBufferPixels(a, alignment));
   }
   m_MatchSeconds = UnionOfSpheresMorph::SecondsSince(start);
   m_BuiltWith = this->GetModelParameters();
@@ -242,11 +246,80 @@ UnionOfSpheresMorphImageFilter<TImage>::AffineAlignment(const ImageType * a, con
 }
 
 template <typename TImage>
-void
-UnionOfSpheresMorphImageFilter<TImage>::ComputeField(const ImageType * a, const ImageType * b)
+SphereAlignment
+UnionOfSpheresMorphImageFilter<TImage>::SimplestGlobalMotion(const ImageType *       a,
+                                                             const SphereAlignment & registered) const
 {
-  m_PlaneA = UnionOfSpheresMorph::PlaneOf(a);
-  m_PlaneB = UnionOfSpheresMorph::PlaneOf(b);
+  // A symmetric object (a disc) fits a turn as well as a shift; no move, or the shift of the
+  // intensity centroids, is taken wherever it explains B about as well.
+  const PlaneAffine shift = CentroidShift(m_PlaneA, m_PlaneB);
+  SphereAlignment   shifted;
+  shifted.Dimension = 3;
+  ContinuousIndex<double, 2> from;
+  ContinuousIndex<double, 2> to;
+  from.Fill(0.0);
+  to[0] = shift.Offset[0];
+  to[1] = shift.Offset[1];
+  typename ImageType::PointType start;
+  typename ImageType::PointType end;
+  a->TransformContinuousIndexToPhysicalPoint(from, start);
+  a->TransformContinuousIndexToPhysicalPoint(to, end);
+  shifted.Offset = { { end[0] - start[0], end[1] - start[1], 0.0 } };
+  SphereAlignment still;
+  still.Dimension = 3;
+  const double registeredDifference = MeanSquaredDifferenceAligned(m_PlaneA, m_PlaneB, InBufferPixels(a, registered));
+  for (const SphereAlignment & simpler : { still, shifted })
+  {
+    if (MeanSquaredDifferenceAligned(m_PlaneA, m_PlaneB, InBufferPixels(a, simpler)) <= 1.1 * registeredDifference)
+    {
+      return simpler;
+    }
+  }
+  return registered;
+}
+
+template <typename TImage>
+PlaneAffine
+UnionOfSpheresMorphImageFilter<TImage>::InBufferPixels(const ImageType * image, const SphereAlignment & alignment)
+{
+  // The map of buffer positions: buffer -> physical -> aligned physical -> buffer, read off at
+  // three points.
+  const auto first = image->GetLargestPossibleRegion().GetIndex();
+  const auto carry = [&](double x, double y, double * out) {
+    ContinuousIndex<double, 2> index;
+    index[0] = x + static_cast<double>(first[0]);
+    index[1] = y + static_cast<double>(first[1]);
+    typename ImageType::PointType point;
+    image->TransformContinuousIndexToPhysicalPoint(index, point);
+    typename ImageType::PointType mapped;
+    for (unsigned int d = 0; d < 2; ++d)
+    {
+      mapped[d] = alignment.Matrix[3 * d] * point[0] + alignment.Matrix[3 * d + 1] * point[1] + alignment.Offset[d];
+    }
+    const auto back = image->template TransformPhysicalPointToContinuousIndex<double>(mapped);
+    out[0] = back[0] - static_cast<double>(first[0]);
+    out[1] = back[1] - static_cast<double>(first[1]);
+  };
+  double origin[2];
+  double alongX[2];
+  double alongY[2];
+  carry(0.0, 0.0, origin);
+  carry(1.0, 0.0, alongX);
+  carry(0.0, 1.0, alongY);
+  PlaneAffine map;
+  map.Matrix[0] = alongX[0] - origin[0];
+  map.Matrix[1] = alongY[0] - origin[0];
+  map.Matrix[2] = alongX[1] - origin[1];
+  map.Matrix[3] = alongY[1] - origin[1];
+  map.Offset[0] = origin[0];
+  map.Offset[1] = origin[1];
+  return map;
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::ComputeField(const ImageType * a, const PlaneAffine & global)
+{
   const auto &                   region = a->GetLargestPossibleRegion();
   const auto                     first = region.GetIndex();
   const std::vector<FieldSample> samples = UnionOfSpheresMorph::FieldSamplesOf(
@@ -258,7 +331,7 @@ UnionOfSpheresMorphImageFilter<TImage>::ComputeField(const ImageType * a, const 
         buffer[d] = index[d] - static_cast<double>(first[d]);
       }
     });
-  m_Field = ComputeCorrespondenceField(m_PlaneA, m_PlaneB, samples, m_FieldOptions);
+  m_Motion = ComputeCorrespondenceMotion(m_PlaneA, m_PlaneB, samples, global, m_FieldOptions);
 }
 
 template <typename TImage>
@@ -266,7 +339,7 @@ void
 UnionOfSpheresMorphImageFilter<TImage>::RenderAlongCorrespondenceField()
 {
   ImageType *      output = this->GetOutput();
-  const PlaneImage frame = RenderAlongField(m_PlaneA, m_PlaneB, m_Field, m_T);
+  const PlaneImage frame = RenderAlongMotion(m_PlaneA, m_PlaneB, m_Motion, m_T);
   const auto       first = output->GetLargestPossibleRegion().GetIndex();
   for (ImageRegionIteratorWithIndex<ImageType> it(output, output->GetRequestedRegion()); !it.IsAtEnd(); ++it)
   {

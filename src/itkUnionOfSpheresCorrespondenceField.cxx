@@ -492,7 +492,151 @@ StructureOf(const Grid & image, double sigma)
   return dx;
 }
 
+void
+MapAffine(const PlaneAffine & map, const double * x, double * y)
+{
+  y[0] = map.Matrix[0] * x[0] + map.Matrix[1] * x[1] + map.Offset[0];
+  y[1] = map.Matrix[2] * x[0] + map.Matrix[3] * x[1] + map.Offset[1];
+}
+
+PlaneAffine
+InvertAffine(const PlaneAffine & map)
+{
+  const double determinant = map.Matrix[0] * map.Matrix[3] - map.Matrix[1] * map.Matrix[2];
+  if (!(std::abs(determinant) > 1e-12) || !std::isfinite(determinant))
+  {
+    throw std::invalid_argument("the global affine part of a correspondence is singular");
+  }
+  PlaneAffine inverse;
+  inverse.Matrix[0] = map.Matrix[3] / determinant;
+  inverse.Matrix[1] = -map.Matrix[1] / determinant;
+  inverse.Matrix[2] = -map.Matrix[2] / determinant;
+  inverse.Matrix[3] = map.Matrix[0] / determinant;
+  inverse.Offset[0] = -(inverse.Matrix[0] * map.Offset[0] + inverse.Matrix[1] * map.Offset[1]);
+  inverse.Offset[1] = -(inverse.Matrix[2] * map.Offset[0] + inverse.Matrix[3] * map.Offset[1]);
+  return inverse;
+}
+
+/** G_t of PlaneMotion: the turn of M's polar decomposition by t times its angle and its stretch
+ * blended linearly (a linear blend of I and M where M reflects), about `centre`, whose path is
+ * straight. */
+PlaneAffine
+AffineAt(const PlaneAffine & map, const double * centre, double t)
+{
+  const double * m = map.Matrix;
+  double         linear[4];
+  if (m[0] * m[3] - m[1] * m[2] > 0.0)
+  {
+    // M = R(angle) S, S symmetric positive definite.
+    const double angle = std::atan2(m[2] - m[1], m[0] + m[3]);
+    const double c = std::cos(angle);
+    const double s = std::sin(angle);
+    const double stretch[4] = { c * m[0] + s * m[2], c * m[1] + s * m[3], -s * m[0] + c * m[2], -s * m[1] + c * m[3] };
+    const double blend[4] = { 1.0 - t + t * stretch[0], t * stretch[1], t * stretch[2], 1.0 - t + t * stretch[3] };
+    const double ct = std::cos(t * angle);
+    const double st = std::sin(t * angle);
+    linear[0] = ct * blend[0] - st * blend[2];
+    linear[1] = ct * blend[1] - st * blend[3];
+    linear[2] = st * blend[0] + ct * blend[2];
+    linear[3] = st * blend[1] + ct * blend[3];
+  }
+  else
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      linear[k] = (1.0 - t) * (k == 0 || k == 3 ? 1.0 : 0.0) + t * m[k];
+    }
+  }
+  double mappedCentre[2];
+  MapAffine(map, centre, mappedCentre);
+  PlaneAffine at;
+  for (int k = 0; k < 4; ++k)
+  {
+    at.Matrix[k] = linear[k];
+  }
+  // G_t(x) = L (x - c) + c + t (G(c) - c).
+  for (int d = 0; d < 2; ++d)
+  {
+    at.Offset[d] =
+      centre[d] + t * (mappedCentre[d] - centre[d]) - (linear[2 * d] * centre[0] + linear[2 * d + 1] * centre[1]);
+  }
+  return at;
+}
+
+/** A resampled onto its own grid in B's frame: A'(y) = A(G^-1(y)). */
+PlaneImage
+WarpByInverse(const PlaneImage & image, const PlaneAffine & map)
+{
+  const PlaneAffine inverse = InvertAffine(map);
+  const long        width = static_cast<long>(image.Width);
+  const long        height = static_cast<long>(image.Height);
+  PlaneImage        warped;
+  warped.Width = image.Width;
+  warped.Height = image.Height;
+  warped.Pixels.resize(image.Pixels.size());
+  for (long y = 0; y < height; ++y)
+  {
+    for (long x = 0; x < width; ++x)
+    {
+      const double at[2] = { static_cast<double>(x), static_cast<double>(y) };
+      double       source[2];
+      MapAffine(inverse, at, source);
+      warped.Pixels[static_cast<std::size_t>(x + width * y)] =
+        static_cast<float>(BilinearAt(image.Pixels.data(), width, height, source[0], source[1]));
+    }
+  }
+  return warped;
+}
+
 } // namespace
+
+double
+MeanSquaredDifferenceAligned(const PlaneImage & a, const PlaneImage & b, const PlaneAffine & global)
+{
+  CheckGrid(a.Width, a.Height, a.Pixels.size(), "image A");
+  CheckGrid(a.Width, a.Height, b.Pixels.size(), "image B");
+  const PlaneImage warped = WarpByInverse(a, global);
+  double           sum = 0.0;
+  for (std::size_t p = 0; p < b.Pixels.size(); ++p)
+  {
+    const double difference = static_cast<double>(warped.Pixels[p]) - b.Pixels[p];
+    sum += difference * difference;
+  }
+  return sum / static_cast<double>(b.Pixels.size());
+}
+
+PlaneAffine
+CentroidShift(const PlaneImage & a, const PlaneImage & b)
+{
+  CheckGrid(a.Width, a.Height, a.Pixels.size(), "image A");
+  CheckGrid(a.Width, a.Height, b.Pixels.size(), "image B");
+  const auto centroid = [](const PlaneImage & image, double * at) {
+    const float low = *std::min_element(image.Pixels.begin(), image.Pixels.end());
+    double      total = 0.0;
+    at[0] = 0.0;
+    at[1] = 0.0;
+    for (SizeValueType y = 0; y < image.Height; ++y)
+    {
+      for (SizeValueType x = 0; x < image.Width; ++x)
+      {
+        const double mass = image.Pixels[x + image.Width * y] - low;
+        at[0] += mass * static_cast<double>(x);
+        at[1] += mass * static_cast<double>(y);
+        total += mass;
+      }
+    }
+    at[0] = total > 0.0 ? at[0] / total : 0.0;
+    at[1] = total > 0.0 ? at[1] / total : 0.0;
+  };
+  double      inA[2];
+  double      inB[2];
+  PlaneAffine shift;
+  centroid(a, inA);
+  centroid(b, inB);
+  shift.Offset[0] = inB[0] - inA[0];
+  shift.Offset[1] = inB[1] - inA[1];
+  return shift;
+}
 
 void
 WeighSamplesByStructure(const PlaneImage & a, const PlaneImage & b, double sigma, std::vector<FieldSample> & samples)
@@ -524,10 +668,115 @@ PlaneField
 ComputeCorrespondenceField(const PlaneImage & a, const PlaneImage & b, std::vector<FieldSample> samples,
                            const CorrespondenceFieldOptions & options)
 {
-  WeighSamplesByStructure(a, b, 0.5 * options.FitSigma, samples);
-  PlaneField field = FitCorrespondenceField(samples, a.Width, a.Height, options);
-  RefineCorrespondenceField(a, b, options, field);
-  return field;
+  return ComputeCorrespondenceMotion(a, b, std::move(samples), PlaneAffine{}, options).Residual;
+}
+
+PlaneMotion
+ComputeCorrespondenceMotion(const PlaneImage & a, const PlaneImage & b, std::vector<FieldSample> samples,
+                            const PlaneAffine & global, const CorrespondenceFieldOptions & options)
+{
+  CheckGrid(a.Width, a.Height, a.Pixels.size(), "image A");
+  CheckGrid(a.Width, a.Height, b.Pixels.size(), "image B");
+  PlaneMotion motion;
+  motion.Global = global;
+  // The samples' ends in A, kept for the centre of the path.
+  std::vector<double> endsInA(2 * samples.size());
+  for (std::size_t s = 0; s < samples.size(); ++s)
+  {
+    FieldSample & sample = samples[s];
+    for (unsigned int d = 0; d < 2; ++d)
+    {
+      endsInA[2 * s + d] = sample.Position[d] - 0.5 * sample.Displacement[d];
+    }
+    double mapped[2];
+    MapAffine(global, &endsInA[2 * s], mapped);
+    for (unsigned int d = 0; d < 2; ++d)
+    {
+      const double inB = sample.Position[d] + 0.5 * sample.Displacement[d];
+      sample.Position[d] = 0.5 * (mapped[d] + inB);
+      sample.Displacement[d] = inB - mapped[d];
+    }
+  }
+  const PlaneImage   aligned = global.IsIdentity() ? PlaneImage{} : WarpByInverse(a, global);
+  const PlaneImage & alignedA = global.IsIdentity() ? a : aligned;
+  WeighSamplesByStructure(alignedA, b, 0.5 * options.FitSigma, samples);
+  double total = 0.0;
+  for (std::size_t s = 0; s < samples.size(); ++s)
+  {
+    motion.Centre[0] += samples[s].Weight * endsInA[2 * s];
+    motion.Centre[1] += samples[s].Weight * endsInA[2 * s + 1];
+    total += samples[s].Weight;
+  }
+  for (double & centre : motion.Centre)
+  {
+    centre = total > 0.0 ? centre / total : 0.0;
+  }
+  // A turn goes round its own fixed point (the constant-velocity path of a rigid motion), where it
+  // has one near the image; a shift, or a turn too slight to place it, about the samples' centre.
+  const double * m = global.Matrix;
+  const double   determinant = (m[0] - 1.0) * (m[3] - 1.0) - m[1] * m[2];
+  if (std::abs(determinant) > 1e-6)
+  {
+    const double fixed[2] = { (-(m[3] - 1.0) * global.Offset[0] + m[1] * global.Offset[1]) / determinant,
+                              (m[2] * global.Offset[0] - (m[0] - 1.0) * global.Offset[1]) / determinant };
+    const double reach = 4.0 * std::hypot(static_cast<double>(a.Width), static_cast<double>(a.Height));
+    if (std::hypot(fixed[0] - 0.5 * static_cast<double>(a.Width), fixed[1] - 0.5 * static_cast<double>(a.Height)) <
+        reach)
+    {
+      motion.Centre[0] = fixed[0];
+      motion.Centre[1] = fixed[1];
+    }
+  }
+  motion.Residual = FitCorrespondenceField(samples, a.Width, a.Height, options);
+  RefineCorrespondenceField(alignedA, b, options, motion.Residual);
+  return motion;
+}
+
+PlaneImage
+RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion & motion, double t)
+{
+  if (motion.Global.IsIdentity())
+  {
+    return RenderAlongField(a, b, motion.Residual, t);
+  }
+  CheckGrid(a.Width, a.Height, a.Pixels.size(), "image A");
+  CheckGrid(a.Width, a.Height, b.Pixels.size(), "image B");
+  CheckGrid(a.Width, a.Height, motion.Residual.X.size(), "the residual field");
+  CheckGrid(a.Width, a.Height, motion.Residual.Y.size(), "the residual field");
+  if (t <= 0.0 || t >= 1.0)
+  {
+    return t <= 0.0 ? a : b;
+  }
+  const PlaneAffine  inverse = InvertAffine(motion.Global);
+  const PlaneAffine  back = InvertAffine(AffineAt(motion.Global, motion.Centre, t));
+  const long         width = static_cast<long>(a.Width);
+  const long         height = static_cast<long>(a.Height);
+  const PlaneField & residual = motion.Residual;
+  PlaneImage         frame;
+  frame.Width = a.Width;
+  frame.Height = a.Height;
+  frame.Pixels.resize(a.Pixels.size());
+  for (long y = 0; y < height; ++y)
+  {
+    for (long x = 0; x < width; ++x)
+    {
+      // p at t came from G_t^-1(p) in A, which G carries to q in B's frame.
+      const double p[2] = { static_cast<double>(x), static_cast<double>(y) };
+      double       inA[2];
+      double       q[2];
+      MapAffine(back, p, inA);
+      MapAffine(motion.Global, inA, q);
+      const double rx = BilinearAt(residual.X.data(), width, height, q[0], q[1]);
+      const double ry = BilinearAt(residual.Y.data(), width, height, q[0], q[1]);
+      const double alignedA[2] = { q[0] - t * rx, q[1] - t * ry };
+      double       pointA[2];
+      MapAffine(inverse, alignedA, pointA);
+      const double valueA = BilinearAt(a.Pixels.data(), width, height, pointA[0], pointA[1]);
+      const double valueB = BilinearAt(b.Pixels.data(), width, height, q[0] + (1.0 - t) * rx, q[1] + (1.0 - t) * ry);
+      frame.Pixels[static_cast<std::size_t>(x + width * y)] = static_cast<float>((1.0 - t) * valueA + t * valueB);
+    }
+  }
+  return frame;
 }
 
 PlaneField
@@ -584,8 +833,9 @@ FitCorrespondenceField(const std::vector<FieldSample> & samples, SizeValueType w
     const double scale = std::max(1.0, 2.5 * WeightedMedian(residuals, weights));
     for (std::size_t s = 0; s < samples.size(); ++s)
     {
+      // Tukey's biweight: a sample beyond the scale has no pull at all.
       const double r = residuals[s] / scale;
-      weights[s] = prior[s] / (1.0 + r * r);
+      weights[s] = r < 1.0 ? prior[s] * (1.0 - r * r) * (1.0 - r * r) : 0.0;
     }
   }
   for (SizeValueType y = 0; y < height; ++y)

@@ -15,9 +15,11 @@
  *  limitations under the License.
  *
  *=========================================================================*/
+#include "itkEuler2DTransform.h"
 #include "itkImageFileReader.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
+#include "itkResampleImageFilter.h"
 #include "itkUnionOfSpheresInterpolator.h"
 #include "itkUnionOfSpheresMorphImageFilter.h"
 #include <gtest/gtest.h>
@@ -484,11 +486,91 @@ TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually
   EXPECT_GT(previousArea, startArea + 0.8 * (endArea - startArea)); // at t = 0.9
 }
 
+/** `image` turned by `degrees` about its centre (ITK's resampling, linear). */
+Image::Pointer
+Turned(const Image * image, double degrees)
+{
+  const auto                      transform = itk::Euler2DTransform<double>::New();
+  const auto                      size = image->GetLargestPossibleRegion().GetSize();
+  itk::ContinuousIndex<double, 2> middle;
+  middle[0] = 0.5 * (static_cast<double>(size[0]) - 1.0);
+  middle[1] = 0.5 * (static_cast<double>(size[1]) - 1.0);
+  Image::PointType centre;
+  image->TransformContinuousIndexToPhysicalPoint(middle, centre);
+  transform->SetCenter(centre);
+  transform->SetAngle(degrees * Pi / 180.0);
+  const auto resample = itk::ResampleImageFilter<Image, Image>::New();
+  resample->SetInput(image);
+  resample->SetTransform(transform);
+  resample->SetOutputParametersFromImage(image);
+  resample->Update();
+  return resample->GetOutput();
+}
+
+/** PSNR of `image` against `truth`, peak = the truth's range. */
+double
+PeakSignalToNoise(const Image * image, const Image * truth)
+{
+  double                               squared = 0.0;
+  double                               low = std::numeric_limits<double>::max();
+  double                               high = std::numeric_limits<double>::lowest();
+  double                               count = 0.0;
+  itk::ImageRegionConstIterator<Image> it(image, image->GetLargestPossibleRegion());
+  for (itk::ImageRegionConstIterator<Image> ground(truth, truth->GetLargestPossibleRegion()); !ground.IsAtEnd();
+       ++ground, ++it)
+  {
+    squared += std::pow(static_cast<double>(it.Get()) - ground.Get(), 2);
+    low = std::min(low, static_cast<double>(ground.Get()));
+    high = std::max(high, static_cast<double>(ground.Get()));
+    ++count;
+  }
+  return 10.0 * std::log10((high - low) * (high - low) / (squared / count));
+}
+
+TEST(UnionOfSpheresMorph, DefaultCarriesADiscFartherThanItsSize)
+{
+  // A disc of radius 15 moves 40 px: a plain blend shows two half-bright discs; the default (the
+  // motion of the matched spheres, with no large-motion settings) puts one disc half-way.
+  const auto a = MakeDiscs({ { 15, 44, 64 } }, 200.0f, 128);
+  const auto b = MakeDiscs({ { 15, 84, 64 } }, 200.0f, 128);
+  auto       morph = Morph::New();
+  morph->SetInput1(a);
+  morph->SetInput2(b);
+  const auto middle = MorphAt(morph, 0.5);
+  const auto blobs = FindBlobs(middle, 100.0f);
+  std::cout << "disc at t = 0.5 (field): " << blobs.Count << " blob, area " << blobs.Area << ", centroid (" << blobs.X
+            << ", " << blobs.Y << ")" << std::endl;
+  EXPECT_EQ(blobs.Count, 1u);
+  EXPECT_NEAR(blobs.X, 64.0, 1.0);
+  EXPECT_NEAR(blobs.Y, 64.0, 1.0);
+  const double discArea = FindBlobs(a, 100.0f).Area;
+  EXPECT_NEAR(blobs.Area, discArea, 0.05 * discArea);
+  EXPECT_EQ(MaximumDifference(MorphAt(morph, 0.0), a), 0.0);
+  EXPECT_EQ(MaximumDifference(MorphAt(morph, 1.0), b), 0.0);
+}
+
+TEST(UnionOfSpheresMorph, RotatedCopyMorphsThroughTheHalfTurn)
+{
+  // The brain slice into its copy turned 30 degrees: by default the frame at t = 0.5 is close to
+  // the copy turned 15 degrees, where a cross-dissolve is far off.
+  const auto brain = ReadInput("BrainProtonDensitySliceBorder20.png");
+  const auto turned = Turned(brain, 30.0);
+  const auto halfTurned = Turned(brain, 15.0);
+  auto       morph = Morph::New();
+  morph->SetInput1(brain);
+  morph->SetInput2(turned);
+  const double field = PeakSignalToNoise(MorphAt(morph, 0.5), halfTurned);
+  const double dissolve = PeakSignalToNoise(Blend(brain, turned, 0.5), halfTurned);
+  std::cout << "brain turned 30 degrees, t = 0.5 against the half turn: " << field << " dB (cross-dissolve " << dissolve
+            << " dB)" << std::endl;
+  EXPECT_GE(field, 35.0);
+  EXPECT_LT(dissolve, 20.0);
+}
+
 TEST(UnionOfSpheresMorph, EightBlobsTurnedAndSqueezedStaySeparate)
 {
   // Two rows of four blobs (radius 4, 20 px apart), turned 20 degrees and squeezed to 80% across
-  // the rows, morphed along the correspondence field: every frame shows eight separate blobs,
-  // none merged and none lost.
+  // the rows: every frame shows eight separate blobs, none merged and none lost.
   std::vector<std::array<double, 3>> before;
   std::vector<std::array<double, 3>> after;
   const double                       angle = 20.0 * Pi / 180.0;
@@ -505,7 +587,6 @@ TEST(UnionOfSpheresMorph, EightBlobsTurnedAndSqueezedStaySeparate)
     }
   }
   auto morph = Morph::New();
-  morph->SetRenderMode(itk::UnionOfSpheresRenderMode::CorrespondenceField);
   morph->SetInput1(MakeDiscs(before, 200.0f, 128));
   morph->SetInput2(MakeDiscs(after, 200.0f, 128));
   for (unsigned int i = 0; i <= 10; ++i)
