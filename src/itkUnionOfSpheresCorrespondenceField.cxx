@@ -563,6 +563,26 @@ AffineAt(const PlaneAffine & map, const double * centre, double t)
   return at;
 }
 
+/** A width x height image whose pixel (x, y) is valueAt(x, y, buffer offset). */
+template <typename TValueAt>
+PlaneImage
+MakePlane(SizeValueType width, SizeValueType height, const TValueAt & valueAt)
+{
+  PlaneImage plane;
+  plane.Width = width;
+  plane.Height = height;
+  plane.Pixels.resize(width * height);
+  for (long y = 0; y < static_cast<long>(height); ++y)
+  {
+    for (long x = 0; x < static_cast<long>(width); ++x)
+    {
+      const auto p = static_cast<std::size_t>(x + static_cast<long>(width) * y);
+      plane.Pixels[p] = static_cast<float>(valueAt(x, y, p));
+    }
+  }
+  return plane;
+}
+
 /** A resampled onto its own grid in B's frame: A'(y) = A(G^-1(y)). */
 PlaneImage
 WarpByInverse(const PlaneImage & image, const PlaneAffine & map)
@@ -570,22 +590,12 @@ WarpByInverse(const PlaneImage & image, const PlaneAffine & map)
   const PlaneAffine inverse = InvertAffine(map);
   const long        width = static_cast<long>(image.Width);
   const long        height = static_cast<long>(image.Height);
-  PlaneImage        warped;
-  warped.Width = image.Width;
-  warped.Height = image.Height;
-  warped.Pixels.resize(image.Pixels.size());
-  for (long y = 0; y < height; ++y)
-  {
-    for (long x = 0; x < width; ++x)
-    {
-      const double at[2] = { static_cast<double>(x), static_cast<double>(y) };
-      double       source[2];
-      MapAffine(inverse, at, source);
-      warped.Pixels[static_cast<std::size_t>(x + width * y)] =
-        static_cast<float>(BilinearAt(image.Pixels.data(), width, height, source[0], source[1]));
-    }
-  }
-  return warped;
+  return MakePlane(image.Width, image.Height, [&](long x, long y, std::size_t) {
+    const double at[2] = { static_cast<double>(x), static_cast<double>(y) };
+    double       source[2];
+    MapAffine(inverse, at, source);
+    return BilinearAt(image.Pixels.data(), width, height, source[0], source[1]);
+  });
 }
 
 } // namespace
@@ -752,31 +762,22 @@ RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion 
   const long         width = static_cast<long>(a.Width);
   const long         height = static_cast<long>(a.Height);
   const PlaneField & residual = motion.Residual;
-  PlaneImage         frame;
-  frame.Width = a.Width;
-  frame.Height = a.Height;
-  frame.Pixels.resize(a.Pixels.size());
-  for (long y = 0; y < height; ++y)
-  {
-    for (long x = 0; x < width; ++x)
-    {
-      // p at t came from G_t^-1(p) in A, which G carries to q in B's frame.
-      const double p[2] = { static_cast<double>(x), static_cast<double>(y) };
-      double       inA[2];
-      double       q[2];
-      MapAffine(back, p, inA);
-      MapAffine(motion.Global, inA, q);
-      const double rx = BilinearAt(residual.X.data(), width, height, q[0], q[1]);
-      const double ry = BilinearAt(residual.Y.data(), width, height, q[0], q[1]);
-      const double alignedA[2] = { q[0] - t * rx, q[1] - t * ry };
-      double       pointA[2];
-      MapAffine(inverse, alignedA, pointA);
-      const double valueA = BilinearAt(a.Pixels.data(), width, height, pointA[0], pointA[1]);
-      const double valueB = BilinearAt(b.Pixels.data(), width, height, q[0] + (1.0 - t) * rx, q[1] + (1.0 - t) * ry);
-      frame.Pixels[static_cast<std::size_t>(x + width * y)] = static_cast<float>((1.0 - t) * valueA + t * valueB);
-    }
-  }
-  return frame;
+  return MakePlane(a.Width, a.Height, [&](long x, long y, std::size_t) {
+    // p at t came from G_t^-1(p) in A, which G carries to q in B's frame.
+    const double p[2] = { static_cast<double>(x), static_cast<double>(y) };
+    double       inA[2];
+    double       q[2];
+    MapAffine(back, p, inA);
+    MapAffine(motion.Global, inA, q);
+    const double rx = BilinearAt(residual.X.data(), width, height, q[0], q[1]);
+    const double ry = BilinearAt(residual.Y.data(), width, height, q[0], q[1]);
+    const double alignedA[2] = { q[0] - t * rx, q[1] - t * ry };
+    double       pointA[2];
+    MapAffine(inverse, alignedA, pointA);
+    const double valueA = BilinearAt(a.Pixels.data(), width, height, pointA[0], pointA[1]);
+    const double valueB = BilinearAt(b.Pixels.data(), width, height, q[0] + (1.0 - t) * rx, q[1] + (1.0 - t) * ry);
+    return (1.0 - t) * valueA + t * valueB;
+  });
 }
 
 PlaneField
@@ -929,41 +930,31 @@ RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & 
   const double weights[4] = {
     0.5 * (-t3 + 2.0 * t2 - t), 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0), 0.5 * (-3.0 * t3 + 4.0 * t2 + t), 0.5 * (t3 - t2)
   };
-  PlaneImage frame;
-  frame.Width = a.Width;
-  frame.Height = a.Height;
-  frame.Pixels.resize(a.Pixels.size());
-  for (long y = 0; y < height; ++y)
-  {
-    for (long x = 0; x < width; ++x)
+  return MakePlane(a.Width, a.Height, [&](long x, long y, std::size_t p) {
+    const double xa = static_cast<double>(x) - t * field.X[p];
+    const double ya = static_cast<double>(y) - t * field.Y[p];
+    const double xb = static_cast<double>(x) + (1.0 - t) * field.X[p];
+    const double yb = static_cast<double>(y) + (1.0 - t) * field.Y[p];
+    // Exact at the ends: A's and B's own pixels, not a resampling of them.
+    const double valueA = t == 0.0 ? a.Pixels[p] : sample(a.Pixels, xa, ya);
+    const double valueB = t == 1.0 ? b.Pixels[p] : sample(b.Pixels, xb, yb);
+    double       value = (1.0 - t) * valueA + t * valueB;
+    if (cubic && t > 0.0 && t < 1.0)
     {
-      const std::size_t p = static_cast<std::size_t>(x + width * y);
-      const double      xa = static_cast<double>(x) - t * field.X[p];
-      const double      ya = static_cast<double>(y) - t * field.Y[p];
-      const double      xb = static_cast<double>(x) + (1.0 - t) * field.X[p];
-      const double      yb = static_cast<double>(y) + (1.0 - t) * field.Y[p];
-      // Exact at the ends: A's and B's own pixels, not a resampling of them.
-      const double valueA = t == 0.0 ? a.Pixels[p] : sample(a.Pixels, xa, ya);
-      const double valueB = t == 1.0 ? b.Pixels[p] : sample(b.Pixels, xb, yb);
-      double       value = (1.0 - t) * valueA + t * valueB;
-      if (cubic && t > 0.0 && t < 1.0)
-      {
-        // The trajectory goes on from A's point by the field before A (its value there stands for
-        // the value at that field's own midpoint) and from B's point by the field after B.
-        const double valueBefore =
-          sample(before->Pixels, xa - sample(fieldBefore->X, xa, ya), ya - sample(fieldBefore->Y, xa, ya));
-        const double valueAfter =
-          sample(after->Pixels, xb + sample(fieldAfter->X, xb, yb), yb + sample(fieldAfter->Y, xb, yb));
-        const double cubicValue =
-          weights[0] * valueBefore + weights[1] * valueA + weights[2] * valueB + weights[3] * valueAfter;
-        const double low = std::min(std::min(valueBefore, valueAfter), std::min(valueA, valueB));
-        const double high = std::max(std::max(valueBefore, valueAfter), std::max(valueA, valueB));
-        value = std::min(high, std::max(low, cubicValue));
-      }
-      frame.Pixels[p] = static_cast<float>(value);
+      // The trajectory goes on from A's point by the field before A (its value there stands for
+      // the value at that field's own midpoint) and from B's point by the field after B.
+      const double valueBefore =
+        sample(before->Pixels, xa - sample(fieldBefore->X, xa, ya), ya - sample(fieldBefore->Y, xa, ya));
+      const double valueAfter =
+        sample(after->Pixels, xb + sample(fieldAfter->X, xb, yb), yb + sample(fieldAfter->Y, xb, yb));
+      const double cubicValue =
+        weights[0] * valueBefore + weights[1] * valueA + weights[2] * valueB + weights[3] * valueAfter;
+      const double low = std::min(std::min(valueBefore, valueAfter), std::min(valueA, valueB));
+      const double high = std::max(std::max(valueBefore, valueAfter), std::max(valueA, valueB));
+      value = std::min(high, std::max(low, cubicValue));
     }
-  }
-  return frame;
+    return value;
+  });
 }
 
 } // end namespace itk
