@@ -28,6 +28,8 @@
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
 #include "itkProcessObject.h"
+#include "itkRGBPixel.h"
+#include "itkRGBToLuminanceImageFilter.h"
 
 #include <chrono>
 #include <cstdio>
@@ -36,6 +38,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace uos
@@ -170,7 +173,15 @@ itk::Image<float, 2>::ConstPointer
 MontageView(const TImage * frame)
 {
   using View = itk::Image<float, 2>;
-  if constexpr (TImage::ImageDimension == 2)
+  if constexpr (std::is_same<typename TImage::PixelType, itk::RGBPixel<unsigned char>>::value)
+  {
+    // A colour frame is shown by its luminance.
+    const auto luminance = itk::RGBToLuminanceImageFilter<TImage, View>::New();
+    luminance->SetInput(frame);
+    luminance->Update();
+    return luminance->GetOutput();
+  }
+  else if constexpr (TImage::ImageDimension == 2)
   {
     const auto cast = itk::CastImageFilter<TImage, View>::New();
     cast->SetInput(frame);

@@ -15,6 +15,7 @@
  *  limitations under the License.
  *
  *=========================================================================*/
+#include "itkUnionOfSpheresColorMorphImageFilter.h"
 #include "itkUnionOfSpheresMorphImageFilter.h"
 #include "uosCommon.h"
 
@@ -25,23 +26,11 @@ namespace uos
 namespace
 {
 
-template <typename TPixel>
+/** The morph filter with the model, matching and rendering options of the command line. */
+template <typename TFilter>
 void
-MorphFrames(const Arguments & args, Json & json)
+ConfigureMorph(const Arguments & args, TFilter * morph)
 {
-  using Image = itk::Image<TPixel, 2>;
-  using Filter = itk::UnionOfSpheresMorphImageFilter<Image>;
-  const auto frames = static_cast<unsigned int>(args.GetNumber("frames", 0));
-  if (frames < 2 || args.GetNumber("frames", 0) != frames)
-  {
-    throw std::invalid_argument("--frames takes a whole number, at least 2");
-  }
-  const std::string pattern = args.Positionals()[2];
-  FrameFileName(pattern, 0);
-
-  auto morph = Filter::New();
-  morph->SetInput1(ReadImage<Image>(args.Positionals()[0]));
-  morph->SetInput2(ReadImage<Image>(args.Positionals()[1]));
   morph->SetHeightScale(args.GetNumber("height-scale", 0.0));
   morph->SetHeightOffset(args.GetNumber("height-offset", -1.0));
   morph->SetInvertIntensity(args.Has("invert"));
@@ -80,10 +69,23 @@ MorphFrames(const Arguments & args, Json & json)
     morph->ConsistencyFallbackOff();
     morph->SetOcclusionMargin(1.0);
   }
-  WatchProgress(morph, "morph");
+}
 
+/** Writes the frames of `filter` (a morph, or the colour morph around `morph`) and their figures. */
+template <typename TFilter, typename TMorph>
+void
+WriteMorphFrames(const Arguments & args, TFilter * filter, const TMorph * morph, Json & json)
+{
+  const auto frames = static_cast<unsigned int>(args.GetNumber("frames", 0));
+  if (frames < 2 || args.GetNumber("frames", 0) != frames)
+  {
+    throw std::invalid_argument("--frames takes a whole number, at least 2");
+  }
+  const std::string pattern = args.Positionals()[2];
+  FrameFileName(pattern, 0);
+  WatchProgress(filter, "morph");
   Stopwatch    total;
-  const double renderSeconds = WriteFrames(morph.GetPointer(), pattern, frames, args.Get("montage", ""));
+  const double renderSeconds = WriteFrames(filter, pattern, frames, args.Get("montage", ""));
   json.Add("frames", frames);
   json.Add("spheres_a", static_cast<double>(morph->GetSpheresA()->GetNumberOfSpheres()));
   json.Add("spheres_b", static_cast<double>(morph->GetSpheresB()->GetNumberOfSpheres()));
@@ -93,6 +95,36 @@ MorphFrames(const Arguments & args, Json & json)
   json.Add("match_seconds", morph->GetMatchSeconds());
   json.Add("render_seconds", renderSeconds);
   json.Add("total_seconds", total.Seconds());
+}
+
+template <typename TPixel>
+void
+MorphFrames(const Arguments & args, Json & json)
+{
+  using Image = itk::Image<TPixel, 2>;
+  auto morph = itk::UnionOfSpheresMorphImageFilter<Image>::New();
+  morph->SetInput1(ReadImage<Image>(args.Positionals()[0]));
+  morph->SetInput2(ReadImage<Image>(args.Positionals()[1]));
+  ConfigureMorph(args, morph.GetPointer());
+  WriteMorphFrames(args, morph.GetPointer(), morph.GetPointer(), json);
+}
+
+/** Colour images: the motion from their luminance, every channel carried along it. */
+void
+MorphColourFrames(const Arguments & args, Json & json)
+{
+  using Image = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+  auto colour = itk::UnionOfSpheresColorMorphImageFilter<Image>::New();
+  colour->SetInput1(ReadImage<Image>(args.Positionals()[0]));
+  colour->SetInput2(ReadImage<Image>(args.Positionals()[1]));
+  ConfigureMorph(args, colour->GetModifiableMorph());
+  if (colour->GetMorph()->GetRenderMode() != itk::UnionOfSpheresRenderMode::CorrespondenceField)
+  {
+    throw std::invalid_argument("--pixel-tracking and --large-motion take grey images; colour images are morphed "
+                                "along the motion of their luminance");
+  }
+  WriteMorphFrames(args, colour.GetPointer(), colour->GetMorph(), json);
+  json.Add("colour", "rgb");
 }
 
 } // namespace
@@ -115,7 +147,8 @@ Morph(int argc, char ** argv)
                  "(t = i / (N - 1)) to OUT_PATTERN, a printf pattern such as out/frame%02d.png, in the pixel\n"
                  "type of A. The models, their matching and the motion they give (a global affine part and a\n"
                  "smooth residual field refined by the images) are made once; each frame carries A and B\n"
-                 "part-way along the motion and blends them.\n"
+                 "part-way along the motion and blends them. 8-bit RGB images: the motion from their\n"
+                 "luminance, every channel carried along it.\n"
                  "  --montage FILE.png  all frames side by side, scaled to 8 bits\n"
                  "  --height-scale/--height-offset/--invert  the height field (defaults: 16 and 1 spacings)\n"
                  "  --sphericity S (default 0.65) | --target N  simplification\n"
@@ -161,6 +194,17 @@ Morph(int argc, char ** argv)
   auto io = itk::ImageIOFactory::CreateImageIO(args.Positionals()[0].c_str(), itk::IOFileModeEnum::ReadMode);
   io->SetFileName(args.Positionals()[0]);
   io->ReadImageInformation();
+  if (io->GetNumberOfComponents() == 3 && io->GetComponentType() == itk::IOComponentEnum::UCHAR)
+  {
+    MorphColourFrames(args, json);
+    json.Print(std::cout, args.Has("json"));
+    return 0;
+  }
+  if (io->GetNumberOfComponents() != 1)
+  {
+    throw std::invalid_argument("uos morph takes grey images or 8-bit RGB images; " + args.Positionals()[0] + " has " +
+                                std::to_string(io->GetNumberOfComponents()) + " components");
+  }
   switch (io->GetComponentType())
   {
     case itk::IOComponentEnum::UCHAR:

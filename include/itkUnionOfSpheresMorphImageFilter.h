@@ -291,6 +291,14 @@ public:
     return m_SphereInterpolator->GetMatching();
   }
   /**@}*/
+  /** CorrespondenceField: the motion from A to B of the last build (its global part in A's buffer
+   * pixels), which RenderAlongMotion() renders; UnionOfSpheresColorMorphImageFilter carries every
+   * channel of a colour image along it. */
+  const PlaneMotion &
+  GetMotion() const
+  {
+    return m_Motion;
+  }
   /** How many times the models were built; a sequence of T on the same inputs builds them once. */
   itkGetConstMacro(NumberOfModelBuilds, SizeValueType);
   /** Seconds of the last build's stages (both images): building the unions. */

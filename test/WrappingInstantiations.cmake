@@ -1,18 +1,20 @@
 # The ITK wrapping macros the module's .wrap files use, emulated: each .wrap file becomes a C++
 # file of explicit instantiations of every class and template argument list it names (and a
 # completeness check of every plain class), so a build without ITK's Python wrapping (Debian's
-# ITK) still proves that the wrapping names only what compiles. Types as ITK's wrapping spells them: ITKT_/ITKM_ for UC, SS, US, F, D and their 2D and
+# ITK) still proves that the wrapping names only what compiles. Types as ITK's wrapping spells them: ITKT_/ITKM_ for UC, SS, US, F, D, RGBUC and their 2D and
 # 3D images; every type an ITK build may enable is on, so each combination is checked.
 set(ITK_WRAP_IMAGE_DIMS 2 3)
 set(WRAP_ITK_INTEGRAL UC SS US)
 set(WRAP_ITK_REAL F D)
 set(WRAP_ITK_SCALAR ${WRAP_ITK_INTEGRAL} ${WRAP_ITK_REAL})
+set(WRAP_ITK_RGB RGBUC)
+set(ITKT_RGBUC "itk::RGBPixel<unsigned char>")
 set(ITKT_UC "unsigned char")
 set(ITKT_SS "signed short")
 set(ITKT_US "unsigned short")
 set(ITKT_F "float")
 set(ITKT_D "double")
-foreach(t UC SS US F D)
+foreach(t UC SS US F D RGBUC)
   set(ITKM_${t} "${t}")
   foreach(d ${ITK_WRAP_IMAGE_DIMS})
     set(ITKT_I${t}${d} "itk::Image<${ITKT_${t}}, ${d}>")

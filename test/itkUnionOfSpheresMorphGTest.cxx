@@ -20,6 +20,8 @@
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkResampleImageFilter.h"
+#include "itkRGBPixel.h"
+#include "itkUnionOfSpheresColorMorphImageFilter.h"
 #include "itkUnionOfSpheresInterpolator.h"
 #include "itkUnionOfSpheresMorphImageFilter.h"
 #include <gtest/gtest.h>
@@ -621,4 +623,84 @@ TEST(UnionOfSpheresMorph, MismatchedGridsThrowUnlessResampling)
 
   morph->SetOcclusionMargin(-1.0);
   EXPECT_THROW(MorphAt(morph, 0.5), itk::ExceptionObject);
+}
+
+TEST(UnionOfSpheresMorph, ColourDiscMovesWithItsChannelsInRegister)
+{
+  // An orange disc on a blue ground moves 40 px: the motion comes from the luminance and every
+  // channel follows it, so the disc arrives half-way whole and keeps its colour, with no fringe.
+  using Colour = itk::RGBPixel<unsigned char>;
+  using ColourImage = itk::Image<Colour, 2>;
+  const auto paint = [](double centreX) {
+    auto image = ColourImage::New();
+    image->SetRegions(ColourImage::SizeType{ { 128, 128 } });
+    image->Allocate();
+    for (itk::ImageRegionIterator<ColourImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+    {
+      const bool inside = std::hypot(it.GetIndex()[0] - centreX, it.GetIndex()[1] - 64.0) <= 15.0;
+      Colour     pixel;
+      pixel[0] = inside ? 230 : 10;
+      pixel[1] = inside ? 140 : 40;
+      pixel[2] = inside ? 20 : 120;
+      it.Set(pixel);
+    }
+    return image;
+  };
+  const auto a = paint(44.0);
+  const auto b = paint(84.0);
+  auto       morph = itk::UnionOfSpheresColorMorphImageFilter<ColourImage>::New();
+  morph->SetInput1(a);
+  morph->SetInput2(b);
+  const auto frameAt = [&morph](double t) {
+    morph->SetT(t);
+    morph->Update();
+    ColourImage::Pointer frame = morph->GetOutput();
+    frame->DisconnectPipeline();
+    return frame;
+  };
+  const auto middle = frameAt(0.5);
+  // Each channel seen alone as a grey image: one disc, half-way, of the disc's size.
+  const double discArea = 709.0;
+  for (unsigned int c = 0; c < 3; ++c)
+  {
+    auto channel = Image::New();
+    channel->SetRegions(middle->GetLargestPossibleRegion());
+    channel->Allocate();
+    itk::ImageRegionConstIterator<ColourImage> in(middle, middle->GetLargestPossibleRegion());
+    for (itk::ImageRegionIterator<Image> out(channel, channel->GetLargestPossibleRegion()); !out.IsAtEnd(); ++out, ++in)
+    {
+      // Distance from the ground towards the disc's colour, 0 to 200.
+      const double ground = c == 0 ? 10 : (c == 1 ? 40 : 120);
+      const double disc = c == 0 ? 230 : (c == 1 ? 140 : 20);
+      out.Set(static_cast<float>(200.0 * (in.Get()[c] - ground) / (disc - ground)));
+    }
+    const auto blobs = FindBlobs(channel, 100.0f);
+    std::cout << "colour disc, channel " << c << " at t = 0.5: " << blobs.Count << " blob, area " << blobs.Area
+              << ", centroid (" << blobs.X << ", " << blobs.Y << ")" << std::endl;
+    EXPECT_EQ(blobs.Count, 1u) << "channel " << c;
+    EXPECT_NEAR(blobs.X, 64.0, 1.0) << "channel " << c;
+    EXPECT_NEAR(blobs.Y, 64.0, 1.0) << "channel " << c;
+    EXPECT_NEAR(blobs.Area, discArea, 0.05 * discArea) << "channel " << c;
+  }
+  const Colour centre = middle->GetPixel({ { 64, 64 } });
+  EXPECT_EQ(centre[0], 230);
+  EXPECT_EQ(centre[1], 140);
+  EXPECT_EQ(centre[2], 20);
+  // The ends give back the inputs, and the unions are built once for all three frames.
+  const auto                                 first = frameAt(0.0);
+  const auto                                 last = frameAt(1.0);
+  itk::ImageRegionConstIterator<ColourImage> ia(a, a->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<ColourImage> ib(b, b->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<ColourImage> i0(first, first->GetLargestPossibleRegion());
+  unsigned int                               differing = 0;
+  for (itk::ImageRegionConstIterator<ColourImage> i1(last, last->GetLargestPossibleRegion()); !i1.IsAtEnd();
+       ++ia, ++ib, ++i0, ++i1)
+  {
+    differing += (i0.Get() != ia.Get()) + (i1.Get() != ib.Get());
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_EQ(morph->GetModifiableMorph()->GetNumberOfModelBuilds(), 1u);
+
+  morph->GetModifiableMorph()->SetRenderMode(itk::UnionOfSpheresRenderMode::PixelTracking);
+  EXPECT_THROW(frameAt(0.5), itk::ExceptionObject);
 }

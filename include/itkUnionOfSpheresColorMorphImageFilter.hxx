@@ -1,0 +1,177 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresColorMorphImageFilter_hxx
+#define itkUnionOfSpheresColorMorphImageFilter_hxx
+
+#include "itkUnionOfSpheresColorMorphImageFilter.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkUnionOfSpheresMorphStages.h"
+#include <chrono>
+
+namespace itk
+{
+
+template <typename TImage>
+UnionOfSpheresColorMorphImageFilter<TImage>::UnionOfSpheresColorMorphImageFilter()
+  : m_Morph(MorphType::New())
+{
+  this->SetNumberOfRequiredInputs(2);
+}
+
+template <typename TImage>
+void
+UnionOfSpheresColorMorphImageFilter<TImage>::SetInput1(const ImageType * image)
+{
+  this->SetNthInput(0, const_cast<ImageType *>(image));
+}
+
+template <typename TImage>
+void
+UnionOfSpheresColorMorphImageFilter<TImage>::SetInput2(const ImageType * image)
+{
+  this->SetNthInput(1, const_cast<ImageType *>(image));
+}
+
+template <typename TImage>
+void
+UnionOfSpheresColorMorphImageFilter<TImage>::GenerateInputRequestedRegion()
+{
+  for (unsigned int i = 0; i < 2; ++i)
+  {
+    auto * input = const_cast<ImageType *>(this->GetInput(i));
+    if (input)
+    {
+      input->SetRequestedRegionToLargestPossibleRegion();
+    }
+  }
+}
+
+template <typename TImage>
+auto
+UnionOfSpheresColorMorphImageFilter<TImage>::LuminanceOf(const ImageType * image) ->
+  typename LuminanceImageType::Pointer
+{
+  auto luminance = LuminanceImageType::New();
+  luminance->CopyInformation(image);
+  luminance->SetRegions(image->GetLargestPossibleRegion());
+  luminance->Allocate();
+  ImageRegionIterator<LuminanceImageType> out(luminance, luminance->GetLargestPossibleRegion());
+  for (ImageRegionConstIterator<ImageType> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it, ++out)
+  {
+    const PixelType    pixel = it.Get();
+    const unsigned int channels = NumericTraits<PixelType>::GetLength(pixel);
+    double             value = 0.0;
+    if (channels == 3)
+    {
+      value = 0.299 * static_cast<double>(pixel[0]) + 0.587 * static_cast<double>(pixel[1]) +
+              0.114 * static_cast<double>(pixel[2]);
+    }
+    else
+    {
+      for (unsigned int c = 0; c < channels; ++c)
+      {
+        value += static_cast<double>(pixel[c]) / channels;
+      }
+    }
+    out.Set(static_cast<float>(value));
+  }
+  return luminance;
+}
+
+template <typename TImage>
+PlaneImage
+UnionOfSpheresColorMorphImageFilter<TImage>::ChannelOf(const ImageType * image, unsigned int channel)
+{
+  const auto & region = image->GetLargestPossibleRegion();
+  PlaneImage   plane;
+  plane.Width = region.GetSize(0);
+  plane.Height = region.GetSize(1);
+  plane.Pixels.reserve(region.GetNumberOfPixels());
+  for (ImageRegionConstIterator<ImageType> it(image, region); !it.IsAtEnd(); ++it)
+  {
+    plane.Pixels.push_back(static_cast<float>(it.Get()[channel]));
+  }
+  return plane;
+}
+
+template <typename TImage>
+void
+UnionOfSpheresColorMorphImageFilter<TImage>::GenerateData()
+{
+  if (m_Morph->GetRenderMode() != UnionOfSpheresRenderMode::CorrespondenceField)
+  {
+    itkExceptionMacro("the inner morph filter renders by pixel tracking, which has no motion to carry the channels "
+                      "along; keep its RenderMode CorrespondenceField");
+  }
+  const ImageType * a = this->GetInput(0);
+  const ImageType * b = this->GetInput(1);
+  // New luminance images only for new inputs, so that the inner filter keeps its unions.
+  if (a != m_SourceA || b != m_SourceB || a->GetMTime() > m_LuminanceTime || b->GetMTime() > m_LuminanceTime)
+  {
+    m_SourceA = a;
+    m_SourceB = b;
+    m_LuminanceA = LuminanceOf(a);
+    m_LuminanceB = LuminanceOf(b);
+    m_Morph->SetInput1(m_LuminanceA);
+    m_Morph->SetInput2(m_LuminanceB);
+    m_LuminanceTime.Modified();
+  }
+  m_Morph->SetT(m_T);
+  m_Morph->Update();
+  this->UpdateProgress(0.5f);
+
+  const auto start = std::chrono::steady_clock::now();
+  this->AllocateOutputs();
+  ImageType *        output = this->GetOutput();
+  const unsigned int channels =
+    NumericTraits<PixelType>::GetLength(a->GetPixel(a->GetLargestPossibleRegion().GetIndex()));
+  using ComponentType = typename NumericTraits<PixelType>::ValueType;
+  const auto & region = output->GetLargestPossibleRegion();
+  for (unsigned int c = 0; c < channels; ++c)
+  {
+    const PlaneImage frame = RenderAlongMotion(ChannelOf(a, c), ChannelOf(b, c), m_Morph->GetMotion(), m_T);
+    const auto       first = region.GetIndex();
+    for (ImageRegionIteratorWithIndex<ImageType> it(output, output->GetRequestedRegion()); !it.IsAtEnd(); ++it)
+    {
+      const auto & index = it.GetIndex();
+      PixelType    pixel = it.Get();
+      pixel[c] = UnionOfSpheresMorph::ToPixel<ComponentType>(
+        frame.Pixels[static_cast<SizeValueType>(index[0] - first[0]) +
+                     frame.Width * static_cast<SizeValueType>(index[1] - first[1])]);
+      it.Set(pixel);
+    }
+  }
+  m_RenderSeconds = UnionOfSpheresMorph::SecondsSince(start);
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TImage>
+void
+UnionOfSpheresColorMorphImageFilter<TImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "T: " << m_T << std::endl;
+  os << indent << "RenderSeconds: " << m_RenderSeconds << std::endl;
+  os << indent << "Morph:" << std::endl;
+  m_Morph->Print(os, indent.GetNextIndent());
+}
+
+} // end namespace itk
+
+#endif
