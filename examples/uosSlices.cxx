@@ -23,6 +23,7 @@
 #include "itkImageRegionIterator.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
+#include "itkWarpImageFilter.h"
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include "uosCommon.h"
 #include "uosVolumes.h"
@@ -39,10 +40,12 @@ namespace
 {
 using SliceFilter = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume>;
 
-const std::vector<std::string> sliceOptions{
-  "factor",  "spacing",    "axis",          "labels",           "sphericity",     "height-scale", "median",
-  "weights", "candidates", "bottom-stride", "cross-fade-limit", "pixel-tracking", "json"
-};
+const std::vector<std::string> sliceOptions{ "factor",        "spacing",          "axis",
+                                             "labels",        "sphericity",       "height-scale",
+                                             "median",        "weights",          "candidates",
+                                             "bottom-stride", "cross-fade-limit", "pixel-tracking",
+                                             "field-levels",  "field-iterations", "field-smoothing",
+                                             "json" };
 
 /** The slice filter with the options of the command line (--axis, --labels, --sphericity,
  * --height-scale, --bottom-stride, --median, --weights, --candidates, --cross-fade-limit). */
@@ -85,6 +88,26 @@ MakeSliceFilter(const Arguments & args, const Volume * input)
   matching.CandidatesPerSphere = weights.Candidates;
   matching.CrossFadeLimit = args.GetNumber("cross-fade-limit", defaults.CrossFadeLimit);
   filter->SetMatchingOptions(matching);
+  itk::CorrespondenceFieldOptions field = filter->GetFieldOptions();
+  const double                    levels = args.GetNumber("field-levels", field.Levels);
+  const double                    iterations = args.GetNumber("field-iterations", field.Iterations);
+  if (levels < 1 || levels > 16 || levels != std::floor(levels))
+  {
+    throw std::invalid_argument("--field-levels takes a whole number from 1 to 16");
+  }
+  if (iterations < 0 || iterations > 10000 || iterations != std::floor(iterations))
+  {
+    throw std::invalid_argument("--field-iterations takes a whole number from 0 to 10000");
+  }
+  field.Levels = static_cast<unsigned int>(levels);
+  field.Iterations = static_cast<unsigned int>(iterations);
+  filter->SetFieldOptions(field);
+  const double smoothing = args.GetNumber("field-smoothing", filter->GetFieldSmoothingScale());
+  if (!(smoothing > 0) || !std::isfinite(smoothing))
+  {
+    throw std::invalid_argument("--field-smoothing takes a positive length in mm");
+  }
+  filter->SetFieldSmoothingScale(smoothing);
   const double median = args.GetNumber("median", 2);
   if (median < 0 || median != std::floor(median))
   {
@@ -205,12 +228,13 @@ CubicAcrossSlicesOnto(const Volume * sparse, const Volume * grid, unsigned int a
       {
         return itk::RenderAlongField(a, planes[k + 1], still, t);
       }
-      return itk::RenderAlongField(a, planes[k + 1], still, t, &planes[k - 1], &still, &planes[k + 2], &still);
+      return itk::RenderAlongField(a, planes[k + 1], still, t, false, &planes[k - 1], &still, &planes[k + 2], &still);
     });
 }
 
-/** Registration-based interpolation: ITK's diffeomorphic demons (50 iterations, field sigma 1.5)
- * from each slice to the next, both warped part-way along the field and blended. */
+/** Registration-based interpolation as an ITK user builds it: ITK's diffeomorphic demons (50
+ * iterations, field sigma 1.5) from each slice to the next, then both slices warped part-way along
+ * the field by ITK's WarpImageFilter (linear) and blended. */
 Volume::Pointer
 DemonsOnto(const Volume * sparse, const Volume * grid, unsigned int axis, itk::IndexValueType factor)
 {
@@ -226,32 +250,56 @@ DemonsOnto(const Volume * sparse, const Volume * grid, unsigned int axis, itk::I
     std::copy(plane.Pixels.begin(), plane.Pixels.end(), image->GetBufferPointer());
     return image;
   };
-  std::size_t     fieldPair = ~std::size_t{ 0 };
-  itk::PlaneField field;
+  // image(x + scale * field(x)), ITK's warp with its default linear interpolation.
+  const auto warp = [](const Plane * image, const Field * field, float scale) {
+    auto scaled = Field::New();
+    scaled->CopyInformation(field);
+    scaled->SetRegions(field->GetLargestPossibleRegion());
+    scaled->Allocate();
+    const auto count = field->GetLargestPossibleRegion().GetNumberOfPixels();
+    for (itk::SizeValueType p = 0; p < count; ++p)
+    {
+      scaled->GetBufferPointer()[p] = field->GetBufferPointer()[p] * scale;
+    }
+    const auto warper = itk::WarpImageFilter<Plane, Plane, Field>::New();
+    warper->SetInput(image);
+    warper->SetDisplacementField(scaled);
+    warper->SetOutputParametersFromImage(image);
+    // Outside the slice, its darkest value (air), not 0 (which is soft tissue in CT).
+    warper->SetEdgePaddingValue(*std::min_element(
+      image->GetBufferPointer(), image->GetBufferPointer() + image->GetLargestPossibleRegion().GetNumberOfPixels()));
+    warper->Update();
+    return Plane::Pointer(warper->GetOutput());
+  };
+  std::size_t    fieldPair = ~std::size_t{ 0 };
+  Field::Pointer field;
+  Plane::Pointer imageA;
+  Plane::Pointer imageB;
   return UpsampleBy(
     sparse, grid, axis, factor, [&](const std::vector<itk::PlaneImage> & planes, std::size_t k, double t) {
-      const itk::PlaneImage & a = planes[k];
       if (k != fieldPair)
       {
+        imageA = toImage(planes[k]);
+        imageB = toImage(planes[k + 1]);
         const auto demons = itk::DiffeomorphicDemonsRegistrationFilter<Plane, Plane, Field>::New();
-        demons->SetFixedImage(toImage(a));
-        demons->SetMovingImage(toImage(planes[k + 1]));
+        demons->SetFixedImage(imageA);
+        demons->SetMovingImage(imageB);
         demons->SetNumberOfIterations(50);
         demons->SetStandardDeviations(1.5);
         demons->Update();
-        const itk::Vector<float, 2> * moves = demons->GetOutput()->GetBufferPointer();
-        field.Width = a.Width;
-        field.Height = a.Height;
-        field.X.resize(a.Pixels.size());
-        field.Y.resize(a.Pixels.size());
-        for (std::size_t p = 0; p < a.Pixels.size(); ++p)
-        {
-          field.X[p] = static_cast<float>(moves[p][0] / sparse->GetSpacing()[axes[0]]);
-          field.Y[p] = static_cast<float>(moves[p][1] / sparse->GetSpacing()[axes[1]]);
-        }
+        field = demons->GetOutput();
         fieldPair = k;
       }
-      return itk::RenderAlongField(a, planes[k + 1], field, t);
+      // A(x) matches B(x + d(x)): at t, A from x - t d(x) and B from x + (1 - t) d(x).
+      const auto      fromA = warp(imageA, field, static_cast<float>(-t));
+      const auto      fromB = warp(imageB, field, static_cast<float>(1.0 - t));
+      itk::PlaneImage frame = planes[k];
+      for (std::size_t p = 0; p < frame.Pixels.size(); ++p)
+      {
+        frame.Pixels[p] =
+          static_cast<float>((1.0 - t) * fromA->GetBufferPointer()[p] + t * fromB->GetBufferPointer()[p]);
+      }
+      return frame;
     });
 }
 
@@ -487,7 +535,7 @@ Slices(int argc, char ** argv)
     std::cout << "usage: uos slices IN OUT (--factor N | --spacing S) [--axis A] [--labels] [--sagittal FILE.png]\n"
                  "                  [--sphericity S] [--height-scale H] [--median R] [--weights wp,ws,wf,wz]\n"
                  "                  [--candidates K] [--bottom-stride N] [--cross-fade-limit L] [--pixel-tracking]\n"
-                 "                  [--json]\n\n"
+                 "                  [--field-levels N] [--field-iterations N] [--field-smoothing MM] [--json]\n\n"
                  "New slices between the slices of a volume. IN: a volume file or a DICOM series directory.\n"
                  "OUT: any ITK image file, or a directory for a DICOM series (new series, patient and study kept).\n"
                  "--factor N: N - 1 new slices per gap. --spacing S: the nearest whole factor to that spacing.\n"

@@ -145,8 +145,9 @@ UnionOfSpheresColorMorphImageFilter<TImage>::GenerateData()
   const auto & region = output->GetLargestPossibleRegion();
   for (unsigned int c = 0; c < channels; ++c)
   {
-    const PlaneImage frame = RenderAlongMotion(ChannelOf(a, c), ChannelOf(b, c), m_Morph->GetMotion(), m_T);
-    const auto       first = region.GetIndex();
+    const PlaneImage frame = RenderAlongMotion(
+      ChannelOf(a, c), ChannelOf(b, c), m_Morph->GetMotion(), m_T, m_Morph->GetFieldOptions().CubicSampling);
+    const auto first = region.GetIndex();
     for (ImageRegionIteratorWithIndex<ImageType> it(output, output->GetRequestedRegion()); !it.IsAtEnd(); ++it)
     {
       const auto & index = it.GetIndex();

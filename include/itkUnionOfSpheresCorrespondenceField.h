@@ -89,6 +89,9 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
   /** Refinement: Gaussian smoothing of the field after each iteration, pixels of the level (default
    * 1.5, >= 0): the regularisation (diffusion-like). */
   double FieldSigma{ 1.5 };
+  /** Rendering: sample the images by Keys' cubic convolution (sharper between pixels) instead of
+   * bilinearly (default off). */
+  bool CubicSampling{ false };
 
   /**@{*/
   /** Equal when every option is. */
@@ -96,7 +99,7 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
   operator==(const CorrespondenceFieldOptions & other) const
   {
     return FitSigma == other.FitSigma && RobustIterations == other.RobustIterations && Levels == other.Levels &&
-           Iterations == other.Iterations && FieldSigma == other.FieldSigma;
+           Iterations == other.Iterations && FieldSigma == other.FieldSigma && CubicSampling == other.CubicSampling;
   }
   bool
   operator!=(const CorrespondenceFieldOptions & other) const
@@ -123,7 +126,8 @@ inline std::ostream &
 operator<<(std::ostream & os, const CorrespondenceFieldOptions & options)
 {
   return os << "FitSigma " << options.FitSigma << ", RobustIterations " << options.RobustIterations << ", Levels "
-            << options.Levels << ", Iterations " << options.Iterations << ", FieldSigma " << options.FieldSigma;
+            << options.Levels << ", Iterations " << options.Iterations << ", FieldSigma " << options.FieldSigma
+            << ", CubicSampling " << options.CubicSampling;
 }
 
 /** Prints the mode's name. */
@@ -224,15 +228,18 @@ ComputeCorrespondenceField(const PlaneImage & a, const PlaneImage & b, std::vect
                            const CorrespondenceFieldOptions & options);
 
 /** \brief The frame at t in [0, 1] along a motion: a point p at t comes from q = G(G_t^-1(p)) in B's
- * frame, and the frame is (1 - t) A(G^-1(q - t r(q))) + t B(q + (1 - t) r(q)), r the residual.
+ * frame, and the frame is (1 - t) A(G^-1(q - t r(q))) + t B(q + (1 - t) r(q)), r the residual (the
+ * images sampled as RenderAlongField() does).
  * t = 0 gives A and t = 1 gives B exactly. With the identity as global part it is RenderAlongField()
  * of the residual. Throws std::invalid_argument for mismatched grids. */
 UnionOfSpheres_EXPORT PlaneImage
-RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion & motion, double t);
+RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion & motion, double t,
+                  bool cubicSampling = false);
 
 /** \brief The frame at t in [0, 1] of the midpoint field u between `a` and `b`:
- * (1 - t) A(p - t u(p)) + t B(p + (1 - t) u(p)), bilinear samples (clamped at the border). t = 0 gives A
- * and t = 1 gives B exactly.
+ * (1 - t) A(p - t u(p)) + t B(p + (1 - t) u(p)), the images sampled bilinearly or, with
+ * `cubicSampling`, by Keys' cubic convolution (the fields bilinearly; clamped at the border). t = 0
+ * gives A and t = 1 gives B exactly.
  *
  * With `before` (the image before A) and `fieldBefore` (its midpoint field to A) and `after` and
  * `fieldAfter` (B to the image after B) given, the four samples along the trajectory through the four
@@ -241,8 +248,9 @@ RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion 
  * Throws std::invalid_argument for mismatched grids. */
 UnionOfSpheres_EXPORT PlaneImage
 RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & field, double t,
-                 const PlaneImage * before = nullptr, const PlaneField * fieldBefore = nullptr,
-                 const PlaneImage * after = nullptr, const PlaneField * fieldAfter = nullptr);
+                 bool cubicSampling = false, const PlaneImage * before = nullptr,
+                 const PlaneField * fieldBefore = nullptr, const PlaneImage * after = nullptr,
+                 const PlaneField * fieldAfter = nullptr);
 
 } // end namespace itk
 

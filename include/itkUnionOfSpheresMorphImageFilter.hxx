@@ -339,7 +339,7 @@ void
 UnionOfSpheresMorphImageFilter<TImage>::RenderAlongCorrespondenceField()
 {
   ImageType *      output = this->GetOutput();
-  const PlaneImage frame = RenderAlongMotion(m_PlaneA, m_PlaneB, m_Motion, m_T);
+  const PlaneImage frame = RenderAlongMotion(m_PlaneA, m_PlaneB, m_Motion, m_T, m_FieldOptions.CubicSampling);
   const auto       first = output->GetLargestPossibleRegion().GetIndex();
   for (ImageRegionIteratorWithIndex<ImageType> it(output, output->GetRequestedRegion()); !it.IsAtEnd(); ++it)
   {

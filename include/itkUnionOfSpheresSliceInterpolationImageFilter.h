@@ -88,7 +88,11 @@ namespace itk
  * - RadiusInterpolation (Linear), grey mode: how radii go from A to B.
  * - RenderMode (CorrespondenceField), grey mode: see above.
  * - FieldOptions, grey mode, CorrespondenceField: the field's fit and refinement
- *   (CorrespondenceFieldOptions; defaults as there).
+ *   (CorrespondenceFieldOptions; defaults as there, except Levels 2 and CubicSampling on).
+ * - FieldSmoothingScale (3, >= 0; physical units), grey mode, CorrespondenceField: the field's
+ *   regularisation in physical units, so that it means the same anatomy at any pixel size: the
+ *   refinement smooths at FieldSmoothingScale / (mean in-plane spacing) pixels, at least 1, in place
+ *   of FieldOptions' FieldSigma; 0 takes FieldOptions' FieldSigma as it is.
  * - ModelShrinkFactor (2, 1 .. 64), grey mode, CorrespondenceField: the unions are built from the
  *   slices binned by this factor (at most down to 16 pixels a side; the height scale kept in
  *   spacings of the binned slice).
@@ -209,6 +213,12 @@ public:
   itkGetConstReferenceMacro(FieldOptions, CorrespondenceFieldOptions);
   /**@}*/
   /**@{*/
+  /** Grey mode, CorrespondenceField: the field's smoothing in physical units (default 3; 0: FieldOptions'
+   * FieldSigma in pixels). */
+  itkSetClampMacro(FieldSmoothingScale, double, 0.0, NumericTraits<double>::max());
+  itkGetConstMacro(FieldSmoothingScale, double);
+  /**@}*/
+  /**@{*/
   /** Grey mode, CorrespondenceField: blend along trajectories through four slices by a Catmull-Rom
    * cubic (default on), or linearly between the bracketing two. */
   itkSetMacro(CubicAcrossSlices, bool);
@@ -278,6 +288,8 @@ private:
   DefaultModelOptions();
   static MatchingOptions
   DefaultMatchingOptions();
+  static CorrespondenceFieldOptions
+  DefaultFieldOptions();
   /** The input slices [first, last] that bracket the output slices [first, last] along the axis. */
   std::pair<IndexValueType, IndexValueType>
   BracketingInputSlices(IndexValueType firstOutputSlice, IndexValueType lastOutputSlice) const;
@@ -347,7 +359,8 @@ private:
   unsigned int                      m_DisplacementMedianRadius{ 2 };
   bool                              m_ConsistencyFallback{ true };
   UnionOfSpheresRenderMode          m_RenderMode{ UnionOfSpheresRenderMode::CorrespondenceField };
-  CorrespondenceFieldOptions        m_FieldOptions{};
+  CorrespondenceFieldOptions        m_FieldOptions{ DefaultFieldOptions() };
+  double                            m_FieldSmoothingScale{ 3.0 };
   bool                              m_CubicAcrossSlices{ true };
   unsigned int                      m_ModelShrinkFactor{ 2 };
   unsigned int                      m_SliceFactor{ 2 };

@@ -88,6 +88,18 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultM
 }
 
 template <typename TInputImage, typename TOutputImage>
+CorrespondenceFieldOptions
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultFieldOptions()
+{
+  // Neighbouring slices move little: two levels; and cubic sampling keeps thin bright bone sharp
+  // (both chosen by the leave-out protocol on the bundled CT and T1 volumes: docs/evaluation.md).
+  CorrespondenceFieldOptions options;
+  options.Levels = 2;
+  options.CubicSampling = true;
+  return options;
+}
+
+template <typename TInputImage, typename TOutputImage>
 void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetModelOptions(
   const HeightFieldModelOptions & options)
@@ -529,7 +541,12 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Correspo
         buffer[d] = center[d] / spacing[d] - static_cast<double>(first[d]);
       }
     });
-  PlaneField field = ComputeCorrespondenceField(a.Plane, b.Plane, samples, m_FieldOptions);
+  CorrespondenceFieldOptions options = m_FieldOptions;
+  if (m_FieldSmoothingScale > 0.0)
+  {
+    options.FieldSigma = std::max(1.0, 2.0 * m_FieldSmoothingScale / (spacing[0] + spacing[1]));
+  }
+  PlaneField field = ComputeCorrespondenceField(a.Plane, b.Plane, samples, options);
   seconds.Match += UnionOfSpheresMorph::SecondsSince(start);
   return field;
 }
@@ -616,15 +633,17 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
     for (IndexValueType outputSlice = firstSlice; outputSlice <= lastSlice; ++outputSlice)
     {
       const double     t = static_cast<double>(outputSlice - pairs[j] * factor) / static_cast<double>(factor);
+      const bool       sharp = m_FieldOptions.CubicSampling;
       const PlaneImage frame = cubic ? RenderAlongField(a.Plane,
                                                         b.Plane,
                                                         fields[field],
                                                         t,
+                                                        sharp,
                                                         &models[field - 1]->Plane,
                                                         &fields[field - 1],
                                                         &models[field + 2]->Plane,
                                                         &fields[field + 1])
-                                     : RenderAlongField(a.Plane, b.Plane, fields[field], t);
+                                     : RenderAlongField(a.Plane, b.Plane, fields[field], t, sharp);
       this->WriteSlice(outputSlice, [&](const typename SliceImageType::IndexType & index) {
         return frame.Pixels[static_cast<SizeValueType>(index[0] - first[inPlane[0]]) +
                             frame.Width * static_cast<SizeValueType>(index[1] - first[inPlane[1]])];
@@ -792,6 +811,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
      << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
   os << indent << "RenderMode: " << m_RenderMode << std::endl;
   os << indent << "FieldOptions: " << m_FieldOptions << std::endl;
+  os << indent << "FieldSmoothingScale: " << m_FieldSmoothingScale << " (0 = FieldOptions' FieldSigma)" << std::endl;
   os << indent << "CubicAcrossSlices: " << m_CubicAcrossSlices << std::endl;
   os << indent << "ModelShrinkFactor: " << m_ModelShrinkFactor << std::endl;
   os << indent << "DisplacementMedianRadius: " << m_DisplacementMedianRadius << std::endl;

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -73,6 +74,45 @@ BilinearAt(const float * values, long width, long height, double x, double y)
   const double top = (1.0 - fx) * values[x0 + width * y0] + fx * values[x1 + width * y0];
   const double bottom = (1.0 - fx) * values[x0 + width * y1] + fx * values[x1 + width * y1];
   return (1.0 - fy) * top + fy * bottom;
+}
+
+/** Keys' cubic convolution (a = -1/2) at (x, y) of a width x height array, clamped at the border:
+ * sharper than bilinear between pixels, exact at them. */
+double
+CubicConvolutionAt(const float * values, long width, long height, double x, double y)
+{
+  x = std::min(std::max(x, 0.0), static_cast<double>(width - 1));
+  y = std::min(std::max(y, 0.0), static_cast<double>(height - 1));
+  const long   x0 = static_cast<long>(x);
+  const long   y0 = static_cast<long>(y);
+  const double fx = x - static_cast<double>(x0);
+  const double fy = y - static_cast<double>(y0);
+  const auto   kernel = [](double d) {
+    d = std::abs(d);
+    return d <= 1.0 ? (1.5 * d - 2.5) * d * d + 1.0 : (d < 2.0 ? ((-0.5 * d + 2.5) * d - 4.0) * d + 2.0 : 0.0);
+  };
+  double sum = 0.0;
+  for (long j = -1; j <= 2; ++j)
+  {
+    const long   row = std::min(std::max(y0 + j, 0L), height - 1);
+    const double weightY = kernel(static_cast<double>(j) - fy);
+    for (long i = -1; i <= 2; ++i)
+    {
+      const long column = std::min(std::max(x0 + i, 0L), width - 1);
+      sum += weightY * kernel(static_cast<double>(i) - fx) * values[column + width * row];
+    }
+  }
+  return sum;
+}
+
+/** How a render samples its images: bilinearly, or by cubic convolution. */
+std::function<double(const std::vector<float> &, double, double)>
+ImageSampler(long width, long height, bool cubic)
+{
+  return [width, height, cubic](const std::vector<float> & values, double x, double y) {
+    return cubic ? CubicConvolutionAt(values.data(), width, height, x, y)
+                 : BilinearAt(values.data(), width, height, x, y);
+  };
 }
 
 double
@@ -743,11 +783,11 @@ ComputeCorrespondenceMotion(const PlaneImage & a, const PlaneImage & b, std::vec
 }
 
 PlaneImage
-RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion & motion, double t)
+RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion & motion, double t, bool cubicSampling)
 {
   if (motion.Global.IsIdentity())
   {
-    return RenderAlongField(a, b, motion.Residual, t);
+    return RenderAlongField(a, b, motion.Residual, t, cubicSampling);
   }
   CheckGrid(a.Width, a.Height, a.Pixels.size(), "image A");
   CheckGrid(a.Width, a.Height, b.Pixels.size(), "image B");
@@ -762,6 +802,7 @@ RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion 
   const long         width = static_cast<long>(a.Width);
   const long         height = static_cast<long>(a.Height);
   const PlaneField & residual = motion.Residual;
+  const auto         sampleImage = ImageSampler(width, height, cubicSampling);
   return MakePlane(a.Width, a.Height, [&](long x, long y, std::size_t) {
     // p at t came from G_t^-1(p) in A, which G carries to q in B's frame.
     const double p[2] = { static_cast<double>(x), static_cast<double>(y) };
@@ -774,8 +815,8 @@ RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion 
     const double alignedA[2] = { q[0] - t * rx, q[1] - t * ry };
     double       pointA[2];
     MapAffine(inverse, alignedA, pointA);
-    const double valueA = BilinearAt(a.Pixels.data(), width, height, pointA[0], pointA[1]);
-    const double valueB = BilinearAt(b.Pixels.data(), width, height, q[0] + (1.0 - t) * rx, q[1] + (1.0 - t) * ry);
+    const double valueA = sampleImage(a.Pixels, pointA[0], pointA[1]);
+    const double valueB = sampleImage(b.Pixels, q[0] + (1.0 - t) * rx, q[1] + (1.0 - t) * ry);
     return (1.0 - t) * valueA + t * valueB;
   });
 }
@@ -901,7 +942,7 @@ RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const Corr
 }
 
 PlaneImage
-RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & field, double t,
+RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & field, double t, bool cubicSampling,
                  const PlaneImage * before, const PlaneField * fieldBefore, const PlaneImage * after,
                  const PlaneField * fieldAfter)
 {
@@ -924,6 +965,7 @@ RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & 
   const auto sample = [width, height](const std::vector<float> & values, double x, double y) {
     return BilinearAt(values.data(), width, height, x, y);
   };
+  const auto sampleImage = ImageSampler(width, height, cubicSampling);
   // Catmull-Rom weights of the four samples at t (before, A, B, after).
   const double t2 = t * t;
   const double t3 = t2 * t;
@@ -936,17 +978,17 @@ RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & 
     const double xb = static_cast<double>(x) + (1.0 - t) * field.X[p];
     const double yb = static_cast<double>(y) + (1.0 - t) * field.Y[p];
     // Exact at the ends: A's and B's own pixels, not a resampling of them.
-    const double valueA = t == 0.0 ? a.Pixels[p] : sample(a.Pixels, xa, ya);
-    const double valueB = t == 1.0 ? b.Pixels[p] : sample(b.Pixels, xb, yb);
+    const double valueA = t == 0.0 ? a.Pixels[p] : sampleImage(a.Pixels, xa, ya);
+    const double valueB = t == 1.0 ? b.Pixels[p] : sampleImage(b.Pixels, xb, yb);
     double       value = (1.0 - t) * valueA + t * valueB;
     if (cubic && t > 0.0 && t < 1.0)
     {
       // The trajectory goes on from A's point by the field before A (its value there stands for
       // the value at that field's own midpoint) and from B's point by the field after B.
       const double valueBefore =
-        sample(before->Pixels, xa - sample(fieldBefore->X, xa, ya), ya - sample(fieldBefore->Y, xa, ya));
+        sampleImage(before->Pixels, xa - sample(fieldBefore->X, xa, ya), ya - sample(fieldBefore->Y, xa, ya));
       const double valueAfter =
-        sample(after->Pixels, xb + sample(fieldAfter->X, xb, yb), yb + sample(fieldAfter->Y, xb, yb));
+        sampleImage(after->Pixels, xb + sample(fieldAfter->X, xb, yb), yb + sample(fieldAfter->Y, xb, yb));
       const double cubicValue =
         weights[0] * valueBefore + weights[1] * valueA + weights[2] * valueB + weights[3] * valueAfter;
       const double low = std::min(std::min(valueBefore, valueAfter), std::min(valueA, valueB));
