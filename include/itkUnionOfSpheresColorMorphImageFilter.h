@@ -18,7 +18,6 @@
 #ifndef itkUnionOfSpheresColorMorphImageFilter_h
 #define itkUnionOfSpheresColorMorphImageFilter_h
 
-#include "itkImageToImageFilter.h"
 #include "itkUnionOfSpheresMorphImageFilter.h"
 
 namespace itk
@@ -51,7 +50,7 @@ namespace itk
  * \ingroup UnionOfSpheres
  */
 template <typename TImage>
-class ITK_TEMPLATE_EXPORT UnionOfSpheresColorMorphImageFilter : public ImageToImageFilter<TImage, TImage>
+class ITK_TEMPLATE_EXPORT UnionOfSpheresColorMorphImageFilter : public UnionOfSpheresTwoImageFilter<TImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresColorMorphImageFilter);
@@ -59,7 +58,7 @@ public:
   /** Standard class type aliases. */
   /**@{*/
   using Self = UnionOfSpheresColorMorphImageFilter;
-  using Superclass = ImageToImageFilter<TImage, TImage>;
+  using Superclass = UnionOfSpheresTwoImageFilter<TImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
   /**@}*/
@@ -67,7 +66,7 @@ public:
   /** Method for creation through the object factory. */
   itkNewMacro(Self);
   /** Run-time type information (and related methods). */
-  itkTypeMacro(UnionOfSpheresColorMorphImageFilter, ImageToImageFilter);
+  itkTypeMacro(UnionOfSpheresColorMorphImageFilter, UnionOfSpheresTwoImageFilter);
 
   /**@{*/
   /** The colour image, its pixel, the luminance image and the inner morph filter. */
@@ -78,12 +77,6 @@ public:
   /**@}*/
   static_assert(TImage::ImageDimension == 2, "UnionOfSpheresColorMorphImageFilter morphs 2D images");
 
-  /** Image A (t = 0). */
-  void
-  SetInput1(const ImageType * image);
-  /** Image B (t = 1). */
-  void
-  SetInput2(const ImageType * image);
   /**@{*/
   /** The time of the output: 0 gives image A, 1 image B (default 0.5; clamped to [0, 1]). */
   itkSetClampMacro(T, double, 0.0, 1.0);
@@ -103,9 +96,6 @@ protected:
   /** Prints every parameter and the inner filter. */
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
-  /** Requests the whole of every input. */
-  void
-  GenerateInputRequestedRegion() override;
   /** Does the work of Update(). */
   void
   GenerateData() override;

@@ -30,37 +30,7 @@ namespace itk
 template <typename TImage>
 UnionOfSpheresColorMorphImageFilter<TImage>::UnionOfSpheresColorMorphImageFilter()
   : m_Morph(MorphType::New())
-{
-  this->SetNumberOfRequiredInputs(2);
-}
-
-template <typename TImage>
-void
-UnionOfSpheresColorMorphImageFilter<TImage>::SetInput1(const ImageType * image)
-{
-  this->SetNthInput(0, const_cast<ImageType *>(image));
-}
-
-template <typename TImage>
-void
-UnionOfSpheresColorMorphImageFilter<TImage>::SetInput2(const ImageType * image)
-{
-  this->SetNthInput(1, const_cast<ImageType *>(image));
-}
-
-template <typename TImage>
-void
-UnionOfSpheresColorMorphImageFilter<TImage>::GenerateInputRequestedRegion()
-{
-  for (unsigned int i = 0; i < 2; ++i)
-  {
-    auto * input = const_cast<ImageType *>(this->GetInput(i));
-    if (input)
-    {
-      input->SetRequestedRegionToLargestPossibleRegion();
-    }
-  }
-}
+{}
 
 template <typename TImage>
 auto

@@ -18,7 +18,7 @@
 #ifndef itkUnionOfSpheresMorphImageFilter_h
 #define itkUnionOfSpheresMorphImageFilter_h
 
-#include "itkImageToImageFilter.h"
+#include "itkUnionOfSpheresTwoImageFilter.h"
 #include "itkInterpolateImageFunction.h"
 #include "itkUnionOfSpheres.h"
 #include "itkUnionOfSpheresCorrespondenceField.h"
@@ -115,7 +115,7 @@ namespace itk
  * \ingroup UnionOfSpheres
  */
 template <typename TImage>
-class ITK_TEMPLATE_EXPORT UnionOfSpheresMorphImageFilter : public ImageToImageFilter<TImage, TImage>
+class ITK_TEMPLATE_EXPORT UnionOfSpheresMorphImageFilter : public UnionOfSpheresTwoImageFilter<TImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresMorphImageFilter);
@@ -123,7 +123,7 @@ public:
   /** Standard class type aliases. */
   /**@{*/
   using Self = UnionOfSpheresMorphImageFilter;
-  using Superclass = ImageToImageFilter<TImage, TImage>;
+  using Superclass = UnionOfSpheresTwoImageFilter<TImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
   /**@}*/
@@ -131,7 +131,7 @@ public:
   /** Method for creation through the object factory. */
   itkNewMacro(Self);
   /** Run-time type information (and related methods). */
-  itkTypeMacro(UnionOfSpheresMorphImageFilter, ImageToImageFilter);
+  itkTypeMacro(UnionOfSpheresMorphImageFilter, UnionOfSpheresTwoImageFilter);
 
   /**@{*/
   /** The image, pixel, union and interpolator types. */
@@ -143,12 +143,6 @@ public:
 
   static_assert(TImage::ImageDimension == 2, "UnionOfSpheresMorphImageFilter morphs 2D images");
 
-  /** Image A (t = 0). */
-  void
-  SetInput1(const ImageType * image);
-  /** Image B (t = 1). */
-  void
-  SetInput2(const ImageType * image);
 
   /**@{*/
   /** The time of the output: 0 gives image A, 1 image B (default 0.5; values outside [0, 1] are
@@ -319,9 +313,6 @@ protected:
   /** Checks the inputs' grids (see the class description). */
   void
   VerifyInputInformation() ITKv5_CONST override;
-  /** Requests the whole of every input. */
-  void
-  GenerateInputRequestedRegion() override;
   /** Does the work of Update(). */
   void
   GenerateData() override;

@@ -36,23 +36,7 @@ template <typename TImage>
 UnionOfSpheresMorphImageFilter<TImage>::UnionOfSpheresMorphImageFilter()
   : m_Interpolator(LinearInterpolateImageFunction<ImageType, double>::New())
   , m_SphereInterpolator(UnionOfSpheresInterpolator<UnionOfSpheresType>::New())
-{
-  this->SetNumberOfRequiredInputs(2);
-}
-
-template <typename TImage>
-void
-UnionOfSpheresMorphImageFilter<TImage>::SetInput1(const ImageType * image)
-{
-  this->SetNthInput(0, const_cast<ImageType *>(image));
-}
-
-template <typename TImage>
-void
-UnionOfSpheresMorphImageFilter<TImage>::SetInput2(const ImageType * image)
-{
-  this->SetNthInput(1, const_cast<ImageType *>(image));
-}
+{}
 
 template <typename TImage>
 void
@@ -83,21 +67,6 @@ UnionOfSpheresMorphImageFilter<TImage>::VerifyInputInformation() ITKv5_CONST
                       << " spacing " << b->GetSpacing()
                       << "; directions compared too): resample input 2 onto input 1's grid, or turn "
                          "ResampleInput2 on");
-  }
-}
-
-template <typename TImage>
-void
-UnionOfSpheresMorphImageFilter<TImage>::GenerateInputRequestedRegion()
-{
-  // Tracked surface points may fall anywhere in either image.
-  for (unsigned int i = 0; i < 2; ++i)
-  {
-    auto * input = const_cast<ImageType *>(this->GetInput(i));
-    if (input)
-    {
-      input->SetRequestedRegionToLargestPossibleRegion();
-    }
   }
 }
 

@@ -18,7 +18,7 @@
 #ifndef itkUnionOfSpheresShapeInterpolationImageFilter_h
 #define itkUnionOfSpheresShapeInterpolationImageFilter_h
 
-#include "itkImageToImageFilter.h"
+#include "itkUnionOfSpheresTwoImageFilter.h"
 #include "itkMatrixOffsetTransformBase.h"
 #include "itkUnionOfSpheres.h"
 #include "itkUnionOfSpheresShapeCorrespondence.h"
@@ -103,8 +103,7 @@ namespace itk
  * \ingroup UnionOfSpheres
  */
 template <typename TLabelImage>
-class ITK_TEMPLATE_EXPORT UnionOfSpheresShapeInterpolationImageFilter
-  : public ImageToImageFilter<TLabelImage, TLabelImage>
+class ITK_TEMPLATE_EXPORT UnionOfSpheresShapeInterpolationImageFilter : public UnionOfSpheresTwoImageFilter<TLabelImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresShapeInterpolationImageFilter);
@@ -112,7 +111,7 @@ public:
   /** Standard class type aliases. */
   /**@{*/
   using Self = UnionOfSpheresShapeInterpolationImageFilter;
-  using Superclass = ImageToImageFilter<TLabelImage, TLabelImage>;
+  using Superclass = UnionOfSpheresTwoImageFilter<TLabelImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
   /**@}*/
@@ -120,7 +119,7 @@ public:
   /** Method for creation through the object factory. */
   itkNewMacro(Self);
   /** Run-time type information (and related methods). */
-  itkTypeMacro(UnionOfSpheresShapeInterpolationImageFilter, ImageToImageFilter);
+  itkTypeMacro(UnionOfSpheresShapeInterpolationImageFilter, UnionOfSpheresTwoImageFilter);
 
   /**@{*/
   /** The image, pixel, union and alignment transform types. */
@@ -132,13 +131,6 @@ public:
   /**@}*/
 
   static_assert(ImageDimension == 2 || ImageDimension == 3, "shapes are 2D or 3D");
-
-  /** Shape A (t = 0). */
-  void
-  SetInput1(const ImageType * image);
-  /** Shape B (t = 1). */
-  void
-  SetInput2(const ImageType * image);
 
   /**@{*/
   /** The time of the output: 0 gives shape A, 1 shape B (default 0.5; values outside [0, 1] are
@@ -238,7 +230,7 @@ public:
   /**@}*/
 
 protected:
-  UnionOfSpheresShapeInterpolationImageFilter();
+  UnionOfSpheresShapeInterpolationImageFilter() = default;
   ~UnionOfSpheresShapeInterpolationImageFilter() override = default;
   /** Prints every parameter (and the results of the last update, if any). */
   void
@@ -247,9 +239,6 @@ protected:
   void
   VerifyInputInformation() ITKv5_CONST override
   {}
-  /** Requests the whole of every input. */
-  void
-  GenerateInputRequestedRegion() override;
   /** Generates the whole output: the volume of the shape is a property of all of it. */
   void
   EnlargeOutputRequestedRegion(DataObject * output) override;

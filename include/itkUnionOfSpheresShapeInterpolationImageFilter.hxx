@@ -141,26 +141,6 @@ private:
 } // namespace UnionOfSpheresShapes
 
 template <typename TLabelImage>
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::UnionOfSpheresShapeInterpolationImageFilter()
-{
-  this->SetNumberOfRequiredInputs(2);
-}
-
-template <typename TLabelImage>
-void
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SetInput1(const ImageType * image)
-{
-  this->SetNthInput(0, const_cast<ImageType *>(image));
-}
-
-template <typename TLabelImage>
-void
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SetInput2(const ImageType * image)
-{
-  this->SetNthInput(1, const_cast<ImageType *>(image));
-}
-
-template <typename TLabelImage>
 void
 UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SetMatchingOptions(const MatchingOptions & options)
 {
@@ -168,21 +148,6 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SetMatchingOptions(con
   {
     m_MatchingOptions = options;
     this->Modified();
-  }
-}
-
-template <typename TLabelImage>
-void
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateInputRequestedRegion()
-{
-  // Tracked points may fall anywhere in either shape.
-  for (unsigned int i = 0; i < 2; ++i)
-  {
-    auto * input = const_cast<ImageType *>(this->GetInput(i));
-    if (input)
-    {
-      input->SetRequestedRegionToLargestPossibleRegion();
-    }
   }
 }
 
