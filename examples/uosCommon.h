@@ -145,6 +145,18 @@ ReadImage(const std::string & fileName)
   return reader->GetOutput();
 }
 
+/** Writes an image to any ITK image file (compressed where the format allows). */
+template <typename TImage>
+void
+WriteImage(const TImage * image, const std::string & fileName)
+{
+  auto writer = itk::ImageFileWriter<TImage>::New();
+  writer->SetInput(image);
+  writer->SetFileName(fileName);
+  writer->UseCompressionOn();
+  writer->Update();
+}
+
 /** --weights wp,ws,wf,wz (default 1,1,0.5,1) and --candidates K (default 16) of the matching. */
 struct MatchingWeights
 {

@@ -24,6 +24,7 @@
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
 #include "itkWarpImageFilter.h"
+#include "itkUnionOfSpheresColorSliceInterpolationImageFilter.h"
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include "uosCommon.h"
 #include "uosVolumes.h"
@@ -47,13 +48,12 @@ const std::vector<std::string> sliceOptions{ "factor",        "spacing",        
                                              "field-levels",  "field-iterations", "field-smoothing",
                                              "json" };
 
-/** The slice filter with the options of the command line (--axis, --labels, --sphericity,
- * --height-scale, --bottom-stride, --median, --weights, --candidates, --cross-fade-limit). */
-SliceFilter::Pointer
-MakeSliceFilter(const Arguments & args, const Volume * input)
+/** Sets the options of the command line on a slice filter (--axis, --labels, --sphericity,
+ * --height-scale, --bottom-stride, --median, --weights, --candidates, --cross-fade-limit,
+ * --pixel-tracking, --field-*). */
+void
+ConfigureSliceFilter(const Arguments & args, SliceFilter * filter)
 {
-  auto filter = SliceFilter::New();
-  filter->SetInput(input);
   const double axis = args.GetNumber("axis", 2);
   if (axis < 0 || axis > 2 || axis != std::floor(axis))
   {
@@ -114,8 +114,95 @@ MakeSliceFilter(const Arguments & args, const Volume * input)
     throw std::invalid_argument("--median takes a whole radius, 0 or more");
   }
   filter->SetDisplacementMedianRadius(static_cast<unsigned int>(median));
+}
+
+/** The slice filter of `input` with the options of the command line. */
+SliceFilter::Pointer
+MakeSliceFilter(const Arguments & args, const Volume * input)
+{
+  auto filter = SliceFilter::New();
+  filter->SetInput(input);
+  ConfigureSliceFilter(args, filter);
   WatchProgress(filter, "slices");
   return filter;
+}
+
+/** --factor N or --spacing S on a slice filter. */
+void
+SetSliceFactor(const Arguments & args, SliceFilter * filter)
+{
+  if (args.Has("factor") == args.Has("spacing"))
+  {
+    throw std::invalid_argument("give one of --factor N or --spacing S");
+  }
+  if (args.Has("factor"))
+  {
+    const double factor = args.GetNumber("factor", 0);
+    if (factor < 1 || factor != std::floor(factor))
+    {
+      throw std::invalid_argument("--factor takes a whole number, at least 1 (1 copies the volume)");
+    }
+    filter->SetNumberOfIntermediateSlices(static_cast<unsigned int>(factor) - 1);
+    return;
+  }
+  const double spacing = args.GetNumber("spacing", 0);
+  if (!(spacing > 0))
+  {
+    throw std::invalid_argument("--spacing takes a positive spacing in mm");
+  }
+  filter->SetOutputSliceSpacing(spacing);
+}
+
+/** Whether a file (not a DICOM directory) holds a volume of 8-bit RGB pixels. */
+bool
+IsColourVolumeFile(const std::string & path)
+{
+  if (IsDicomDirectoryPath(path))
+  {
+    return false;
+  }
+  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    return false;
+  }
+  io->SetFileName(path);
+  io->ReadImageInformation();
+  // A 2D file goes on to ReadVolume(), which refuses it.
+  return io->GetNumberOfDimensions() >= 3 && io->GetNumberOfComponents() == 3 &&
+         io->GetComponentType() == itk::IOComponentEnum::UCHAR;
+}
+
+/** uos slices on an 8-bit RGB volume: the correspondence from its luminance, every channel
+ * carried along it. */
+int
+ColourSlices(const Arguments & args)
+{
+  if (args.Has("labels") || args.Has("pixel-tracking") || args.Has("sagittal"))
+  {
+    throw std::invalid_argument("--labels, --pixel-tracking and --sagittal take grey volumes; colour volumes are "
+                                "interpolated along the correspondence fields of their luminance");
+  }
+  using ColourVolume = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+  auto filter = itk::UnionOfSpheresColorSliceInterpolationImageFilter<ColourVolume>::New();
+  filter->SetInput(ReadImage<ColourVolume>(args.Positionals()[0]));
+  ConfigureSliceFilter(args, filter->GetModifiableSliceInterpolator());
+  SetSliceFactor(args, filter->GetModifiableSliceInterpolator());
+  WatchProgress(filter, "slices");
+  Stopwatch watch;
+  filter->Update();
+  const double seconds = watch.Seconds();
+  WriteImage(filter->GetOutput(), args.Positionals()[1]);
+
+  const SliceFilter * inner = filter->GetSliceInterpolator();
+  Json                json;
+  json.Add("colour", "rgb");
+  json.Add("factor", inner->GetSliceFactor());
+  json.Add("output_spacing", filter->GetOutput()->GetSpacing()[inner->GetSliceAxis()]);
+  json.Add("seconds", seconds);
+  json.Add("peak_mb", PeakMemoryMB());
+  json.Print(std::cout, args.Has("json"));
+  return 0;
 }
 
 /** ITK's linear resampling of `input` onto `grid`: between slices, the linear blend. */
@@ -536,7 +623,8 @@ Slices(int argc, char ** argv)
                  "                  [--sphericity S] [--height-scale H] [--median R] [--weights wp,ws,wf,wz]\n"
                  "                  [--candidates K] [--bottom-stride N] [--cross-fade-limit L] [--pixel-tracking]\n"
                  "                  [--field-levels N] [--field-iterations N] [--field-smoothing MM] [--json]\n\n"
-                 "New slices between the slices of a volume. IN: a volume file or a DICOM series directory.\n"
+                 "New slices between the slices of a volume. IN: a volume file or a DICOM series directory;\n"
+                 "an 8-bit RGB volume file is interpolated along the correspondence of its luminance.\n"
                  "OUT: any ITK image file, or a directory for a DICOM series (new series, patient and study kept).\n"
                  "--factor N: N - 1 new slices per gap. --spacing S: the nearest whole factor to that spacing.\n"
                  "--axis A: the axis across the slices (default 2). --labels: a label volume, shapes interpolated.\n"
@@ -547,30 +635,13 @@ Slices(int argc, char ** argv)
   std::vector<std::string> known = sliceOptions;
   known.push_back("sagittal");
   args.Expect(2, known);
-  if (args.Has("factor") == args.Has("spacing"))
+  if (IsColourVolumeFile(args.Positionals()[0]))
   {
-    throw std::invalid_argument("give one of --factor N or --spacing S");
+    return ColourSlices(args);
   }
   const VolumeFile input = ReadVolume(args.Positionals()[0]);
   auto             filter = MakeSliceFilter(args, input.Image);
-  if (args.Has("factor"))
-  {
-    const double factor = args.GetNumber("factor", 0);
-    if (factor < 1 || factor != std::floor(factor))
-    {
-      throw std::invalid_argument("--factor takes a whole number, at least 1 (1 copies the volume)");
-    }
-    filter->SetNumberOfIntermediateSlices(static_cast<unsigned int>(factor) - 1);
-  }
-  else
-  {
-    const double spacing = args.GetNumber("spacing", 0);
-    if (!(spacing > 0))
-    {
-      throw std::invalid_argument("--spacing takes a positive spacing in mm");
-    }
-    filter->SetOutputSliceSpacing(spacing);
-  }
+  SetSliceFactor(args, filter);
   Stopwatch watch;
   filter->Update();
   const double   seconds = watch.Seconds();

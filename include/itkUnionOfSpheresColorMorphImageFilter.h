@@ -90,6 +90,11 @@ public:
   /** Seconds of the last rendering of the channels. */
   itkGetConstMacro(RenderSeconds, double);
 
+  /** The later of this filter's and the inner filter's modification times, so that options set on
+   * the inner filter update the output. */
+  ModifiedTimeType
+  GetMTime() const override;
+
 protected:
   UnionOfSpheresColorMorphImageFilter();
   ~UnionOfSpheresColorMorphImageFilter() override = default;
@@ -101,13 +106,6 @@ protected:
   GenerateData() override;
 
 private:
-  /** The luminance of a colour image, on its grid. */
-  static typename LuminanceImageType::Pointer
-  LuminanceOf(const ImageType * image);
-  /** Channel `channel` of a colour image as a plane. */
-  static PlaneImage
-  ChannelOf(const ImageType * image, unsigned int channel);
-
   double                               m_T{ 0.5 };
   typename MorphType::Pointer          m_Morph{};
   typename LuminanceImageType::Pointer m_LuminanceA{};

@@ -19,8 +19,7 @@
 #define itkUnionOfSpheresColorMorphImageFilter_hxx
 
 #include "itkUnionOfSpheresColorMorphImageFilter.h"
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIterator.h"
+#include "itkImageRegionIteratorWithIndex.h"
 #include "itkUnionOfSpheresMorphStages.h"
 #include <chrono>
 
@@ -33,51 +32,11 @@ UnionOfSpheresColorMorphImageFilter<TImage>::UnionOfSpheresColorMorphImageFilter
 {}
 
 template <typename TImage>
-auto
-UnionOfSpheresColorMorphImageFilter<TImage>::LuminanceOf(const ImageType * image) ->
-  typename LuminanceImageType::Pointer
+ModifiedTimeType
+UnionOfSpheresColorMorphImageFilter<TImage>::GetMTime() const
 {
-  auto luminance = LuminanceImageType::New();
-  luminance->CopyInformation(image);
-  luminance->SetRegions(image->GetLargestPossibleRegion());
-  luminance->Allocate();
-  ImageRegionIterator<LuminanceImageType> out(luminance, luminance->GetLargestPossibleRegion());
-  for (ImageRegionConstIterator<ImageType> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it, ++out)
-  {
-    const PixelType    pixel = it.Get();
-    const unsigned int channels = NumericTraits<PixelType>::GetLength(pixel);
-    double             value = 0.0;
-    if (channels == 3)
-    {
-      value = 0.299 * static_cast<double>(pixel[0]) + 0.587 * static_cast<double>(pixel[1]) +
-              0.114 * static_cast<double>(pixel[2]);
-    }
-    else
-    {
-      for (unsigned int c = 0; c < channels; ++c)
-      {
-        value += static_cast<double>(pixel[c]) / channels;
-      }
-    }
-    out.Set(static_cast<float>(value));
-  }
-  return luminance;
-}
-
-template <typename TImage>
-PlaneImage
-UnionOfSpheresColorMorphImageFilter<TImage>::ChannelOf(const ImageType * image, unsigned int channel)
-{
-  const auto & region = image->GetLargestPossibleRegion();
-  PlaneImage   plane;
-  plane.Width = region.GetSize(0);
-  plane.Height = region.GetSize(1);
-  plane.Pixels.reserve(region.GetNumberOfPixels());
-  for (ImageRegionConstIterator<ImageType> it(image, region); !it.IsAtEnd(); ++it)
-  {
-    plane.Pixels.push_back(static_cast<float>(it.Get()[channel]));
-  }
-  return plane;
+  // Options set on the inner filter are this filter's too.
+  return std::max(Superclass::GetMTime(), m_Morph->GetMTime());
 }
 
 template <typename TImage>
@@ -96,8 +55,9 @@ UnionOfSpheresColorMorphImageFilter<TImage>::GenerateData()
   {
     m_SourceA = a;
     m_SourceB = b;
-    m_LuminanceA = LuminanceOf(a);
-    m_LuminanceB = LuminanceOf(b);
+    const auto luminance = [](const PixelType & pixel) { return UnionOfSpheresMorph::LuminanceOf(pixel); };
+    m_LuminanceA = UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(a, luminance);
+    m_LuminanceB = UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(b, luminance);
     m_Morph->SetInput1(m_LuminanceA);
     m_Morph->SetInput2(m_LuminanceB);
     m_LuminanceTime.Modified();
@@ -115,8 +75,13 @@ UnionOfSpheresColorMorphImageFilter<TImage>::GenerateData()
   const auto & region = output->GetLargestPossibleRegion();
   for (unsigned int c = 0; c < channels; ++c)
   {
+    const auto       channel = [c](const PixelType & pixel) { return pixel[c]; };
     const PlaneImage frame = RenderAlongMotion(
-      ChannelOf(a, c), ChannelOf(b, c), m_Morph->GetMotion(), m_T, m_Morph->GetFieldOptions().CubicSampling);
+      UnionOfSpheresMorph::PlaneOf(UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(a, channel).GetPointer()),
+      UnionOfSpheresMorph::PlaneOf(UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(b, channel).GetPointer()),
+      m_Morph->GetMotion(),
+      m_T,
+      m_Morph->GetFieldOptions().CubicSampling);
     const auto first = region.GetIndex();
     for (ImageRegionIteratorWithIndex<ImageType> it(output, output->GetRequestedRegion()); !it.IsAtEnd(); ++it)
     {

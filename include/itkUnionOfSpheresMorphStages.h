@@ -19,6 +19,7 @@
 #define itkUnionOfSpheresMorphStages_h
 
 #include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkImageToUnionOfSpheresFilter.h"
 #include "itkInterpolateImageFunction.h"
@@ -311,6 +312,44 @@ RegionBounds(const TRegion & region, IndexValueType index[2], SizeValueType size
     index[d] = region.GetIndex(d);
     size[d] = region.GetSize(d);
   }
+}
+
+/** The luminance of a colour pixel: 0.299 R + 0.587 G + 0.114 B (ITU-R BT.601) for three channels,
+ * the channels' mean otherwise. */
+template <typename TPixel>
+double
+LuminanceOf(const TPixel & pixel)
+{
+  const unsigned int channels = NumericTraits<TPixel>::GetLength(pixel);
+  if (channels == 3)
+  {
+    return 0.299 * static_cast<double>(pixel[0]) + 0.587 * static_cast<double>(pixel[1]) +
+           0.114 * static_cast<double>(pixel[2]);
+  }
+  double sum = 0.0;
+  for (unsigned int c = 0; c < channels; ++c)
+  {
+    sum += static_cast<double>(pixel[c]);
+  }
+  return sum / channels;
+}
+
+/** A scalar image on the grid of `image` (its largest region) holding value(pixel) for each of its
+ * pixels: a colour image's luminance or one channel. */
+template <typename TScalarImage, typename TImage, typename TValue>
+typename TScalarImage::Pointer
+ScalarImageOf(const TImage * image, const TValue & value)
+{
+  auto scalar = TScalarImage::New();
+  scalar->CopyInformation(image);
+  scalar->SetRegions(image->GetLargestPossibleRegion());
+  scalar->Allocate();
+  ImageRegionIterator<TScalarImage> out(scalar, scalar->GetLargestPossibleRegion());
+  for (ImageRegionConstIterator<TImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it, ++out)
+  {
+    out.Set(static_cast<typename TScalarImage::PixelType>(value(it.Get())));
+  }
+  return scalar;
 }
 
 } // namespace UnionOfSpheresMorph

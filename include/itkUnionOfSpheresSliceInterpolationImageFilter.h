@@ -79,12 +79,8 @@ namespace itk
  * - MatchingOptions, grey mode: the weights and candidates of MatchSpheres(), no alignment.
  *   Defaults: PositionWeight 1, RadiusWeight 4, FeatureWeight 0, HeightWeight 4, 16 candidates,
  *   CrossFadeLimit 0.6 (bright-to-dark pairs re-paired with partners of like intensity).
- * The grey defaults come from the leave-out protocol (uos evaluate) on the KmeansTest T1 volume,
- * checked on BrainProtonDensity3Slices. Against the single-image defaults, the height scale and
- * weights gain 0.02 dB at K = 2 and 0.07 dB at K = 3 on the T1 volume and take about 30% less time
- * (no feature distances, fewer spheres); the stride then halves the time again. All together:
- * 0.06 dB less at K = 2, 0.01 dB less at K = 3, 0.5 dB less on BrainProtonDensity3Slices, about
- * half the time.
+ *   The grey defaults come from the leave-out protocol of `uos evaluate` on real CT and MR volumes
+ *   (docs/evaluation.md): neighbouring slices need fewer, flatter spheres than two unrelated images.
  * - RadiusInterpolation (Linear), grey mode: how radii go from A to B.
  * - RenderMode (CorrespondenceField), grey mode: see above.
  * - FieldOptions, grey mode, CorrespondenceField: the field's fit and refinement
@@ -196,7 +192,7 @@ public:
   /**@}*/
   /**@{*/
   /** Grey mode: how radii go from one slice's spheres to the next's, Linear (default) or
-   * VolumeLinear. */
+   * Volume. */
   itkSetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   /**@}*/
@@ -244,6 +240,21 @@ public:
   itkSetMacro(ConsistencyFallback, bool);
   itkGetConstMacro(ConsistencyFallback, bool);
   /**@}*/
+
+  /**@{*/
+  /** Grey mode, CorrespondenceField: keep the correspondence fields of the last update (about two
+   * floats per voxel), so that RenderAlongCorrespondenceFields() can carry other volumes on the
+   * input's grid, such as a colour volume's channels, along them (default off). */
+  itkSetMacro(KeepCorrespondenceFields, bool);
+  itkGetConstMacro(KeepCorrespondenceFields, bool);
+  itkBooleanMacro(KeepCorrespondenceFields);
+  /**@}*/
+  /** Renders `volume` (buffered whole, on the input's grid) along the correspondence fields kept by
+   * the last update: an image on the output's grid over its requested region, the input slices
+   * copied as they are. Throws itk::ExceptionObject when no fields are kept for that region or the
+   * grid differs. */
+  typename OutputImageType::Pointer
+  RenderAlongCorrespondenceFields(const InputImageType * volume);
 
   /** The slice factor F of the last output information: output slices per input gap. */
   itkGetConstMacro(SliceFactor, unsigned int);
@@ -298,23 +309,33 @@ private:
   InPlaneAxes() const;
   typename SliceImageType::RegionType
   InPlaneRequestedRegion() const;
+  /** Slice `slice` of a volume on the input's grid, in the slices' plane frame. */
   typename SliceImageType::Pointer
-  ExtractSlice(IndexValueType slice) const;
+  ExtractSlice(const InputImageType * volume, IndexValueType slice) const;
   std::unique_ptr<SliceModel>
   BuildSliceModel(IndexValueType slice, double lo, double hi, StageSeconds & seconds) const;
+  /** Copies the input slices of `input` that fall in the requested region of `output`. */
   void
-  CopyInputSlices();
+  CopyInputSlices(const InputImageType * input, OutputImageType * output) const;
   void
   InterpolatePair(const SliceModel & a, const SliceModel & b, IndexValueType pair, StageSeconds & seconds);
-  /** The output slices of `pair` (output slices pair F + 1 .. pair F + F - 1 within the request). */
+  /** The output slices of `pair` (output slices pair F + 1 .. pair F + F - 1 within `requested`). */
   std::pair<IndexValueType, IndexValueType>
-  OutputSlicesOf(IndexValueType pair) const;
+  OutputSlicesOf(IndexValueType pair, const OutputRegionType & requested) const;
+  /** The pairs of input slices (by their first slice) with output slices in `requested`. */
+  std::vector<IndexValueType>
+  RequestedPairs(const OutputRegionType & requested) const;
   /** Grey mode, CorrespondenceField: the midpoint field between two slices' planes. */
   PlaneField
   CorrespondenceFieldOf(const SliceModel & a, const SliceModel & b, StageSeconds & seconds) const;
-  /** Grey mode, CorrespondenceField: the whole update, pairs given. */
+  /** Grey mode, CorrespondenceField: the fields of the given pairs and of their neighbours (for the
+   * cubic), into m_CorrespondenceFields. */
   void
-  InterpolateAlongFields(const std::vector<IndexValueType> & pairs, double lo, double hi);
+  ComputeCorrespondenceFields(const std::vector<IndexValueType> & pairs, double lo, double hi);
+  /** Grey mode, CorrespondenceField: renders the new slices of `output`'s requested region from
+   * `volume` along m_CorrespondenceFields. */
+  void
+  RenderAlongFields(const InputImageType * volume, OutputImageType * output);
   /** Sets an options struct, marking the filter modified only when it changes. */
   template <typename TOptions>
   void
@@ -343,10 +364,10 @@ private:
   /** How far outside a union its depth is computed (4 in-plane spacings). */
   double
   DepthMargin() const;
-  /** Writes valueAt(in-plane index) over the in-plane requested region of an output slice. */
+  /** Writes valueAt(in-plane index) over the in-plane requested region of a slice of `output`. */
   template <typename TValueAt>
   void
-  WriteSlice(IndexValueType outputSlice, const TValueAt & valueAt);
+  WriteSlice(OutputImageType * output, IndexValueType outputSlice, const TValueAt & valueAt) const;
 
   unsigned int                      m_SliceAxis{ ImageDimension - 1 };
   unsigned int                      m_NumberOfIntermediateSlices{ 1 };
@@ -363,11 +384,15 @@ private:
   double                            m_FieldSmoothingScale{ 3.0 };
   bool                              m_CubicAcrossSlices{ true };
   unsigned int                      m_ModelShrinkFactor{ 2 };
+  bool                              m_KeepCorrespondenceFields{ false };
   unsigned int                      m_SliceFactor{ 2 };
-  SizeValueType                     m_NumberOfSliceModels{ 0 };
-  double                            m_ModelSeconds{ 0.0 };
-  double                            m_MatchSeconds{ 0.0 };
-  double                            m_RenderSeconds{ 0.0 };
+  /** The fields between input slices p and p + 1, p = m_FirstFieldPair, m_FirstFieldPair + 1, ... */
+  std::vector<PlaneField> m_CorrespondenceFields{};
+  IndexValueType          m_FirstFieldPair{ 0 };
+  SizeValueType           m_NumberOfSliceModels{ 0 };
+  double                  m_ModelSeconds{ 0.0 };
+  double                  m_MatchSeconds{ 0.0 };
+  double                  m_RenderSeconds{ 0.0 };
 };
 
 } // end namespace itk

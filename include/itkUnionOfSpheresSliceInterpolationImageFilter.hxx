@@ -201,13 +201,13 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::EnlargeO
 
 template <typename TInputImage, typename TOutputImage>
 auto
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::ExtractSlice(IndexValueType slice) const ->
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::ExtractSlice(const InputImageType * volume,
+                                                                                     IndexValueType slice) const ->
   typename SliceImageType::Pointer
 {
   // The slice in its own plane frame (in-plane spacing, origin 0, identity direction): all slices
   // share it, so tracked positions carry over from one to the next.
-  const InputImageType *               input = this->GetInput();
-  const auto &                         inputRegion = input->GetLargestPossibleRegion();
+  const auto &                         inputRegion = volume->GetLargestPossibleRegion();
   const auto                           inPlane = this->InPlaneAxes();
   typename SliceImageType::RegionType  region;
   typename SliceImageType::SpacingType spacing;
@@ -215,7 +215,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::ExtractS
   {
     region.SetIndex(d, inputRegion.GetIndex(inPlane[d]));
     region.SetSize(d, inputRegion.GetSize(inPlane[d]));
-    spacing[d] = input->GetSpacing()[inPlane[d]];
+    spacing[d] = volume->GetSpacing()[inPlane[d]];
   }
   auto image = SliceImageType::New();
   image->SetRegions(region);
@@ -224,7 +224,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::ExtractS
   auto sliceRegion = inputRegion;
   sliceRegion.SetIndex(m_SliceAxis, slice);
   sliceRegion.SetSize(m_SliceAxis, 1);
-  for (ImageRegionConstIteratorWithIndex<InputImageType> it(input, sliceRegion); !it.IsAtEnd(); ++it)
+  for (ImageRegionConstIteratorWithIndex<InputImageType> it(volume, sliceRegion); !it.IsAtEnd(); ++it)
   {
     const auto & index = it.GetIndex();
     image->SetPixel({ { index[inPlane[0]], index[inPlane[1]] } }, it.Get());
@@ -240,7 +240,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
   -> std::unique_ptr<SliceModel>
 {
   auto model = std::make_unique<SliceModel>();
-  model->Image = this->ExtractSlice(slice);
+  model->Image = this->ExtractSlice(this->GetInput(), slice);
   const auto start = std::chrono::steady_clock::now();
   if (!m_LabelMode)
   {
@@ -302,14 +302,13 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
 
 template <typename TInputImage, typename TOutputImage>
 void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::CopyInputSlices()
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::CopyInputSlices(const InputImageType * input,
+                                                                                        OutputImageType * output) const
 {
-  const InputImageType * input = this->GetInput();
-  OutputImageType *      output = this->GetOutput();
-  const auto &           requested = output->GetRequestedRegion();
-  const auto             factor = static_cast<IndexValueType>(m_SliceFactor);
-  const IndexValueType   first = requested.GetIndex(m_SliceAxis);
-  const IndexValueType   last = first + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) - 1;
+  const auto &         requested = output->GetRequestedRegion();
+  const auto           factor = static_cast<IndexValueType>(m_SliceFactor);
+  const IndexValueType first = requested.GetIndex(m_SliceAxis);
+  const IndexValueType last = first + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) - 1;
   for (IndexValueType slice = UnionOfSpheresSlices::FloorDivide(first + factor - 1, factor); slice * factor <= last;
        ++slice)
   {
@@ -362,8 +361,9 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderGr
   rendered->Allocate();
   UnionOfSpheresMorph::BlendTracked<SliceImageType>(
     a.Image, b.Image, *interpolatorA, *interpolatorB, moves, region, region, t, m_ConsistencyFallback, rendered);
-  this->WriteSlice(outputSlice,
-                   [&rendered](const typename SliceImageType::IndexType & index) { return rendered->GetPixel(index); });
+  this->WriteSlice(this->GetOutput(), outputSlice, [&rendered](const typename SliceImageType::IndexType & index) {
+    return rendered->GetPixel(index);
+  });
   seconds.Render += UnionOfSpheresMorph::SecondsSince(start);
 }
 
@@ -393,11 +393,11 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::InPlaneR
 template <typename TInputImage, typename TOutputImage>
 template <typename TValueAt>
 void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::WriteSlice(IndexValueType   outputSlice,
-                                                                                   const TValueAt & valueAt)
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::WriteSlice(OutputImageType * output,
+                                                                                   IndexValueType    outputSlice,
+                                                                                   const TValueAt &  valueAt) const
 {
-  OutputImageType * output = this->GetOutput();
-  auto              region = output->GetRequestedRegion();
+  auto region = output->GetRequestedRegion();
   region.SetIndex(m_SliceAxis, outputSlice);
   region.SetSize(m_SliceAxis, 1);
   const auto inPlane = this->InPlaneAxes();
@@ -501,7 +501,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderLa
     }
   }
   const auto width = region.GetSize(0);
-  this->WriteSlice(outputSlice, [&](const typename SliceImageType::IndexType & index) {
+  this->WriteSlice(this->GetOutput(), outputSlice, [&](const typename SliceImageType::IndexType & index) {
     return winner[static_cast<SizeValueType>(index[0] - region.GetIndex(0)) +
                   width * static_cast<SizeValueType>(index[1] - region.GetIndex(1))];
   });
@@ -510,11 +510,10 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderLa
 
 template <typename TInputImage, typename TOutputImage>
 auto
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::OutputSlicesOf(IndexValueType pair) const
-  -> std::pair<IndexValueType, IndexValueType>
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::OutputSlicesOf(
+  IndexValueType pair, const OutputRegionType & requested) const -> std::pair<IndexValueType, IndexValueType>
 {
-  const auto & requested = this->GetOutput()->GetRequestedRegion();
-  const auto   factor = static_cast<IndexValueType>(m_SliceFactor);
+  const auto factor = static_cast<IndexValueType>(m_SliceFactor);
   return { std::max(pair * factor + 1, requested.GetIndex(m_SliceAxis)),
            std::min(pair * factor + factor - 1,
                     requested.GetIndex(m_SliceAxis) + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) -
@@ -589,7 +588,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RunInPar
 
 template <typename TInputImage, typename TOutputImage>
 void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::InterpolateAlongFields(
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::ComputeCorrespondenceFields(
   const std::vector<IndexValueType> & pairs, double lo, double hi)
 {
   // Fields for the rendered pairs and, for the cubic, their neighbours; models for their slices.
@@ -611,46 +610,120 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
   this->RunInParallel(fieldCount, [&](SizeValueType j, StageSeconds & stage) {
     fields[j] = this->CorrespondenceFieldOf(*models[j], *models[j + 1], stage);
   });
-  // Rendering needs only the planes and the fields.
-  for (auto & model : models)
+  m_FirstFieldPair = firstField;
+  m_CorrespondenceFields = std::move(fields);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderAlongFields(const InputImageType * volume,
+                                                                                          OutputImageType *      output)
+{
+  const std::vector<IndexValueType> pairs = this->RequestedPairs(output->GetRequestedRegion());
+  if (pairs.empty())
   {
-    model->Grey = SphereArrays{};
-    model->GreyNeighbors = UnionOfSpheresIndexLists{};
-    model->Image = nullptr;
+    return;
   }
-  this->UpdateProgress(0.8f);
+  const auto fieldCount = static_cast<IndexValueType>(m_CorrespondenceFields.size());
+  if (pairs.front() < m_FirstFieldPair || pairs.back() >= m_FirstFieldPair + fieldCount)
+  {
+    itkExceptionMacro("no correspondence fields are kept for the slices between input slices "
+                      << pairs.front() << " and " << pairs.back() + 1
+                      << "; update in grey mode, RenderMode CorrespondenceField, with KeepCorrespondenceFields on and "
+                         "the same requested region first");
+  }
+  // The planes the pairs' trajectories pass through: for the cubic, one slice beyond each side.
+  const IndexValueType    reach = m_CubicAcrossSlices ? 1 : 0;
+  const IndexValueType    firstPlane = std::max(m_FirstFieldPair, pairs.front() - reach);
+  const IndexValueType    lastPlane = std::min(m_FirstFieldPair + fieldCount, pairs.back() + 1 + reach);
+  std::vector<PlaneImage> planes(static_cast<std::size_t>(lastPlane - firstPlane + 1));
+  this->RunInParallel(planes.size(), [&](SizeValueType j, StageSeconds &) {
+    planes[j] = UnionOfSpheresMorph::PlaneOf(
+      this->ExtractSlice(volume, firstPlane + static_cast<IndexValueType>(j)).GetPointer());
+  });
+  const auto planeOf = [&](IndexValueType slice) -> const PlaneImage & {
+    return planes[static_cast<std::size_t>(slice - firstPlane)];
+  };
+  const auto fieldOf = [&](IndexValueType pair) -> const PlaneField & {
+    return m_CorrespondenceFields[static_cast<std::size_t>(pair - m_FirstFieldPair)];
+  };
 
   const auto factor = static_cast<IndexValueType>(m_SliceFactor);
-  const auto first = this->GetInput()->GetLargestPossibleRegion().GetIndex();
+  const auto first = volume->GetLargestPossibleRegion().GetIndex();
   const auto inPlane = this->InPlaneAxes();
+  const bool sharp = m_FieldOptions.CubicSampling;
   this->RunInParallel(pairs.size(), [&](SizeValueType j, StageSeconds & stage) {
-    const auto   start = std::chrono::steady_clock::now();
-    const auto   field = static_cast<std::size_t>(pairs[j] - firstField);
-    const bool   cubic = m_CubicAcrossSlices && field > 0 && field + 1 < fieldCount;
-    const auto & a = *models[field];
-    const auto & b = *models[field + 1];
-    const auto [firstSlice, lastSlice] = this->OutputSlicesOf(pairs[j]);
+    const auto           start = std::chrono::steady_clock::now();
+    const IndexValueType pair = pairs[j];
+    const bool cubic = m_CubicAcrossSlices && pair > m_FirstFieldPair && pair + 1 < m_FirstFieldPair + fieldCount;
+    const auto [firstSlice, lastSlice] = this->OutputSlicesOf(pair, output->GetRequestedRegion());
     for (IndexValueType outputSlice = firstSlice; outputSlice <= lastSlice; ++outputSlice)
     {
-      const double     t = static_cast<double>(outputSlice - pairs[j] * factor) / static_cast<double>(factor);
-      const bool       sharp = m_FieldOptions.CubicSampling;
-      const PlaneImage frame = cubic ? RenderAlongField(a.Plane,
-                                                        b.Plane,
-                                                        fields[field],
+      const double     t = static_cast<double>(outputSlice - pair * factor) / static_cast<double>(factor);
+      const PlaneImage frame = cubic ? RenderAlongField(planeOf(pair),
+                                                        planeOf(pair + 1),
+                                                        fieldOf(pair),
                                                         t,
                                                         sharp,
-                                                        &models[field - 1]->Plane,
-                                                        &fields[field - 1],
-                                                        &models[field + 2]->Plane,
-                                                        &fields[field + 1])
-                                     : RenderAlongField(a.Plane, b.Plane, fields[field], t, sharp);
-      this->WriteSlice(outputSlice, [&](const typename SliceImageType::IndexType & index) {
+                                                        &planeOf(pair - 1),
+                                                        &fieldOf(pair - 1),
+                                                        &planeOf(pair + 2),
+                                                        &fieldOf(pair + 1))
+                                     : RenderAlongField(planeOf(pair), planeOf(pair + 1), fieldOf(pair), t, sharp);
+      this->WriteSlice(output, outputSlice, [&](const typename SliceImageType::IndexType & index) {
         return frame.Pixels[static_cast<SizeValueType>(index[0] - first[inPlane[0]]) +
                             frame.Width * static_cast<SizeValueType>(index[1] - first[inPlane[1]])];
       });
     }
     stage.Render += UnionOfSpheresMorph::SecondsSince(start);
   });
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderAlongCorrespondenceFields(
+  const InputImageType * volume) -> typename OutputImageType::Pointer
+{
+  const InputImageType * input = this->GetInput();
+  if (!volume || !input || volume->GetLargestPossibleRegion() != input->GetLargestPossibleRegion() ||
+      volume->GetBufferedRegion() != volume->GetLargestPossibleRegion())
+  {
+    itkExceptionMacro(
+      "the volume to render along the correspondence fields must be buffered whole on the input's grid");
+  }
+  const OutputImageType * output = this->GetOutput();
+  auto                    rendered = OutputImageType::New();
+  rendered->CopyInformation(output);
+  rendered->SetRegions(output->GetRequestedRegion());
+  rendered->Allocate();
+  this->CopyInputSlices(volume, rendered);
+  this->RenderAlongFields(volume, rendered);
+  return rendered;
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RequestedPairs(
+  const OutputRegionType & requested) const -> std::vector<IndexValueType>
+{
+  // Pair p (input slices p and p + 1) renders output slices p F + 1 .. p F + F - 1.
+  const auto           factor = static_cast<IndexValueType>(m_SliceFactor);
+  const IndexValueType firstOutput = requested.GetIndex(m_SliceAxis);
+  const IndexValueType lastOutput = firstOutput + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) - 1;
+  const IndexValueType firstPair = UnionOfSpheresSlices::FloorDivide(firstOutput - 1, factor);
+  const IndexValueType lastPair = UnionOfSpheresSlices::FloorDivide(lastOutput - 1, factor);
+  const auto &         inputRegion = this->GetInput()->GetLargestPossibleRegion();
+  const IndexValueType inputBegin = inputRegion.GetIndex(m_SliceAxis);
+  const IndexValueType inputEnd = inputBegin + static_cast<IndexValueType>(inputRegion.GetSize(m_SliceAxis));
+  std::vector<IndexValueType> pairs;
+  for (IndexValueType pair = std::max(firstPair, inputBegin); pair <= lastPair && pair + 1 < inputEnd; ++pair)
+  {
+    if (factor > 1 && pair * factor + 1 <= lastOutput && pair * factor + factor - 1 >= firstOutput)
+    {
+      pairs.push_back(pair);
+    }
+  }
+  return pairs;
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -661,7 +734,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
                                                                                         StageSeconds &     seconds)
 {
   const auto factor = static_cast<IndexValueType>(m_SliceFactor);
-  const auto [first, last] = this->OutputSlicesOf(pair);
+  const auto [first, last] = this->OutputSlicesOf(pair, this->GetOutput()->GetRequestedRegion());
   const auto timeOf = [&](IndexValueType outputSlice) {
     return static_cast<double>(outputSlice - pair * factor) / static_cast<double>(factor);
   };
@@ -697,27 +770,11 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
   m_ModelSeconds = 0.0;
   m_MatchSeconds = 0.0;
   m_RenderSeconds = 0.0;
-  this->CopyInputSlices();
-
+  m_CorrespondenceFields = {};
   const InputImageType * input = this->GetInput();
-  const auto &           requested = this->GetOutput()->GetRequestedRegion();
-  const auto             factor = static_cast<IndexValueType>(m_SliceFactor);
-  const IndexValueType   firstOutput = requested.GetIndex(m_SliceAxis);
-  const IndexValueType   lastOutput = firstOutput + static_cast<IndexValueType>(requested.GetSize(m_SliceAxis)) - 1;
-  // Pair p (input slices p and p + 1) renders output slices p F + 1 .. p F + F - 1.
-  const IndexValueType firstPair = UnionOfSpheresSlices::FloorDivide(firstOutput - 1, factor);
-  const IndexValueType lastPair = UnionOfSpheresSlices::FloorDivide(lastOutput - 1, factor);
-  const IndexValueType inputBegin = input->GetLargestPossibleRegion().GetIndex(m_SliceAxis);
-  const IndexValueType inputEnd =
-    inputBegin + static_cast<IndexValueType>(input->GetLargestPossibleRegion().GetSize(m_SliceAxis));
-  std::vector<IndexValueType> pairs;
-  for (IndexValueType pair = std::max(firstPair, inputBegin); pair <= lastPair && pair + 1 < inputEnd; ++pair)
-  {
-    if (factor > 1 && pair * factor + 1 <= lastOutput && pair * factor + factor - 1 >= firstOutput)
-    {
-      pairs.push_back(pair);
-    }
-  }
+  this->CopyInputSlices(input, this->GetOutput());
+
+  const std::vector<IndexValueType> pairs = this->RequestedPairs(this->GetOutput()->GetRequestedRegion());
   if (pairs.empty())
   {
     this->UpdateProgress(1.0f);
@@ -737,7 +794,13 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
 
   if (!m_LabelMode && m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
   {
-    this->InterpolateAlongFields(pairs, lo, hi);
+    this->ComputeCorrespondenceFields(pairs, lo, hi);
+    this->UpdateProgress(0.8f);
+    this->RenderAlongFields(input, this->GetOutput());
+    if (!m_KeepCorrespondenceFields)
+    {
+      m_CorrespondenceFields = {};
+    }
     this->UpdateProgress(1.0f);
     return;
   }
@@ -816,6 +879,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
   os << indent << "ModelShrinkFactor: " << m_ModelShrinkFactor << std::endl;
   os << indent << "DisplacementMedianRadius: " << m_DisplacementMedianRadius << std::endl;
   os << indent << "ConsistencyFallback: " << m_ConsistencyFallback << std::endl;
+  os << indent << "KeepCorrespondenceFields: " << m_KeepCorrespondenceFields << " (" << m_CorrespondenceFields.size()
+     << " kept)" << std::endl;
   os << indent << "NumberOfSliceModels: " << m_NumberOfSliceModels << std::endl;
   os << indent << "ModelSeconds: " << m_ModelSeconds << ", MatchSeconds: " << m_MatchSeconds
      << ", RenderSeconds: " << m_RenderSeconds << std::endl;

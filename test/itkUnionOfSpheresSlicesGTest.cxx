@@ -19,7 +19,9 @@
 #include "itkImageRegionConstIterator.h"
 #include "itkCommand.h"
 #include "itkImageRegionIterator.h"
+#include "itkRGBPixel.h"
 #include "itkStreamingImageFilter.h"
+#include "itkUnionOfSpheresColorSliceInterpolationImageFilter.h"
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include <gtest/gtest.h>
 #include <algorithm>
@@ -464,4 +466,143 @@ TEST(UnionOfSpheresSliceInterpolation, BadInputThrows)
   withNaN->SetPixel({ { 3, 3, 1 } }, std::numeric_limits<float>::quiet_NaN());
   filter->SetInput(withNaN);
   EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+}
+
+namespace
+{
+using ColourVolume = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+using ColourSlices = itk::UnionOfSpheresColorSliceInterpolationImageFilter<ColourVolume>;
+using ByteVolume = itk::Image<unsigned char, 3>;
+
+/** A colour volume of the moving disc: red = v, green = v + 40, blue = v / 2 (grey: all v). */
+ColourVolume::Pointer
+MakeColourDisc(unsigned int slices, bool grey)
+{
+  const auto disc = MakeMovingDisc<ByteVolume>(slices, 200, true);
+  auto       colour = ColourVolume::New();
+  colour->CopyInformation(disc);
+  colour->SetRegions(disc->GetLargestPossibleRegion());
+  colour->Allocate();
+  itk::ImageRegionConstIterator<ByteVolume> in(disc, disc->GetLargestPossibleRegion());
+  for (itk::ImageRegionIterator<ColourVolume> it(colour, colour->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it, ++in)
+  {
+    const unsigned char          v = in.Get();
+    itk::RGBPixel<unsigned char> pixel;
+    pixel[0] = v;
+    pixel[1] = grey ? v : static_cast<unsigned char>(v + 40);
+    pixel[2] = grey ? v : static_cast<unsigned char>(v / 2);
+    it.Set(pixel);
+  }
+  return colour;
+}
+
+/** Channel `channel` of a colour volume as bytes. */
+ByteVolume::Pointer
+ChannelOf(const ColourVolume * colour, unsigned int channel)
+{
+  auto bytes = ByteVolume::New();
+  bytes->CopyInformation(colour);
+  bytes->SetRegions(colour->GetLargestPossibleRegion());
+  bytes->Allocate();
+  itk::ImageRegionConstIterator<ColourVolume> in(colour, colour->GetLargestPossibleRegion());
+  for (itk::ImageRegionIterator<ByteVolume> it(bytes, bytes->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it, ++in)
+  {
+    it.Set(in.Get()[channel]);
+  }
+  return bytes;
+}
+} // namespace
+
+TEST(UnionOfSpheresSliceInterpolation, ColourVolumeChannelsMoveTogether)
+{
+  // A grey colour volume gives, in every channel, what the grey filter gives.
+  auto grey = ColourSlices::New();
+  grey->SetInput(MakeColourDisc(4, true));
+  grey->GetModifiableSliceInterpolator()->SetNumberOfIntermediateSlices(2);
+  grey->Update();
+  auto scalar = itk::UnionOfSpheresSliceInterpolationImageFilter<ByteVolume>::New();
+  scalar->SetInput(MakeMovingDisc<ByteVolume>(4, 200, true));
+  scalar->SetNumberOfIntermediateSlices(2);
+  scalar->Update();
+  ASSERT_EQ(grey->GetOutput()->GetLargestPossibleRegion(), scalar->GetOutput()->GetLargestPossibleRegion());
+  EXPECT_EQ(grey->GetOutput()->GetSpacing(), scalar->GetOutput()->GetSpacing());
+  EXPECT_EQ(grey->GetOutput()->GetDirection(), scalar->GetOutput()->GetDirection());
+  for (unsigned int c = 0; c < 3; ++c)
+  {
+    EXPECT_TRUE(SameVoxels<ByteVolume>(ChannelOf(grey->GetOutput(), c), scalar->GetOutput())) << "channel " << c;
+  }
+
+  // Coloured: the input slices come back bit for bit, and the new slices' channels hold the disc
+  // in the same place, between its neighbours'.
+  const auto input = MakeColourDisc(3, false);
+  auto       colour = ColourSlices::New();
+  colour->SetInput(input);
+  colour->Update();
+  const ColourVolume * output = colour->GetOutput();
+  for (itk::ImageRegionConstIterator<ColourVolume> it(input, input->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    auto index = it.GetIndex();
+    index[2] *= 2;
+    ASSERT_EQ(output->GetPixel(index), it.Get());
+  }
+  for (const itk::IndexValueType z : { 1, 3 })
+  {
+    const auto red = AreaAndCentroid<ByteVolume>(ChannelOf(output, 0), z, 150, true);
+    const auto green = AreaAndCentroid<ByteVolume>(ChannelOf(output, 1), z, 190, true);
+    const auto blue = AreaAndCentroid<ByteVolume>(ChannelOf(output, 2), z, 75, true);
+    std::cout << "slice " << z << ": centroid x red " << red[1] << ", green " << green[1] << ", blue " << blue[1]
+              << std::endl;
+    EXPECT_NEAR(red[1], 14.0 + 1.5 * static_cast<double>(z), 1.0);
+    EXPECT_NEAR(green[1], red[1], 0.25);
+    EXPECT_NEAR(blue[1], red[1], 0.25);
+  }
+
+  // Streamed, the same voxels.
+  auto streamed = ColourSlices::New();
+  streamed->SetInput(input);
+  auto streamer = itk::StreamingImageFilter<ColourVolume, ColourVolume>::New();
+  streamer->SetInput(streamed->GetOutput());
+  streamer->SetNumberOfStreamDivisions(3);
+  streamer->Update();
+  for (unsigned int c = 0; c < 3; ++c)
+  {
+    EXPECT_TRUE(SameVoxels<ByteVolume>(ChannelOf(output, c), ChannelOf(streamer->GetOutput(), c))) << "channel " << c;
+  }
+}
+
+TEST(UnionOfSpheresSliceInterpolation, ColourVolumeNeedsTheFieldMode)
+{
+  auto colour = ColourSlices::New();
+  colour->SetInput(MakeColourDisc(3, false));
+  colour->GetModifiableSliceInterpolator()->SetRenderMode(itk::UnionOfSpheresRenderMode::PixelTracking);
+  try
+  {
+    colour->Update();
+    FAIL() << "pixel tracking was accepted";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("RenderMode CorrespondenceField"), std::string::npos)
+      << e.GetDescription();
+  }
+  // A grey filter that kept no fields has nothing to carry another volume along.
+  auto grey = GreySlices::New();
+  grey->SetInput(MakeMovingDisc<Volume>(3, 200.0f, true));
+  grey->Update();
+  try
+  {
+    grey->RenderAlongCorrespondenceFields(grey->GetInput());
+    FAIL() << "rendered along fields that were not kept";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("KeepCorrespondenceFields"), std::string::npos)
+      << e.GetDescription();
+  }
+  // Options set on the inner filter reach the output.
+  colour->GetModifiableSliceInterpolator()->SetRenderMode(itk::UnionOfSpheresRenderMode::CorrespondenceField);
+  colour->Update();
+  colour->GetModifiableSliceInterpolator()->SetNumberOfIntermediateSlices(3);
+  colour->Update();
+  EXPECT_EQ(colour->GetOutput()->GetLargestPossibleRegion().GetSize(2), 9u);
 }
