@@ -44,10 +44,8 @@ namespace itk
  *
  * Parameters (defaults, ranges):
  * - ShrinkFactorsPerLevel ({2, 1}; not empty, each >= 1): the binning of each level, coarse to fine.
- *   On the tests' brain slices (221 x 257 pixels; the rotated and shifted pairs and the slice turned
- *   by 30 to 180 degrees), {2, 1} and {4, 1} are both within 0.07 degree and 0.14 mm, {4, 1} a
- *   little quicker (1.6 to 2.0 s against 1.7 to 2.3 s on two cores); {2} alone takes 0.7 s and is
- *   within 0.5 degree and 0.9 mm.
+ *   A single coarse level ({2}) is about three times quicker and a few tenths of a degree less
+ *   exact (docs/evaluation.md).
  * - ModelOptions (HeightFieldModelOptions's defaults): height scale and offset, inversion, bottom
  *   sample stride, sphericity and target count of the simplification, the same at every level
  *   (the height scale is in physical units, so a binned level keeps the full images' relief).
@@ -58,10 +56,10 @@ namespace itk
  *
  * Results, after Update(): GetTransform() (fixed to moving, ITK's convention, as
  * ResampleImageFilter takes it) and GetLevelResults(), one LevelResult per level. Progress is
- * reported per level. The two images' unions of a level are built side by side, on two threads;
- * the result does not depend on it. Throws itk::ExceptionObject for missing inputs, an empty or zero
- * shrink factor, a constant image (its union is a flat slab that any rotation maps onto itself),
- * images too small for a level's binning, and whatever the stages refuse.
+ * reported per level. The two images' unions of a level are built side by side on the method's
+ * multithreader (at most two work units); the result does not depend on it. Throws itk::ExceptionObject for missing
+ * inputs, an empty or zero shrink factor, a constant image (its union is a flat slab that any rotation maps onto
+ * itself), images too small for a level's binning, and whatever the stages refuse.
  *
  * \par References
  * S. K. Tam and A. Fournier, "Image interpolation using unions of spheres", The Visual Computer,

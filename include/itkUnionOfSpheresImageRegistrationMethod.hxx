@@ -21,7 +21,7 @@
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkBinShrinkImageFilter.h"
 #include <algorithm>
-#include <future>
+#include <exception>
 #include <utility>
 
 namespace itk
@@ -180,13 +180,37 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
   {
     LevelResult level;
     level.ShrinkFactor = factor;
-    // The two unions are independent: built side by side (CGAL's triangulation is single-threaded).
-    auto buildingMoving =
-      std::async(std::launch::async, [&]() { return BuildModel(moving, factor, lo, hi, level.MovingModelSeconds); });
-    // (Should this throw, the future's destructor still waits for the moving one, which refers to
-    // this frame.)
-    const auto fixedSpheres = BuildModel(fixed, factor, lo, hi, level.FixedModelSeconds);
-    const auto movingSpheres = buildingMoving.get();
+    // The two unions are independent: built side by side on the filter's threader (CGAL's
+    // triangulation is single-threaded); the first error is rethrown as it was thrown.
+    const ImageType *                    images[2] = { fixed, moving };
+    double *                             seconds[2] = { &level.FixedModelSeconds, &level.MovingModelSeconds };
+    typename UnionOfSpheresType::Pointer spheres[2];
+    std::exception_ptr                   errors[2];
+    MultiThreaderBase *                  threader = this->GetMultiThreader();
+    threader->SetNumberOfWorkUnits(std::min(2u, this->GetNumberOfWorkUnits()));
+    threader->ParallelizeArray(
+      0,
+      2,
+      [&](SizeValueType j) {
+        try
+        {
+          spheres[j] = BuildModel(images[j], factor, lo, hi, *seconds[j]);
+        }
+        catch (...)
+        {
+          errors[j] = std::current_exception();
+        }
+      },
+      nullptr);
+    for (const auto & error : errors)
+    {
+      if (error)
+      {
+        std::rethrow_exception(error);
+      }
+    }
+    const auto & fixedSpheres = spheres[0];
+    const auto & movingSpheres = spheres[1];
     level.NumberOfFixedSpheres = fixedSpheres->GetNumberOfSpheres();
     level.NumberOfMovingSpheres = movingSpheres->GetNumberOfSpheres();
 

@@ -22,6 +22,7 @@
 #include "itkProcessObject.h"
 #include "itkUnionOfSpheres.h"
 #include "itkUnionOfSpheresRegistration.h"
+#include "itkUnionOfSpheresTransformTraits.h"
 
 namespace itk
 {
@@ -50,18 +51,17 @@ namespace itk
  * winner is then refined by iterative closest points between samples of the two unions' boundaries
  * (RefineBySurfaces), with the same kind of fit.
  *
- * The transform type chooses the fit: Euler2DTransform / Rigid2DTransform, Euler3DTransform and
- * VersorRigid3DTransform fit rigid maps, Similarity2DTransform and Similarity3DTransform similarity
- * maps, AffineTransform affine ones. A 2D transform with 3D unions (the height fields of 2D grey
- * images, ImageToUnionOfSpheresFilter) fits in the image plane; the heights guide only the
- * matching. The output transform follows ITK's convention: it maps points of the fixed space to
- * the moving space (x_moving = matrix * x_fixed + offset), as ResampleImageFilter takes it to
- * resample the moving image onto the fixed grid; its centre is the origin.
+ * The transform type chooses the fit (UnionOfSpheresTransformTraits lists the supported types):
+ * the Euler, Rigid, VersorRigid3D and QuaternionRigid transforms fit rigid maps, the Similarity
+ * ones similarity maps, AffineTransform affine ones; any other type is a compile error. A 2D transform with 3D unions
+ * (the height fields of 2D grey images, ImageToUnionOfSpheresFilter) fits in the image plane; the heights guide only
+ * the matching. The output transform follows ITK's convention: it maps points of the fixed space to the moving space
+ * (x_moving = matrix * x_fixed + offset), as ResampleImageFilter takes it to resample the moving image onto the fixed
+ * grid; its centre is the origin.
  *
  * Inputs: FixedSpheres (input 0) and MovingSpheres (input 1). Height fields: simplify them first,
  * a few thousand spheres each is plenty. Binary shapes: the surface refinement is as exact as the
- * unions' boundaries, so simplify little or not at all (a 64^3 solid, unsimplified, 1759 spheres:
- * 0.4 degree; simplified to 47 spheres: 0.9 degree).
+ * unions' boundaries, so simplify little or not at all.
  * Parameters (defaults, ranges):
  * - MaximumNumberOfIterations (30, >= 1) per start.
  * - Tolerance (1e-5, > 0): the convergence threshold, a fraction of the bounding box's diagonal.
@@ -69,8 +69,8 @@ namespace itk
  *   fit.
  * - OutlierFactor (2, >= 1, or 0: off): matches whose residual is more than this many times the
  *   median residual are left out too, down to half of the matches: content that only one image
- *   shows has no true partner, and its share varies with the pose (RatLungSlice1 turned and shifted
- *   so that part of its chest leaves the frame: 0.66 mm off without, 0.15 mm with).
+ *   shows has no true partner, and its share varies with the pose (part of an image that leaves
+ *   the frame, say).
  * - TryAxisAmbiguities (on): the other orientations above; off, only the principal axes as
  *   computed.
  * - InitialTransform (none): if set, the only start; refine a registration of coarse unions (binned
@@ -130,17 +130,11 @@ public:
   static_assert(TMovingSpheres::PointDimension == SpheresDimension, "the unions must have the same dimension");
   static_assert(TransformDimension == SpheresDimension || (TransformDimension == 2 && SpheresDimension == 3),
                 "the transform must have the unions' dimension, or be 2D for the 3D unions of 2D grey images");
-  static_assert(TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1) ||
-                  TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1) / 2 ||
-                  TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1) / 2 + 1,
-                "the transform must be rigid (Euler, VersorRigid), a similarity or affine");
+  static_assert(UnionOfSpheresTransformTraits<TTransform>::IsSupported,
+                "the transform must be one of the rigid, similarity or affine transforms of "
+                "UnionOfSpheresTransformTraits");
   /** The fit the transform type stands for. */
-  static constexpr UnionOfSpheresTransformKind Kind =
-    TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1)
-      ? UnionOfSpheresTransformKind::Affine
-    : TTransform::ParametersDimension == TransformDimension * (TransformDimension + 1) / 2
-      ? UnionOfSpheresTransformKind::Rigid
-      : UnionOfSpheresTransformKind::Similarity;
+  static constexpr UnionOfSpheresTransformKind Kind = UnionOfSpheresTransformTraits<TTransform>::Kind;
 
   /**@{*/
   /** The fixed union (input 0). */

@@ -23,6 +23,8 @@
 #include "itkNearestNeighborInterpolateImageFunction.h"
 #include "itkSimilarity3DTransform.h"
 #include "itkVersorRigid3DTransform.h"
+#include "itkRigid3DTransform.h"
+#include "itkScaleVersor3DTransform.h"
 #include "itkEuler3DTransform.h"
 #include "itkAffineTransform.h"
 #include "itkImageRegionIterator.h"
@@ -692,6 +694,44 @@ TEST(UnionOfSpheresRegistration, RecoversA3DRigidMotionAndASimilarity)
                 2.0 * rigidAngle);
     }
   }
+}
+
+TEST(UnionOfSpheresRegistration, TransformTypesChooseTheirFitByKindNotParameterCount)
+{
+  // Rigid3DTransform has 12 parameters and CenteredSimilarity2DTransform 6, as affine maps do, and
+  // QuaternionRigidTransform 7, as a 3D similarity does; each fits by what it is.
+  using Kind = itk::UnionOfSpheresTransformKind;
+  EXPECT_EQ(itk::UnionOfSpheresTransformTraits<itk::Rigid3DTransform<double>>::Kind, Kind::Rigid);
+  EXPECT_EQ(itk::UnionOfSpheresTransformTraits<itk::QuaternionRigidTransform<double>>::Kind, Kind::Rigid);
+  EXPECT_EQ(itk::UnionOfSpheresTransformTraits<itk::CenteredSimilarity2DTransform<double>>::Kind, Kind::Similarity);
+  EXPECT_EQ((itk::UnionOfSpheresTransformTraits<itk::AffineTransform<double, 3>>::Kind), Kind::Affine);
+  EXPECT_FALSE(itk::UnionOfSpheresTransformTraits<itk::ScaleVersor3DTransform<double>>::IsSupported);
+
+  // A rigid fit to a solid grown by 1.2 stays a rotation.
+  const auto            solid = MakeSolid();
+  itk::Point<double, 3> center;
+  center.Fill(32.0);
+  auto grow = itk::Similarity3DTransform<double>::New();
+  grow->SetCenter(center);
+  grow->SetScale(1.2);
+  using Rigid3D = itk::Rigid3DTransform<double>;
+  auto rigid = itk::UnionOfSpheresRegistrationMethod<Solid, Solid, Rigid3D>::New();
+  rigid->SetFixedSpheres(SolidSpheres(solid, true));
+  rigid->SetMovingSpheres(SolidSpheres(MovedSolid(solid.GetPointer(), grow.GetPointer()), true));
+  rigid->SetRefineBySurfaces(false);
+  rigid->Update();
+  const auto matrix = rigid->GetTransform()->GetMatrix();
+  const auto gram = matrix.GetTranspose() * matrix.GetVnlMatrix();
+  double     offOrthonormal = 0.0;
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      offOrthonormal = std::max(offOrthonormal, std::abs(gram[r][c] - (r == c ? 1.0 : 0.0)));
+    }
+  }
+  std::cout << "Rigid3DTransform fit to a solid grown 1.2: |M^T M - I| " << offOrthonormal << std::endl;
+  EXPECT_LT(offOrthonormal, 1e-6);
 }
 
 TEST(UnionOfSpheresRegistration, ClosestLabelledPointsTurnARoundShapeWithInnerStructure)
