@@ -40,7 +40,7 @@ struct UnionOfSpheres_EXPORT SphereClusters
   SizeValueType NumberOfEnlargedBalls{ 0 };
 };
 
-/** \brief Simplifies spheres by clustering (Tam & Fournier; DESIGN section 2).
+/** \brief Simplifies spheres by clustering (Tam & Fournier).
  *
  * Spheres are taken in order of decreasing radius (ties by index). The largest unclustered sphere
  * seeds a cluster and gathers unclustered spheres, nearest centre first, while the cluster's

@@ -67,7 +67,7 @@ struct UnionOfSpheres_EXPORT InterpolatedSpheres
   bool UseFeatureRotations{ true };
 };
 
-/** \brief The model at t in [0, 1] from two matched models (Tam & Fournier; DESIGN section 4):
+/** \brief The model at t in [0, 1] from two matched models (Tam & Fournier):
  * centres linear, radii linear or volume-linear, rotations slerped from the identity to the feature
  * rotation. A pair without a B partner fades in place (its radius goes to 0), one without an A
  * partner grows from a point at its B centre. Throws std::invalid_argument for t outside [0, 1] or

@@ -87,7 +87,7 @@ public:
   itkGetConstObjectMacro(SpheresB, UnionOfSpheresType);
   /**@}*/
   /**@{*/
-  /** How radii go from A to B: Linear (default) or VolumeLinear. */
+  /** How radii go from A to B: Linear (default) or Volume. */
   itkSetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   /**@}*/

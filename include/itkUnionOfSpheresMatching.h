@@ -172,7 +172,7 @@ struct UnionOfSpheres_EXPORT SphereMatching
   SphereAlignment Alignment{};
 };
 
-/** \brief Optimal matching of two unions of spheres (DESIGN section 3).
+/** \brief Optimal matching of two unions of spheres.
  *
  * A is first mapped by `alignment` (identity, AlignByMoments(), or a user's map); then every
  * sphere of the smaller model is assigned to a distinct sphere of the larger one at minimum total

@@ -80,13 +80,11 @@ namespace itk
  * - CrossFadeLimit (0.6, [0, 1], 0 off): a matched pair whose intensities (sphere tops) differ by
  *   more than this share of the window is re-paired, each sphere with a cheaper partner of like
  *   intensity (MatchingOptions::CrossFadeLimit), so a blob that grows pushes its rim outwards
- *   instead of fading a halo in (radius 4 to 8 px, area above half brightness at t = 0, 0.1, ..., 1:
- *   49 49 71 80 90 104 122 141 153 188 197 px; off: 49 49 62 72 83 95 143 154 175 197 197, and a
- *   half-bright halo of 96 px at t = 0.5 instead of a rim of 59).
+ *   instead of fading a halo in (docs/evaluation.md has the growing blob's figures).
  * - RenderMode (CorrespondenceField) and FieldOptions (CorrespondenceFieldOptions, defaults as
  *   there): see above.
  * - RadiusInterpolation (Linear) and UseFeatureRotations (off: on, each sphere's texture turns
- *   with its feature rotation as in the paper, which measured 2.6 dB worse on real MR slices).
+ *   with its feature rotation as in the paper, which scores worse on real MR slices).
  * The following apply to PixelTracking (and the interpolator's pixel sampling, to both modes):
  * - DisplacementMedianRadius (2, >= 0): the tracked displacements to A and B are replaced by their
  *   median over a (2r + 1)^2 window, which removes the speckle of isolated wrong matches; 0 off.
@@ -98,9 +96,8 @@ namespace itk
  *   than this many radii of its sphere under that union's surface is hidden there: it was covered
  *   by something else, so that image's sample at it would show the wrong thing (a fading copy of
  *   an object that moved away). The pixel then takes the other image's sample for both; where both
- *   are hidden, the plain blend. Not in the paper. On neighbouring slices it costs a little (slice
- *   interpolation of the bundled MR volume scored 0.03 dB less with it at 1), so it is off by
- *   default.
+ *   are hidden, the plain blend. Not in the paper. Off by default: on neighbouring slices, which
+ *   hide little of each other, it costs a little.
  * - ResampleInput2 (off): resample B onto A's grid instead of throwing when the grids differ.
  * - Interpolator: how A and B are sampled; default LinearInterpolateImageFunction.
  *
@@ -235,8 +232,8 @@ public:
   itkGetEnumMacro(RadiusInterpolation, UnionOfSpheresRadiusInterpolation);
   /**@}*/
   /**@{*/
-  /** PixelTracking: each sphere's texture turns with its feature rotation, as in the paper (default off: measured
-   * 2.6 dB worse on real MR slices). */
+  /** PixelTracking: each sphere's texture turns with its feature rotation, as in the paper (default off: it
+   * scores worse on real MR slices). */
   itkSetMacro(UseFeatureRotations, bool);
   itkGetConstMacro(UseFeatureRotations, bool);
   itkBooleanMacro(UseFeatureRotations);

@@ -111,7 +111,7 @@ struct UnionOfSpheres_EXPORT RegistrationResult
   unsigned int Starts{ 0 };
 };
 
-/** \brief Registration by matched spheres (DESIGN section 5): alignment by central moments, then
+/** \brief Registration by matched spheres: alignment by central moments, then
  * repeated matching (each fixed sphere, mapped, with the moving sphere nearest by the position,
  * radius and height terms of the matching cost), weighted least-squares fit to the matched centres
  * (weights r^D, for height fields times the relief, so the flat background counts for nothing) and
