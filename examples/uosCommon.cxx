@@ -242,35 +242,48 @@ ImageDimensionOf(const std::string & fileName)
   return dimension;
 }
 
-MatchingWeights
-ParseMatchingWeights(const Arguments & args)
+itk::MatchingOptions
+ParseMatchingOptions(const Arguments & args, itk::MatchingOptions defaults)
 {
-  MatchingWeights weights;
+  itk::MatchingOptions options = defaults;
   if (args.Has("weights"))
   {
-    std::istringstream  words(args.Get("weights"));
+    const std::string   text = args.Get("weights");
+    std::istringstream  words(text);
     std::vector<double> w;
     std::string         word;
     while (std::getline(words, word, ','))
     {
-      w.push_back(std::stod(word));
+      std::size_t used = 0;
+      try
+      {
+        w.push_back(std::stod(word, &used));
+      }
+      catch (const std::exception &)
+      {
+        used = 0;
+      }
+      if (used == 0 || used != word.size())
+      {
+        throw std::invalid_argument("--weights takes four numbers wp,ws,wf,wz, not '" + text + "'");
+      }
     }
     if (w.size() != 4)
     {
-      throw std::invalid_argument("--weights takes four numbers wp,ws,wf,wz");
+      throw std::invalid_argument("--weights takes four numbers wp,ws,wf,wz, not '" + text + "'");
     }
-    weights.Position = w[0];
-    weights.Radius = w[1];
-    weights.Feature = w[2];
-    weights.Height = w[3];
+    options.PositionWeight = w[0];
+    options.RadiusWeight = w[1];
+    options.FeatureWeight = w[2];
+    options.HeightWeight = w[3];
   }
-  const double candidates = args.GetNumber("candidates", 16);
+  const double candidates = args.GetNumber("candidates", static_cast<double>(defaults.CandidatesPerSphere));
   if (candidates < 0 || candidates != std::floor(candidates))
   {
     throw std::invalid_argument("--candidates takes a whole number (0: all, dense)");
   }
-  weights.Candidates = static_cast<itk::SizeValueType>(candidates);
-  return weights;
+  options.CandidatesPerSphere = static_cast<itk::SizeValueType>(candidates);
+  return options;
 }
 
 std::string

@@ -30,6 +30,7 @@
 #include "itkProcessObject.h"
 #include "itkRGBPixel.h"
 #include "itkRGBToLuminanceImageFilter.h"
+#include "itkUnionOfSpheresMatching.h"
 
 #include <chrono>
 #include <cstdio>
@@ -157,17 +158,9 @@ WriteImage(const TImage * image, const std::string & fileName)
   writer->Update();
 }
 
-/** --weights wp,ws,wf,wz (default 1,1,0.5,1) and --candidates K (default 16) of the matching. */
-struct MatchingWeights
-{
-  double             Position{ 1.0 };
-  double             Radius{ 1.0 };
-  double             Feature{ 0.5 };
-  double             Height{ 1.0 };
-  itk::SizeValueType Candidates{ 16 };
-};
-MatchingWeights
-ParseMatchingWeights(const Arguments & args);
+/** `defaults` with --weights wp,ws,wf,wz and --candidates K of the command line, where given. */
+itk::MatchingOptions
+ParseMatchingOptions(const Arguments & args, itk::MatchingOptions defaults = {});
 
 /** The file name of frame i from a printf pattern with one integer conversion (%d, %03d, ...);
  * throws std::invalid_argument for any other pattern. */

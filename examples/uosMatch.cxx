@@ -34,12 +34,7 @@ MatchAndReport(const TSpheres * a, const TSpheres * b, const Arguments & args, J
   auto matcher = Matcher::New();
   matcher->SetSpheresA(a);
   matcher->SetSpheresB(b);
-  const MatchingWeights weights = ParseMatchingWeights(args);
-  matcher->SetPositionWeight(weights.Position);
-  matcher->SetRadiusWeight(weights.Radius);
-  matcher->SetFeatureWeight(weights.Feature);
-  matcher->SetHeightWeight(weights.Height);
-  matcher->SetCandidatesPerSphere(weights.Candidates);
+  matcher->SetMatchingOptions(ParseMatchingOptions(args));
   if (args.Has("align"))
   {
     matcher->SetAlignment(Matcher::AlignmentMode::Moments);

@@ -31,33 +31,34 @@ template <typename TFilter>
 void
 ConfigureMorph(const Arguments & args, TFilter * morph)
 {
-  morph->SetHeightScale(args.GetNumber("height-scale", 0.0));
-  morph->SetHeightOffset(args.GetNumber("height-offset", -1.0));
-  morph->SetInvertIntensity(args.Has("invert"));
-  morph->SetSphericity(args.GetNumber("sphericity", 0.65));
+  itk::HeightFieldModelOptions model = morph->GetModelOptions();
+  model.HeightScale = args.GetNumber("height-scale", model.HeightScale);
+  model.HeightOffset = args.GetNumber("height-offset", model.HeightOffset);
+  model.InvertIntensity = args.Has("invert");
+  model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
   const double target = args.GetNumber("target", 0.0);
   if (target < 0 || target != std::floor(target))
   {
     throw std::invalid_argument("--target takes a whole number of spheres");
   }
-  morph->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(target));
+  model.TargetNumberOfSpheres = static_cast<itk::SizeValueType>(target);
+  morph->SetModelOptions(model);
   // --large-motion: the filter's settings for objects that move farther than their size, unless the
   // command line sets the matching itself.
-  const bool largeMotion = args.Has("large-motion");
-  Arguments  withDefaults = args;
+  const bool           largeMotion = args.Has("large-motion");
+  itk::MatchingOptions defaults = morph->GetMatchingOptions();
   if (largeMotion)
   {
-    withDefaults.SetDefault("weights", "1,16,0,16");
-    withDefaults.SetDefault("candidates", "0");
+    defaults.PositionWeight = 1;
+    defaults.RadiusWeight = 16;
+    defaults.FeatureWeight = 0;
+    defaults.HeightWeight = 16;
+    defaults.CandidatesPerSphere = 0;
   }
-  const MatchingWeights weights = ParseMatchingWeights(withDefaults);
-  morph->SetPositionWeight(weights.Position);
-  morph->SetRadiusWeight(weights.Radius);
-  morph->SetFeatureWeight(weights.Feature);
-  morph->SetHeightWeight(weights.Height);
-  morph->SetCandidatesPerSphere(weights.Candidates);
-  morph->SetExtraSpheresGrow(!args.Has("fade"));
-  morph->SetCrossFadeLimit(args.GetNumber("cross-fade-limit", morph->GetCrossFadeLimit()));
+  itk::MatchingOptions matching = ParseMatchingOptions(args, defaults);
+  matching.ExtraSpheresGrow = !args.Has("fade");
+  matching.CrossFadeLimit = args.GetNumber("cross-fade-limit", defaults.CrossFadeLimit);
+  morph->SetMatchingOptions(matching);
   morph->SetRadiusInterpolation(args.Has("volume") ? itk::UnionOfSpheresRadiusInterpolation::Volume
                                                    : itk::UnionOfSpheresRadiusInterpolation::Linear);
   morph->SetUseFeatureRotations(!args.Has("no-rotations"));

@@ -53,10 +53,10 @@ template <typename TMethod>
 void
 ConfigureSphereRegistration(TMethod * method, const Arguments & args)
 {
-  const MatchingWeights weights = ParseMatchingWeights(args);
-  method->SetPositionWeight(weights.Position);
-  method->SetRadiusWeight(weights.Radius);
-  method->SetHeightWeight(weights.Height);
+  const itk::MatchingOptions weights = ParseMatchingOptions(args);
+  method->SetPositionWeight(weights.PositionWeight);
+  method->SetRadiusWeight(weights.RadiusWeight);
+  method->SetHeightWeight(weights.HeightWeight);
   method->SetRefineBySurfaces(!args.Has("no-surface-refine"));
   method->SetTrimFraction(args.GetNumber("trim", method->GetTrimFraction()));
   method->SetOutlierFactor(args.GetNumber("outlier-factor", method->GetOutlierFactor()));

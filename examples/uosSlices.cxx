@@ -74,19 +74,8 @@ ConfigureSliceFilter(const Arguments & args, SliceFilter * filter)
   model.BottomSampleStride = static_cast<unsigned int>(stride);
   filter->SetModelOptions(model);
   // The slice filter's own matching defaults unless the command line sets them.
-  const itk::MatchingOptions defaults = filter->GetMatchingOptions();
-  Arguments                  withDefaults = args;
-  withDefaults.SetDefault("weights",
-                          std::to_string(defaults.PositionWeight) + "," + std::to_string(defaults.RadiusWeight) + "," +
-                            std::to_string(defaults.FeatureWeight) + "," + std::to_string(defaults.HeightWeight));
-  const MatchingWeights weights = ParseMatchingWeights(withDefaults);
-  itk::MatchingOptions  matching = defaults;
-  matching.PositionWeight = weights.Position;
-  matching.RadiusWeight = weights.Radius;
-  matching.FeatureWeight = weights.Feature;
-  matching.HeightWeight = weights.Height;
-  matching.CandidatesPerSphere = weights.Candidates;
-  matching.CrossFadeLimit = args.GetNumber("cross-fade-limit", defaults.CrossFadeLimit);
+  itk::MatchingOptions matching = ParseMatchingOptions(args, filter->GetMatchingOptions());
+  matching.CrossFadeLimit = args.GetNumber("cross-fade-limit", matching.CrossFadeLimit);
   filter->SetMatchingOptions(matching);
   itk::CorrespondenceFieldOptions field = filter->GetFieldOptions();
   const double                    levels = args.GetNumber("field-levels", field.Levels);

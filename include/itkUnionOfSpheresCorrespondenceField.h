@@ -21,6 +21,7 @@
 #include "UnionOfSpheresExport.h"
 #include "itkIntTypes.h"
 #include <ostream>
+#include <tuple>
 #include <vector>
 
 namespace itk
@@ -93,13 +94,18 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
    * bilinearly (default off). */
   bool CubicSampling{ false };
 
+  /** Every option, in order: what comparison goes through. */
+  auto
+  Tied() const
+  {
+    return std::tie(FitSigma, RobustIterations, Levels, Iterations, FieldSigma, CubicSampling);
+  }
   /**@{*/
   /** Equal when every option is. */
   bool
   operator==(const CorrespondenceFieldOptions & other) const
   {
-    return FitSigma == other.FitSigma && RobustIterations == other.RobustIterations && Levels == other.Levels &&
-           Iterations == other.Iterations && FieldSigma == other.FieldSigma && CubicSampling == other.CubicSampling;
+    return Tied() == other.Tied();
   }
   bool
   operator!=(const CorrespondenceFieldOptions & other) const

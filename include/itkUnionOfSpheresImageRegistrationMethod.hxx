@@ -20,6 +20,7 @@
 
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkBinShrinkImageFilter.h"
+#include "itkUnionOfSpheresModelCache.h"
 #include <algorithm>
 #include <exception>
 #include <utility>
@@ -93,9 +94,8 @@ template <typename TImage, typename TTransform>
 void
 UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetModelOptions(const HeightFieldModelOptions & options)
 {
-  if (options != m_ModelOptions)
+  if (AssignIfChanged(m_ModelOptions, options))
   {
-    m_ModelOptions = options;
     this->Modified();
   }
 }
@@ -249,10 +249,7 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::PrintSelf(std::ostrea
     os << " " << factor;
   }
   os << std::endl;
-  os << indent << "ModelOptions: HeightScale " << m_ModelOptions.HeightScale << ", HeightOffset "
-     << m_ModelOptions.HeightOffset << ", InvertIntensity " << m_ModelOptions.InvertIntensity << ", BottomSampleStride "
-     << m_ModelOptions.BottomSampleStride << ", Sphericity " << m_ModelOptions.Sphericity << ", TargetNumberOfSpheres "
-     << m_ModelOptions.TargetNumberOfSpheres << std::endl;
+  os << indent << "ModelOptions: " << m_ModelOptions << std::endl;
   os << indent << "InitialTransform: " << m_InitialTransform.GetPointer() << std::endl;
   os << indent << "SphereRegistration:" << std::endl;
   m_SphereRegistration->Print(os, indent.GetNextIndent());

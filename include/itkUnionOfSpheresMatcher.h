@@ -22,6 +22,7 @@
 #include "itkObjectFactory.h"
 #include "itkUnionOfSpheres.h"
 #include "itkUnionOfSpheresMatching.h"
+#include "itkUnionOfSpheresModelCache.h"
 
 namespace itk
 {
@@ -43,11 +44,11 @@ namespace itk
  * ExtraSpheresGrow off, get no partner (they fade). For height fields, CrossFadeLimit re-pairs the
  * spheres of a bright-to-dark pair with partners of like intensity (see MatchingOptions).
  *
- * Parameters (defaults): PositionWeight wp (1), RadiusWeight ws (1), FeatureWeight wf (0.5),
- * HeightWeight wz (1), all >= 0 and not all 0; NormalizeLengths (on); CandidatesPerSphere (16; 0
- * solves dense, for up to a few thousand spheres); ExtraSpheresGrow (on); CrossFadeLimit (0: off;
- * a share in [0, 1] of the range of the spheres' tops, for height fields); Alignment: None
- * (default), Moments or Given (SetGivenAlignment()). The neighbour lists of both unions are
+ * Parameters (defaults): MatchingOptions, whose fields are PositionWeight wp (1), RadiusWeight ws
+ * (1), FeatureWeight wf (0.5), HeightWeight wz (1), all >= 0 and not all 0; NormalizeLengths (on);
+ * CandidatesPerSphere (16; 0 solves dense, for up to a few thousand spheres); ExtraSpheresGrow (on);
+ * CrossFadeLimit (0: off; a share in [0, 1] of the range of the spheres' tops, for height fields).
+ * Alignment: None (default), Moments or Given (SetGivenAlignment()). The neighbour lists of both unions are
  * needed (any builder or the simplify filter sets them).
  *
  * Call Compute(); GetMatching() then holds the pairs, their costs and rotations, the total cost,
@@ -103,51 +104,17 @@ public:
   itkGetConstObjectMacro(SpheresB, UnionOfSpheresType);
   /**@}*/
   /**@{*/
-  /** Weight wp of the cost's position term, >= 0 (default 1). */
-  itkSetMacro(PositionWeight, double);
-  itkGetConstMacro(PositionWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Weight ws of the cost's radius term, >= 0 (default 1). */
-  itkSetMacro(RadiusWeight, double);
-  itkGetConstMacro(RadiusWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Weight wf of the cost's feature term (how the neighbourhoods differ), >= 0 (default 0.5). */
-  itkSetMacro(FeatureWeight, double);
-  itkGetConstMacro(FeatureWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Weight wz of the height within the position term (3D; the last coordinate), >= 0 (default 1). */
-  itkSetMacro(HeightWeight, double);
-  itkGetConstMacro(HeightWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Lengths in units of both models' mean radius, so the weights mean the same on any image
-   * (default on); off, physical units. */
-  itkSetMacro(NormalizeLengths, bool);
-  itkGetConstMacro(NormalizeLengths, bool);
-  itkBooleanMacro(NormalizeLengths);
-  /**@}*/
-  /**@{*/
-  /** Partners each sphere may get, the nearest by cost (default 16; 0: all, dense, for up to a few
-   * thousand spheres). */
-  itkSetMacro(CandidatesPerSphere, SizeValueType);
-  itkGetConstMacro(CandidatesPerSphere, SizeValueType);
-  /**@}*/
-  /**@{*/
-  /** Spheres of the larger model left over grow out of their nearest matched neighbour's partner
-   * (default on); off, they fade in place. */
-  itkSetMacro(ExtraSpheresGrow, bool);
-  itkGetConstMacro(ExtraSpheresGrow, bool);
-  itkBooleanMacro(ExtraSpheresGrow);
-  /**@}*/
-  /**@{*/
-  /** Height fields: a one-to-one pair whose tops differ by more than this share of the range of all
-   * tops is re-paired, each sphere with a cheaper partner of like top (MatchingOptions::
-   * CrossFadeLimit). Default 0 (off, as for shapes); range [0, 1]. */
-  itkSetMacro(CrossFadeLimit, double);
-  itkGetConstMacro(CrossFadeLimit, double);
+  /** The cost's weights, the candidates, the normalisation of lengths, the fate of extra spheres and
+   * the cross-fade limit (MatchingOptions; its defaults). */
+  void
+  SetMatchingOptions(const MatchingOptions & options)
+  {
+    if (AssignIfChanged(m_MatchingOptions, options))
+    {
+      this->Modified();
+    }
+  }
+  itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
   /**@}*/
   /**@{*/
   /** How A is brought onto B before the costs: None (default), Moments or Given
@@ -182,14 +149,7 @@ protected:
 private:
   typename UnionOfSpheresType::ConstPointer m_SpheresA{};
   typename UnionOfSpheresType::ConstPointer m_SpheresB{};
-  double                                    m_PositionWeight{ 1.0 };
-  double                                    m_RadiusWeight{ 1.0 };
-  double                                    m_FeatureWeight{ 0.5 };
-  double                                    m_HeightWeight{ 1.0 };
-  bool                                      m_NormalizeLengths{ true };
-  SizeValueType                             m_CandidatesPerSphere{ 16 };
-  bool                                      m_ExtraSpheresGrow{ true };
-  double                                    m_CrossFadeLimit{ 0.0 };
+  MatchingOptions                           m_MatchingOptions{};
   AlignmentMode                             m_Alignment{ AlignmentMode::None };
   SphereAlignment                           m_GivenAlignment{};
   SphereMatching                            m_Matching{};

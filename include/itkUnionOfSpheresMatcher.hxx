@@ -55,15 +55,6 @@ UnionOfSpheresMatcher<TUnionOfSpheres>::Compute()
   }
   const SphereArrays a = m_SpheresA->GetSphereArrays();
   const SphereArrays b = m_SpheresB->GetSphereArrays();
-  MatchingOptions    options;
-  options.PositionWeight = m_PositionWeight;
-  options.RadiusWeight = m_RadiusWeight;
-  options.FeatureWeight = m_FeatureWeight;
-  options.HeightWeight = m_HeightWeight;
-  options.NormalizeLengths = m_NormalizeLengths;
-  options.CandidatesPerSphere = m_CandidatesPerSphere;
-  options.ExtraSpheresGrow = m_ExtraSpheresGrow;
-  options.CrossFadeLimit = m_CrossFadeLimit;
   try
   {
     SphereAlignment alignment;
@@ -76,7 +67,8 @@ UnionOfSpheresMatcher<TUnionOfSpheres>::Compute()
     {
       alignment = m_GivenAlignment;
     }
-    m_Matching = MatchSpheres(a, m_SpheresA->GetNeighbors(), b, m_SpheresB->GetNeighbors(), alignment, options);
+    m_Matching =
+      MatchSpheres(a, m_SpheresA->GetNeighbors(), b, m_SpheresB->GetNeighbors(), alignment, m_MatchingOptions);
   }
   catch (const std::exception & e)
   {
@@ -91,14 +83,7 @@ UnionOfSpheresMatcher<TUnionOfSpheres>::PrintSelf(std::ostream & os, Indent inde
   Superclass::PrintSelf(os, indent);
   os << indent << "SpheresA: " << m_SpheresA.GetPointer() << std::endl;
   os << indent << "SpheresB: " << m_SpheresB.GetPointer() << std::endl;
-  os << indent << "PositionWeight: " << m_PositionWeight << std::endl;
-  os << indent << "RadiusWeight: " << m_RadiusWeight << std::endl;
-  os << indent << "FeatureWeight: " << m_FeatureWeight << std::endl;
-  os << indent << "HeightWeight: " << m_HeightWeight << std::endl;
-  os << indent << "NormalizeLengths: " << m_NormalizeLengths << std::endl;
-  os << indent << "CandidatesPerSphere: " << m_CandidatesPerSphere << " (0 = all, dense)" << std::endl;
-  os << indent << "ExtraSpheresGrow: " << m_ExtraSpheresGrow << std::endl;
-  os << indent << "CrossFadeLimit: " << m_CrossFadeLimit << " (0 = off)" << std::endl;
+  os << indent << "MatchingOptions: " << m_MatchingOptions << std::endl;
   os << indent << "Alignment: "
      << (m_Alignment == AlignmentMode::None      ? "None"
          : m_Alignment == AlignmentMode::Moments ? "Moments"

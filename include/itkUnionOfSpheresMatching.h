@@ -23,6 +23,8 @@
 #include "itkUnionOfSpheresIndexLists.h"
 #include "itkUnionOfSpheresSphereArrays.h"
 #include <array>
+#include <ostream>
+#include <tuple>
 #include <vector>
 
 namespace itk
@@ -114,23 +116,44 @@ struct UnionOfSpheres_EXPORT MatchingOptions
    * off, as for shapes, whose last coordinate is not an intensity. Range [0, 1]. */
   double CrossFadeLimit{ 0.0 };
 
+  /** Every option, in order: what comparison and printing go through. */
+  auto
+  Tied() const
+  {
+    return std::tie(PositionWeight,
+                    RadiusWeight,
+                    FeatureWeight,
+                    HeightWeight,
+                    NormalizeLengths,
+                    CandidatesPerSphere,
+                    ExtraSpheresGrow,
+                    CrossFadeLimit);
+  }
   /**@{*/
   /** Equal when every option is. */
   bool
   operator==(const MatchingOptions & other) const
   {
-    return PositionWeight == other.PositionWeight && RadiusWeight == other.RadiusWeight &&
-           FeatureWeight == other.FeatureWeight && HeightWeight == other.HeightWeight &&
-           NormalizeLengths == other.NormalizeLengths && CandidatesPerSphere == other.CandidatesPerSphere &&
-           ExtraSpheresGrow == other.ExtraSpheresGrow && CrossFadeLimit == other.CrossFadeLimit;
+    return Tied() == other.Tied();
   }
   bool
   operator!=(const MatchingOptions & other) const
   {
     return !(*this == other);
-    /**@}*/
   }
+  /**@}*/
 };
+
+/** Prints the options as `PositionWeight 1, RadiusWeight 1, ...` (for PrintSelf). */
+inline std::ostream &
+operator<<(std::ostream & os, const MatchingOptions & options)
+{
+  return os << "PositionWeight " << options.PositionWeight << ", RadiusWeight " << options.RadiusWeight
+            << ", FeatureWeight " << options.FeatureWeight << ", HeightWeight " << options.HeightWeight
+            << ", NormalizeLengths " << options.NormalizeLengths << ", CandidatesPerSphere "
+            << options.CandidatesPerSphere << " (0 = all, dense), ExtraSpheresGrow " << options.ExtraSpheresGrow
+            << ", CrossFadeLimit " << options.CrossFadeLimit << " (0 = off)";
+}
 
 /** \brief The spheres as points of the space in which the position, height and radius terms of the
  * matching cost are a squared distance: per sphere (Dimension + 1) coordinates, the centre scaled by

@@ -24,6 +24,7 @@
 #include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkUnionOfSpheresInterpolator.h"
 #include <limits>
+#include "itkUnionOfSpheresMorphStages.h"
 #include <tuple>
 
 namespace itk
@@ -57,7 +58,9 @@ namespace itk
  * input 1 and input 2.
  *
  * The models are built, simplified and matched once and reused for every t: changing T only
- * renders again; changing an input or a model parameter rebuilds them (NumberOfModelBuilds counts).
+ * renders again; changing an input, ModelOptions or ResampleInput2 builds them again
+ * (NumberOfModelBuilds counts); changing MatchingOptions, RenderMode or FieldOptions matches them
+ * again (NumberOfMatchings counts).
  *
  * Inputs: input 1 (A, t = 0) and input 2 (B, t = 1) on the same grid (size, origin, spacing,
  * direction), or, with ResampleInput2, B is resampled onto A's grid first (linear interpolation).
@@ -71,13 +74,14 @@ namespace itk
  *
  * Parameters (defaults, ranges):
  * - T: the time, 0.5; values outside [0, 1] are clamped.
- * - HeightScale (0: 16 mean spacings) and HeightOffset (-1: one mean spacing), InvertIntensity
- *   (off): as in ImageToUnionOfSpheresFilter.
- * - Sphericity (0.65, in (0, 1]) and TargetNumberOfSpheres (0: off): as in
- *   UnionOfSpheresSimplifyFilter.
- * - PositionWeight (1), RadiusWeight (1), FeatureWeight (0.5), HeightWeight (1),
- *   CandidatesPerSphere (16), ExtraSpheresGrow (on): as in UnionOfSpheresMatcher (no alignment).
- * - CrossFadeLimit (0.6, [0, 1], 0 off): a matched pair whose intensities (sphere tops) differ by
+ * - ModelOptions (HeightFieldModelOptions): HeightScale (0: 16 mean spacings) and HeightOffset (-1:
+ *   one mean spacing), InvertIntensity (off), BottomSampleStride (2): as in
+ *   ImageToUnionOfSpheresFilter; Sphericity (0.65, in (0, 1]) and TargetNumberOfSpheres (0: off): as
+ *   in UnionOfSpheresSimplifyFilter.
+ * - MatchingOptions: PositionWeight (1), RadiusWeight (1), FeatureWeight (0.5), HeightWeight (1),
+ *   NormalizeLengths (on), CandidatesPerSphere (16), ExtraSpheresGrow (on): as in
+ *   UnionOfSpheresMatcher (no alignment).
+ * - MatchingOptions::CrossFadeLimit (0.6 here, [0, 1], 0 off): a matched pair whose intensities (sphere tops) differ by
  *   more than this share of the window is re-paired, each sphere with a cheaper partner of like
  *   intensity (MatchingOptions::CrossFadeLimit), so a blob that grows pushes its rim outwards
  *   instead of fading a halo in (docs/evaluation.md has the growing blob's figures).
@@ -148,71 +152,20 @@ public:
   itkGetConstMacro(T, double);
   /**@}*/
   /**@{*/
-  /** Height of the brightest intensity above the darkest in the height fields, physical units
-   * (default 0: 16 mean pixel spacings), as in ImageToUnionOfSpheresFilter. */
-  itkSetMacro(HeightScale, double);
-  itkGetConstMacro(HeightScale, double);
+  /** How each image becomes a union: height scale and offset, inversion, bottom sample stride,
+   * sphericity and target count of the simplification (HeightFieldModelOptions; its defaults, so
+   * HeightScale 0 means 16 mean pixel spacings). A change builds the unions again. */
+  void
+  SetModelOptions(const HeightFieldModelOptions & options);
+  itkGetConstReferenceMacro(ModelOptions, HeightFieldModelOptions);
   /**@}*/
   /**@{*/
-  /** Height of the darkest intensity, physical units (default -1: one mean pixel spacing), as in
-   * ImageToUnionOfSpheresFilter. */
-  itkSetMacro(HeightOffset, double);
-  itkGetConstMacro(HeightOffset, double);
-  /**@}*/
-  /**@{*/
-  /** Dark is high instead of bright (default off). */
-  itkSetMacro(InvertIntensity, bool);
-  itkGetConstMacro(InvertIntensity, bool);
-  itkBooleanMacro(InvertIntensity);
-  /**@}*/
-  /**@{*/
-  /** Simplification: how round a cluster's bounding sphere must stay, (0, 1] (default 0.65), as in
-   * UnionOfSpheresSimplifyFilter. */
-  itkSetMacro(Sphericity, double);
-  itkGetConstMacro(Sphericity, double);
-  /**@}*/
-  /**@{*/
-  /** Simplification to about this many spheres per model instead of by Sphericity (default 0: off). */
-  itkSetMacro(TargetNumberOfSpheres, SizeValueType);
-  itkGetConstMacro(TargetNumberOfSpheres, SizeValueType);
-  /**@}*/
-  /**@{*/
-  /** Weight of the matching cost's position term, > 0 (default 1), as in UnionOfSpheresMatcher. */
-  itkSetMacro(PositionWeight, double);
-  itkGetConstMacro(PositionWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Weight of the matching cost's radius term, >= 0 (default 1). */
-  itkSetMacro(RadiusWeight, double);
-  itkGetConstMacro(RadiusWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Weight of the matching cost's feature term, >= 0 (default 0.5). */
-  itkSetMacro(FeatureWeight, double);
-  itkGetConstMacro(FeatureWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Weight of the matching cost's height term, >= 0 (default 1). */
-  itkSetMacro(HeightWeight, double);
-  itkGetConstMacro(HeightWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Partners each sphere may be matched with, the nearest by cost (default 16; 0: all, dense). */
-  itkSetMacro(CandidatesPerSphere, SizeValueType);
-  itkGetConstMacro(CandidatesPerSphere, SizeValueType);
-  /**@}*/
-  /**@{*/
-  /** Spheres left without a partner grow out of their nearest matched neighbour's partner (default
-   * on); off, they shrink to nothing. */
-  itkSetMacro(ExtraSpheresGrow, bool);
-  itkGetConstMacro(ExtraSpheresGrow, bool);
-  itkBooleanMacro(ExtraSpheresGrow);
-  /**@}*/
-  /**@{*/
-  /** A pair whose tops differ by more than this share of their range is re-paired with partners of
-   * like intensity (default 0.6; 0: off; range [0, 1]). */
-  itkSetMacro(CrossFadeLimit, double);
-  itkGetConstMacro(CrossFadeLimit, double);
+  /** How the unions are matched: the cost's weights, candidates and the rest of MatchingOptions
+   * (its defaults, except CrossFadeLimit 0.6). A change matches the unions again without building
+   * them again. */
+  void
+  SetMatchingOptions(const MatchingOptions & options);
+  itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
   /**@}*/
   /**@{*/
   /** Render along the motion of the matched spheres (CorrespondenceField, default) or by pixel
@@ -292,6 +245,8 @@ public:
   }
   /** How many times the models were built; a sequence of T on the same inputs builds them once. */
   itkGetConstMacro(NumberOfModelBuilds, SizeValueType);
+  /** How many times the models were matched (each build, and each change of the matching's options). */
+  itkGetConstMacro(NumberOfMatchings, SizeValueType);
   /** Seconds of the last build's stages (both images): building the unions. */
   itkGetConstMacro(BuildSeconds, double);
   /** Seconds of the last build's simplification (both images). */
@@ -315,13 +270,47 @@ protected:
   GenerateData() override;
 
 private:
-  using ModelParameters =
-    std::tuple<double, double, bool, double, SizeValueType, double, double, double, double, SizeValueType, bool, double,
-               bool, UnionOfSpheresRenderMode, CorrespondenceFieldOptions>;
-  ModelParameters
-  GetModelParameters() const;
+  /** What the unions were built with: a change builds them again. */
+  struct BuildKey
+  {
+    HeightFieldModelOptions Model;
+    bool                    ResampleInput2;
+    bool
+    operator!=(const BuildKey & other) const
+    {
+      return std::tie(Model, ResampleInput2) != std::tie(other.Model, other.ResampleInput2);
+    }
+  };
+  /** What the matching and the motion were made with: a change matches the unions again. */
+  struct MatchKey
+  {
+    MatchingOptions            Matching;
+    UnionOfSpheresRenderMode   RenderMode;
+    CorrespondenceFieldOptions Field;
+    bool
+    operator!=(const MatchKey & other) const
+    {
+      return std::tie(Matching, RenderMode, Field) != std::tie(other.Matching, other.RenderMode, other.Field);
+    }
+  };
+  BuildKey
+  CurrentBuildKey() const
+  {
+    return { m_ModelOptions, m_ResampleInput2 };
+  }
+  MatchKey
+  CurrentMatchKey() const
+  {
+    return { m_MatchingOptions, m_RenderMode, m_FieldOptions };
+  }
+  static MatchingOptions
+  DefaultMatchingOptions();
+  /** Resamples B if asked, and builds and simplifies both unions. */
   void
   BuildModels(const ImageType * a, const ImageType * b);
+  /** Matches the unions (in field mode after the global motion) and, in field mode, makes the motion. */
+  void
+  MatchModels(const ImageType * a);
   /** A's spheres onto B's by the spheres' affine registration of the images (identity if it fails). */
   SphereAlignment
   AffineAlignment(const ImageType * a, const ImageType * b) const;
@@ -345,18 +334,8 @@ private:
   BuildModel(const ImageType * image, double lo, double hi);
 
   double                                    m_T{ 0.5 };
-  double                                    m_HeightScale{ 0.0 };
-  double                                    m_HeightOffset{ -1.0 };
-  bool                                      m_InvertIntensity{ false };
-  double                                    m_Sphericity{ 0.65 };
-  SizeValueType                             m_TargetNumberOfSpheres{ 0 };
-  double                                    m_PositionWeight{ 1.0 };
-  double                                    m_RadiusWeight{ 1.0 };
-  double                                    m_FeatureWeight{ 0.5 };
-  double                                    m_HeightWeight{ 1.0 };
-  SizeValueType                             m_CandidatesPerSphere{ 16 };
-  bool                                      m_ExtraSpheresGrow{ true };
-  double                                    m_CrossFadeLimit{ 0.6 };
+  HeightFieldModelOptions                   m_ModelOptions{};
+  MatchingOptions                           m_MatchingOptions{ DefaultMatchingOptions() };
   UnionOfSpheresRadiusInterpolation         m_RadiusInterpolation{ UnionOfSpheresRadiusInterpolation::Linear };
   bool                                      m_UseFeatureRotations{ false };
   unsigned int                              m_DisplacementMedianRadius{ 2 };
@@ -375,7 +354,9 @@ private:
   SphereArrays                              m_ArraysB{};
   typename ImageType::ConstPointer          m_ImageB{};
   typename UnionOfSpheresInterpolator<UnionOfSpheresType>::Pointer m_SphereInterpolator{};
-  ModelParameters                                                  m_BuiltWith{};
+  BuildKey                                                         m_BuiltWith{};
+  MatchKey                                                         m_MatchedWith{};
+  SizeValueType                                                    m_NumberOfMatchings{ 0 };
   TimeStamp                                                        m_BuildTime{};
   SizeValueType                                                    m_NumberOfModelBuilds{ 0 };
   double                                                           m_BuildSeconds{ 0.0 };

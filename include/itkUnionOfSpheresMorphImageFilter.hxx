@@ -71,33 +71,40 @@ UnionOfSpheresMorphImageFilter<TImage>::VerifyInputInformation() ITKv5_CONST
 }
 
 template <typename TImage>
-auto
-UnionOfSpheresMorphImageFilter<TImage>::GetModelParameters() const -> ModelParameters
+MatchingOptions
+UnionOfSpheresMorphImageFilter<TImage>::DefaultMatchingOptions()
 {
-  return ModelParameters(m_HeightScale,
-                         m_HeightOffset,
-                         m_InvertIntensity,
-                         m_Sphericity,
-                         m_TargetNumberOfSpheres,
-                         m_PositionWeight,
-                         m_RadiusWeight,
-                         m_FeatureWeight,
-                         m_HeightWeight,
-                         m_CandidatesPerSphere,
-                         m_ExtraSpheresGrow,
-                         m_CrossFadeLimit,
-                         m_ResampleInput2,
-                         m_RenderMode,
-                         m_FieldOptions);
+  MatchingOptions options;
+  options.CrossFadeLimit = 0.6;
+  return options;
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::SetModelOptions(const HeightFieldModelOptions & options)
+{
+  if (AssignIfChanged(m_ModelOptions, options))
+  {
+    this->Modified();
+  }
+}
+
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::SetMatchingOptions(const MatchingOptions & options)
+{
+  if (AssignIfChanged(m_MatchingOptions, options))
+  {
+    this->Modified();
+  }
 }
 
 template <typename TImage>
 void
 UnionOfSpheresMorphImageFilter<TImage>::SetFieldOptions(const CorrespondenceFieldOptions & options)
 {
-  if (options != m_FieldOptions)
+  if (AssignIfChanged(m_FieldOptions, options))
   {
-    m_FieldOptions = options;
     this->Modified();
   }
 }
@@ -107,13 +114,7 @@ auto
 UnionOfSpheresMorphImageFilter<TImage>::BuildModel(const ImageType * image, double lo, double hi) ->
   typename UnionOfSpheresType::Pointer
 {
-  HeightFieldModelOptions options;
-  options.HeightScale = m_HeightScale;
-  options.HeightOffset = m_HeightOffset;
-  options.InvertIntensity = m_InvertIntensity;
-  options.Sphericity = m_Sphericity;
-  options.TargetNumberOfSpheres = m_TargetNumberOfSpheres;
-  return UnionOfSpheresMorph::BuildHeightFieldUnion(image, lo, hi, options, m_BuildSeconds, m_SimplifySeconds);
+  return UnionOfSpheresMorph::BuildHeightFieldUnion(image, lo, hi, m_ModelOptions, m_BuildSeconds, m_SimplifySeconds);
 }
 
 template <typename TImage>
@@ -137,8 +138,18 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const I
   m_SpheresA = this->BuildModel(a, lo, hi);
   this->UpdateProgress(0.4f);
   m_SpheresB = this->BuildModel(m_ImageB, lo, hi);
+  m_ArraysA = m_SpheresA->GetSphereArrays();
+  m_ArraysB = m_SpheresB->GetSphereArrays();
+  m_BuiltWith = this->CurrentBuildKey();
+  m_BuildTime.Modified();
+  ++m_NumberOfModelBuilds;
   this->UpdateProgress(0.8f);
+}
 
+template <typename TImage>
+void
+UnionOfSpheresMorphImageFilter<TImage>::MatchModels(const ImageType * a)
+{
   const auto start = std::chrono::steady_clock::now();
   const auto matcher = UnionOfSpheresMatcher<UnionOfSpheresType>::New();
   matcher->SetSpheresA(m_SpheresA);
@@ -154,28 +165,19 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const I
     alignment = this->SimplestGlobalMotion(a, this->AffineAlignment(a, m_ImageB));
     matcher->SetGivenAlignment(alignment);
   }
-  matcher->SetPositionWeight(m_PositionWeight);
-  matcher->SetRadiusWeight(m_RadiusWeight);
-  matcher->SetFeatureWeight(m_FeatureWeight);
-  matcher->SetHeightWeight(m_HeightWeight);
-  matcher->SetCandidatesPerSphere(m_CandidatesPerSphere);
-  matcher->SetExtraSpheresGrow(m_ExtraSpheresGrow);
-  matcher->SetCrossFadeLimit(m_CrossFadeLimit);
+  matcher->SetMatchingOptions(m_MatchingOptions);
   matcher->Compute();
 
   m_SphereInterpolator->SetSpheresA(m_SpheresA);
   m_SphereInterpolator->SetSpheresB(m_SpheresB);
   m_SphereInterpolator->SetMatching(matcher->GetMatching());
-  m_ArraysA = m_SpheresA->GetSphereArrays();
-  m_ArraysB = m_SpheresB->GetSphereArrays();
   if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
   {
     this->ComputeField(a, InBufferPixels(a, alignment));
   }
   m_MatchSeconds = UnionOfSpheresMorph::SecondsSince(start);
-  m_BuiltWith = this->GetModelParameters();
-  m_BuildTime.Modified();
-  ++m_NumberOfModelBuilds;
+  m_MatchedWith = this->CurrentMatchKey();
+  ++m_NumberOfMatchings;
 }
 
 template <typename TImage>
@@ -332,13 +334,18 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
     itkExceptionMacro("OcclusionMargin must be >= 0 (infinity: off), not " << m_OcclusionMargin);
   }
   this->UpdateProgress(0.0f);
+  const SizeValueType builds = m_NumberOfModelBuilds;
   if (ModelsAreOutOfDate({ this->GetInput(0), this->GetInput(1) },
                          m_NumberOfModelBuilds,
                          m_BuiltWith,
-                         this->GetModelParameters(),
+                         this->CurrentBuildKey(),
                          m_BuildTime))
   {
     this->BuildModels(this->GetInput(0), this->GetInput(1));
+  }
+  if (m_NumberOfModelBuilds != builds || m_MatchedWith != this->CurrentMatchKey())
+  {
+    this->MatchModels(this->GetInput(0));
   }
   const auto start = std::chrono::steady_clock::now();
   this->AllocateOutputs();
@@ -399,18 +406,8 @@ UnionOfSpheresMorphImageFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "T: " << m_T << std::endl;
-  os << indent << "HeightScale: " << m_HeightScale << " (0 = automatic)" << std::endl;
-  os << indent << "HeightOffset: " << m_HeightOffset << " (-1 = automatic)" << std::endl;
-  os << indent << "InvertIntensity: " << m_InvertIntensity << std::endl;
-  os << indent << "Sphericity: " << m_Sphericity << std::endl;
-  os << indent << "TargetNumberOfSpheres: " << m_TargetNumberOfSpheres << " (0 = off)" << std::endl;
-  os << indent << "PositionWeight: " << m_PositionWeight << std::endl;
-  os << indent << "RadiusWeight: " << m_RadiusWeight << std::endl;
-  os << indent << "FeatureWeight: " << m_FeatureWeight << std::endl;
-  os << indent << "HeightWeight: " << m_HeightWeight << std::endl;
-  os << indent << "CandidatesPerSphere: " << m_CandidatesPerSphere << " (0 = all, dense)" << std::endl;
-  os << indent << "ExtraSpheresGrow: " << m_ExtraSpheresGrow << std::endl;
-  os << indent << "CrossFadeLimit: " << m_CrossFadeLimit << " (0 = off)" << std::endl;
+  os << indent << "ModelOptions: " << m_ModelOptions << std::endl;
+  os << indent << "MatchingOptions: " << m_MatchingOptions << std::endl;
   os << indent << "RenderMode: " << m_RenderMode << std::endl;
   os << indent << "FieldOptions: " << m_FieldOptions << std::endl;
   os << indent << "RadiusInterpolation: "
@@ -421,7 +418,8 @@ UnionOfSpheresMorphImageFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "OcclusionMargin: " << m_OcclusionMargin << std::endl;
   os << indent << "ResampleInput2: " << m_ResampleInput2 << std::endl;
   os << indent << "Interpolator: " << m_Interpolator.GetPointer() << std::endl;
-  os << indent << "NumberOfModelBuilds: " << m_NumberOfModelBuilds << std::endl;
+  os << indent << "NumberOfModelBuilds: " << m_NumberOfModelBuilds << ", NumberOfMatchings: " << m_NumberOfMatchings
+     << std::endl;
 }
 
 } // end namespace itk

@@ -30,6 +30,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ostream>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -56,22 +58,36 @@ struct HeightFieldModelOptions
   /** Bottom samples under every n-th pixel (>= 1): larger is faster and coarser. */
   unsigned int BottomSampleStride{ 2 };
 
+  /** Every option, in order: what comparison goes through. */
+  auto
+  Tied() const
+  {
+    return std::tie(HeightScale, HeightOffset, InvertIntensity, Sphericity, TargetNumberOfSpheres, BottomSampleStride);
+  }
   /**@{*/
   /** Equal when every option is. */
   bool
   operator==(const HeightFieldModelOptions & other) const
   {
-    return HeightScale == other.HeightScale && HeightOffset == other.HeightOffset &&
-           InvertIntensity == other.InvertIntensity && Sphericity == other.Sphericity &&
-           TargetNumberOfSpheres == other.TargetNumberOfSpheres && BottomSampleStride == other.BottomSampleStride;
+    return Tied() == other.Tied();
   }
   bool
   operator!=(const HeightFieldModelOptions & other) const
   {
     return !(*this == other);
-    /**@}*/
   }
+  /**@}*/
 };
+
+/** Prints the options as `HeightScale 0, HeightOffset -1, ...` (for PrintSelf). */
+inline std::ostream &
+operator<<(std::ostream & os, const HeightFieldModelOptions & options)
+{
+  return os << "HeightScale " << options.HeightScale << ", HeightOffset " << options.HeightOffset
+            << ", InvertIntensity " << options.InvertIntensity << ", Sphericity " << options.Sphericity
+            << ", TargetNumberOfSpheres " << options.TargetNumberOfSpheres << " (0 = off), BottomSampleStride "
+            << options.BottomSampleStride;
+}
 
 /** The stages of morphing grey images through their height fields, shared by
  * UnionOfSpheresMorphImageFilter and UnionOfSpheresSliceInterpolationImageFilter. */

@@ -249,13 +249,48 @@ protected:
 private:
   using DistanceImageType = Image<float, ImageDimension>;
   using MaskType = Image<unsigned char, ImageDimension>;
-  using ModelParameters = std::tuple<PixelType, bool, PixelType, bool, bool, const AlignmentTransformType *,
-                                     ModifiedTimeType, bool, SizeValueType, MatchingOptions, double>;
+  /** What the models were built with: a change of any of it builds them again. */
+  struct BuildKey
+  {
+    PixelType                      BackgroundValue;
+    bool                           AllLabels;
+    PixelType                      Label;
+    bool                           AlignByMoments;
+    bool                           RefineAlignment;
+    const AlignmentTransformType * AlignmentTransform;
+    ModifiedTimeType               AlignmentTransformTime;
+    bool                           UseSphereResidual;
+    SizeValueType                  TargetNumberOfSpheres;
+    MatchingOptions                Matching;
+    double                         CorrespondenceSigma;
+
+    /** Every member, in order: what comparison goes through. */
+    auto
+    Tied() const
+    {
+      return std::tie(BackgroundValue,
+                      AllLabels,
+                      Label,
+                      AlignByMoments,
+                      RefineAlignment,
+                      AlignmentTransform,
+                      AlignmentTransformTime,
+                      UseSphereResidual,
+                      TargetNumberOfSpheres,
+                      Matching,
+                      CorrespondenceSigma);
+    }
+    bool
+    operator!=(const BuildKey & other) const
+    {
+      return Tied() != other.Tied();
+    }
+  };
   /** The signed distance maps of one input, one per label (same order as m_Labels). */
   using DistanceMaps = std::vector<typename DistanceImageType::Pointer>;
 
-  ModelParameters
-  GetModelParameters() const;
+  BuildKey
+  CurrentBuildKey() const;
   /** 1 on an input's shape (Label, or every label), 0 elsewhere, and the shape's physical volume
    * (area in 2D); throws for NaN pixels or no shape. */
   typename MaskType::Pointer
@@ -313,7 +348,7 @@ private:
   double                                    m_OutsideCap{ 0.0 };
   double                                    m_VolumeA{ 0.0 };
   double                                    m_VolumeB{ 0.0 };
-  ModelParameters                           m_BuiltWith{};
+  BuildKey                                  m_BuiltWith{};
   TimeStamp                                 m_BuildTime{};
   SizeValueType                             m_NumberOfModelBuilds{ 0 };
   double                                    m_BuildSeconds{ 0.0 };

@@ -144,9 +144,8 @@ template <typename TLabelImage>
 void
 UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SetMatchingOptions(const MatchingOptions & options)
 {
-  if (options != m_MatchingOptions)
+  if (AssignIfChanged(m_MatchingOptions, options))
   {
-    m_MatchingOptions = options;
     this->Modified();
   }
 }
@@ -161,19 +160,19 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::EnlargeOutputRequested
 
 template <typename TLabelImage>
 auto
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GetModelParameters() const -> ModelParameters
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::CurrentBuildKey() const -> BuildKey
 {
-  return ModelParameters(m_BackgroundValue,
-                         m_AllLabels,
-                         m_Label,
-                         m_AlignByMoments,
-                         m_RefineAlignment,
-                         m_AlignmentTransform.GetPointer(),
-                         m_AlignmentTransform ? m_AlignmentTransform->GetMTime() : 0,
-                         m_UseSphereResidual,
-                         m_TargetNumberOfSpheres,
-                         m_MatchingOptions,
-                         m_CorrespondenceSigma);
+  return { m_BackgroundValue,
+           m_AllLabels,
+           m_Label,
+           m_AlignByMoments,
+           m_RefineAlignment,
+           m_AlignmentTransform.GetPointer(),
+           m_AlignmentTransform ? m_AlignmentTransform->GetMTime() : 0,
+           m_UseSphereResidual,
+           m_TargetNumberOfSpheres,
+           m_MatchingOptions,
+           m_CorrespondenceSigma };
 }
 
 template <typename TLabelImage>
@@ -485,7 +484,7 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModels()
   // closing gap (the mouth of a C) does not shut in a hole that neither input has.
   m_OutsideCap = m_Matching.Alignment.Scale * GreatestDepth(m_DistancesA.back()) + GreatestDepth(m_DistancesB.back());
 
-  m_BuiltWith = this->GetModelParameters();
+  m_BuiltWith = this->CurrentBuildKey();
   m_BuildTime.Modified();
   ++m_NumberOfModelBuilds;
   m_BuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -500,7 +499,7 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
   if (ModelsAreOutOfDate({ this->GetInput(0), this->GetInput(1) },
                          m_NumberOfModelBuilds,
                          m_BuiltWith,
-                         this->GetModelParameters(),
+                         this->CurrentBuildKey(),
                          m_BuildTime))
   {
     this->BuildModels();

@@ -336,17 +336,6 @@ private:
    * `volume` along m_CorrespondenceFields. */
   void
   RenderAlongFields(const InputImageType * volume, OutputImageType * output);
-  /** Sets an options struct, marking the filter modified only when it changes. */
-  template <typename TOptions>
-  void
-  SetOptions(TOptions & member, const TOptions & options)
-  {
-    if (options != member)
-    {
-      member = options;
-      this->Modified();
-    }
-  }
   /** Runs job(j, seconds) for j < jobs on the filter's threader; sums the seconds and rethrows the
    * first error as an itk::ExceptionObject. */
   template <typename TJob>

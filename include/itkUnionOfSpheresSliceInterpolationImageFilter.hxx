@@ -24,6 +24,7 @@
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkLinearInterpolateImageFunction.h"
+#include "itkUnionOfSpheresModelCache.h"
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -104,7 +105,10 @@ void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetModelOptions(
   const HeightFieldModelOptions & options)
 {
-  this->SetOptions(m_ModelOptions, options);
+  if (AssignIfChanged(m_ModelOptions, options))
+  {
+    this->Modified();
+  }
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -112,7 +116,10 @@ void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetMatchingOptions(
   const MatchingOptions & options)
 {
-  this->SetOptions(m_MatchingOptions, options);
+  if (AssignIfChanged(m_MatchingOptions, options))
+  {
+    this->Modified();
+  }
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -120,7 +127,10 @@ void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetFieldOptions(
   const CorrespondenceFieldOptions & options)
 {
-  this->SetOptions(m_FieldOptions, options);
+  if (AssignIfChanged(m_FieldOptions, options))
+  {
+    this->Modified();
+  }
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -860,16 +870,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
   os << indent
      << "BackgroundValue: " << static_cast<typename NumericTraits<InputPixelType>::PrintType>(m_BackgroundValue)
      << std::endl;
-  os << indent << "ModelOptions: HeightScale " << m_ModelOptions.HeightScale << " (0 = 8 mean spacings), HeightOffset "
-     << m_ModelOptions.HeightOffset << " (-1 = automatic), InvertIntensity " << m_ModelOptions.InvertIntensity
-     << ", Sphericity " << m_ModelOptions.Sphericity << ", TargetNumberOfSpheres "
-     << m_ModelOptions.TargetNumberOfSpheres << " (0 = off), BottomSampleStride " << m_ModelOptions.BottomSampleStride
-     << std::endl;
-  os << indent << "MatchingOptions: PositionWeight " << m_MatchingOptions.PositionWeight << ", RadiusWeight "
-     << m_MatchingOptions.RadiusWeight << ", FeatureWeight " << m_MatchingOptions.FeatureWeight << ", HeightWeight "
-     << m_MatchingOptions.HeightWeight << ", NormalizeLengths " << m_MatchingOptions.NormalizeLengths
-     << ", CandidatesPerSphere " << m_MatchingOptions.CandidatesPerSphere << " (0 = all, dense), ExtraSpheresGrow "
-     << m_MatchingOptions.ExtraSpheresGrow << ", CrossFadeLimit " << m_MatchingOptions.CrossFadeLimit << std::endl;
+  os << indent << "ModelOptions: " << m_ModelOptions << " (HeightScale 0 = 8 mean spacings)" << std::endl;
+  os << indent << "MatchingOptions: " << m_MatchingOptions << std::endl;
   os << indent << "RadiusInterpolation: "
      << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;
   os << indent << "RenderMode: " << m_RenderMode << std::endl;

@@ -22,6 +22,7 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkUnionOfSpheresFidelity.h"
 #include "itkUnionOfSpheresVTKWriter.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -34,14 +35,7 @@ using ImageType = itk::Image<float, 2>;
 using SpheresType = itk::UnionOfSpheres<double, 3>;
 using BuilderType = itk::ImageToUnionOfSpheresFilter<ImageType, SpheresType>;
 
-ImageType::Pointer
-ReadInput(const std::string & name)
-{
-  auto reader = itk::ImageFileReader<ImageType>::New();
-  reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/" + name);
-  reader->Update();
-  return reader->GetOutput();
-}
+constexpr auto ReadInput = &UnionOfSpheresTest::ReadInput<ImageType>;
 
 ImageType::Pointer
 MakeImage(unsigned int nx, unsigned int ny, float value)

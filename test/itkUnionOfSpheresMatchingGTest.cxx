@@ -23,6 +23,7 @@
 #include "itkImageToUnionOfSpheresFilter.h"
 #include "itkUnionOfSpheresMatcher.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <array>
@@ -110,7 +111,7 @@ AngleBetween(const double * a, const double * b, unsigned int d)
 
 TEST(SphereFeatures, RotatedCopyHasDistanceZeroAndTheRotation)
 {
-  const double pi = std::acos(-1.0);
+  const double pi = UnionOfSpheresTest::Pi;
   // Rz(60) Ry(-35) Rx(20)
   const double ax = 20 * pi / 180, ay = -35 * pi / 180, az = 60 * pi / 180;
   const double rx[9] = { 1, 0, 0, 0, std::cos(ax), -std::sin(ax), 0, std::sin(ax), std::cos(ax) };
@@ -184,7 +185,7 @@ TEST(SphereFeatures, BranchesFollowTheRadiusGradient)
   neighbors.StartList();
   neighbors.StartList();
   const auto   tips = itk::ComputeSphereFeatures(spheres, neighbors);
-  const double pi = std::acos(-1.0);
+  const double pi = UnionOfSpheresTest::Pi;
   EXPECT_NEAR(tips[0], 1.0 + 2.0 / pi * std::atan(0.5), 1e-12); // largest neighbour first, along +x
   EXPECT_NEAR(tips[1], 0.0, 1e-12);
   EXPECT_NEAR(tips[3], 1.0, 1e-12); // equal radius: length 1, along +y
@@ -234,7 +235,9 @@ TEST(UnionOfSpheresMatcher, ShuffledCopyGivesTheShuffle)
     auto matcher = MatcherType::New();
     matcher->SetSpheresA(a);
     matcher->SetSpheresB(b);
-    matcher->SetCandidatesPerSphere(candidates);
+    itk::MatchingOptions options;
+    options.CandidatesPerSphere = candidates;
+    matcher->SetMatchingOptions(options);
     matcher->Compute();
     itk::SizeValueType right = 0;
     for (const auto & pair : matcher->GetMatching().Pairs)
@@ -259,7 +262,9 @@ TEST(UnionOfSpheresMatcher, ExtraSpheresGrowOrFade)
     auto matcher = MatcherType::New();
     matcher->SetSpheresA(a);
     matcher->SetSpheresB(b);
-    matcher->SetExtraSpheresGrow(grow);
+    itk::MatchingOptions options;
+    options.ExtraSpheresGrow = grow;
+    matcher->SetMatchingOptions(options);
     matcher->Compute();
     const auto &       pairs = matcher->GetMatching().Pairs;
     std::vector<int>   seenA(a->GetNumberOfSpheres(), 0);
@@ -395,9 +400,11 @@ TEST(UnionOfSpheresMatcher, CrossFadesArePairedAnewWithPartnersOfLikeTop)
     auto matcher = MatcherType::New();
     matcher->SetSpheresA(a);
     matcher->SetSpheresB(b);
-    matcher->SetFeatureWeight(0.0);
-    matcher->SetCandidatesPerSphere(0);
-    matcher->SetCrossFadeLimit(limit);
+    itk::MatchingOptions options;
+    options.FeatureWeight = 0.0;
+    options.CandidatesPerSphere = 0;
+    options.CrossFadeLimit = limit;
+    matcher->SetMatchingOptions(options);
     matcher->Compute();
     std::vector<std::pair<itk::SizeValueType, itk::SizeValueType>> pairs;
     for (const auto & pair : matcher->GetMatching().Pairs)
@@ -425,10 +432,12 @@ TEST(UnionOfSpheresMatcher, BadInputThrows)
     auto matcher = MatcherType::New();
     matcher->SetSpheresA(a);
     matcher->SetSpheresB(b);
-    matcher->SetPositionWeight(wp);
-    matcher->SetRadiusWeight(ws);
-    matcher->SetFeatureWeight(wf);
-    matcher->SetHeightWeight(wz);
+    itk::MatchingOptions options;
+    options.PositionWeight = wp;
+    options.RadiusWeight = ws;
+    options.FeatureWeight = wf;
+    options.HeightWeight = wz;
+    matcher->SetMatchingOptions(options);
     matcher->Compute();
   };
   EXPECT_THROW(match(SpheresType::New(), 1, 1, 1, 1), itk::ExceptionObject) << "empty model";
@@ -446,7 +455,9 @@ TEST(UnionOfSpheresMatcher, BadInputThrows)
   auto matcher = MatcherType::New();
   matcher->SetSpheresA(a);
   matcher->SetSpheresB(a);
-  matcher->SetCrossFadeLimit(1.5);
+  itk::MatchingOptions options;
+  options.CrossFadeLimit = 1.5;
+  matcher->SetMatchingOptions(options);
   EXPECT_THROW(matcher->Compute(), itk::ExceptionObject) << "cross-fade limit above 1";
 }
 

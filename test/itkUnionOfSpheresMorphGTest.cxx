@@ -21,10 +21,13 @@
 #include "itkImageRegionIterator.h"
 #include "itkResampleImageFilter.h"
 #include "itkRGBPixel.h"
+#include "itkUnionOfSpheresMatcher.h"
 #include "itkUnionOfSpheresColorMorphImageFilter.h"
 #include "itkUnionOfSpheresInterpolator.h"
 #include "itkUnionOfSpheresMorphImageFilter.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -34,7 +37,7 @@ namespace
 using Image = itk::Image<float, 2>;
 using Morph = itk::UnionOfSpheresMorphImageFilter<Image>;
 
-constexpr double Pi = 3.14159265358979323846;
+using UnionOfSpheresTest::Pi;
 
 /** Bright discs (value `brightness`, radius, centre x, y) on a dark background of 128 x `height`. */
 Image::Pointer
@@ -155,14 +158,7 @@ MaximumDifference(const Image * a, const Image * b)
   return worst;
 }
 
-Image::Pointer
-ReadInput(const std::string & name)
-{
-  auto reader = itk::ImageFileReader<Image>::New();
-  reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/" + name);
-  reader->Update();
-  return reader->GetOutput();
-}
+constexpr auto ReadInput = &UnionOfSpheresTest::ReadInput<Image>;
 
 /** A pixel-tracking morph with the settings the filter documents for motions larger than the
  * objects. */
@@ -173,10 +169,12 @@ LargeMotionMorph(const Image * a, const Image * b)
   morph->SetInput1(a);
   morph->SetInput2(b);
   morph->SetRenderMode(itk::UnionOfSpheresRenderMode::PixelTracking);
-  morph->SetRadiusWeight(16);
-  morph->SetHeightWeight(16);
-  morph->SetFeatureWeight(0);
-  morph->SetCandidatesPerSphere(0);
+  itk::MatchingOptions matching = morph->GetMatchingOptions();
+  matching.RadiusWeight = 16;
+  matching.HeightWeight = 16;
+  matching.FeatureWeight = 0;
+  matching.CandidatesPerSphere = 0;
+  morph->SetMatchingOptions(matching);
   morph->ConsistencyFallbackOff();
   morph->SetOcclusionMargin(1.0);
   return morph;
@@ -331,9 +329,58 @@ TEST(UnionOfSpheresMorph, EndsGiveBackTheInputsOnRealImages)
   const auto middle = MorphAt(morph, 0.5);
   EXPECT_GT(MaximumDifference(middle, first), 10.0);
   EXPECT_EQ(morph->GetNumberOfModelBuilds(), 1u); // three frames, one build
-  morph->SetSphericity(0.5);
+  EXPECT_EQ(morph->GetNumberOfMatchings(), 1u);
+
+  // Every model option builds the unions again; every matching option, RenderMode and FieldOptions
+  // match them again without building them.
+  const itk::HeightFieldModelOptions                                     model = morph->GetModelOptions();
+  const std::vector<std::function<void(itk::HeightFieldModelOptions &)>> modelChanges{
+    [](auto & o) { o.HeightScale = 12; },
+    [](auto & o) { o.HeightOffset = 2; },
+    [](auto & o) { o.InvertIntensity = true; },
+    [](auto & o) { o.Sphericity = 0.5; },
+    [](auto & o) { o.TargetNumberOfSpheres = 900; },
+    [](auto & o) { o.BottomSampleStride = 3; }
+  };
+  morph->SetRenderMode(itk::UnionOfSpheresRenderMode::PixelTracking); // quicker to match
   MorphAt(morph, 0.5);
-  EXPECT_EQ(morph->GetNumberOfModelBuilds(), 2u);
+  itk::SizeValueType builds = morph->GetNumberOfModelBuilds();
+  for (const auto & change : modelChanges)
+  {
+    itk::HeightFieldModelOptions changed = model;
+    change(changed);
+    morph->SetModelOptions(changed);
+    MorphAt(morph, 0.5);
+    EXPECT_EQ(morph->GetNumberOfModelBuilds(), ++builds);
+  }
+  morph->SetModelOptions(model);
+  MorphAt(morph, 0.5);
+  ++builds;
+  const itk::MatchingOptions                                     matching = morph->GetMatchingOptions();
+  const std::vector<std::function<void(itk::MatchingOptions &)>> matchingChanges{
+    [](auto & o) { o.PositionWeight = 2; },       [](auto & o) { o.RadiusWeight = 2; },
+    [](auto & o) { o.FeatureWeight = 0; },        [](auto & o) { o.HeightWeight = 2; },
+    [](auto & o) { o.NormalizeLengths = false; }, [](auto & o) { o.CandidatesPerSphere = 8; },
+    [](auto & o) { o.ExtraSpheresGrow = false; }, [](auto & o) { o.CrossFadeLimit = 0.3; }
+  };
+  itk::SizeValueType matchings = morph->GetNumberOfMatchings();
+  for (const auto & change : matchingChanges)
+  {
+    itk::MatchingOptions changed = matching;
+    change(changed);
+    morph->SetMatchingOptions(changed);
+    MorphAt(morph, 0.5);
+    EXPECT_EQ(morph->GetNumberOfMatchings(), ++matchings);
+  }
+  morph->SetMatchingOptions(matching);
+  morph->SetRenderMode(itk::UnionOfSpheresRenderMode::CorrespondenceField);
+  MorphAt(morph, 0.5);
+  itk::CorrespondenceFieldOptions field = morph->GetFieldOptions();
+  field.Iterations = 5;
+  morph->SetFieldOptions(field);
+  MorphAt(morph, 0.5);
+  EXPECT_EQ(morph->GetNumberOfMatchings(), matchings + 2);
+  EXPECT_EQ(morph->GetNumberOfModelBuilds(), builds);
 }
 
 TEST(UnionOfSpheresMorph, SameOutputForAnyThreadCount)
@@ -426,10 +473,12 @@ TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually
 {
   // Two small blobs (radius 3) 30 px apart come to 12 px apart; a third one grows from radius 4
   // to 8. A height scale about the blobs' size keeps each blob a few round spheres.
-  const auto a = MakeDiscs({ { 3, 30, 20 }, { 3, 60, 20 }, { 4, 64, 48 } });
-  const auto b = MakeDiscs({ { 3, 39, 20 }, { 3, 51, 20 }, { 8, 64, 48 } });
-  const auto morph = LargeMotionMorph(a, b);
-  morph->SetHeightScale(4);
+  const auto                   a = MakeDiscs({ { 3, 30, 20 }, { 3, 60, 20 }, { 4, 64, 48 } });
+  const auto                   b = MakeDiscs({ { 3, 39, 20 }, { 3, 51, 20 }, { 8, 64, 48 } });
+  const auto                   morph = LargeMotionMorph(a, b);
+  itk::HeightFieldModelOptions model = morph->GetModelOptions();
+  model.HeightScale = 4;
+  morph->SetModelOptions(model);
   const Image::RegionType pair({ { 0, 0 } }, { { 128, 32 } });
   const Image::RegionType left({ { 0, 0 } }, { { 45, 32 } });
   const Image::RegionType right({ { 45, 0 } }, { { 83, 32 } });
@@ -473,10 +522,12 @@ TEST(UnionOfSpheresMorph, ApproachingBlobsNeverMergeAndGrowingBlobGrowsGradually
     {
       // Without the re-pairing of cross-fades, the blob's new ring is paired with the dark ground
       // it covers and fades in: half bright all round at t = 0.5.
-      const double limit = morph->GetCrossFadeLimit();
-      morph->SetCrossFadeLimit(0.0);
+      const itk::MatchingOptions matching = morph->GetMatchingOptions();
+      itk::MatchingOptions       noLimit = matching;
+      noLimit.CrossFadeLimit = 0.0;
+      morph->SetMatchingOptions(noLimit);
       crossFadeHalo = CountBetween(MorphAt(morph, t), lower, 25.0f, 175.0f);
-      morph->SetCrossFadeLimit(limit);
+      morph->SetMatchingOptions(matching);
     }
   }
   std::cout << "growing blob: area above half brightness (radius growing linearly), pixels between an eighth "
@@ -703,4 +754,31 @@ TEST(UnionOfSpheresMorph, ColourDiscMovesWithItsChannelsInRegister)
 
   morph->GetModifiableMorph()->SetRenderMode(itk::UnionOfSpheresRenderMode::PixelTracking);
   EXPECT_THROW(frameAt(0.5), itk::ExceptionObject);
+}
+
+TEST(UnionOfSpheresMorph, BasicObjectMethodsPrintEveryOption)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(Morph::New().GetPointer(),
+                                               "UnionOfSpheresMorphImageFilter",
+                                               "UnionOfSpheresTwoImageFilter",
+                                               { "T: ",
+                                                 "ModelOptions: HeightScale",
+                                                 "BottomSampleStride",
+                                                 "MatchingOptions: PositionWeight",
+                                                 "NormalizeLengths",
+                                                 "RenderMode: ",
+                                                 "FieldOptions: FitSigma",
+                                                 "OcclusionMargin: ",
+                                                 "ResampleInput2: " });
+  using ColourImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    itk::UnionOfSpheresColorMorphImageFilter<ColourImage>::New().GetPointer(),
+    "UnionOfSpheresColorMorphImageFilter",
+    "UnionOfSpheresTwoImageFilter",
+    { "T: ", "Morph:" });
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    itk::UnionOfSpheresMatcher<itk::UnionOfSpheres<double, 3>>::New().GetPointer(),
+    "UnionOfSpheresMatcher",
+    "Object",
+    { "MatchingOptions: PositionWeight", "CrossFadeLimit", "Alignment: " });
 }

@@ -38,6 +38,7 @@
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <array>
 #include <cmath>
@@ -53,14 +54,7 @@ using Rigid2D = itk::Euler2DTransform<double>;
 
 constexpr double DegreesPerRadian = 57.295779513082320876798;
 
-Image::Pointer
-ReadInput(const std::string & name)
-{
-  auto reader = itk::ImageFileReader<Image>::New();
-  reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/" + name);
-  reader->Update();
-  return reader->GetOutput();
-}
+constexpr auto ReadInput = &UnionOfSpheresTest::ReadInput<Image>;
 
 /** `image` moved by `truth` (fixed to moving points): the moving image whose content at
  * truth(x) is the fixed image's at x. */
@@ -738,7 +732,7 @@ TEST(UnionOfSpheresRegistration, ClosestLabelledPointsTurnARoundShapeWithInnerSt
 {
   // A disc's rim (label 1) with an off-centre ellipse inside (label 2); B is A turned by 15 degrees
   // about (1, 2) and shifted by (3, -2). The outline alone cannot tell the turn.
-  const double pi = 3.14159265358979323846;
+  const double pi = UnionOfSpheresTest::Pi;
   const double turn = 15.0 * pi / 180.0;
   const auto   toB = [&](double x, double y, double * out) {
     const double u = x - 1.0;

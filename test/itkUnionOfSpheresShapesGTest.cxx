@@ -26,6 +26,7 @@
 #include "itkResampleImageFilter.h"
 #include "itkAffineTransform.h"
 #include "itkUnionOfSpheresShapeInterpolationImageFilter.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <cmath>
 #include <limits>
@@ -254,7 +255,7 @@ TEST(UnionOfSpheresShapes, LabelsKeepTheirVolumesThroughARotation)
   LabelImage::PointType center;
   labels->TransformContinuousIndexToPhysicalPoint(middle, center);
   rotation->SetCenter(center);
-  rotation->SetRotation(0.0, 0.0, 20.0 * 3.14159265358979323846 / 180.0);
+  rotation->SetRotation(0.0, 0.0, 20.0 * UnionOfSpheresTest::Pi / 180.0);
   const auto resampler = itk::ResampleImageFilter<LabelImage, LabelImage>::New();
   resampler->SetInput(labels);
   resampler->SetTransform(rotation);
@@ -297,7 +298,7 @@ TEST(UnionOfSpheresShapes, LabelsKeepTheirVolumesThroughARotation)
   // degrees, which thin labels feel (11% volume error).
   const double byMoments = worstVolumeError();
   const auto & m = filter->GetMatching().Alignment.Matrix;
-  const double degrees = std::atan2(m[3], m[0]) * 180.0 / 3.14159265358979323846;
+  const double degrees = std::atan2(m[3], m[0]) * 180.0 / UnionOfSpheresTest::Pi;
   EXPECT_NEAR(degrees, -20.0, 0.5);
   EXPECT_LE(byMoments, 0.03);
   // Given the true turn, what is left is the sharing out of the head among its labels.
@@ -360,7 +361,7 @@ TEST(UnionOfSpheresShapes, PhysicalSpaceGivesTheSameShapes)
 
   // Both inputs on a grid with spacing 0.5, an origin and a 30 degree direction: the same pixels.
   Image2::DirectionType direction;
-  const double          angle = 30.0 * 3.14159265358979323846 / 180.0;
+  const double          angle = 30.0 * UnionOfSpheresTest::Pi / 180.0;
   direction[0][0] = std::cos(angle);
   direction[0][1] = -std::sin(angle);
   direction[1][0] = std::sin(angle);

@@ -23,6 +23,7 @@
 #include "itkStreamingImageFilter.h"
 #include "itkUnionOfSpheresColorSliceInterpolationImageFilter.h"
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -153,10 +154,10 @@ TEST(UnionOfSpheresSliceInterpolation, GreyDiscMovesAndGrowsBetweenSlices)
     const double inputSlice = 0.5 * static_cast<double>(z);
     const auto   disc = AreaAndCentroid<Volume>(filter->GetOutput(), z, 100.0f, true);
     const double radius = 6.0 + inputSlice;
-    std::cout << "slice " << z << ": area " << disc[0] << " (disc " << 3.14159265 * radius * radius << "), centroid x "
-              << disc[1] << " (" << 14.0 + 3.0 * inputSlice << ")" << std::endl;
+    std::cout << "slice " << z << ": area " << disc[0] << " (disc " << UnionOfSpheresTest::Pi * radius * radius
+              << "), centroid x " << disc[1] << " (" << 14.0 + 3.0 * inputSlice << ")" << std::endl;
     EXPECT_NEAR(disc[1], 14.0 + 3.0 * inputSlice, 1.0);
-    EXPECT_NEAR(disc[0], 3.14159265 * radius * radius, 0.12 * 3.14159265 * radius * radius);
+    EXPECT_NEAR(disc[0], UnionOfSpheresTest::Pi * radius * radius, 0.12 * UnionOfSpheresTest::Pi * radius * radius);
   }
 }
 
@@ -233,10 +234,10 @@ TEST(UnionOfSpheresSliceInterpolation, LabelShapesMoveAndNoLabelIsInvented)
   EXPECT_EQ(values, (std::set<unsigned char>{ 0, 3, 5, 7 }));
   // Output slice 2 is t = 0.5.
   const auto disc = AreaAndCentroid<Labels>(output, 2, 3, false);
-  std::cout << "label disc at t = 0.5: area " << disc[0] << " (disc r 6.5: " << 3.14159265 * 6.5 * 6.5
+  std::cout << "label disc at t = 0.5: area " << disc[0] << " (disc r 6.5: " << UnionOfSpheresTest::Pi * 6.5 * 6.5
             << "), centroid x " << disc[1] << " (15.5)" << std::endl;
   EXPECT_NEAR(disc[1], 15.5, 1.0);
-  EXPECT_NEAR(disc[0], 3.14159265 * 6.5 * 6.5, 0.15 * 3.14159265 * 6.5 * 6.5);
+  EXPECT_NEAR(disc[0], UnionOfSpheresTest::Pi * 6.5 * 6.5, 0.15 * UnionOfSpheresTest::Pi * 6.5 * 6.5);
   // The square of slice 0 only recedes towards slice 1, steadily.
   double squareBefore = 64.0;
   for (itk::IndexValueType z = 1; z < 4; ++z)
@@ -605,4 +606,23 @@ TEST(UnionOfSpheresSliceInterpolation, ColourVolumeNeedsTheFieldMode)
   colour->GetModifiableSliceInterpolator()->SetNumberOfIntermediateSlices(3);
   colour->Update();
   EXPECT_EQ(colour->GetOutput()->GetLargestPossibleRegion().GetSize(2), 9u);
+}
+
+TEST(UnionOfSpheresSliceInterpolation, BasicObjectMethodsPrintEveryOption)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(GreySlices::New().GetPointer(),
+                                               "UnionOfSpheresSliceInterpolationImageFilter",
+                                               "ImageToImageFilter",
+                                               { "SliceAxis: ",
+                                                 "NumberOfIntermediateSlices: ",
+                                                 "ModelOptions: HeightScale",
+                                                 "MatchingOptions: PositionWeight",
+                                                 "FieldOptions: FitSigma",
+                                                 "FieldSmoothingScale: ",
+                                                 "ModelShrinkFactor: ",
+                                                 "KeepCorrespondenceFields: " });
+  UnionOfSpheresTest::ExpectBasicObjectMethods(ColourSlices::New().GetPointer(),
+                                               "UnionOfSpheresColorSliceInterpolationImageFilter",
+                                               "ImageToImageFilter",
+                                               { "SliceInterpolator:" });
 }

@@ -1,0 +1,60 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS and the UnionOfSpheres contributors
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkUnionOfSpheresTestHelpers_h
+#define itkUnionOfSpheresTestHelpers_h
+
+#include "itkImageFileReader.h"
+#include <gtest/gtest.h>
+#include <sstream>
+#include <string>
+
+/** What the module's GoogleTest files share: the test inputs, pi, and the checks every class gets. */
+namespace UnionOfSpheresTest
+{
+constexpr double Pi = 3.14159265358979323846;
+
+/** An image of test/Input. */
+template <typename TImage>
+typename TImage::Pointer
+ReadInput(const std::string & name)
+{
+  auto reader = itk::ImageFileReader<TImage>::New();
+  reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/" + name);
+  reader->Update();
+  return reader->GetOutput();
+}
+
+/** ITK's basic object checks (as ITK_EXERCISE_BASIC_OBJECT_METHODS): the class and superclass names,
+ * and a PrintSelf that names each of `parameters`. */
+template <typename TObject>
+void
+ExpectBasicObjectMethods(TObject * object, const char * className, const char * superclassName,
+                         std::initializer_list<const char *> parameters = {})
+{
+  EXPECT_STREQ(object->GetNameOfClass(), className);
+  EXPECT_STREQ(object->TObject::Superclass::GetNameOfClass(), superclassName);
+  std::ostringstream printed;
+  object->Print(printed);
+  for (const char * parameter : parameters)
+  {
+    EXPECT_NE(printed.str().find(parameter), std::string::npos) << className << " does not print " << parameter;
+  }
+}
+} // namespace UnionOfSpheresTest
+
+#endif
