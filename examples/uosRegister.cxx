@@ -407,7 +407,7 @@ Mirror(int argc, char ** argv)
   Json       json;
   Stopwatch  total;
   const auto image = ReadImage<GreyImage>(args.Positionals()[0]);
-  const auto range = itk::UnionOfSpheresMorph::JointIntensityRange<GreyImage>({ image });
+  const auto range = itk::UnionOfSpheresImageStages::JointIntensityRange<GreyImage>({ image });
   if (range.first == range.second)
   {
     throw std::invalid_argument("the image is constant (" + std::to_string(range.first) +

@@ -754,7 +754,7 @@ Evaluate(int argc, char ** argv)
     demonsSeconds = demonsWatch.Seconds();
   }
 
-  const auto [lo, hi] = itk::UnionOfSpheresMorph::JointIntensityRange<Volume>({ truth });
+  const auto [lo, hi] = itk::UnionOfSpheresImageStages::JointIntensityRange<Volume>({ truth });
   const double              range = hi - lo;
   Scores                    uosScores;
   Scores                    linearScores;

@@ -27,7 +27,7 @@
 #include "itkImageSeriesReader.h"
 #include "itkExtractImageFilter.h"
 #include "itkMetaDataObject.h"
-#include "itkUnionOfSpheresMorphStages.h"
+#include "itkUnionOfSpheresImageStages.h"
 #include "itksys/Directory.hxx"
 #include "itksys/SystemTools.hxx"
 
@@ -168,7 +168,7 @@ RoundedCopy(const Volume * volume)
   itk::ImageRegionIterator<Output>      out(output, output->GetLargestPossibleRegion());
   for (; !in.IsAtEnd(); ++in, ++out)
   {
-    out.Set(itk::UnionOfSpheresMorph::ToPixel<TPixel>(static_cast<double>(in.Get())));
+    out.Set(itk::UnionOfSpheresImageStages::ToPixel<TPixel>(static_cast<double>(in.Get())));
   }
   return output;
 }

@@ -20,7 +20,7 @@
 
 #include "itkUnionOfSpheresColorMorphImageFilter.h"
 #include "itkImageRegionIteratorWithIndex.h"
-#include "itkUnionOfSpheresMorphStages.h"
+#include "itkUnionOfSpheresImageStages.h"
 #include <chrono>
 
 namespace itk
@@ -55,9 +55,9 @@ UnionOfSpheresColorMorphImageFilter<TImage>::GenerateData()
   {
     m_SourceA = a;
     m_SourceB = b;
-    const auto luminance = [](const PixelType & pixel) { return UnionOfSpheresMorph::LuminanceOf(pixel); };
-    m_LuminanceA = UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(a, luminance);
-    m_LuminanceB = UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(b, luminance);
+    const auto luminance = [](const PixelType & pixel) { return UnionOfSpheresImageStages::LuminanceOf(pixel); };
+    m_LuminanceA = UnionOfSpheresImageStages::ScalarImageOf<LuminanceImageType>(a, luminance);
+    m_LuminanceB = UnionOfSpheresImageStages::ScalarImageOf<LuminanceImageType>(b, luminance);
     m_Morph->SetInput1(m_LuminanceA);
     m_Morph->SetInput2(m_LuminanceB);
     m_LuminanceTime.Modified();
@@ -76,24 +76,26 @@ UnionOfSpheresColorMorphImageFilter<TImage>::GenerateData()
   for (unsigned int c = 0; c < channels; ++c)
   {
     const auto       channel = [c](const PixelType & pixel) { return pixel[c]; };
-    const PlaneImage frame = RenderAlongMotion(
-      UnionOfSpheresMorph::PlaneOf(UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(a, channel).GetPointer()),
-      UnionOfSpheresMorph::PlaneOf(UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(b, channel).GetPointer()),
-      m_Morph->GetMotion(),
-      m_T,
-      m_Morph->GetFieldOptions().CubicSampling);
+    const PlaneImage frame =
+      RenderAlongMotion(UnionOfSpheresImageStages::PlaneOf(
+                          UnionOfSpheresImageStages::ScalarImageOf<LuminanceImageType>(a, channel).GetPointer()),
+                        UnionOfSpheresImageStages::PlaneOf(
+                          UnionOfSpheresImageStages::ScalarImageOf<LuminanceImageType>(b, channel).GetPointer()),
+                        m_Morph->GetMotion(),
+                        m_T,
+                        m_Morph->GetFieldOptions().CubicSampling);
     const auto first = region.GetIndex();
     for (ImageRegionIteratorWithIndex<ImageType> it(output, output->GetRequestedRegion()); !it.IsAtEnd(); ++it)
     {
       const auto & index = it.GetIndex();
       PixelType    pixel = it.Get();
-      pixel[c] = UnionOfSpheresMorph::ToPixel<ComponentType>(
+      pixel[c] = UnionOfSpheresImageStages::ToPixel<ComponentType>(
         frame.Pixels[static_cast<SizeValueType>(index[0] - first[0]) +
                      frame.Width * static_cast<SizeValueType>(index[1] - first[1])]);
       it.Set(pixel);
     }
   }
-  m_RenderSeconds = UnionOfSpheresMorph::SecondsSince(start);
+  m_RenderSeconds = UnionOfSpheresImageStages::SecondsSince(start);
   this->UpdateProgress(1.0f);
 }
 

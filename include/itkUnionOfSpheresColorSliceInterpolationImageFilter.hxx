@@ -21,7 +21,7 @@
 #include "itkUnionOfSpheresColorSliceInterpolationImageFilter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
-#include "itkUnionOfSpheresMorphStages.h"
+#include "itkUnionOfSpheresImageStages.h"
 
 namespace itk
 {
@@ -86,8 +86,8 @@ UnionOfSpheresColorSliceInterpolationImageFilter<TImage>::GenerateData()
                       "CorrespondenceField");
   }
   const ImageType * input = this->GetInput();
-  const auto        luminance = UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(
-    input, [](const PixelType & pixel) { return UnionOfSpheresMorph::LuminanceOf(pixel); });
+  const auto        luminance = UnionOfSpheresImageStages::ScalarImageOf<LuminanceImageType>(
+    input, [](const PixelType & pixel) { return UnionOfSpheresImageStages::LuminanceOf(pixel); });
   m_Luminance->SetPixelContainer(luminance->GetPixelContainer());
   m_Luminance->Modified();
   ImageType * output = this->GetOutput();
@@ -101,14 +101,14 @@ UnionOfSpheresColorSliceInterpolationImageFilter<TImage>::GenerateData()
     NumericTraits<PixelType>::GetLength(input->GetPixel(input->GetLargestPossibleRegion().GetIndex()));
   for (unsigned int c = 0; c < channels; ++c)
   {
-    const auto channel =
-      UnionOfSpheresMorph::ScalarImageOf<LuminanceImageType>(input, [c](const PixelType & pixel) { return pixel[c]; });
+    const auto channel = UnionOfSpheresImageStages::ScalarImageOf<LuminanceImageType>(
+      input, [c](const PixelType & pixel) { return pixel[c]; });
     const auto rendered = m_SliceInterpolator->RenderAlongCorrespondenceFields(channel);
     ImageRegionConstIterator<LuminanceImageType> in(rendered, output->GetRequestedRegion());
     for (ImageRegionIterator<ImageType> it(output, output->GetRequestedRegion()); !it.IsAtEnd(); ++it, ++in)
     {
       PixelType pixel = it.Get();
-      pixel[c] = UnionOfSpheresMorph::ToPixel<ComponentType>(static_cast<double>(in.Get()));
+      pixel[c] = UnionOfSpheresImageStages::ToPixel<ComponentType>(static_cast<double>(in.Get()));
       it.Set(pixel);
     }
     this->UpdateProgress(0.5f + 0.5f * static_cast<float>(c + 1) / static_cast<float>(channels));

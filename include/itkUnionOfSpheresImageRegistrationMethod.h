@@ -18,7 +18,7 @@
 #ifndef itkUnionOfSpheresImageRegistrationMethod_h
 #define itkUnionOfSpheresImageRegistrationMethod_h
 
-#include "itkUnionOfSpheresMorphStages.h"
+#include "itkUnionOfSpheresImageStages.h"
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include <vector>
 

@@ -150,9 +150,9 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::BuildModel(const Imag
   }
   double buildSeconds = 0.0;
   double simplifySeconds = 0.0;
-  auto   spheres =
-    UnionOfSpheresMorph::BuildHeightFieldUnion<ImageType>(input, lo, hi, m_ModelOptions, buildSeconds, simplifySeconds);
-  seconds = UnionOfSpheresMorph::SecondsSince(start);
+  auto   spheres = UnionOfSpheresImageStages::BuildHeightFieldUnion<ImageType>(
+    input, lo, hi, m_ModelOptions, buildSeconds, simplifySeconds);
+  seconds = UnionOfSpheresImageStages::SecondsSince(start);
   return spheres;
 }
 
@@ -162,8 +162,8 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
 {
   const ImageType * fixed = this->GetFixedImage();
   const ImageType * moving = this->GetMovingImage();
-  const auto        fixedRange = UnionOfSpheresMorph::JointIntensityRange<ImageType>({ fixed });
-  const auto        movingRange = UnionOfSpheresMorph::JointIntensityRange<ImageType>({ moving });
+  const auto        fixedRange = UnionOfSpheresImageStages::JointIntensityRange<ImageType>({ fixed });
+  const auto        movingRange = UnionOfSpheresImageStages::JointIntensityRange<ImageType>({ moving });
   // A constant image's union is a flat slab, which any rotation maps onto itself: no answer.
   for (const auto & [name, range] : { std::make_pair("fixed", fixedRange), std::make_pair("moving", movingRange) })
   {
@@ -219,7 +219,7 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
     m_SphereRegistration->SetMovingSpheres(movingSpheres);
     m_SphereRegistration->SetInitialTransform(start);
     m_SphereRegistration->Update();
-    level.RegistrationSeconds = UnionOfSpheresMorph::SecondsSince(registrationStart);
+    level.RegistrationSeconds = UnionOfSpheresImageStages::SecondsSince(registrationStart);
     level.NumberOfIterations = m_SphereRegistration->GetNumberOfIterations();
     level.NumberOfPairsKept = m_SphereRegistration->GetNumberOfPairsKept();
     level.RMS = m_SphereRegistration->GetRMS();

@@ -24,7 +24,7 @@
 #include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkUnionOfSpheresInterpolator.h"
 #include <limits>
-#include "itkUnionOfSpheresMorphStages.h"
+#include "itkUnionOfSpheresImageStages.h"
 #include <tuple>
 
 namespace itk

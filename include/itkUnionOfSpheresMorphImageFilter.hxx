@@ -23,7 +23,7 @@
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
-#include "itkUnionOfSpheresMorphStages.h"
+#include "itkUnionOfSpheresImageStages.h"
 #include "itkUnionOfSpheresMatcher.h"
 #include "itkUnionOfSpheresModelCache.h"
 #include <algorithm>
@@ -114,7 +114,8 @@ auto
 UnionOfSpheresMorphImageFilter<TImage>::BuildModel(const ImageType * image, double lo, double hi) ->
   typename UnionOfSpheresType::Pointer
 {
-  return UnionOfSpheresMorph::BuildHeightFieldUnion(image, lo, hi, m_ModelOptions, m_BuildSeconds, m_SimplifySeconds);
+  return UnionOfSpheresImageStages::BuildHeightFieldUnion(
+    image, lo, hi, m_ModelOptions, m_BuildSeconds, m_SimplifySeconds);
 }
 
 template <typename TImage>
@@ -134,7 +135,7 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModels(const ImageType * a, const I
   }
 
   // One window for both: equal intensities must give equal heights.
-  const auto [lo, hi] = UnionOfSpheresMorph::JointIntensityRange<ImageType>({ a, m_ImageB.GetPointer() });
+  const auto [lo, hi] = UnionOfSpheresImageStages::JointIntensityRange<ImageType>({ a, m_ImageB.GetPointer() });
   m_SpheresA = this->BuildModel(a, lo, hi);
   this->UpdateProgress(0.4f);
   m_SpheresB = this->BuildModel(m_ImageB, lo, hi);
@@ -160,8 +161,8 @@ UnionOfSpheresMorphImageFilter<TImage>::MatchModels(const ImageType * a)
     // The field needs pairs across any motion: match in A's frame aligned onto B by the spheres'
     // own affine registration (on the images binned 2 x 2), so a turn or a shift farther than the
     // objects' size still pairs like with like; the motion keeps the alignment as its global part.
-    m_PlaneA = UnionOfSpheresMorph::PlaneOf(a);
-    m_PlaneB = UnionOfSpheresMorph::PlaneOf(m_ImageB.GetPointer());
+    m_PlaneA = UnionOfSpheresImageStages::PlaneOf(a);
+    m_PlaneB = UnionOfSpheresImageStages::PlaneOf(m_ImageB.GetPointer());
     alignment = this->SimplestGlobalMotion(a, this->AffineAlignment(a, m_ImageB));
     matcher->SetGivenAlignment(alignment);
   }
@@ -175,7 +176,7 @@ UnionOfSpheresMorphImageFilter<TImage>::MatchModels(const ImageType * a)
   {
     this->ComputeField(a, InBufferPixels(a, alignment));
   }
-  m_MatchSeconds = UnionOfSpheresMorph::SecondsSince(start);
+  m_MatchSeconds = UnionOfSpheresImageStages::SecondsSince(start);
   m_MatchedWith = this->CurrentMatchKey();
   ++m_NumberOfMatchings;
 }
@@ -293,7 +294,7 @@ UnionOfSpheresMorphImageFilter<TImage>::ComputeField(const ImageType * a, const 
 {
   const auto &                   region = a->GetLargestPossibleRegion();
   const auto                     first = region.GetIndex();
-  const std::vector<FieldSample> samples = UnionOfSpheresMorph::FieldSamplesOf(
+  const std::vector<FieldSample> samples = UnionOfSpheresImageStages::FieldSamplesOf(
     m_ArraysA, m_ArraysB, m_SphereInterpolator->GetMatching(), [&](const double * center, double * buffer) {
       const typename ImageType::PointType point{ { center[0], center[1] } };
       const auto                          index = a->template TransformPhysicalPointToContinuousIndex<double>(point);
@@ -315,7 +316,7 @@ UnionOfSpheresMorphImageFilter<TImage>::RenderAlongCorrespondenceField()
   for (ImageRegionIteratorWithIndex<ImageType> it(output, output->GetRequestedRegion()); !it.IsAtEnd(); ++it)
   {
     const auto & index = it.GetIndex();
-    it.Set(UnionOfSpheresMorph::ToPixel<PixelType>(
+    it.Set(UnionOfSpheresImageStages::ToPixel<PixelType>(
       frame.Pixels[static_cast<SizeValueType>(index[0] - first[0]) +
                    frame.Width * static_cast<SizeValueType>(index[1] - first[1])]));
   }
@@ -357,7 +358,7 @@ UnionOfSpheresMorphImageFilter<TImage>::GenerateData()
   {
     this->RenderByPixelTracking();
   }
-  m_RenderSeconds = UnionOfSpheresMorph::SecondsSince(start);
+  m_RenderSeconds = UnionOfSpheresImageStages::SecondsSince(start);
   this->UpdateProgress(1.0f);
 }
 
@@ -384,9 +385,9 @@ UnionOfSpheresMorphImageFilter<TImage>::RenderByPixelTracking()
   const RegionType & requested = output->GetRequestedRegion();
   IndexValueType     index[2];
   SizeValueType      size[2];
-  UnionOfSpheresMorph::RegionBounds(requested, index, size);
+  UnionOfSpheresImageStages::RegionBounds(requested, index, size);
   const std::vector<double> moves = TrackDisplacements(tracker,
-                                                       UnionOfSpheresMorph::TrackingGridOf(output),
+                                                       UnionOfSpheresImageStages::TrackingGridOf(output),
                                                        index,
                                                        size,
                                                        m_DisplacementMedianRadius,
@@ -394,7 +395,7 @@ UnionOfSpheresMorphImageFilter<TImage>::RenderByPixelTracking()
   this->GetMultiThreader()->template ParallelizeImageRegion<ImageType::ImageDimension>(
     requested,
     [&](const RegionType & region) {
-      UnionOfSpheresMorph::BlendTracked(
+      UnionOfSpheresImageStages::BlendTracked(
         a, b, *interpolatorA, *interpolatorB, moves, requested, region, m_T, m_ConsistencyFallback, output);
     },
     this);

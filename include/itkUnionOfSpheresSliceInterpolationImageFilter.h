@@ -22,7 +22,7 @@
 #include "itkUnionOfSpheres.h"
 #include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkUnionOfSpheresInterpolation.h"
-#include "itkUnionOfSpheresMorphStages.h"
+#include "itkUnionOfSpheresImageStages.h"
 #include <array>
 #include <memory>
 #include <utility>
@@ -74,8 +74,8 @@ namespace itk
  * - LabelMode (off) and BackgroundValue (0): see above.
  * - ModelOptions: how a grey slice becomes a union (HeightFieldModelOptions: height scale and
  *   offset, inversion, bottom sample stride, sphericity and target count of the simplification).
- *   Defaults as there, except that HeightScale 0 means 8 mean in-plane spacings here (half the
- *   single-image default) and BottomSampleStride is 6 (see below).
+ *   Defaults as there, except that AutomaticHeightScaleInSpacings is 8 here (half the
+ *   single-image default) and BottomSampleStride is 6.
  * - MatchingOptions, grey mode: the weights and candidates of MatchSpheres(), no alignment.
  *   Defaults: PositionWeight 1, RadiusWeight 4, FeatureWeight 0, HeightWeight 4, 16 candidates,
  *   CrossFadeLimit 0.6 (bright-to-dark pairs re-paired with partners of like intensity).
@@ -177,8 +177,8 @@ public:
   itkGetConstMacro(BackgroundValue, InputPixelType);
   /**@}*/
   /**@{*/
-  /** Grey mode: how a slice becomes a union (HeightFieldModelOptions; HeightScale 0 means 8 mean
-   * in-plane spacings here, BottomSampleStride defaults to 6). */
+  /** Grey mode: how a slice becomes a union (HeightFieldModelOptions; AutomaticHeightScaleInSpacings
+   * defaults to 8 here, BottomSampleStride to 6). */
   void
   SetModelOptions(const HeightFieldModelOptions & options);
   itkGetConstReferenceMacro(ModelOptions, HeightFieldModelOptions);

@@ -72,6 +72,7 @@ HeightFieldModelOptions
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultModelOptions()
 {
   HeightFieldModelOptions options;
+  options.AutomaticHeightScaleInSpacings = 8.0;
   options.BottomSampleStride = 6;
   return options;
 }
@@ -255,11 +256,6 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
   if (!m_LabelMode)
   {
     HeightFieldModelOptions options = m_ModelOptions;
-    if (options.HeightScale == 0.0)
-    {
-      const auto & spacing = model->Image->GetSpacing();
-      options.HeightScale = 4.0 * (spacing[0] + spacing[1]);
-    }
     // The field's refinement gives the last pixel, so its unions need only the slice binned.
     // The binned slice keeps at least 16 pixels a side.
     typename SliceImageType::ConstPointer source = model->Image;
@@ -274,17 +270,21 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
       shrink->SetNumberOfWorkUnits(1); // inside a job of this filter's threader
       shrink->Update();
       source = shrink->GetOutput();
-      options.HeightScale *= shrinkFactor;
+      // A given height scale is kept in spacings of the binned slice, as the automatic one is.
+      if (options.HeightScale > 0.0)
+      {
+        options.HeightScale *= shrinkFactor;
+      }
     }
     double     simplifySeconds = 0.0;
-    const auto spheres =
-      UnionOfSpheresMorph::BuildHeightFieldUnion(source.GetPointer(), lo, hi, options, seconds.Model, simplifySeconds);
+    const auto spheres = UnionOfSpheresImageStages::BuildHeightFieldUnion(
+      source.GetPointer(), lo, hi, options, seconds.Model, simplifySeconds);
     seconds.Model += simplifySeconds;
     model->Grey = spheres->GetSphereArrays();
     model->GreyNeighbors = spheres->GetNeighbors();
     if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
     {
-      model->Plane = UnionOfSpheresMorph::PlaneOf(model->Image.GetPointer());
+      model->Plane = UnionOfSpheresImageStages::PlaneOf(model->Image.GetPointer());
     }
     return model;
   }
@@ -306,7 +306,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
     builder->Update();
     model->Labels[label] = builder->GetOutput()->GetSphereArrays();
   }
-  seconds.Model += UnionOfSpheresMorph::SecondsSince(start);
+  seconds.Model += UnionOfSpheresImageStages::SecondsSince(start);
   return model;
 }
 
@@ -329,7 +329,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::CopyInpu
     {
       auto index = it.GetIndex();
       index[m_SliceAxis] = slice;
-      it.Set(UnionOfSpheresMorph::ToPixel<OutputPixelType>(static_cast<double>(input->GetPixel(index))));
+      it.Set(UnionOfSpheresImageStages::ToPixel<OutputPixelType>(static_cast<double>(input->GetPixel(index))));
     }
   }
 }
@@ -352,9 +352,9 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderGr
   const auto     region = this->InPlaneRequestedRegion();
   IndexValueType index[2];
   SizeValueType  size[2];
-  UnionOfSpheresMorph::RegionBounds(region, index, size);
+  UnionOfSpheresImageStages::RegionBounds(region, index, size);
   const std::vector<double> moves = TrackDisplacements(tracker,
-                                                       UnionOfSpheresMorph::TrackingGridOf(a.Image.GetPointer()),
+                                                       UnionOfSpheresImageStages::TrackingGridOf(a.Image.GetPointer()),
                                                        index,
                                                        size,
                                                        m_DisplacementMedianRadius,
@@ -369,12 +369,12 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderGr
   rendered->CopyInformation(a.Image);
   rendered->SetRegions(region);
   rendered->Allocate();
-  UnionOfSpheresMorph::BlendTracked<SliceImageType>(
+  UnionOfSpheresImageStages::BlendTracked<SliceImageType>(
     a.Image, b.Image, *interpolatorA, *interpolatorB, moves, region, region, t, m_ConsistencyFallback, rendered);
   this->WriteSlice(this->GetOutput(), outputSlice, [&rendered](const typename SliceImageType::IndexType & index) {
     return rendered->GetPixel(index);
   });
-  seconds.Render += UnionOfSpheresMorph::SecondsSince(start);
+  seconds.Render += UnionOfSpheresImageStages::SecondsSince(start);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -414,7 +414,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::WriteSli
   for (ImageRegionIteratorWithIndex<OutputImageType> it(output, region); !it.IsAtEnd(); ++it)
   {
     const auto & index = it.GetIndex();
-    it.Set(UnionOfSpheresMorph::ToPixel<OutputPixelType>(
+    it.Set(UnionOfSpheresImageStages::ToPixel<OutputPixelType>(
       static_cast<double>(valueAt({ { index[inPlane[0]], index[inPlane[1]] } }))));
   }
 }
@@ -515,7 +515,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderLa
     return winner[static_cast<SizeValueType>(index[0] - region.GetIndex(0)) +
                   width * static_cast<SizeValueType>(index[1] - region.GetIndex(1))];
   });
-  seconds.Render += UnionOfSpheresMorph::SecondsSince(start);
+  seconds.Render += UnionOfSpheresImageStages::SecondsSince(start);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -544,7 +544,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Correspo
   const auto &                   spacing = a.Image->GetSpacing();
   const auto &                   first = a.Image->GetLargestPossibleRegion().GetIndex();
   const std::vector<FieldSample> samples =
-    UnionOfSpheresMorph::FieldSamplesOf(a.Grey, b.Grey, matching, [&](const double * center, double * buffer) {
+    UnionOfSpheresImageStages::FieldSamplesOf(a.Grey, b.Grey, matching, [&](const double * center, double * buffer) {
       for (unsigned int d = 0; d < 2; ++d)
       {
         buffer[d] = center[d] / spacing[d] - static_cast<double>(first[d]);
@@ -556,7 +556,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Correspo
     options.FieldSigma = std::max(1.0, 2.0 * m_FieldSmoothingScale / (spacing[0] + spacing[1]));
   }
   PlaneField field = ComputeCorrespondenceField(a.Plane, b.Plane, samples, options);
-  seconds.Match += UnionOfSpheresMorph::SecondsSince(start);
+  seconds.Match += UnionOfSpheresImageStages::SecondsSince(start);
   return field;
 }
 
@@ -648,7 +648,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderAl
   const IndexValueType    lastPlane = std::min(m_FirstFieldPair + fieldCount, pairs.back() + 1 + reach);
   std::vector<PlaneImage> planes(static_cast<std::size_t>(lastPlane - firstPlane + 1));
   this->RunInParallel(planes.size(), [&](SizeValueType j, StageSeconds &) {
-    planes[j] = UnionOfSpheresMorph::PlaneOf(
+    planes[j] = UnionOfSpheresImageStages::PlaneOf(
       this->ExtractSlice(volume, firstPlane + static_cast<IndexValueType>(j)).GetPointer());
   });
   const auto planeOf = [&](IndexValueType slice) -> const PlaneImage & {
@@ -685,7 +685,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderAl
                             frame.Width * static_cast<SizeValueType>(index[1] - first[inPlane[1]])];
       });
     }
-    stage.Render += UnionOfSpheresMorph::SecondsSince(start);
+    stage.Render += UnionOfSpheresImageStages::SecondsSince(start);
   });
 }
 
@@ -756,7 +756,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
     identity.Dimension = 3;
     const SphereMatching matching =
       MatchSpheres(a.Grey, a.GreyNeighbors, b.Grey, b.GreyNeighbors, identity, m_MatchingOptions);
-    seconds.Match += UnionOfSpheresMorph::SecondsSince(start);
+    seconds.Match += UnionOfSpheresImageStages::SecondsSince(start);
     for (IndexValueType outputSlice = first; outputSlice <= last; ++outputSlice)
     {
       this->RenderGrey(a, b, matching, outputSlice, timeOf(outputSlice), seconds);
@@ -795,7 +795,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
   double hi = 0.0;
   if (!m_LabelMode)
   {
-    std::tie(lo, hi) = UnionOfSpheresMorph::JointIntensityRange<InputImageType>({ input });
+    std::tie(lo, hi) = UnionOfSpheresImageStages::JointIntensityRange<InputImageType>({ input });
     if (!std::isfinite(lo) || !std::isfinite(hi))
     {
       itkExceptionMacro("the input has non-finite pixels (NaN or infinity)");
@@ -870,7 +870,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
   os << indent
      << "BackgroundValue: " << static_cast<typename NumericTraits<InputPixelType>::PrintType>(m_BackgroundValue)
      << std::endl;
-  os << indent << "ModelOptions: " << m_ModelOptions << " (HeightScale 0 = 8 mean spacings)" << std::endl;
+  os << indent << "ModelOptions: " << m_ModelOptions << std::endl;
   os << indent << "MatchingOptions: " << m_MatchingOptions << std::endl;
   os << indent << "RadiusInterpolation: "
      << (m_RadiusInterpolation == UnionOfSpheresRadiusInterpolation::Linear ? "Linear" : "Volume") << std::endl;

@@ -335,11 +335,9 @@ TEST(UnionOfSpheresMorph, EndsGiveBackTheInputsOnRealImages)
   // match them again without building them.
   const itk::HeightFieldModelOptions                                     model = morph->GetModelOptions();
   const std::vector<std::function<void(itk::HeightFieldModelOptions &)>> modelChanges{
-    [](auto & o) { o.HeightScale = 12; },
-    [](auto & o) { o.HeightOffset = 2; },
-    [](auto & o) { o.InvertIntensity = true; },
-    [](auto & o) { o.Sphericity = 0.5; },
-    [](auto & o) { o.TargetNumberOfSpheres = 900; },
+    [](auto & o) { o.HeightScale = 12; },      [](auto & o) { o.AutomaticHeightScaleInSpacings = 12; },
+    [](auto & o) { o.HeightOffset = 2; },      [](auto & o) { o.InvertIntensity = true; },
+    [](auto & o) { o.Sphericity = 0.5; },      [](auto & o) { o.TargetNumberOfSpheres = 900; },
     [](auto & o) { o.BottomSampleStride = 3; }
   };
   morph->SetRenderMode(itk::UnionOfSpheresRenderMode::PixelTracking); // quicker to match

@@ -15,8 +15,8 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkUnionOfSpheresMorphStages_h
-#define itkUnionOfSpheresMorphStages_h
+#ifndef itkUnionOfSpheresImageStages_h
+#define itkUnionOfSpheresImageStages_h
 
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
@@ -45,8 +45,13 @@ namespace itk
  */
 struct HeightFieldModelOptions
 {
-  /** Height of the full intensity window, physical units; 0: 16 mean spacings. */
+  /** Height of the full intensity window, physical units; 0 (or less): automatic,
+   * AutomaticHeightScaleInSpacings mean pixel spacings. */
   double HeightScale{ 0.0 };
+  /** The automatic height scale in mean pixel spacings (default 16, as ImageToUnionOfSpheresFilter's;
+   * UnionOfSpheresSliceInterpolationImageFilter's default 8: neighbouring slices match better with
+   * flatter spheres). */
+  double AutomaticHeightScaleInSpacings{ 16.0 };
   /** Height of the window's minimum; -1: one mean spacing. */
   double HeightOffset{ -1.0 };
   /** Dark is high instead of bright. */
@@ -62,7 +67,13 @@ struct HeightFieldModelOptions
   auto
   Tied() const
   {
-    return std::tie(HeightScale, HeightOffset, InvertIntensity, Sphericity, TargetNumberOfSpheres, BottomSampleStride);
+    return std::tie(HeightScale,
+                    AutomaticHeightScaleInSpacings,
+                    HeightOffset,
+                    InvertIntensity,
+                    Sphericity,
+                    TargetNumberOfSpheres,
+                    BottomSampleStride);
   }
   /**@{*/
   /** Equal when every option is. */
@@ -83,15 +94,17 @@ struct HeightFieldModelOptions
 inline std::ostream &
 operator<<(std::ostream & os, const HeightFieldModelOptions & options)
 {
-  return os << "HeightScale " << options.HeightScale << ", HeightOffset " << options.HeightOffset
+  return os << "HeightScale " << options.HeightScale << " (0 = automatic), AutomaticHeightScaleInSpacings "
+            << options.AutomaticHeightScaleInSpacings << ", HeightOffset " << options.HeightOffset
             << ", InvertIntensity " << options.InvertIntensity << ", Sphericity " << options.Sphericity
             << ", TargetNumberOfSpheres " << options.TargetNumberOfSpheres << " (0 = off), BottomSampleStride "
             << options.BottomSampleStride;
 }
 
-/** The stages of morphing grey images through their height fields, shared by
- * UnionOfSpheresMorphImageFilter and UnionOfSpheresSliceInterpolationImageFilter. */
-namespace UnionOfSpheresMorph
+/** The stages that take grey and colour images to height-field unions and back (intensity
+ * windows, the unions, planes, tracking, luminance and channels), shared by the morph, colour,
+ * slice and image registration filters. */
+namespace UnionOfSpheresImageStages
 {
 
 /** Seconds elapsed since `start`. */
@@ -148,7 +161,14 @@ BuildHeightFieldUnion(const TImage * image, double lo, double hi, const HeightFi
   auto       start = std::chrono::steady_clock::now();
   const auto builder = ImageToUnionOfSpheresFilter<TImage, UnionOfSpheresType>::New();
   builder->SetInput(image);
-  builder->SetHeightScale(options.HeightScale);
+  double meanSpacing = 0.0;
+  for (unsigned int d = 0; d < TImage::ImageDimension; ++d)
+  {
+    meanSpacing += image->GetSpacing()[d];
+  }
+  meanSpacing /= TImage::ImageDimension;
+  builder->SetHeightScale(options.HeightScale > 0.0 ? options.HeightScale
+                                                    : options.AutomaticHeightScaleInSpacings * meanSpacing);
   builder->SetHeightOffset(options.HeightOffset);
   builder->SetInvertIntensity(options.InvertIntensity);
   builder->SetIntensityWindow(lo, hi);
@@ -368,7 +388,7 @@ ScalarImageOf(const TImage * image, const TValue & value)
   return scalar;
 }
 
-} // namespace UnionOfSpheresMorph
+} // namespace UnionOfSpheresImageStages
 } // end namespace itk
 
 #endif
