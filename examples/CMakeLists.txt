@@ -35,7 +35,32 @@ if(BUILD_TESTING)
   set_tests_properties(uos.register.OutlierFactorBelowOneIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "RegisterSpheres: bad options .*outlier factor 0 or >= 1")
   set_tests_properties(uos.slices.FactorZeroIsRefused PROPERTIES
-    PASS_REGULAR_EXPRESSION "--factor takes a whole number, at least 1")
+    PASS_REGULAR_EXPRESSION "--factor takes a whole number from 1 to 64, not 0")
+  # Hostile input and outputs: each refused before any work, naming the file or option.
+  set(in ${PROJECT_SOURCE_DIR}/test/Input)
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/uos-refusals)
+  function(uos_refusal name expected)
+    add_test(NAME uos.refusal.${name} COMMAND sh -c "mkdir -p ${scratch} && cd ${scratch} && ${ARGN}")
+    set_tests_properties(uos.refusal.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expected}")
+  endfunction()
+  uos_refusal(SpheresOverTheirInput "the output .*copy.png is the input"
+    "cp ${in}/FatMRISlice.png copy.png && $<TARGET_FILE:uos> spheres copy.png ./copy.png; cmp copy.png ${in}/FatMRISlice.png && echo kept")
+  uos_refusal(MorphFrameOverAnInput "the output b0.png is the input"
+    "cp ${in}/ShapeC.png b0.png && $<TARGET_FILE:uos> morph ${in}/ShapeCircle.png b0.png b%d.png --frames 2")
+  uos_refusal(SlicesToAFlatFormat "is a 2D format, which would keep one slice"
+    "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.png --factor 2")
+  uos_refusal(SlicesHugeFactor "--factor takes a whole number from 1 to 64, not 2000"
+    "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2000")
+  uos_refusal(SlicesTinySpacing "asks for a slice factor of [0-9]+; at most 64"
+    "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --spacing 0.0005")
+  uos_refusal(MorphNegativeFrames "--frames takes a whole number from 2 to 10000, not -1"
+    "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png f%d.png --frames -1")
+  uos_refusal(ShapesLabelOutOfRange "--label takes a whole number from 0 to 255, not 300"
+    "$<TARGET_FILE:uos> shapes ${in}/ShapeC.png ${in}/ShapeCircle.png s%d.png --frames 2 --label 300")
+  uos_refusal(SlicesBadWeights "--weights takes four numbers wp,ws,wf,wz, not 'a,b,c,d'"
+    "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --weights a,b,c,d")
+  uos_refusal(SlicesDamagedDicom "the DICOM file cut/2392 is damaged"
+    "rm -rf cut && mkdir cut && cp ${in}/CT5N/* cut/ && truncate -s 1968 cut/2392 && $<TARGET_FILE:uos> slices cut out.mha --factor 2")
   set_tests_properties(uos.slices.TwoDimensionalImageIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "is a 2D image \\(one slice\\); slice interpolation needs a volume")
 endif()

@@ -101,11 +101,7 @@ RealImage(const GreyImage * real, unsigned int nx, unsigned int ny)
 int
 BenchSparseAssign(const std::vector<double> & a, const std::vector<double> & b, const Arguments & args, Json & json)
 {
-  const double k = args.GetNumber("sparse", 16);
-  if (k < 1 || k != std::floor(k))
-  {
-    throw std::invalid_argument("--sparse takes a whole number of candidates per row");
-  }
+  const double             k = args.GetWholeNumber("sparse", 16, 1, 1e6);
   const itk::SizeValueType n = a.size() / 2;
   ResetPeakMemory();
   Stopwatch  watch;

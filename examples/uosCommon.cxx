@@ -16,6 +16,7 @@
  *
  *=========================================================================*/
 #include "uosCommon.h"
+#include "itksys/SystemTools.hxx"
 #include "itkImageFileWriter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
@@ -24,6 +25,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <regex>
 #include <unistd.h>
 
@@ -91,6 +93,20 @@ Arguments::GetNumber(const std::string & name, double fallback) const
   if (used != it->second.size() || !std::isfinite(value))
   {
     throw std::invalid_argument("--" + name + " takes a number, not '" + it->second + "'");
+  }
+  return value;
+}
+
+double
+Arguments::GetWholeNumber(const std::string & name, double fallback, double low, double high) const
+{
+  const double value = this->GetNumber(name, fallback);
+  if (value != std::floor(value) || value < low || value > high)
+  {
+    std::ostringstream message;
+    message << std::setprecision(15) << "--" << name << " takes a whole number from " << low << " to " << high
+            << ", not " << this->Get(name);
+    throw std::invalid_argument(message.str());
   }
   return value;
 }
@@ -226,13 +242,24 @@ ResetPeakMemory()
 unsigned int
 ImageDimensionOf(const std::string & fileName)
 {
+  if (!itksys::SystemTools::FileExists(fileName))
+  {
+    throw std::runtime_error("cannot read '" + fileName + "': no such file");
+  }
   auto io = itk::ImageIOFactory::CreateImageIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode);
   if (!io)
   {
     throw std::runtime_error("cannot read '" + fileName + "': no ITK image reader knows this file");
   }
   io->SetFileName(fileName);
-  io->ReadImageInformation();
+  try
+  {
+    io->ReadImageInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw std::runtime_error("cannot read '" + fileName + "': " + e.GetDescription());
+  }
   unsigned int dimension = io->GetNumberOfDimensions();
   // A 3D file of one slice is a 2D image.
   while (dimension > 2 && io->GetDimensions(dimension - 1) == 1)
@@ -277,13 +304,59 @@ ParseMatchingOptions(const Arguments & args, itk::MatchingOptions defaults)
     options.FeatureWeight = w[2];
     options.HeightWeight = w[3];
   }
-  const double candidates = args.GetNumber("candidates", static_cast<double>(defaults.CandidatesPerSphere));
-  if (candidates < 0 || candidates != std::floor(candidates))
-  {
-    throw std::invalid_argument("--candidates takes a whole number (0: all, dense)");
-  }
-  options.CandidatesPerSphere = static_cast<itk::SizeValueType>(candidates);
+  options.CandidatesPerSphere = static_cast<itk::SizeValueType>(
+    args.GetWholeNumber("candidates", static_cast<double>(defaults.CandidatesPerSphere), 0, 1e6));
   return options;
+}
+
+namespace
+{
+/** A path as the file system resolves it: links followed where it exists, else made absolute. */
+std::string
+ResolvedPath(const std::string & path)
+{
+  std::string full = itksys::SystemTools::CollapseFullPath(path);
+  while (full.size() > 1 && full.back() == '/')
+  {
+    full.pop_back();
+  }
+  return itksys::SystemTools::FileExists(full) ? itksys::SystemTools::GetRealPath(full) : full;
+}
+} // namespace
+
+void
+CheckOutputsSpareInputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs)
+{
+  std::map<std::string, std::string> seen;
+  for (const auto & input : inputs)
+  {
+    seen.emplace(ResolvedPath(input), "the input " + input);
+  }
+  for (const auto & output : outputs)
+  {
+    if (output.empty())
+    {
+      continue;
+    }
+    const auto [it, added] = seen.emplace(ResolvedPath(output), "the output " + output);
+    if (!added)
+    {
+      throw std::invalid_argument("the output " + output + " is " + it->second +
+                                  "; give each output a path of its own");
+    }
+  }
+}
+
+std::vector<std::string>
+FramePaths(const std::string & pattern, unsigned int frames, const std::string & montage)
+{
+  std::vector<std::string> paths;
+  for (unsigned int i = 0; i < frames; ++i)
+  {
+    paths.push_back(FrameFileName(pattern, i));
+  }
+  paths.push_back(montage);
+  return paths;
 }
 
 std::string

@@ -61,6 +61,10 @@ public:
   Get(const std::string & name, const std::string & fallback = "") const;
   double
   GetNumber(const std::string & name, double fallback) const;
+  /** Option `name` (`fallback` if absent) as a whole number in [low, high], checked before any
+   * cast to an integer type; otherwise it throws, naming the option and the range. */
+  double
+  GetWholeNumber(const std::string & name, double fallback, double low, double high) const;
   const std::vector<std::string> &
   Positionals() const
   {
@@ -80,6 +84,22 @@ private:
   std::vector<std::string>           m_Positionals;
   std::map<std::string, std::string> m_Options;
 };
+
+/** The most frames a morph or shape command writes, and the largest slice factor: beyond them a
+ * typing slip would run for hours. */
+constexpr double MaximumFrames = 10000;
+/** The largest --factor and --keep. */
+constexpr double MaximumSliceFactor = 64;
+
+/** Throws std::invalid_argument unless no path of `outputs` (the empty ones ignored) names one of
+ * `inputs` or another output, compared as resolved paths (symbolic links followed): a command never
+ * overwrites what it reads. */
+void
+CheckOutputsSpareInputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs);
+
+/** The files of frames 0 .. frames - 1 of a printf pattern, and `montage` if not empty. */
+std::vector<std::string>
+FramePaths(const std::string & pattern, unsigned int frames, const std::string & montage);
 
 /** One JSON object, written in insertion order. */
 class Json

@@ -36,12 +36,7 @@ ConfigureMorph(const Arguments & args, TFilter * morph)
   model.HeightOffset = args.GetNumber("height-offset", model.HeightOffset);
   model.InvertIntensity = args.Has("invert");
   model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
-  const double target = args.GetNumber("target", 0.0);
-  if (target < 0 || target != std::floor(target))
-  {
-    throw std::invalid_argument("--target takes a whole number of spheres");
-  }
-  model.TargetNumberOfSpheres = static_cast<itk::SizeValueType>(target);
+  model.TargetNumberOfSpheres = static_cast<itk::SizeValueType>(args.GetWholeNumber("target", 0, 0, 1e9));
   morph->SetModelOptions(model);
   // --large-motion: the filter's settings for objects that move farther than their size, unless the
   // command line sets the matching itself.
@@ -77,11 +72,7 @@ template <typename TFilter, typename TMorph>
 void
 WriteMorphFrames(const Arguments & args, TFilter * filter, const TMorph * morph, Json & json)
 {
-  const auto frames = static_cast<unsigned int>(args.GetNumber("frames", 0));
-  if (frames < 2 || args.GetNumber("frames", 0) != frames)
-  {
-    throw std::invalid_argument("--frames takes a whole number, at least 2");
-  }
+  const auto        frames = static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames));
   const std::string pattern = args.Positionals()[2];
   FrameFileName(pattern, 0);
   WatchProgress(filter, "morph");
@@ -185,6 +176,10 @@ Morph(int argc, char ** argv)
                 "large-motion",
                 "pixel-tracking",
                 "json" });
+  CheckOutputsSpareInputs({ args.Positionals()[0], args.Positionals()[1] },
+                          FramePaths(args.Positionals()[2],
+                                     static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames)),
+                                     args.Get("montage")));
   if (ImageDimensionOf(args.Positionals()[0]) != 2 || ImageDimensionOf(args.Positionals()[1]) != 2)
   {
     throw std::invalid_argument("uos morph takes two 2D images");
@@ -206,7 +201,15 @@ Morph(int argc, char ** argv)
     throw std::invalid_argument("uos morph takes grey images or 8-bit RGB images; " + args.Positionals()[0] + " has " +
                                 std::to_string(io->GetNumberOfComponents()) + " components");
   }
-  switch (io->GetComponentType())
+  // Both images are read with one pixel type: A's, unless B's differs (then float), so that B's
+  // values are never cast into a type that cannot hold them.
+  auto ioB = itk::ImageIOFactory::CreateImageIO(args.Positionals()[1].c_str(), itk::IOFileModeEnum::ReadMode);
+  ioB->SetFileName(args.Positionals()[1]);
+  ioB->ReadImageInformation();
+  const auto component = ioB->GetComponentType() == io->GetComponentType() && ioB->GetNumberOfComponents() == 1
+                           ? io->GetComponentType()
+                           : itk::IOComponentEnum::FLOAT;
+  switch (component)
   {
     case itk::IOComponentEnum::UCHAR:
       MorphFrames<unsigned char>(args, json);

@@ -177,11 +177,7 @@ typename TTransform::ConstPointer
 RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Arguments & args, Json & json,
                    bool coarseOnly = false)
 {
-  const double shrink = args.GetNumber("shrink", 2);
-  if (shrink < 1 || shrink != std::floor(shrink))
-  {
-    throw std::invalid_argument("--shrink takes a whole factor, at least 1");
-  }
+  const double              shrink = args.GetWholeNumber("shrink", 2, 1, 64);
   std::vector<unsigned int> levels{ static_cast<unsigned int>(shrink) };
   if (shrink > 1 && !coarseOnly)
   {
@@ -309,6 +305,7 @@ Register(int argc, char ** argv)
   args.Expect(2,
               WithGreyRegistrationOptions(
                 { "transform", "out", "refine", "resampled", "binary", "label", "no-surface-refine", "json" }));
+  CheckOutputsSpareInputs({ args.Positionals()[0], args.Positionals()[1] }, { args.Get("out"), args.Get("resampled") });
   const std::string kind = args.Get("transform", "rigid");
   if (kind != "rigid" && kind != "similarity" && kind != "affine")
   {
@@ -394,6 +391,7 @@ Mirror(int argc, char ** argv)
     return 0;
   }
   args.Expect(1, WithGreyRegistrationOptions({ "axis", "overlay", "json" }));
+  CheckOutputsSpareInputs({ args.Positionals()[0] }, { args.Get("overlay") });
   args.SetDefault("sphericity", "0.65");
   const std::string axis = args.Get("axis", "x");
   if (axis != "x" && axis != "y")

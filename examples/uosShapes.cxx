@@ -114,12 +114,7 @@ ShapeFrames(const Arguments & args, Json & json)
 {
   using Image = itk::Image<TPixel, VDimension>;
   using Filter = itk::UnionOfSpheresShapeInterpolationImageFilter<Image>;
-  const double framesNumber = args.GetNumber("frames", 0);
-  const auto   frames = static_cast<unsigned int>(framesNumber);
-  if (frames < 2 || framesNumber != frames)
-  {
-    throw std::invalid_argument("--frames takes a whole number, at least 2");
-  }
+  const auto        frames = static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames));
   const std::string pattern = args.Positionals()[2];
   FrameFileName(pattern, 0);
 
@@ -127,21 +122,19 @@ ShapeFrames(const Arguments & args, Json & json)
   const auto [a, b] = ReadShapes<Image>(args, json);
   filter->SetInput1(a);
   filter->SetInput2(b);
-  filter->SetBackgroundValue(static_cast<TPixel>(args.GetNumber("background", 0)));
+  // Labels in the range of the images' pixel type, checked before the cast.
+  const double lowest = static_cast<double>(itk::NumericTraits<TPixel>::NonpositiveMin());
+  const double highest = static_cast<double>(itk::NumericTraits<TPixel>::max());
+  filter->SetBackgroundValue(static_cast<TPixel>(args.GetWholeNumber("background", 0, lowest, highest)));
   if (args.Has("label"))
   {
     filter->SetAllLabels(false);
-    filter->SetLabel(static_cast<TPixel>(args.GetNumber("label", 1)));
+    filter->SetLabel(static_cast<TPixel>(args.GetWholeNumber("label", 1, lowest, highest)));
   }
   filter->SetAlignByMoments(!args.Has("no-align"));
   filter->SetRefineAlignment(!args.Has("no-refine"));
   filter->SetLinearVolume(!args.Has("no-linear-volume"));
-  const double target = args.GetNumber("target", 1000);
-  if (target < 0 || target != std::floor(target))
-  {
-    throw std::invalid_argument("--target takes a whole number of spheres");
-  }
-  filter->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(target));
+  filter->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(args.GetWholeNumber("target", 1000, 0, 1e9)));
   filter->SetUseSphereResidual(args.Has("sphere-residual"));
   filter->SetCorrespondenceSigma(args.GetNumber("sigma", 0.0));
   WatchProgress(filter, "shapes");
@@ -246,6 +239,10 @@ Shapes(int argc, char ** argv)
                 "montage",
                 "spheres",
                 "json" });
+  CheckOutputsSpareInputs({ args.Positionals()[0], args.Positionals()[1] },
+                          FramePaths(args.Positionals()[2],
+                                     static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames)),
+                                     args.Get("montage")));
   // A mesh is a 3D shape of 8 bits; an image says what it is.
   std::array<unsigned int, 2> dimensions{ { 3, 3 } };
   bool                        bytes = true;

@@ -28,6 +28,7 @@
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include "uosCommon.h"
 #include "uosVolumes.h"
+#include "itksys/SystemTools.hxx"
 
 #include <algorithm>
 #include <cmath>
@@ -54,42 +55,23 @@ const std::vector<std::string> sliceOptions{ "factor",        "spacing",        
 void
 ConfigureSliceFilter(const Arguments & args, SliceFilter * filter)
 {
-  const double axis = args.GetNumber("axis", 2);
-  if (axis < 0 || axis > 2 || axis != std::floor(axis))
-  {
-    throw std::invalid_argument("--axis takes 0, 1 or 2");
-  }
-  filter->SetSliceAxis(static_cast<unsigned int>(axis));
+  filter->SetSliceAxis(static_cast<unsigned int>(args.GetWholeNumber("axis", 2, 0, 2)));
   filter->SetLabelMode(args.Has("labels"));
   filter->SetRenderMode(args.Has("pixel-tracking") ? itk::UnionOfSpheresRenderMode::PixelTracking
                                                    : itk::UnionOfSpheresRenderMode::CorrespondenceField);
   itk::HeightFieldModelOptions model = filter->GetModelOptions();
   model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
   model.HeightScale = args.GetNumber("height-scale", model.HeightScale);
-  const double stride = args.GetNumber("bottom-stride", model.BottomSampleStride);
-  if (stride < 1 || stride != std::floor(stride))
-  {
-    throw std::invalid_argument("--bottom-stride takes a whole number, at least 1");
-  }
-  model.BottomSampleStride = static_cast<unsigned int>(stride);
+  model.BottomSampleStride =
+    static_cast<unsigned int>(args.GetWholeNumber("bottom-stride", model.BottomSampleStride, 1, 1024));
   filter->SetModelOptions(model);
   // The slice filter's own matching defaults unless the command line sets them.
   itk::MatchingOptions matching = ParseMatchingOptions(args, filter->GetMatchingOptions());
   matching.CrossFadeLimit = args.GetNumber("cross-fade-limit", matching.CrossFadeLimit);
   filter->SetMatchingOptions(matching);
   itk::CorrespondenceFieldOptions field = filter->GetFieldOptions();
-  const double                    levels = args.GetNumber("field-levels", field.Levels);
-  const double                    iterations = args.GetNumber("field-iterations", field.Iterations);
-  if (levels < 1 || levels > 16 || levels != std::floor(levels))
-  {
-    throw std::invalid_argument("--field-levels takes a whole number from 1 to 16");
-  }
-  if (iterations < 0 || iterations > 10000 || iterations != std::floor(iterations))
-  {
-    throw std::invalid_argument("--field-iterations takes a whole number from 0 to 10000");
-  }
-  field.Levels = static_cast<unsigned int>(levels);
-  field.Iterations = static_cast<unsigned int>(iterations);
+  field.Levels = static_cast<unsigned int>(args.GetWholeNumber("field-levels", field.Levels, 1, 16));
+  field.Iterations = static_cast<unsigned int>(args.GetWholeNumber("field-iterations", field.Iterations, 0, 10000));
   filter->SetFieldOptions(field);
   const double smoothing = args.GetNumber("field-smoothing", filter->GetFieldSmoothingScale());
   if (!(smoothing > 0) || !std::isfinite(smoothing))
@@ -97,12 +79,7 @@ ConfigureSliceFilter(const Arguments & args, SliceFilter * filter)
     throw std::invalid_argument("--field-smoothing takes a positive length in mm");
   }
   filter->SetFieldSmoothingScale(smoothing);
-  const double median = args.GetNumber("median", 2);
-  if (median < 0 || median != std::floor(median))
-  {
-    throw std::invalid_argument("--median takes a whole radius, 0 or more");
-  }
-  filter->SetDisplacementMedianRadius(static_cast<unsigned int>(median));
+  filter->SetDisplacementMedianRadius(static_cast<unsigned int>(args.GetWholeNumber("median", 2, 0, 50)));
 }
 
 /** The slice filter of `input` with the options of the command line. */
@@ -126,11 +103,7 @@ SetSliceFactor(const Arguments & args, SliceFilter * filter)
   }
   if (args.Has("factor"))
   {
-    const double factor = args.GetNumber("factor", 0);
-    if (factor < 1 || factor != std::floor(factor))
-    {
-      throw std::invalid_argument("--factor takes a whole number, at least 1 (1 copies the volume)");
-    }
+    const double factor = args.GetWholeNumber("factor", 0, 1, MaximumSliceFactor);
     filter->SetNumberOfIntermediateSlices(static_cast<unsigned int>(factor) - 1);
     return;
   }
@@ -140,6 +113,39 @@ SetSliceFactor(const Arguments & args, SliceFilter * filter)
     throw std::invalid_argument("--spacing takes a positive spacing in mm");
   }
   filter->SetOutputSliceSpacing(spacing);
+}
+
+/** Throws unless `path` is a DICOM directory or a file format that holds volumes: a PNG, JPEG or
+ * BMP file would keep one slice of the result. */
+void
+CheckVolumeFormat(const std::string & path)
+{
+  if (IsDicomDirectoryPath(path))
+  {
+    return;
+  }
+  const std::string extension = itksys::SystemTools::LowerCase(itksys::SystemTools::GetFilenameLastExtension(path));
+  for (const char * flat : { ".png", ".jpg", ".jpeg", ".bmp" })
+  {
+    if (extension == flat)
+    {
+      throw std::invalid_argument("the output " + path + " is a 2D format, which would keep one slice of the volume; " +
+                                  "write a volume format (.nii.gz, .mha, .nrrd) or a DICOM directory");
+    }
+  }
+}
+
+/** Throws when --spacing asks for more than MaximumSliceFactor new slices per gap. */
+void
+CheckSliceFactor(SliceFilter * filter)
+{
+  filter->UpdateOutputInformation();
+  if (filter->GetSliceFactor() > MaximumSliceFactor)
+  {
+    throw std::invalid_argument("--spacing " + std::to_string(filter->GetOutputSliceSpacing()) +
+                                " asks for a slice factor of " + std::to_string(filter->GetSliceFactor()) +
+                                "; at most " + std::to_string(static_cast<int>(MaximumSliceFactor)));
+  }
 }
 
 /** Whether a file (not a DICOM directory) holds a volume of 8-bit RGB pixels. */
@@ -177,6 +183,8 @@ ColourSlices(const Arguments & args)
   filter->SetInput(ReadImage<ColourVolume>(args.Positionals()[0]));
   ConfigureSliceFilter(args, filter->GetModifiableSliceInterpolator());
   SetSliceFactor(args, filter->GetModifiableSliceInterpolator());
+  filter->UpdateOutputInformation();
+  CheckSliceFactor(filter->GetModifiableSliceInterpolator());
   WatchProgress(filter, "slices");
   Stopwatch watch;
   filter->Update();
@@ -624,6 +632,8 @@ Slices(int argc, char ** argv)
   std::vector<std::string> known = sliceOptions;
   known.push_back("sagittal");
   args.Expect(2, known);
+  CheckOutputsSpareInputs({ args.Positionals()[0] }, { args.Positionals()[1], args.Get("sagittal") });
+  CheckVolumeFormat(args.Positionals()[1]);
   if (IsColourVolumeFile(args.Positionals()[0]))
   {
     return ColourSlices(args);
@@ -631,6 +641,7 @@ Slices(int argc, char ** argv)
   const VolumeFile input = ReadVolume(args.Positionals()[0]);
   auto             filter = MakeSliceFilter(args, input.Image);
   SetSliceFactor(args, filter);
+  CheckSliceFactor(filter);
   Stopwatch watch;
   filter->Update();
   const double   seconds = watch.Seconds();
@@ -687,11 +698,7 @@ Evaluate(int argc, char ** argv)
   std::vector<std::string> known = sliceOptions;
   known.push_back("keep");
   args.Expect(1, known);
-  const double keep = args.GetNumber("keep", 0);
-  if (keep < 2 || keep != std::floor(keep))
-  {
-    throw std::invalid_argument("--keep takes a whole number, at least 2");
-  }
+  const double     keep = args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor);
   const auto       factor = static_cast<itk::IndexValueType>(keep);
   const VolumeFile truthFile = ReadVolume(args.Positionals()[0]);
   const Volume *   truth = truthFile.Image;

@@ -68,12 +68,8 @@ SimplifyIfAsked(TSpheres * spheres, const Arguments & args, Json & json)
   auto simplifier = itk::UnionOfSpheresSimplifyFilter<TSpheres>::New();
   simplifier->SetInput(spheres);
   simplifier->SetSphericity(args.GetNumber("sphericity", 0.65));
-  const double target = args.GetNumber("target", 0.0);
-  if (args.Has("target") && (target < 1.0 || target != std::floor(target)))
-  {
-    throw std::invalid_argument("--target takes a whole number of spheres, at least 1");
-  }
-  simplifier->SetTargetNumberOfSpheres(static_cast<itk::SizeValueType>(target));
+  simplifier->SetTargetNumberOfSpheres(
+    static_cast<itk::SizeValueType>(args.Has("target") ? args.GetWholeNumber("target", 0, 1, 1e9) : 0.0));
   WatchProgress(simplifier, "simplify");
   Stopwatch watch;
   simplifier->Update();
@@ -97,7 +93,10 @@ BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & 
   int  foreground = 1;
   if (args.Has("label"))
   {
-    foreground = static_cast<int>(args.GetNumber("label", 1));
+    foreground = static_cast<int>(args.GetWholeNumber("label",
+                                                      1,
+                                                      static_cast<double>(itk::NumericTraits<int>::NonpositiveMin()),
+                                                      static_cast<double>(itk::NumericTraits<int>::max())));
   }
   else
   {

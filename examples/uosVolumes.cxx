@@ -33,7 +33,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <iomanip>
 #include <random>
 #include <sstream>
@@ -114,6 +117,16 @@ CheckSlicePositions(const itk::ImageSeriesReader<Volume>::DictionaryArrayType & 
 VolumeFile
 ReadDicomSeries(const std::string & directory)
 {
+  itksys::Directory listing;
+  listing.Load(directory);
+  for (unsigned long k = 0; k < listing.GetNumberOfFiles(); ++k)
+  {
+    const std::string file = directory + "/" + listing.GetFile(k);
+    if (!itksys::SystemTools::FileIsDirectory(file))
+    {
+      CheckDicomFileIsWhole(file);
+    }
+  }
   const auto names = itk::GDCMSeriesFileNames::New();
   names->SetUseSeriesDetails(true);
   names->SetDirectory(directory);
@@ -273,7 +286,97 @@ WriteImageFile(const Volume * volume, const std::string & path)
   writer->Update();
 }
 
+/** Little-endian integers of a byte buffer. */
+std::uint32_t
+LittleEndianAt(const std::vector<unsigned char> & bytes, std::size_t at, unsigned int size)
+{
+  std::uint32_t value = 0;
+  for (unsigned int k = size; k-- > 0;)
+  {
+    value = (value << 8) | bytes[at + k];
+  }
+  return value;
+}
+
 } // namespace
+
+void
+CheckDicomFileIsWhole(const std::string & path)
+{
+  std::ifstream                    stream(path, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 132 || std::string(bytes.begin() + 128, bytes.begin() + 132) != "DICM")
+  {
+    return;
+  }
+  const auto damaged = [&](const std::string & what) {
+    throw std::runtime_error("the DICOM file " + path + " is damaged (" + what + "); remove or replace it");
+  };
+  // Element by element (explicit VR little endian for the meta group and, unless the transfer
+  // syntax says implicit, the data set); items of undefined length are entered, not skipped.
+  static const std::string longVRs[] = { "OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC", "UN", "UR", "UT", "UV" };
+  std::string              transferSyntax;
+  std::size_t              at = 132;
+  while (at < bytes.size())
+  {
+    if (at + 8 > bytes.size())
+    {
+      damaged("it ends inside an element's header at byte " + std::to_string(at));
+    }
+    const std::uint32_t group = LittleEndianAt(bytes, at, 2);
+    const std::uint32_t element = LittleEndianAt(bytes, at + 2, 2);
+    if (group != 2 && transferSyntax.empty())
+    {
+      damaged("it has no transfer syntax in its file meta information");
+    }
+    if (transferSyntax.rfind("1.2.840.10008.1.2.1.99", 0) == 0 || transferSyntax == "1.2.840.10008.1.2.2")
+    {
+      return; // deflated or big endian: left to GDCM
+    }
+    std::size_t   header = 8;
+    std::uint32_t length = LittleEndianAt(bytes, at + 4, 4);
+    const bool    explicitVR = group == 2 || transferSyntax != "1.2.840.10008.1.2";
+    if (group != 0xFFFE && explicitVR)
+    {
+      const std::string vr(bytes.begin() + static_cast<std::ptrdiff_t>(at + 4),
+                           bytes.begin() + static_cast<std::ptrdiff_t>(at + 6));
+      length = LittleEndianAt(bytes, at + 6, 2);
+      if (std::find(std::begin(longVRs), std::end(longVRs), vr) != std::end(longVRs))
+      {
+        if (at + 12 > bytes.size())
+        {
+          damaged("it ends inside an element's header at byte " + std::to_string(at));
+        }
+        header = 12;
+        length = LittleEndianAt(bytes, at + 8, 4);
+      }
+    }
+    if (length == 0xFFFFFFFFu)
+    {
+      at += header; // a sequence or item of undefined length: its content follows
+      continue;
+    }
+    if (at + header + length > bytes.size())
+    {
+      std::ostringstream what;
+      what << "element (" << std::hex << std::uppercase << std::setfill('0') << std::setw(4) << group << ","
+           << std::setw(4) << element << std::dec << ") at byte " << at << " claims " << length << " bytes, "
+           << bytes.size() - at - header << " remain";
+      damaged(what.str());
+    }
+    if (group == 2 && element == 0x10)
+    {
+      transferSyntax.assign(bytes.begin() + static_cast<std::ptrdiff_t>(at + header),
+                            bytes.begin() + static_cast<std::ptrdiff_t>(at + header + length));
+      transferSyntax.erase(transferSyntax.find_last_not_of(std::string("\0 ", 2)) + 1);
+    }
+    at += header + length;
+  }
+  if (transferSyntax.empty())
+  {
+    damaged("it has no file meta information after its preamble");
+  }
+}
 
 bool
 IsDicomDirectoryPath(const std::string & path)
@@ -300,6 +403,7 @@ ReadVolume(const std::string & path)
   {
     return ReadDicomSeries(path);
   }
+  CheckDicomFileIsWhole(path);
   const auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
   if (!io)
   {

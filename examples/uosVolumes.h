@@ -65,6 +65,13 @@ WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnu
 bool
 IsDicomDirectoryPath(const std::string & path);
 
+/** Throws std::runtime_error, naming the file, unless a DICOM Part 10 file (the "DICM" prefix at
+ * byte 128) holds its file meta information and every byte its elements claim: GDCM aborts the
+ * process on a file cut short instead of failing. Files without the prefix are left alone (a
+ * series reader skips what is not DICOM). */
+void
+CheckDicomFileIsWhole(const std::string & path);
+
 /** A new DICOM UID under the 2.25 root (random). */
 std::string
 NewDicomUid();

@@ -25,6 +25,8 @@
 #include "itksys/SystemTools.hxx"
 #include "uosVolumes.h"
 #include <gtest/gtest.h>
+#include <fstream>
+#include <iterator>
 
 namespace
 {
@@ -192,4 +194,38 @@ TEST(UnionOfSpheresVolumes, BadSeriesAndImagesThrow)
   EXPECT_THROW(uos::ReadVolume(empty), std::runtime_error);
   EXPECT_THROW(uos::ReadVolume(Input + "/FatMRISlice.png"), std::runtime_error);
   EXPECT_THROW(uos::ReadVolume(Input + "/no-such-volume.nii.gz"), std::runtime_error);
+}
+
+TEST(UnionOfSpheresVolumes, DamagedDicomFilesAreNamedInsteadOfAborting)
+{
+  // GDCM aborts the process on a DICOM file cut short; the reader names the file instead.
+  const auto files = uos::ReadVolume(Input + "/CT5N").Files;
+  for (const std::size_t keep : { std::size_t{ 132 }, std::size_t{ 0 }, std::size_t{ 1 } })
+  {
+    const std::string directory = ScratchDirectory("cut-" + std::to_string(keep));
+    itksys::SystemTools::MakeDirectory(directory);
+    for (const auto & file : files)
+    {
+      itksys::SystemTools::CopyAFile(file, directory);
+    }
+    const std::string victim = directory + "/" + itksys::SystemTools::GetFilenameName(files[1]);
+    std::ifstream     in(victim, std::ios::binary);
+    std::string       bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    // 132: the preamble alone; 0: cut in half; 1: the last byte of the pixel data gone.
+    bytes.resize(keep == 132 ? 132 : keep == 0 ? bytes.size() / 2 : bytes.size() - 1);
+    std::ofstream(victim, std::ios::binary | std::ios::trunc) << bytes;
+    try
+    {
+      uos::ReadVolume(directory);
+      FAIL() << "a damaged file was read (" << bytes.size() << " bytes kept)";
+    }
+    catch (const std::runtime_error & e)
+    {
+      EXPECT_NE(std::string(e.what()).find(victim), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("damaged"), std::string::npos) << e.what();
+      std::cout << e.what() << std::endl;
+    }
+    EXPECT_THROW(uos::ReadVolume(victim), std::runtime_error);
+  }
 }
