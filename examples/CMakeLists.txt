@@ -25,6 +25,10 @@ if(BUILD_TESTING)
     COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DA=${PROJECT_SOURCE_DIR}/test/Input/ShapeC.png
       -DB=${PROJECT_SOURCE_DIR}/test/Input/ShapeCircle.png -DOUT=${CMAKE_CURRENT_BINARY_DIR}/uos-sphere-frames
       -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckSphereFrames.cmake)
+  add_test(NAME uos.slices.DicomOutputValidates
+    COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DIN=${PROJECT_SOURCE_DIR}/test/Input/CT5N
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/uos-dicom-output -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckDicomOutput.cmake)
+  set_tests_properties(uos.slices.DicomOutputValidates PROPERTIES SKIP_REGULAR_EXPRESSION "dciodvfy not found")
   add_test(NAME uos.mirror.ConstantImageIsRefused
     COMMAND uos mirror ${PROJECT_SOURCE_DIR}/test/Input/Constant32x32.mha)
   set_tests_properties(uos.mirror.ConstantImageIsRefused PROPERTIES

@@ -646,7 +646,13 @@ Slices(int argc, char ** argv)
   filter->Update();
   const double   seconds = watch.Seconds();
   const Volume * output = filter->GetOutput();
-  WriteVolume(output, args.Positionals()[1], input.Component, input.Tags);
+  // DICOM slices along the slice axis that are input slices are acquired; the others are made.
+  std::vector<bool> acquired(output->GetLargestPossibleRegion().GetSize(2), false);
+  for (std::size_t k = 0; filter->GetSliceAxis() == 2 && k < acquired.size(); k += filter->GetSliceFactor())
+  {
+    acquired[k] = true;
+  }
+  WriteVolume(output, args.Positionals()[1], input.Component, input.Tags, acquired);
 
   Json         json;
   const auto & inSize = input.Image->GetLargestPossibleRegion().GetSize();

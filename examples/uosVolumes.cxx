@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -188,7 +189,8 @@ RoundedCopy(const Volume * volume)
 
 template <typename TPixel>
 void
-WriteDicomSeries(const Volume * volume, const std::string & directory, const itk::MetaDataDictionary & source)
+WriteDicomSeries(const Volume * volume, const std::string & directory, const itk::MetaDataDictionary & source,
+                 const std::vector<bool> & acquired)
 {
   using Output = itk::Image<TPixel, 3>;
   const auto   image = RoundedCopy<TPixel>(volume);
@@ -225,8 +227,59 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
   setIfMissing("0028|0004", "MONOCHROME2");
   setIfMissing("0010|0010", "Anonymous");
   setIfMissing("0020|000d", NewDicomUid());
+  setIfMissing("0020|0052", NewDicomUid());
+  if (TagValue(source, "0008|0016").empty())
+  {
+    // The MR image module's required attributes, unknown for a source without DICOM tags: empty
+    // where the standard allows it, research mode and no variant where it does not.
+    for (const char * unknown : { "0008|0070",
+                                  "0020|1040",
+                                  "0018|0022",
+                                  "0018|0023",
+                                  "0018|0080",
+                                  "0018|0081",
+                                  "0018|0091",
+                                  "0018|5100",
+                                  "0010|0020",
+                                  "0020|0010" })
+    {
+      setIfMissing(unknown, "");
+    }
+    setIfMissing("0018|0020", "RM");
+    setIfMissing("0018|0021", "NONE");
+  }
   itk::EncapsulateMetaData<std::string>(common, "0020|000e", NewDicomUid());
   itk::EncapsulateMetaData<std::string>(common, "0008|103e", "UnionOfSpheres slice interpolation");
+  // A new series number; on a CT the stored values are Hounsfield units (GDCM would say US).
+  const std::string sourceSeries = TagValue(source, "0020|0011");
+  itk::EncapsulateMetaData<std::string>(
+    common, "0020|0011", std::to_string(1000 + (sourceSeries.empty() ? 0 : std::atoi(sourceSeries.c_str()) % 100000)));
+  const bool ct = TagValue(common, "0008|0060").rfind("CT", 0) == 0;
+  if (ct)
+  {
+    itk::EncapsulateMetaData<std::string>(common, "0028|1054", "HU");
+  }
+  // Acquired slices keep the source's ImageType; made ones say DERIVED\SECONDARY and how.
+  std::vector<std::string> sourceType;
+  {
+    std::istringstream values(TagValue(source, "0008|0008"));
+    for (std::string value; std::getline(values, value, '\\');)
+    {
+      sourceType.push_back(value.substr(0, value.find_last_not_of(' ') + 1));
+    }
+  }
+  std::string laterValues;
+  for (std::size_t v = 2; v < sourceType.size(); ++v)
+  {
+    laterValues += "\\" + sourceType[v];
+  }
+  if (sourceType.size() < 3)
+  {
+    // The CT and MR images' third value: a cross-section, or (MR) nothing more known.
+    laterValues = ct ? "\\AXIAL" : "\\OTHER";
+  }
+  const std::string acquiredType =
+    sourceType.size() >= 2 ? sourceType[0] + "\\" + sourceType[1] + laterValues : "ORIGINAL\\PRIMARY" + laterValues;
   itk::EncapsulateMetaData<std::string>(common, "0028|0030", DicomNumber(spacing[1]) + "\\" + DicomNumber(spacing[0]));
   itk::EncapsulateMetaData<std::string>(common, "0018|0050", DicomNumber(spacing[2]));
   itk::EncapsulateMetaData<std::string>(common, "0018|0088", DicomNumber(spacing[2]));
@@ -248,6 +301,16 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
                                             DicomNumber(position[2]));
     itk::EncapsulateMetaData<std::string>(slices[k], "0020|0013", std::to_string(k + 1));
     itk::EncapsulateMetaData<std::string>(slices[k], "0008|0018", NewDicomUid());
+    if (acquired.empty() || (k < acquired.size() && acquired[k]))
+    {
+      itk::EncapsulateMetaData<std::string>(slices[k], "0008|0008", acquiredType);
+    }
+    else
+    {
+      itk::EncapsulateMetaData<std::string>(slices[k], "0008|0008", "DERIVED\\SECONDARY" + laterValues);
+      itk::EncapsulateMetaData<std::string>(
+        slices[k], "0008|2111", "Interpolated between acquired slices by UnionOfSpheres (correspondence field)");
+    }
     char name[32];
     std::snprintf(name, sizeof(name), "IM%05lu.dcm", static_cast<unsigned long>(k + 1));
     files.push_back(directory + "/" + name);
@@ -426,7 +489,7 @@ ReadVolume(const std::string & path)
 
 void
 WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnum component,
-            const itk::MetaDataDictionary & tags)
+            const itk::MetaDataDictionary & tags, const std::vector<bool> & acquired)
 {
   using Component = itk::IOComponentEnum;
   if (IsDicomDirectoryPath(path))
@@ -455,15 +518,15 @@ WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnu
     {
       if (component == Component::UCHAR)
       {
-        WriteDicomSeries<unsigned char>(volume, partial, tags);
+        WriteDicomSeries<unsigned char>(volume, partial, tags, acquired);
       }
       else if (component == Component::USHORT)
       {
-        WriteDicomSeries<unsigned short>(volume, partial, tags);
+        WriteDicomSeries<unsigned short>(volume, partial, tags, acquired);
       }
       else
       {
-        WriteDicomSeries<short>(volume, partial, tags);
+        WriteDicomSeries<short>(volume, partial, tags, acquired);
       }
     }
     catch (...)

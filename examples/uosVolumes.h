@@ -54,12 +54,16 @@ ReadVolume(const std::string & path);
  * when `path` names a directory (ends with '/' or has no extension), any ITK image file otherwise.
  * DICOM slices carry ImagePositionPatient, ImageOrientationPatient, PixelSpacing, InstanceNumber,
  * SliceThickness and SpacingBetweenSlices of the new grid, new Series and SOP Instance UIDs, and
- * the patient and study tags of `tags` (a DICOM source's first slice), or new ones. Everything is
+ * the patient and study tags of `tags` (a DICOM source's first slice), or new ones, and a new
+ * SeriesNumber (the source's + 1000). Slice k with acquired[k] (every slice when `acquired` is
+ * empty: a plain conversion) keeps the source's ImageType (or ORIGINAL\PRIMARY); every other slice
+ * is marked DERIVED\SECONDARY with a DerivationDescription.
+ * A CT's RescaleType is HU. Everything is
  * written under a temporary name first and renamed at the end, so a failure leaves nothing
  * half-written. Throws std::runtime_error when `path` exists as a non-empty directory. */
 void
 WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnum component,
-            const itk::MetaDataDictionary & tags);
+            const itk::MetaDataDictionary & tags, const std::vector<bool> & acquired = {});
 
 /** Whether WriteVolume() writes `path` as a DICOM series directory. */
 bool

@@ -121,7 +121,12 @@ TEST(UnionOfSpheresVolumes, DicomSeriesRoundTripThroughUpsampling)
   filter->SetNumberOfIntermediateSlices(1);
   filter->Update();
   const std::string second = ScratchDirectory("t1-upsampled");
-  uos::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags);
+  std::vector<bool> acquired(11, false);
+  for (std::size_t k = 0; k < acquired.size(); k += 2)
+  {
+    acquired[k] = true;
+  }
+  uos::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags, acquired);
   EXPECT_FALSE(itksys::SystemTools::FileExists(second + ".uos-partial"));
 
   const uos::VolumeFile upsampled = uos::ReadVolume(second);
@@ -133,6 +138,19 @@ TEST(UnionOfSpheresVolumes, DicomSeriesRoundTripThroughUpsampling)
     EXPECT_EQ(Tag(upsampled.Tags, kept), Tag(tags, kept)) << kept;
   }
   EXPECT_NE(Tag(upsampled.Tags, "0020|000e"), Tag(series.Tags, "0020|000e"));
+  // Acquired slices keep their type; made ones say DERIVED\SECONDARY and how they were made.
+  ASSERT_EQ(upsampled.Files.size(), 11u);
+  for (std::size_t k = 0; k < upsampled.Files.size(); ++k)
+  {
+    const auto io = itk::GDCMImageIO::New();
+    io->SetFileName(upsampled.Files[k]);
+    io->ReadImageInformation();
+    const std::string type = Tag(io->GetMetaDataDictionary(), "0008|0008");
+    const std::string derivation = Tag(io->GetMetaDataDictionary(), "0008|2111");
+    EXPECT_EQ(type.rfind(k % 2 == 0 ? "ORIGINAL\\PRIMARY" : "DERIVED\\SECONDARY", 0), 0u) << k << ": " << type;
+    EXPECT_EQ(derivation.empty(), k % 2 == 0) << k << ": " << derivation;
+    EXPECT_NE(Tag(io->GetMetaDataDictionary(), "0020|0011"), Tag(series.Tags, "0020|0011")) << k;
+  }
   EXPECT_EQ(std::stod(Tag(upsampled.Tags, "0018|0088")), 1.5);
   // Writing over a non-empty directory is refused and leaves it alone.
   EXPECT_THROW(uos::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags), std::runtime_error);
