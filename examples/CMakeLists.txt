@@ -11,7 +11,8 @@ add_executable(uos
   uosShapes.cxx
   uosVolumes.cxx
 )
-target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES})
+find_package(ZLIB REQUIRED)
+target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES} ZLIB::ZLIB)
 target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${PROJECT_SOURCE_DIR}/test/Input")
 install(TARGETS uos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -63,6 +64,14 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> shapes ${in}/ShapeC.png ${in}/ShapeCircle.png s%d.png --frames 2 --label 300")
   uos_refusal(SlicesBadWeights "--weights takes four numbers wp,ws,wf,wz, not 'a,b,c,d'"
     "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --weights a,b,c,d")
+  uos_refusal(NiftiCutShort "cut.nii.gz is cut short or damaged"
+    "head -c 150000 ${in}/KmeansTest_T1UCharRaw.nii.gz > cut.nii.gz && $<TARGET_FILE:uos> slices cut.nii.gz out.mha --factor 2")
+  uos_refusal(MetaImageCutShort "cut.mha is cut short: its header claims 3989783 bytes of compressed pixels"
+    "head -c 300000 ${in}/CraniumCTInferior.mha > cut.mha && $<TARGET_FILE:uos> slices cut.mha out.mha --factor 2")
+  uos_refusal(FourDimensionalImage "4d.mha has 4 dimensions \\(2 along axis 3\\)"
+    "printf 'NDims = 4\\nDimSize = 4 4 4 2\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > 4d.mha && head -c 128 /dev/zero >> 4d.mha && $<TARGET_FILE:uos> slices 4d.mha out.mha --factor 2")
+  uos_refusal(SkewedDirection "skew.mha has a direction matrix that is not orthonormal"
+    "printf 'NDims = 3\\nDimSize = 4 4 4\\nTransformMatrix = 1 0 0 0 2 0 0 0 1\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > skew.mha && head -c 64 /dev/zero >> skew.mha && $<TARGET_FILE:uos> morph skew.mha skew.mha f%d.png --frames 2")
   uos_refusal(SlicesDamagedDicom "the DICOM file cut/2392 is damaged"
     "rm -rf cut && mkdir cut && cp ${in}/CT5N/* cut/ && truncate -s 1968 cut/2392 && $<TARGET_FILE:uos> slices cut out.mha --factor 2")
   set_tests_properties(uos.slices.TwoDimensionalImageIsRefused PROPERTIES

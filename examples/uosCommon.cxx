@@ -242,24 +242,7 @@ ResetPeakMemory()
 unsigned int
 ImageDimensionOf(const std::string & fileName)
 {
-  if (!itksys::SystemTools::FileExists(fileName))
-  {
-    throw std::runtime_error("cannot read '" + fileName + "': no such file");
-  }
-  auto io = itk::ImageIOFactory::CreateImageIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode);
-  if (!io)
-  {
-    throw std::runtime_error("cannot read '" + fileName + "': no ITK image reader knows this file");
-  }
-  io->SetFileName(fileName);
-  try
-  {
-    io->ReadImageInformation();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw std::runtime_error("cannot read '" + fileName + "': " + e.GetDescription());
-  }
+  const auto   io = CheckImageFile(fileName);
   unsigned int dimension = io->GetNumberOfDimensions();
   // A 3D file of one slice is a 2D image.
   while (dimension > 2 && io->GetDimensions(dimension - 1) == 1)

@@ -31,6 +31,7 @@
 #include "itkRGBPixel.h"
 #include "itkRGBToLuminanceImageFilter.h"
 #include "itkUnionOfSpheresMatching.h"
+#include "uosVolumes.h"
 
 #include <chrono>
 #include <cstdio>
@@ -156,10 +157,12 @@ ResetPeakMemory();
 unsigned int
 ImageDimensionOf(const std::string & fileName);
 
+/** An image file, checked first (CheckImageFile()). */
 template <typename TImage>
 typename TImage::Pointer
 ReadImage(const std::string & fileName)
 {
+  CheckImageFile(fileName);
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(fileName);
   reader->Update();

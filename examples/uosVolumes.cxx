@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include "itk_zlib.h"
 #include <cstdint>
 #include <cstdlib>
 #include <cstdio>
@@ -361,7 +362,185 @@ LittleEndianAt(const std::vector<unsigned char> & bytes, std::size_t at, unsigne
   return value;
 }
 
+/** The bytes of a gzip file once inflated; throws when its stream ends early (a file cut short). */
+std::uint64_t
+InflatedSize(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  z_stream      stream{};
+  if (inflateInit2(&stream, 16 + MAX_WBITS) != Z_OK)
+  {
+    throw std::runtime_error("cannot inflate " + path);
+  }
+  std::vector<char>          input(1 << 16);
+  std::vector<unsigned char> output(1 << 16);
+  std::uint64_t              total = 0;
+  int                        status = Z_OK;
+  while (status != Z_STREAM_END && file)
+  {
+    file.read(input.data(), static_cast<std::streamsize>(input.size()));
+    stream.next_in = reinterpret_cast<unsigned char *>(input.data());
+    stream.avail_in = static_cast<unsigned int>(file.gcount());
+    if (stream.avail_in == 0)
+    {
+      break;
+    }
+    do
+    {
+      stream.next_out = output.data();
+      stream.avail_out = static_cast<unsigned int>(output.size());
+      status = inflate(&stream, Z_NO_FLUSH);
+      total += output.size() - stream.avail_out;
+    } while (status == Z_OK && stream.avail_out == 0);
+    if (status != Z_OK && status != Z_STREAM_END)
+    {
+      break;
+    }
+  }
+  inflateEnd(&stream);
+  if (status != Z_STREAM_END)
+  {
+    throw std::runtime_error("the file " + path + " is cut short or damaged: its compressed data end after " +
+                             std::to_string(total) + " bytes, before the stream does");
+  }
+  return total;
+}
+
+/** Throws when a MetaImage file holds fewer bytes of pixels than its header claims: `claimed`
+ * raw, or its CompressedDataSize when compressed (lists and patterns of files are not checked). */
+void
+CheckMetaImageData(const std::string & path, std::uint64_t claimed)
+{
+  std::ifstream file(path, std::ios::binary);
+  bool          compressed = false;
+  std::uint64_t compressedSize = 0;
+  for (std::string line; std::getline(file, line);)
+  {
+    const auto equals = line.find('=');
+    if (equals == std::string::npos)
+    {
+      continue;
+    }
+    std::string key = line.substr(0, equals);
+    std::string value = line.substr(equals + 1);
+    key.erase(key.find_last_not_of(" \t\r") + 1);
+    value.erase(0, value.find_first_not_of(" \t"));
+    value.erase(value.find_last_not_of(" \t\r") + 1);
+    if (key == "CompressedData")
+    {
+      compressed = value == "True" || value == "true";
+    }
+    else if (key == "CompressedDataSize")
+    {
+      compressedSize = std::strtoull(value.c_str(), nullptr, 10);
+    }
+    if (key != "ElementDataFile" || value == "LIST" || value.find('%') != std::string::npos)
+    {
+      continue;
+    }
+    std::uint64_t held = 0;
+    if (value == "LOCAL")
+    {
+      held = itksys::SystemTools::FileLength(path) - static_cast<std::uint64_t>(file.tellg());
+    }
+    else
+    {
+      const std::string directory = itksys::SystemTools::GetFilenamePath(path);
+      const std::string data = directory.empty() ? value : directory + "/" + value;
+      held = itksys::SystemTools::FileExists(data) ? itksys::SystemTools::FileLength(data) : 0;
+    }
+    const std::uint64_t needed = compressed ? compressedSize : claimed;
+    if (held < needed)
+    {
+      throw std::runtime_error(path + " is cut short: its header claims " + std::to_string(needed) + " bytes of " +
+                               (compressed ? "compressed " : "") + "pixels, the file holds " + std::to_string(held));
+    }
+    return;
+  }
+}
+
 } // namespace
+
+itk::ImageIOBase::Pointer
+CheckImageFile(const std::string & path)
+{
+  if (!itksys::SystemTools::FileExists(path))
+  {
+    throw std::runtime_error("cannot read " + path + ": no such file");
+  }
+  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    throw std::runtime_error("cannot read " + path + ": no ITK image reader knows this file");
+  }
+  io->SetFileName(path);
+  try
+  {
+    io->ReadImageInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw std::runtime_error("cannot read " + path + ": " + e.GetDescription());
+  }
+  const unsigned int dimensions = io->GetNumberOfDimensions();
+  for (unsigned int d = 3; d < dimensions; ++d)
+  {
+    if (io->GetDimensions(d) > 1)
+    {
+      throw std::runtime_error(path + " has " + std::to_string(dimensions) + " dimensions (" +
+                               std::to_string(io->GetDimensions(d)) + " along axis " + std::to_string(d) +
+                               "); give one 2D or 3D image");
+    }
+  }
+  const unsigned int spatial = std::min(dimensions, 3u);
+  for (unsigned int d = 0; d < spatial; ++d)
+  {
+    if (!(io->GetSpacing(d) > 0.0) || !std::isfinite(io->GetSpacing(d)))
+    {
+      throw std::runtime_error(path + " has a voxel size of " + std::to_string(io->GetSpacing(d)) + " along axis " +
+                               std::to_string(d) + "; a voxel size must be positive and finite");
+    }
+    for (unsigned int e = 0; e < spatial; ++e)
+    {
+      double dot = 0.0;
+      for (unsigned int r = 0; r < spatial; ++r)
+      {
+        dot += io->GetDirection(d)[r] * io->GetDirection(e)[r];
+      }
+      if (std::abs(dot - (d == e ? 1.0 : 0.0)) > 1e-4)
+      {
+        throw std::runtime_error(path + " has a direction matrix that is not orthonormal (its columns " +
+                                 std::to_string(d) + " and " + std::to_string(e) + " have the dot product " +
+                                 std::to_string(dot) + ")");
+      }
+    }
+  }
+  // The pixels the header claims, against what the file holds.
+  const std::uint64_t claimed = io->GetImageSizeInBytes();
+  const std::string   lower = itksys::SystemTools::LowerCase(path);
+  const auto          endsWith = [&lower](const std::string & tail) {
+    return lower.size() >= tail.size() && lower.compare(lower.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  std::uint64_t held = claimed;
+  if (endsWith(".gz"))
+  {
+    held = InflatedSize(path);
+  }
+  else if (endsWith(".nii"))
+  {
+    held = itksys::SystemTools::FileLength(path);
+  }
+  else if (endsWith(".mha") || endsWith(".mhd"))
+  {
+    CheckMetaImageData(path, claimed);
+  }
+  if (held < claimed)
+  {
+    throw std::runtime_error(path + " is cut short: its header claims " + std::to_string(claimed) +
+                             " bytes of pixels, the file holds " + std::to_string(held));
+  }
+  return io;
+}
 
 void
 CheckDicomFileIsWhole(const std::string & path)
@@ -467,13 +646,7 @@ ReadVolume(const std::string & path)
     return ReadDicomSeries(path);
   }
   CheckDicomFileIsWhole(path);
-  const auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
-  if (!io)
-  {
-    throw std::runtime_error("cannot read " + path + " (no such file, or a format ITK does not know)");
-  }
-  io->SetFileName(path);
-  io->ReadImageInformation();
+  const auto io = CheckImageFile(path);
   if (io->GetNumberOfDimensions() < 3 || (io->GetNumberOfDimensions() == 3 && io->GetDimensions(2) < 2))
   {
     throw std::runtime_error(path + " is a 2D image (one slice); slice interpolation needs a volume");

@@ -76,6 +76,14 @@ IsDicomDirectoryPath(const std::string & path);
 void
 CheckDicomFileIsWhole(const std::string & path);
 
+/** The image information of an image file (not a DICOM directory), after checks that ITK's
+ * readers leave out: the file exists, has at most three dimensions (a fourth of size 1 is
+ * allowed), a positive finite voxel size and an orthonormal direction, and holds every byte of
+ * pixels its header claims (NIfTI, MetaImage and any gzip-compressed file; ITK would zero-fill a
+ * file cut short). Throws std::runtime_error naming the file and what is wrong. */
+itk::ImageIOBase::Pointer
+CheckImageFile(const std::string & path);
+
 /** A new DICOM UID under the 2.25 root (random). */
 std::string
 NewDicomUid();
