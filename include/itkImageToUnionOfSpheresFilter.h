@@ -66,6 +66,9 @@ namespace itk
  * - WallSampling: sample steep walls and the image border. Default true.
  * - WallSampleSpacing: spacing of those samples, physical units. Default 0, meaning the smallest
  *   pixel spacing. Range > 0.
+ * - MaximumNumberOfBoundaryPoints: the most boundary points the filter will triangulate (default
+ *   5,000,000, about 2 GB in the triangulation; 0: no limit). A height scale thousands of pixels
+ *   high would need far more wall samples; the filter then throws before it allocates them.
  * - MaskImage (input 1, optional): pixels whose mask value is 0 are left out of the union.
  *
  * The input must be at least 2x2 pixels, finite (NaN or infinite pixels throw) and have an
@@ -146,6 +149,11 @@ public:
   itkSetMacro(WallSampleSpacing, double);
   itkGetConstMacro(WallSampleSpacing, double);
   /**@}*/
+  /**@{*/
+  /** The most boundary points to triangulate (default 5,000,000; 0: no limit). */
+  itkSetMacro(MaximumNumberOfBoundaryPoints, SizeValueType);
+  itkGetConstMacro(MaximumNumberOfBoundaryPoints, SizeValueType);
+  /**@}*/
 
   /**@{*/
   /** Set the intensity window [lo, hi] and turn AutomaticIntensityWindow off. */
@@ -214,6 +222,7 @@ private:
   unsigned int  m_BottomSampleStride{ 2 };
   bool          m_WallSampling{ true };
   double        m_WallSampleSpacing{ 0.0 };
+  SizeValueType m_MaximumNumberOfBoundaryPoints{ 5000000 };
   double        m_EffectiveHeightScale{ 0.0 };
   double        m_EffectiveHeightOffset{ 0.0 };
   SizeValueType m_NumberOfBoundaryPoints{ 0 };

@@ -146,6 +146,10 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
     m_IntensityWindowMinimum = lo;
     m_IntensityWindowMaximum = hi;
   }
+  if (m_HeightScale < 0.0 || !std::isfinite(m_HeightScale))
+  {
+    itkExceptionMacro("HeightScale must be positive, or 0 for automatic; it is " << m_HeightScale);
+  }
   m_EffectiveHeightScale =
     m_HeightScale > 0.0 ? m_HeightScale : AutomaticHeightScaleInSpacings * frame.GetMeanSpacing();
   m_EffectiveHeightOffset = m_HeightOffset >= 0.0 ? m_HeightOffset : frame.GetMeanSpacing();
@@ -170,7 +174,16 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
   // Points strictly between the top points a and b, at most wallStep apart in height.
   const auto addWall = [&](double xa, double ya, double za, double xb, double yb, double zb) {
     const double steps = std::ceil(std::abs(zb - za) / wallStep);
-    const auto   n = steps > 1.0 ? static_cast<SizeValueType>(steps) - 1 : SizeValueType{ 0 };
+    if (m_MaximumNumberOfBoundaryPoints > 0 &&
+        static_cast<double>(points.size() / 3) + steps > static_cast<double>(m_MaximumNumberOfBoundaryPoints))
+    {
+      itkExceptionMacro("the height field needs more than MaximumNumberOfBoundaryPoints ("
+                        << m_MaximumNumberOfBoundaryPoints << ") boundary points: its walls are "
+                        << m_EffectiveHeightScale / frame.GetMeanSpacing() << " mean pixel spacings high (HeightScale "
+                        << m_EffectiveHeightScale
+                        << "); lower HeightScale or raise WallSampleSpacing or MaximumNumberOfBoundaryPoints");
+    }
+    const auto n = steps > 1.0 ? static_cast<SizeValueType>(steps) - 1 : SizeValueType{ 0 };
     for (SizeValueType k = 1; k <= n; ++k)
     {
       const double f = static_cast<double>(k) / static_cast<double>(n + 1);
@@ -274,6 +287,8 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::PrintSelf(std::
   os << indent << "BottomSampleStride: " << m_BottomSampleStride << std::endl;
   os << indent << "WallSampling: " << m_WallSampling << std::endl;
   os << indent << "WallSampleSpacing: " << m_WallSampleSpacing << " (0 = smallest pixel spacing)" << std::endl;
+  os << indent << "MaximumNumberOfBoundaryPoints: " << m_MaximumNumberOfBoundaryPoints << " (0 = no limit)"
+     << std::endl;
   os << indent << "EffectiveHeightScale: " << m_EffectiveHeightScale << std::endl;
   os << indent << "EffectiveHeightOffset: " << m_EffectiveHeightOffset << std::endl;
   os << indent << "NumberOfBoundaryPoints: " << m_NumberOfBoundaryPoints << std::endl;

@@ -45,7 +45,7 @@ namespace itk
  */
 struct HeightFieldModelOptions
 {
-  /** Height of the full intensity window, physical units; 0 (or less): automatic,
+  /** Height of the full intensity window, physical units, > 0; 0: automatic,
    * AutomaticHeightScaleInSpacings mean pixel spacings. */
   double HeightScale{ 0.0 };
   /** The automatic height scale in mean pixel spacings (default 16, as ImageToUnionOfSpheresFilter's;
@@ -167,8 +167,9 @@ BuildHeightFieldUnion(const TImage * image, double lo, double hi, const HeightFi
     meanSpacing += image->GetSpacing()[d];
   }
   meanSpacing /= TImage::ImageDimension;
-  builder->SetHeightScale(options.HeightScale > 0.0 ? options.HeightScale
-                                                    : options.AutomaticHeightScaleInSpacings * meanSpacing);
+  // 0 is automatic; anything else goes to the builder, which refuses a negative scale.
+  builder->SetHeightScale(options.HeightScale != 0.0 ? options.HeightScale
+                                                     : options.AutomaticHeightScaleInSpacings * meanSpacing);
   builder->SetHeightOffset(options.HeightOffset);
   builder->SetInvertIntensity(options.InvertIntensity);
   builder->SetIntensityWindow(lo, hi);

@@ -199,15 +199,16 @@ TEST(ImageToUnionOfSpheres, BadInputThrows)
     builder->SetInput(image);
     builder->Update();
   };
-  EXPECT_THROW(build(MakeImage(0, 0, 1.0f)), itk::ExceptionObject) << "empty region";
-  EXPECT_THROW(build(MakeImage(1, 1, 1.0f)), itk::ExceptionObject) << "1x1";
-  EXPECT_THROW(build(MakeImage(1, 30, 1.0f)), itk::ExceptionObject) << "one column";
+  using UnionOfSpheresTest::ExpectThrowNaming;
+  ExpectThrowNaming([&] { build(MakeImage(0, 0, 1.0f)); }, "is too small");
+  ExpectThrowNaming([&] { build(MakeImage(1, 1, 1.0f)); }, "is too small");
+  ExpectThrowNaming([&] { build(MakeImage(1, 30, 1.0f)); }, "is too small");
   auto nan = MakeImage(10, 10, 1.0f);
   nan->SetPixel({ { 3, 4 } }, std::numeric_limits<float>::quiet_NaN());
-  EXPECT_THROW(build(nan), itk::ExceptionObject) << "NaN";
+  ExpectThrowNaming([&] { build(nan); }, "is not finite (nan)");
   auto inf = MakeImage(10, 10, 1.0f);
   inf->SetPixel({ { 3, 4 } }, std::numeric_limits<float>::infinity());
-  EXPECT_THROW(build(inf), itk::ExceptionObject) << "Inf";
+  ExpectThrowNaming([&] { build(inf); }, "is not finite (inf)");
   auto                     skew = MakeImage(10, 10, 1.0f);
   ImageType::DirectionType direction;
   direction(0, 0) = 1.0;
@@ -215,9 +216,19 @@ TEST(ImageToUnionOfSpheres, BadInputThrows)
   direction(1, 0) = 0.0;
   direction(1, 1) = 1.0;
   skew->SetDirection(direction);
-  EXPECT_THROW(build(skew), itk::ExceptionObject) << "sheared direction";
+  ExpectThrowNaming([&] { build(skew); }, "orthonormal");
+  // A height scale thousands of pixels high would need billions of wall samples: refused first.
+  const auto ramp = ReadInput("BrainProtonDensitySliceBorder20.png");
+  for (const double scale : { 1e30, -1.0 })
+  {
+    auto tall = BuilderType::New();
+    tall->SetInput(ramp);
+    tall->SetHeightScale(scale);
+    ExpectThrowNaming([&] { tall->Update(); },
+                      scale > 0 ? "MaximumNumberOfBoundaryPoints" : "HeightScale must be positive");
+  }
   auto builder = BuilderType::New();
-  EXPECT_THROW(builder->SetIntensityWindow(5.0, 1.0), itk::ExceptionObject) << "reversed window";
+  ExpectThrowNaming([&] { builder->SetIntensityWindow(5.0, 1.0); }, "window");
 }
 
 TEST(UnionOfSpheresVTKWriter, WritesPointsRadiiAndNeighbours)
@@ -233,5 +244,6 @@ TEST(UnionOfSpheresVTKWriter, WritesPointsRadiiAndNeighbours)
   EXPECT_NE(content.find("POINTS " + std::to_string(b.spheres->GetNumberOfSpheres()) + " float"), std::string::npos);
   EXPECT_NE(content.find("SCALARS radius float 1"), std::string::npos);
   writer->SetFileName("/nonexistent-directory/x.vtk");
-  EXPECT_THROW(writer->Write(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(writer->Write()); },
+                                                              "could not write");
 }

@@ -55,6 +55,26 @@ ExpectBasicObjectMethods(TObject * object, const char * className, const char * 
     EXPECT_NE(printed.str().find(parameter), std::string::npos) << className << " does not print " << parameter;
   }
 }
+/** Expects `statement()` to throw a TException (an itk::ExceptionObject or another std::exception)
+ * whose message holds `text`, so that a test of a refusal also checks that it names the problem. */
+template <typename TException = std::exception, typename TStatement>
+void
+ExpectThrowNaming(const TStatement & statement, const std::string & text, const char * file = __builtin_FILE(),
+                  int line = __builtin_LINE())
+{
+  try
+  {
+    statement();
+    ADD_FAILURE_AT(file, line) << "nothing was thrown; expected a message with '" << text << "'";
+  }
+  catch (const TException & e)
+  {
+    if (std::string(e.what()).find(text) == std::string::npos)
+    {
+      ADD_FAILURE_AT(file, line) << "the message does not name '" << text << "'; the message: " << e.what();
+    }
+  }
+}
 } // namespace UnionOfSpheresTest
 
 #endif
