@@ -19,6 +19,7 @@
 
 #include "itkUnionOfSpheresAssignment.h"
 #include "vnl/vnl_hungarian_algorithm.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <limits>
@@ -142,11 +143,16 @@ TEST(DenseAssignment, KnownPermutationIsRecovered)
 
 TEST(DenseAssignment, BadInput)
 {
-  EXPECT_THROW(itk::SolveDenseAssignment(3, 2, std::vector<double>(6, 1.0)), std::invalid_argument);
-  EXPECT_THROW(itk::SolveDenseAssignment(2, 2, std::vector<double>(3, 1.0)), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::SolveDenseAssignment(3, 2, std::vector<double>(6, 1.0))); },
+    "SolveDenseAssignment: more rows than columns");
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::SolveDenseAssignment(2, 2, std::vector<double>(3, 1.0))); },
+    "SolveDenseAssignment: cost array is not rows x columns");
   std::vector<double> nan(4, 1.0);
   nan[2] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(itk::SolveDenseAssignment(2, 2, nan), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::SolveDenseAssignment(2, 2, nan)); }, "SolveDenseAssignment: costs must be finite");
   EXPECT_EQ(itk::SolveDenseAssignment(0, 3, {}).ColumnOfRow.size(), 0u);
 }
 
@@ -256,16 +262,24 @@ TEST(SparseAssignment, BadInput)
   blocked.Offsets = { 0, 1, 2 };
   blocked.Columns = { 0, 0 };
   blocked.Costs = { 1.0, 2.0 };
-  EXPECT_THROW(itk::SolveSparseAssignment(2, 3, blocked), std::domain_error);
+  UnionOfSpheresTest::ExpectThrowNaming<std::domain_error>(
+    [&] { static_cast<void>(itk::SolveSparseAssignment(2, 3, blocked)); },
+    "SolveSparseAssignment: the candidate edges admit no assignment of row");
   itk::SparseCosts outOfRange;
   outOfRange.Offsets = { 0, 1 };
   outOfRange.Columns = { 5 };
   outOfRange.Costs = { 1.0 };
-  EXPECT_THROW(itk::SolveSparseAssignment(1, 2, outOfRange), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::SolveSparseAssignment(1, 2, outOfRange)); },
+    "SolveSparseAssignment: column index out of range or non-finite cost");
   itk::SparseCosts malformed;
   malformed.Offsets = { 0, 2 };
   malformed.Columns = { 0 };
   malformed.Costs = { 1.0 };
-  EXPECT_THROW(itk::SolveSparseAssignment(1, 2, malformed), std::invalid_argument);
-  EXPECT_THROW(itk::SolveSparseAssignment(3, 2, malformed), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::SolveSparseAssignment(1, 2, malformed)); },
+    "SolveSparseAssignment: malformed edge lists");
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::SolveSparseAssignment(3, 2, malformed)); },
+    "SolveSparseAssignment: more rows than columns");
 }

@@ -21,6 +21,7 @@
 #include "itkImageFileReader.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkUnionOfSpheresFidelity.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -145,7 +146,8 @@ TEST(BinaryImageToUnionOfSpheres, EmptyRegionThrows)
   auto image = LabelImage<2>::New();
   image->SetRegions(LabelImage<2>::SizeType{ { 0, 0 } });
   image->Allocate();
-  EXPECT_THROW(BuildSpheres<2>(image, 1), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(BuildSpheres<2>(image, 1)); },
+                                                              "is too small");
 }
 
 TEST(UnionOfSpheresToImage, SameRasterForAnyThreadCount)

@@ -440,25 +440,37 @@ TEST(UnionOfSpheresMatcher, BadInputThrows)
     matcher->SetMatchingOptions(options);
     matcher->Compute();
   };
-  EXPECT_THROW(match(SpheresType::New(), 1, 1, 1, 1), itk::ExceptionObject) << "empty model";
-  EXPECT_THROW(match(a, -1, 1, 1, 1), itk::ExceptionObject) << "negative weight";
-  EXPECT_THROW(match(a, 0, 0, 0, 0), itk::ExceptionObject) << "all weights zero";
-  EXPECT_THROW(match(a, std::numeric_limits<double>::quiet_NaN(), 1, 1, 1), itk::ExceptionObject) << "NaN weight";
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(match(SpheresType::New(), 1, 1, 1, 1)); },
+    "MatchSpheres: the union of spheres is empty"); // empty model
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(match(a, -1, 1, 1, 1)); },
+    "MatchSpheres: weights must be finite and >= 0"); // negative weight
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(match(a, 0, 0, 0, 0)); },
+                                                              "MatchSpheres: all weights are 0"); // all weights zero
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(match(a, std::numeric_limits<double>::quiet_NaN(), 1, 1, 1)); },
+    "MatchSpheres: weights must be finite and >= 0"); // NaN weight
   auto                   nan = Copy(a, Identity(a->GetNumberOfSpheres()), VectorType(0.0));
   SpheresType::PointType bad;
   bad.Fill(std::numeric_limits<double>::quiet_NaN());
   nan->GetPoints()->SetElement(3, bad);
-  EXPECT_THROW(match(nan, 1, 1, 1, 1), itk::ExceptionObject) << "NaN centre";
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(match(nan, 1, 1, 1, 1)); },
+                                                              "MatchSpheres: a centre is not finite"); // NaN centre
   auto noNeighbors = SpheresType::New();
   noNeighbors->AddSphere(bad, 1.0);
-  EXPECT_THROW(match(noNeighbors, 1, 1, 1, 1), itk::ExceptionObject) << "no neighbour lists";
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(match(noNeighbors, 1, 1, 1, 1)); },
+    "a union of 1 spheres has no neighbour lists"); // no neighbour lists
   auto matcher = MatcherType::New();
   matcher->SetSpheresA(a);
   matcher->SetSpheresB(a);
   itk::MatchingOptions options;
   options.CrossFadeLimit = 1.5;
   matcher->SetMatchingOptions(options);
-  EXPECT_THROW(matcher->Compute(), itk::ExceptionObject) << "cross-fade limit above 1";
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(matcher->Compute()); },
+    "MatchSpheres: CrossFadeLimit must be in [0, 1]"); // cross-fade limit above 1
 }
 
 TEST(UnionOfSpheresMatching, NearestCandidatesAreTheExactNearestTiesByIndex)
@@ -515,10 +527,19 @@ TEST(UnionOfSpheresMatching, NearestCandidatesAreTheExactNearestTiesByIndex)
   }
   const std::vector<double> one{ 0.0, 0.0 };
   const std::vector<double> nan{ 0.0, std::numeric_limits<double>::quiet_NaN() };
-  EXPECT_THROW(itk::NearestCandidates(2, nan, one, 1, false), std::invalid_argument);
-  EXPECT_THROW(itk::NearestCandidates(2, one, nan, 1, false), std::invalid_argument);
-  EXPECT_THROW(itk::NearestCandidates(5, std::vector<double>(5), std::vector<double>(5), 1, false),
-               std::invalid_argument);
-  EXPECT_THROW(itk::NearestCandidates(2, one, {}, 1, false), std::invalid_argument);
-  EXPECT_THROW(itk::NearestCandidates(2, std::vector<double>(4), one, 1, true), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::NearestCandidates(2, nan, one, 1, false)); },
+    "NearestCandidates: coordinates must be finite");
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::NearestCandidates(2, one, nan, 1, false)); },
+    "NearestCandidates: coordinates must be finite");
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::NearestCandidates(5, std::vector<double>(5), std::vector<double>(5), 1, false)); },
+    "NearestCandidates: bad dimension, arrays or k");
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::NearestCandidates(2, one, {}, 1, false)); },
+    "NearestCandidates: bad dimension, arrays or k");
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::NearestCandidates(2, std::vector<double>(4), one, 1, true)); },
+    "NearestCandidates: more queries than points cannot all be assigned");
 }

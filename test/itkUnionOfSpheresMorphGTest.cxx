@@ -243,9 +243,13 @@ TEST(UnionOfSpheresInterpolation, CentresRadiiAndRotationsAtT)
 
   const auto end = itk::InterpolateSpheres(a, b, matching, 1.0, options);
   EXPECT_EQ(end.Spheres.GetNumberOfSpheres(), 1u); // the faded sphere is gone
-  EXPECT_THROW(itk::InterpolateSpheres(a, b, matching, 1.5, options), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::InterpolateSpheres(a, b, matching, 1.5, options)); },
+    "InterpolateSpheres: t must lie in [0, 1]");
   matching.Pairs[0].B = 7;
-  EXPECT_THROW(itk::InterpolateSpheres(a, b, matching, 0.5, options), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::InterpolateSpheres(a, b, matching, 0.5, options)); },
+    "InterpolateSpheres: the matching does not belong to these models");
 }
 
 TEST(UnionOfSpheresInterpolation, SlerpsThreeDimensionalRotations)
@@ -314,7 +318,9 @@ TEST(UnionOfSpheresInterpolation, HiddenSurfacePointsAreMarked)
   const itk::SurfaceTracker noTest(a, b, matching, at);
   ASSERT_TRUE(noTest.Track(p, inA, inB));
   EXPECT_DOUBLE_EQ(inA[0], 0.0);
-  EXPECT_THROW(itk::SurfaceTracker(a, b, matching, at, -1.0), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::SurfaceTracker(a, b, matching, at, -1.0)); },
+    "SurfaceTracker: the occlusion margin must be >= 0");
 }
 
 TEST(UnionOfSpheresMorph, EndsGiveBackTheInputsOnRealImages)
@@ -657,7 +663,8 @@ TEST(UnionOfSpheresMorph, MismatchedGridsThrowUnlessResampling)
   auto morph = Morph::New();
   morph->SetInput1(a);
   morph->SetInput2(b);
-  EXPECT_THROW(MorphAt(morph, 0.5), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(MorphAt(morph, 0.5)); },
+                                                              "lie on different grids");
   morph->ResampleInput2On();
   const auto frame = MorphAt(morph, 1.0);
   EXPECT_EQ(frame->GetSpacing(), a->GetSpacing());
@@ -668,10 +675,12 @@ TEST(UnionOfSpheresMorph, MismatchedGridsThrowUnlessResampling)
   auto bad = Morph::New();
   bad->SetInput1(a);
   bad->SetInput2(nan);
-  EXPECT_THROW(MorphAt(bad, 0.5), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(MorphAt(bad, 0.5)); },
+                                                              "pixel [3, 3] is not finite");
 
   morph->SetOcclusionMargin(-1.0);
-  EXPECT_THROW(MorphAt(morph, 0.5), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(MorphAt(morph, 0.5)); },
+                                                              "OcclusionMargin must be >= 0");
 }
 
 TEST(UnionOfSpheresMorph, ColourDiscMovesWithItsChannelsInRegister)
@@ -751,7 +760,8 @@ TEST(UnionOfSpheresMorph, ColourDiscMovesWithItsChannelsInRegister)
   EXPECT_EQ(morph->GetModifiableMorph()->GetNumberOfModelBuilds(), 1u);
 
   morph->GetModifiableMorph()->SetRenderMode(itk::UnionOfSpheresRenderMode::PixelTracking);
-  EXPECT_THROW(frameAt(0.5), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(frameAt(0.5)); }, "the inner morph filter renders by pixel tracking, which has no motion");
 }
 
 TEST(UnionOfSpheresMorph, BasicObjectMethodsPrintEveryOption)

@@ -297,13 +297,20 @@ TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAlikeOnAnyThreadCountAn
   EXPECT_NE(printed.str().find("MaximumNumberOfIterations: 1"), std::string::npos);
 
   // Bad input: no levels, a zero factor, a binning that leaves less than 2x2 pixels, no moving image.
-  EXPECT_THROW(method->SetShrinkFactorsPerLevel({}), itk::ExceptionObject);
-  EXPECT_THROW(method->SetShrinkFactorsPerLevel({ 2, 0 }), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(method->SetShrinkFactorsPerLevel({})); }, "ShrinkFactorsPerLevel needs at least one level");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] {
+      static_cast<void>(method->SetShrinkFactorsPerLevel({ 2, 0 }));
+    },
+    "every factor at least 1");
   method->SetShrinkFactorsPerLevel({ 200 });
-  EXPECT_THROW(method->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(method->Update()); },
+                                                              "is smaller than the 2x2 pixels a union needs");
   auto alone = Method::New();
   alone->SetFixedImage(fixed);
-  EXPECT_THROW(alone->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(alone->Update()); },
+                                                              "inputs are required");
   // A constant image: any rotation maps its flat union onto itself, so there is no answer to give.
   auto blank = Image::New();
   blank->CopyInformation(fixed);
@@ -311,7 +318,8 @@ TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAlikeOnAnyThreadCountAn
   blank->Allocate();
   blank->FillBuffer(9.0f);
   alone->SetMovingImage(blank);
-  EXPECT_THROW(alone->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(alone->Update()); },
+                                                              "the moving image is constant");
 }
 
 TEST(UnionOfSpheresRegistration, ClosedFormFitsRecoverKnownMaps)
@@ -353,14 +361,19 @@ TEST(UnionOfSpheresRegistration, ClosedFormFitsRecoverKnownMaps)
 TEST(UnionOfSpheresRegistration, BadInputThrows)
 {
   const double two[] = { 0, 0, 0, 1, 0, 0 };
-  EXPECT_THROW(itk::FitTransform(3, itk::UnionOfSpheresTransformKind::Rigid, two, two, nullptr, 2),
-               std::invalid_argument); // too few for 3D
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::FitTransform(3, itk::UnionOfSpheresTransformKind::Rigid, two, two, nullptr, 2)); },
+    "FitTransform: 2 pairs are too few for this transform"); // too few for 3D
   const double line[] = { 0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3 };
-  EXPECT_THROW(itk::FitTransform(3, itk::UnionOfSpheresTransformKind::Rigid, line, line, nullptr, 4),
-               std::invalid_argument); // collinear
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::FitTransform(3, itk::UnionOfSpheresTransformKind::Rigid, line, line, nullptr, 4)); },
+    "all on one line"); // collinear
   const double plane[] = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0 };
-  EXPECT_THROW(itk::FitTransform(3, itk::UnionOfSpheresTransformKind::Affine, plane, plane, nullptr, 4),
-               std::invalid_argument); // coplanar: no 3D affine map
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] {
+      static_cast<void>(itk::FitTransform(3, itk::UnionOfSpheresTransformKind::Affine, plane, plane, nullptr, 4));
+    },
+    "all on one plane"); // coplanar: no 3D affine map
   EXPECT_NO_THROW(itk::FitTransform(3, itk::UnionOfSpheresTransformKind::Rigid, plane, plane, nullptr, 4));
 
   // Mismatched dimensions, and a 3D fit of height-field models, in the core.
@@ -371,26 +384,34 @@ TEST(UnionOfSpheresRegistration, BadInputThrows)
   itk::SphereArrays solid3D;
   solid3D.Centers = { 0, 0, 0, 4, 0, 0, 0, 3, 0, 0, 0, 2 };
   solid3D.Radii = { 1, 1, 1, 1 };
-  EXPECT_THROW(itk::RegisterSpheres(plane2D, solid3D, itk::RegistrationOptions{}), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::RegisterSpheres(plane2D, solid3D, itk::RegistrationOptions{})); },
+    "RegisterSpheres: the models must have the same dimension, 2 or 3");
   itk::RegistrationOptions threeInTwo;
   threeInTwo.FitDimension = 3;
-  EXPECT_THROW(itk::RegisterSpheres(plane2D, plane2D, threeInTwo), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::RegisterSpheres(plane2D, plane2D, threeInTwo)); },
+    "RegisterSpheres: the fit dimension must be the models'");
   itk::RegistrationOptions belowMedian;
   belowMedian.OutlierFactor = 0.5; // would leave out the median pair itself
-  EXPECT_THROW(itk::RegisterSpheres(solid3D, solid3D, belowMedian), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::RegisterSpheres(solid3D, solid3D, belowMedian)); }, "RegisterSpheres: bad options");
 
   auto empty = Spheres::New();
   auto method = itk::UnionOfSpheresRegistrationMethod<Spheres, Spheres, Rigid2D>::New();
   method->SetFixedSpheres(empty);
   method->SetMovingSpheres(empty);
-  EXPECT_THROW(method->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(method->Update()); }, "the fixed and the moving unions of spheres must not be empty");
   auto               one = Spheres::New();
   Spheres::PointType center;
   center.Fill(1.0);
   one->AddSphere(center, 2.0);
   method->SetFixedSpheres(one);
   method->SetMovingSpheres(one);
-  EXPECT_THROW(method->Update(), itk::ExceptionObject); // one sphere cannot fix a rotation
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(method->Update()); },
+    "too few spheres for the transform"); // one sphere cannot fix a rotation
 }
 
 namespace
@@ -779,16 +800,25 @@ TEST(UnionOfSpheresRegistration, ClosestLabelledPointsTurnARoundShapeWithInnerSt
   EXPECT_NEAR(refined.Offset[1], centre[1], 0.2);
   EXPECT_DOUBLE_EQ(refined.Scale, 1.0);
 
-  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(
-                 start, pointsA, labelsA, pointsB, {}, 50, 0.1, itk::UnionOfSpheresTransformKind::Rigid),
-               std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] {
+      static_cast<void>(itk::RefineAlignmentByClosestPoints(
+        start, pointsA, labelsA, pointsB, {}, 50, 0.1, itk::UnionOfSpheresTransformKind::Rigid));
+    },
+    "bad dimension, arrays or trim fraction");
   const std::vector<itk::SizeValueType> otherLabels(labelsB.size(), 7);
-  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(
-                 start, pointsA, labelsA, pointsB, otherLabels, 50, 0.1, itk::UnionOfSpheresTransformKind::Rigid),
-               std::invalid_argument);
-  EXPECT_THROW(itk::RefineAlignmentByClosestPoints(
-                 start, pointsA, labelsA, pointsB, labelsB, 50, 0.95, itk::UnionOfSpheresTransformKind::Rigid),
-               std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] {
+      static_cast<void>(itk::RefineAlignmentByClosestPoints(
+        start, pointsA, labelsA, pointsB, otherLabels, 50, 0.1, itk::UnionOfSpheresTransformKind::Rigid));
+    },
+    "the shapes have no label in common");
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] {
+      static_cast<void>(itk::RefineAlignmentByClosestPoints(
+        start, pointsA, labelsA, pointsB, labelsB, 50, 0.95, itk::UnionOfSpheresTransformKind::Rigid));
+    },
+    "bad dimension, arrays or trim fraction");
 }
 
 TEST(UnionOfSpheresRegistration, UnionBoundarySamplesLieOnTheOutlineOnly)
@@ -836,6 +866,10 @@ TEST(UnionOfSpheresRegistration, UnionBoundarySamplesLieOnTheOutlineOnly)
   EXPECT_NEAR(mean[2], 3.0, 0.01);
 
   ball.Radii = { 0 };
-  EXPECT_THROW(itk::SampleUnionBoundary(ball, 10), std::invalid_argument);
-  EXPECT_THROW(itk::SampleUnionBoundary(circles, 0), std::invalid_argument);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::SampleUnionBoundary(ball, 10)); },
+    "SampleUnionBoundary: radii must be positive and finite");
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
+    [&] { static_cast<void>(itk::SampleUnionBoundary(circles, 0)); },
+    "SampleUnionBoundary: bad dimension, arrays or number of samples");
 }

@@ -417,13 +417,15 @@ TEST(UnionOfSpheresShapes, BadInputIsRefused)
   const auto filter = itk::UnionOfSpheresShapeInterpolationImageFilter<Image2>::New();
   filter->SetInput1(c);
   filter->SetInput2(empty);
-  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(filter->Update()); }, "a shape image has no shape: every pixel is BackgroundValue 0");
 
   // A label that neither input has.
   filter->SetInput2(c);
   filter->SetAllLabels(false);
   filter->SetLabel(7);
-  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(filter->Update()); },
+                                                              "a shape image has no shape: no pixel has Label 7");
 
   // An alignment that is not a similarity.
   filter->SetLabel(255);
@@ -450,7 +452,8 @@ TEST(UnionOfSpheresShapes, BadInputIsRefused)
   const auto floats = itk::UnionOfSpheresShapeInterpolationImageFilter<FloatImage>::New();
   floats->SetInput1(nan);
   floats->SetInput2(nan);
-  EXPECT_THROW(floats->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(floats->Update()); },
+                                                              "a shape image has NaN pixels");
 }
 
 } // namespace

@@ -22,6 +22,7 @@
 #include "itkImageFileReader.h"
 #include "itkImageToUnionOfSpheresFilter.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -226,11 +227,16 @@ TEST(UnionOfSpheresSimplify, BadInput)
   const auto empty = Simplify(SpheresType::New(), 0.65);
   EXPECT_EQ(empty->GetNumberOfSpheres(), 0u) << "an empty union simplifies to an empty union";
   const auto * input = RealSpheres("RatLungSlice1.mha");
-  EXPECT_THROW(Simplify(input, 0.0), itk::ExceptionObject);
-  EXPECT_THROW(Simplify(input, 1.5), itk::ExceptionObject);
-  EXPECT_THROW(Simplify(input, -0.2), itk::ExceptionObject);
-  EXPECT_THROW(Simplify(input, std::numeric_limits<double>::quiet_NaN()), itk::ExceptionObject);
-  EXPECT_THROW(Simplify(input, 0.65, input->GetNumberOfSpheres() + 1), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(Simplify(input, 0.0)); },
+                                                              "Sphericity 0 is outside");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(Simplify(input, 1.5)); },
+                                                              "Sphericity 1.5 is outside");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(Simplify(input, -0.2)); },
+                                                              "Sphericity -0.2 is outside");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(Simplify(input, std::numeric_limits<double>::quiet_NaN())); }, "Sphericity nan is outside");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(Simplify(input, 0.65, input->GetNumberOfSpheres() + 1)); }, "exceeds the");
   // A target of 0 is documented as "no target": the Sphericity threshold decides.
   EXPECT_EQ(Simplify(input, 0.8, 0)->GetNumberOfSpheres(), Simplify(input, 0.8)->GetNumberOfSpheres());
   EXPECT_NE(Simplify(input, 0.8, 0)->GetNumberOfSpheres(), Simplify(input, 0.5)->GetNumberOfSpheres());
@@ -238,5 +244,6 @@ TEST(UnionOfSpheresSimplify, BadInput)
   SpheresType::PointType c;
   c.Fill(std::numeric_limits<double>::quiet_NaN());
   bad->AddSphere(c, 1.0);
-  EXPECT_THROW(Simplify(bad, 0.65), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(Simplify(bad, 0.65)); },
+                                                              "sphere 0 has a non-finite centre");
 }

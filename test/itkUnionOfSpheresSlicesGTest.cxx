@@ -451,22 +451,27 @@ TEST(UnionOfSpheresSliceInterpolation, BadInputThrows)
 {
   auto filter = GreySlices::New();
   filter->SetInput(MakeMovingDisc<Volume>(1, 200.0f, true));
-  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(filter->Update()); },
+                                                              "the input has 1 slice(s) along axis 2");
 
   filter->SetInput(MakeMovingDisc<Volume>(3, 200.0f, true));
   filter->SetSliceAxis(3);
-  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(filter->Update()); },
+                                                              "SliceAxis is 3");
   filter->SetSliceAxis(2);
   filter->SetOutputSliceSpacing(-1.0);
-  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(filter->Update()); },
+                                                              "OutputSliceSpacing must be 0");
   filter->SetOutputSliceSpacing(std::numeric_limits<double>::quiet_NaN());
-  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(filter->Update()); },
+                                                              "OutputSliceSpacing must be 0");
 
   filter->SetOutputSliceSpacing(0.0);
   auto withNaN = MakeMovingDisc<Volume>(3, 200.0f, true);
   withNaN->SetPixel({ { 3, 3, 1 } }, std::numeric_limits<float>::quiet_NaN());
   filter->SetInput(withNaN);
-  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(filter->Update()); },
+                                                              "is not finite (nan)");
 }
 
 namespace

@@ -24,6 +24,7 @@
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include "itksys/SystemTools.hxx"
 #include "uosVolumes.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <fstream>
 #include <iterator>
@@ -153,7 +154,9 @@ TEST(UnionOfSpheresVolumes, DicomSeriesRoundTripThroughUpsampling)
   }
   EXPECT_EQ(std::stod(Tag(upsampled.Tags, "0018|0088")), 1.5);
   // Writing over a non-empty directory is refused and leaves it alone.
-  EXPECT_THROW(uos::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags), std::runtime_error);
+  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>(
+    [&] { static_cast<void>(uos::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags)); },
+    "exists and is not empty");
   EXPECT_EQ(uos::ReadVolume(second).Files.size(), 11u);
 }
 
@@ -193,7 +196,8 @@ TEST(UnionOfSpheresVolumes, BadSeriesAndImagesThrow)
       itksys::SystemTools::CopyAFile(files[k], gap);
     }
   }
-  EXPECT_THROW(uos::ReadVolume(gap), std::runtime_error);
+  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>([&] { static_cast<void>(uos::ReadVolume(gap)); },
+                                                            "the series has a missing slice");
   // Two series in one directory.
   const std::string mixed = ScratchDirectory("mixed");
   itksys::SystemTools::MakeDirectory(mixed);
@@ -205,13 +209,17 @@ TEST(UnionOfSpheresVolumes, BadSeriesAndImagesThrow)
   const std::string     other = ScratchDirectory("other");
   uos::WriteVolume(t1.Image, other, itk::IOComponentEnum::SHORT, itk::MetaDataDictionary());
   itksys::SystemTools::CopyAFile(other + "/IM00001.dcm", mixed);
-  EXPECT_THROW(uos::ReadVolume(mixed), std::runtime_error);
+  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>([&] { static_cast<void>(uos::ReadVolume(mixed)); },
+                                                            "DICOM series; give a directory with one");
   // Empty directory, a 2D image, a missing file.
   const std::string empty = ScratchDirectory("empty");
   itksys::SystemTools::MakeDirectory(empty);
-  EXPECT_THROW(uos::ReadVolume(empty), std::runtime_error);
-  EXPECT_THROW(uos::ReadVolume(Input + "/FatMRISlice.png"), std::runtime_error);
-  EXPECT_THROW(uos::ReadVolume(Input + "/no-such-volume.nii.gz"), std::runtime_error);
+  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>([&] { static_cast<void>(uos::ReadVolume(empty)); },
+                                                            "no DICOM series in");
+  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>(
+    [&] { static_cast<void>(uos::ReadVolume(Input + "/FatMRISlice.png")); }, "is a 2D image (one slice)");
+  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>(
+    [&] { static_cast<void>(uos::ReadVolume(Input + "/no-such-volume.nii.gz")); }, "no such file");
 }
 
 TEST(UnionOfSpheresVolumes, DamagedDicomFilesAreNamedInsteadOfAborting)
@@ -244,6 +252,7 @@ TEST(UnionOfSpheresVolumes, DamagedDicomFilesAreNamedInsteadOfAborting)
       EXPECT_NE(std::string(e.what()).find("damaged"), std::string::npos) << e.what();
       std::cout << e.what() << std::endl;
     }
-    EXPECT_THROW(uos::ReadVolume(victim), std::runtime_error);
+    UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>([&] { static_cast<void>(uos::ReadVolume(victim)); },
+                                                              "is damaged");
   }
 }
