@@ -41,15 +41,17 @@ if(BUILD_TESTING)
     PASS_REGULAR_EXPRESSION "RegisterSpheres: bad options .*outlier factor 0 or >= 1")
   set_tests_properties(uos.slices.FactorZeroIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "--factor takes a whole number from 1 to 64, not 0")
-  # Hostile input and outputs: each refused before any work, naming the file or option.
+  # Hostile input and outputs: each refused before any work, naming the file or option (and a
+  # test that prints OUT-WRITTEN or INPUT-CHANGED fails).
   set(in ${PROJECT_SOURCE_DIR}/test/Input)
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/uos-refusals)
   function(uos_refusal name expected)
     add_test(NAME uos.refusal.${name} COMMAND sh -c "mkdir -p ${scratch} && cd ${scratch} && ${ARGN}")
-    set_tests_properties(uos.refusal.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expected}")
+    set_tests_properties(uos.refusal.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expected}"
+      FAIL_REGULAR_EXPRESSION "OUT-WRITTEN|INPUT-CHANGED")
   endfunction()
   uos_refusal(SpheresOverTheirInput "the output .*copy.png is the input"
-    "cp ${in}/FatMRISlice.png copy.png && $<TARGET_FILE:uos> spheres copy.png ./copy.png; cmp copy.png ${in}/FatMRISlice.png && echo kept")
+    "cp ${in}/FatMRISlice.png copy.png && $<TARGET_FILE:uos> spheres copy.png ./copy.png; cmp -s copy.png ${in}/FatMRISlice.png || echo INPUT-CHANGED")
   uos_refusal(MorphFrameOverAnInput "the output b0.png is the input"
     "cp ${in}/ShapeC.png b0.png && $<TARGET_FILE:uos> morph ${in}/ShapeCircle.png b0.png b%d.png --frames 2")
   uos_refusal(SlicesToAFlatFormat "is a 2D format, which would keep one slice"
@@ -72,6 +74,10 @@ if(BUILD_TESTING)
     "printf 'NDims = 4\\nDimSize = 4 4 4 2\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > 4d.mha && head -c 128 /dev/zero >> 4d.mha && $<TARGET_FILE:uos> slices 4d.mha out.mha --factor 2")
   uos_refusal(SkewedDirection "skew.mha has a direction matrix that is not orthonormal"
     "printf 'NDims = 3\\nDimSize = 4 4 4\\nTransformMatrix = 1 0 0 0 2 0 0 0 1\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > skew.mha && head -c 64 /dev/zero >> skew.mha && $<TARGET_FILE:uos> morph skew.mha skew.mha f%d.png --frames 2")
+  uos_refusal(SlicesSagittalInAMissingDirectory "cannot write the output nodir/x.png: the directory .*nodir does not exist"
+    "rm -f out.mha && $<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --sagittal nodir/x.png; test -e out.mha && echo OUT-WRITTEN")
+  uos_refusal(SlicesOverAFile "existing exists and is a file; a DICOM series needs a new directory"
+    "touch existing && $<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz existing --factor 2")
   uos_refusal(SlicesDamagedDicom "the DICOM file cut/2392 is damaged"
     "rm -rf cut && mkdir cut && cp ${in}/CT5N/* cut/ && truncate -s 1968 cut/2392 && $<TARGET_FILE:uos> slices cut out.mha --factor 2")
   set_tests_properties(uos.slices.TwoDimensionalImageIsRefused PROPERTIES

@@ -308,7 +308,7 @@ ResolvedPath(const std::string & path)
 } // namespace
 
 void
-CheckOutputsSpareInputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs)
+CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs)
 {
   std::map<std::string, std::string> seen;
   for (const auto & input : inputs)
@@ -321,11 +321,24 @@ CheckOutputsSpareInputs(const std::vector<std::string> & inputs, const std::vect
     {
       continue;
     }
-    const auto [it, added] = seen.emplace(ResolvedPath(output), "the output " + output);
+    const std::string resolved = ResolvedPath(output);
+    const auto [it, added] = seen.emplace(resolved, "the output " + output);
     if (!added)
     {
       throw std::invalid_argument("the output " + output + " is " + it->second +
                                   "; give each output a path of its own");
+    }
+    // Checked before the work, so that a bad path does not fail after other outputs are written.
+    const std::string directory = itksys::SystemTools::GetFilenamePath(resolved);
+    if (!itksys::SystemTools::FileIsDirectory(directory))
+    {
+      throw std::invalid_argument("cannot write the output " + output + ": the directory " + directory +
+                                  " does not exist");
+    }
+    if (access(directory.c_str(), W_OK) != 0 ||
+        (itksys::SystemTools::FileExists(resolved) && access(resolved.c_str(), W_OK) != 0))
+    {
+      throw std::invalid_argument("cannot write the output " + output + ": permission denied");
     }
   }
 }

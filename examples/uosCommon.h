@@ -92,11 +92,12 @@ constexpr double MaximumFrames = 10000;
 /** The largest --factor and --keep. */
 constexpr double MaximumSliceFactor = 64;
 
-/** Throws std::invalid_argument unless no path of `outputs` (the empty ones ignored) names one of
- * `inputs` or another output, compared as resolved paths (symbolic links followed): a command never
- * overwrites what it reads. */
+/** Throws std::invalid_argument unless every path of `outputs` (the empty ones ignored) can be
+ * written (its directory exists and is writable) and none names one of `inputs` or another output,
+ * compared as resolved paths (symbolic links followed): a command never overwrites what it reads,
+ * and never fails on a bad path after writing its other outputs. */
 void
-CheckOutputsSpareInputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs);
+CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs);
 
 /** The files of frames 0 .. frames - 1 of a printf pattern, and `montage` if not empty. */
 std::vector<std::string>

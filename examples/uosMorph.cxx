@@ -176,10 +176,10 @@ Morph(int argc, char ** argv)
                 "large-motion",
                 "pixel-tracking",
                 "json" });
-  CheckOutputsSpareInputs({ args.Positionals()[0], args.Positionals()[1] },
-                          FramePaths(args.Positionals()[2],
-                                     static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames)),
-                                     args.Get("montage")));
+  CheckOutputs({ args.Positionals()[0], args.Positionals()[1] },
+               FramePaths(args.Positionals()[2],
+                          static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames)),
+                          args.Get("montage")));
   if (ImageDimensionOf(args.Positionals()[0]) != 2 || ImageDimensionOf(args.Positionals()[1]) != 2)
   {
     throw std::invalid_argument("uos morph takes two 2D images");

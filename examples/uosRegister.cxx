@@ -305,7 +305,7 @@ Register(int argc, char ** argv)
   args.Expect(2,
               WithGreyRegistrationOptions(
                 { "transform", "out", "refine", "resampled", "binary", "label", "no-surface-refine", "json" }));
-  CheckOutputsSpareInputs({ args.Positionals()[0], args.Positionals()[1] }, { args.Get("out"), args.Get("resampled") });
+  CheckOutputs({ args.Positionals()[0], args.Positionals()[1] }, { args.Get("out"), args.Get("resampled") });
   const std::string kind = args.Get("transform", "rigid");
   if (kind != "rigid" && kind != "similarity" && kind != "affine")
   {
@@ -391,7 +391,7 @@ Mirror(int argc, char ** argv)
     return 0;
   }
   args.Expect(1, WithGreyRegistrationOptions({ "axis", "overlay", "json" }));
-  CheckOutputsSpareInputs({ args.Positionals()[0] }, { args.Get("overlay") });
+  CheckOutputs({ args.Positionals()[0] }, { args.Get("overlay") });
   args.SetDefault("sphericity", "0.65");
   const std::string axis = args.Get("axis", "x");
   if (axis != "x" && axis != "y")

@@ -632,8 +632,9 @@ Slices(int argc, char ** argv)
   std::vector<std::string> known = sliceOptions;
   known.push_back("sagittal");
   args.Expect(2, known);
-  CheckOutputsSpareInputs({ args.Positionals()[0] }, { args.Positionals()[1], args.Get("sagittal") });
+  CheckOutputs({ args.Positionals()[0] }, { args.Positionals()[1], args.Get("sagittal") });
   CheckVolumeFormat(args.Positionals()[1]);
+  CheckVolumeOutput(args.Positionals()[1]);
   if (IsColourVolumeFile(args.Positionals()[0]))
   {
     return ColourSlices(args);

@@ -119,7 +119,7 @@ Spheres(int argc, char ** argv)
   args.Expect(
     2,
     { "binary", "label", "height-scale", "height-offset", "invert", "mesh-spacing", "sphericity", "target", "json" });
-  CheckOutputsSpareInputs({ args.Positionals()[0] }, { args.Positionals()[1] });
+  CheckOutputs({ args.Positionals()[0] }, { args.Positionals()[1] });
   Json json;
   json.Add("input", args.Positionals()[0]);
   if (IsMeshFile(args.Positionals()[0]))

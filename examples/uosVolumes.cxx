@@ -620,6 +620,34 @@ CheckDicomFileIsWhole(const std::string & path)
   }
 }
 
+void
+CheckVolumeOutput(const std::string & path)
+{
+  if (!IsDicomDirectoryPath(path))
+  {
+    return;
+  }
+  std::string directory = path;
+  while (directory.size() > 1 && directory.back() == '/')
+  {
+    directory.pop_back();
+  }
+  if (!itksys::SystemTools::FileExists(directory))
+  {
+    return;
+  }
+  if (!itksys::SystemTools::FileIsDirectory(directory))
+  {
+    throw std::runtime_error(directory + " exists and is a file; a DICOM series needs a new directory");
+  }
+  itksys::Directory listing;
+  listing.Load(directory);
+  if (listing.GetNumberOfFiles() > 2)
+  {
+    throw std::runtime_error(directory + " exists and is not empty; give a new directory for the series");
+  }
+}
+
 bool
 IsDicomDirectoryPath(const std::string & path)
 {
@@ -667,19 +695,11 @@ WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnu
   using Component = itk::IOComponentEnum;
   if (IsDicomDirectoryPath(path))
   {
+    CheckVolumeOutput(path);
     std::string directory = path;
     while (directory.size() > 1 && directory.back() == '/')
     {
       directory.pop_back();
-    }
-    if (itksys::SystemTools::FileIsDirectory(directory))
-    {
-      itksys::Directory listing;
-      listing.Load(directory);
-      if (listing.GetNumberOfFiles() > 2)
-      {
-        throw std::runtime_error(directory + " exists and is not empty; give a new directory for the series");
-      }
     }
     const std::string partial = directory + ".uos-partial";
     itksys::SystemTools::RemoveADirectory(partial);

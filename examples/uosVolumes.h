@@ -65,6 +65,11 @@ void
 WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnum component,
             const itk::MetaDataDictionary & tags, const std::vector<bool> & acquired = {});
 
+/** Throws std::runtime_error when WriteVolume() would refuse `path`: a DICOM series directory
+ * that exists as a file or is not empty (checked before the work, and again when writing). */
+void
+CheckVolumeOutput(const std::string & path);
+
 /** Whether WriteVolume() writes `path` as a DICOM series directory. */
 bool
 IsDicomDirectoryPath(const std::string & path);
