@@ -26,6 +26,8 @@ itk_module(UnionOfSpheres
     ITKIONIFTI
     ITKIOMeshBase
     ITKIOMeshOFF
+    ITKIOGDCM
+    ITKZLIB
   DESCRIPTION
     "${DOCUMENTATION}"
   EXCLUDE_FROM_DEFAULT

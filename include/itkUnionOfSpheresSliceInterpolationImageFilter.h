@@ -337,7 +337,7 @@ private:
   void
   RenderAlongFields(const InputImageType * volume, OutputImageType * output);
   /** Runs job(j, seconds) for j < jobs on the filter's threader; sums the seconds and rethrows the
-   * first error as an itk::ExceptionObject. */
+   * first error (an itk::ExceptionObject as it was thrown, any other as one). */
   template <typename TJob>
   void
   RunInParallel(std::size_t jobs, const TJob & job);

@@ -568,8 +568,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RunInPar
 {
   MultiThreaderBase * threader = this->GetMultiThreader();
   threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  std::vector<StageSeconds> seconds(jobs);
-  std::vector<std::string>  errors(jobs);
+  std::vector<StageSeconds>       seconds(jobs);
+  std::vector<std::exception_ptr> errors(jobs);
   threader->ParallelizeArray(
     0,
     jobs,
@@ -578,9 +578,9 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RunInPar
       {
         job(j, seconds[j]);
       }
-      catch (const std::exception & e)
+      catch (...)
       {
-        errors[j] = e.what();
+        errors[j] = std::current_exception();
       }
     },
     nullptr);
@@ -589,9 +589,25 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RunInPar
     m_ModelSeconds += seconds[j].Model;
     m_MatchSeconds += seconds[j].Match;
     m_RenderSeconds += seconds[j].Render;
-    if (!errors[j].empty())
+  }
+  // The first error: an itk::ExceptionObject as it was thrown, any other as one.
+  for (const auto & error : errors)
+  {
+    if (!error)
     {
-      itkExceptionMacro(<< errors[j]);
+      continue;
+    }
+    try
+    {
+      std::rethrow_exception(error);
+    }
+    catch (const ExceptionObject &)
+    {
+      throw;
+    }
+    catch (const std::exception & e)
+    {
+      itkExceptionMacro(<< e.what());
     }
   }
 }

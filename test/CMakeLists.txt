@@ -11,6 +11,7 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresVolumesGTest.cxx
   itkUnionOfSpheresShapesGTest.cxx
   itkUnionOfSpheresMeshGTest.cxx
+  itkUnionOfSpheresStressGTest.cxx
   # The volume and DICOM series I/O of uos slices, tested here.
   ${PROJECT_SOURCE_DIR}/examples/uosVolumes.cxx
 )
