@@ -437,13 +437,13 @@ struct TrimmedMatches
   std::vector<SizeValueType> Kept;
   double                     MeanCost{ 0.0 };
 };
-} // namespace
 
-RegistrationResult
-RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options)
+/** Checks the inputs and options of RegisterSpheres(); returns the fit dimension. */
+unsigned int
+CheckRegistration(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options)
 {
-  const unsigned int D = fixed.Dimension;
-  if (moving.Dimension != D || (D != 2 && D != 3))
+  const unsigned int dimension = fixed.Dimension;
+  if (moving.Dimension != dimension || (dimension != 2 && dimension != 3))
   {
     throw std::invalid_argument("RegisterSpheres: the models must have the same dimension, 2 or 3");
   }
@@ -451,8 +451,8 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   {
     throw std::invalid_argument("RegisterSpheres: a model is empty");
   }
-  const unsigned int fd = options.FitDimension == 0 ? D : options.FitDimension;
-  if (fd != D && !(fd == 2 && D == 3))
+  const unsigned int fitDimension = options.FitDimension == 0 ? dimension : options.FitDimension;
+  if (fitDimension != dimension && !(fitDimension == 2 && dimension == 3))
   {
     throw std::invalid_argument("RegisterSpheres: the fit dimension must be the models' (or 2 for 3D height-field "
                                 "models)");
@@ -465,7 +465,7 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
     throw std::invalid_argument("RegisterSpheres: bad options (iterations >= 1, tolerance > 0, trim in [0, 0.9], "
                                 "outlier factor 0 or >= 1, surface samples >= 1)");
   }
-  const SizeValueType needed = options.Kind == UnionOfSpheresTransformKind::Affine ? fd + 1 : fd;
+  const SizeValueType needed = options.Kind == UnionOfSpheresTransformKind::Affine ? fitDimension + 1 : fitDimension;
   if (std::min(fixed.GetNumberOfSpheres(), moving.GetNumberOfSpheres()) < needed)
   {
     throw std::invalid_argument("RegisterSpheres: too few spheres for the transform's degrees of freedom (fixed " +
@@ -473,52 +473,64 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
                                 std::to_string(moving.GetNumberOfSpheres()) + "; " + std::to_string(needed) +
                                 " each are needed: simplify less)");
   }
+  return fitDimension;
+}
 
-  const auto [lower, upper] = CenterBounds(fixed, fd);
-  const Moments mf = ComputeMoments(fixed, fd);
-  const Moments mm = ComputeMoments(moving, fd);
-  const double  startScale =
-    options.Kind == UnionOfSpheresTransformKind::Rigid ? 1.0 : std::sqrt(mm.covariance.trace() / mf.covariance.trace());
+/** Each fixed sphere, mapped, with its cheapest moving sphere by the matching cost's position,
+ * height and radius terms; the pairs with the largest residuals under the map are trimmed, and the
+ * kept ones' mean cost ranks maps (a trimmed mean, so that what one image shows and the other does
+ * not, such as content cut off by the field of view, does not decide). */
+class TrimmedMatcher
+{
+public:
+  TrimmedMatcher(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options,
+                 unsigned int fitDimension)
+    : m_Fixed(fixed)
+    , m_Moving(moving)
+    , m_Options(options)
+    , m_FitDimension(fitDimension)
+    , m_Needed(options.Kind == UnionOfSpheresTransformKind::Affine ? fitDimension + 1 : fitDimension)
+    // The fit weighs the matches as the moments weigh the spheres: by volume, and for height fields
+    // by relief, so the flat background, which matches itself under any transform, does not hold the
+    // transform where it is.
+    , m_FitWeights(MomentWeights(fixed, fitDimension))
+  {
+    m_Weights.PositionWeight = options.PositionWeight;
+    m_Weights.RadiusWeight = options.RadiusWeight;
+    m_Weights.HeightWeight = options.HeightWeight;
+    m_EmbeddedMoving = EmbedSpheres(moving, m_Weights);
+  }
 
-  // The fit weighs the matches as the moments weigh the spheres: by volume, and for height fields by
-  // relief, so the flat background, which matches itself under any transform, does not hold the
-  // transform where it is.
-  const std::vector<double> fitWeights = MomentWeights(fixed, fd);
-  MatchingOptions           weights;
-  weights.PositionWeight = options.PositionWeight;
-  weights.RadiusWeight = options.RadiusWeight;
-  weights.HeightWeight = options.HeightWeight;
-  const std::vector<double> embeddedMoving = EmbedSpheres(moving, weights);
-  // Each fixed sphere, mapped, with its cheapest moving sphere by the matching cost's position,
-  // height and radius terms; the pairs with the largest residuals under the map are trimmed, and
-  // the kept ones' mean cost ranks maps (a trimmed mean, so that what one image shows and the
-  // other does not, such as content cut off by the field of view, does not decide).
-  const auto matchUnder = [&](const Affine & map) {
-    const SparseCosts nearest =
-      NearestCandidates(D + 1,
-                        EmbedSpheres(TransformSpheres(fixed, ToAlignment(map, options.Kind, D)), weights),
-                        embeddedMoving,
+  TrimmedMatches
+  Match(const Affine & map) const
+  {
+    const unsigned int dimension = m_Fixed.Dimension;
+    const SparseCosts  nearest =
+      NearestCandidates(dimension + 1,
+                        EmbedSpheres(TransformSpheres(m_Fixed, ToAlignment(map, m_Options.Kind, dimension)), m_Weights),
+                        m_EmbeddedMoving,
                         1,
                         false);
     std::vector<std::pair<double, SizeValueType>> residuals;
-    for (SizeValueType i = 0; i < fixed.GetNumberOfSpheres(); ++i)
+    for (SizeValueType i = 0; i < m_Fixed.GetNumberOfSpheres(); ++i)
     {
-      const Vector x = Eigen::Map<const Vector>(&fixed.Centers[i * D], fd);
-      const Vector y = Eigen::Map<const Vector>(&moving.Centers[nearest.Columns[i] * D], fd);
-      residuals.emplace_back((map.M * x + map.o - y).squaredNorm(), i);
+      const Vector fixedCenter = Eigen::Map<const Vector>(&m_Fixed.Centers[i * dimension], m_FitDimension);
+      const Vector movingCenter =
+        Eigen::Map<const Vector>(&m_Moving.Centers[nearest.Columns[i] * dimension], m_FitDimension);
+      residuals.emplace_back((map.M * fixedCenter + map.o - movingCenter).squaredNorm(), i);
     }
     auto kept = std::max<SizeValueType>(
-      needed, static_cast<SizeValueType>(std::ceil((1.0 - options.TrimFraction) * residuals.size())));
+      m_Needed, static_cast<SizeValueType>(std::ceil((1.0 - m_Options.TrimFraction) * residuals.size())));
     if (kept > residuals.size())
     {
       throw std::invalid_argument("RegisterSpheres: too few matched spheres for the transform");
     }
     std::sort(residuals.begin(), residuals.end());
-    if (options.OutlierFactor > 0.0)
+    if (m_Options.OutlierFactor > 0.0)
     {
       // Residuals are squared distances, so the limit is the factor squared times their median.
-      const double        limit = options.OutlierFactor * options.OutlierFactor * residuals[residuals.size() / 2].first;
-      const SizeValueType fewest = std::max<SizeValueType>(needed, (residuals.size() + 1) / 2);
+      const double limit = m_Options.OutlierFactor * m_Options.OutlierFactor * residuals[residuals.size() / 2].first;
+      const SizeValueType fewest = std::max<SizeValueType>(m_Needed, (residuals.size() + 1) / 2);
       while (kept > fewest && residuals[kept - 1].first > limit)
       {
         --kept;
@@ -532,109 +544,178 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
     {
       const SizeValueType i = residuals[r].second;
       matches.Kept.push_back(i);
-      cost += fitWeights[i] * nearest.Costs[i];
-      weight += fitWeights[i];
+      cost += m_FitWeights[i] * nearest.Costs[i];
+      weight += m_FitWeights[i];
     }
     matches.MeanCost = weight > 0.0 ? cost / weight : 0.0;
     return matches;
-  };
-  RegistrationResult best;
-  best.MeanCost = std::numeric_limits<double>::infinity();
-  std::vector<double> bestFixed; // the kept pairs of the best start
-  std::vector<double> bestMoving;
+  }
+
+  const std::vector<double> &
+  FitWeights() const
+  {
+    return m_FitWeights;
+  }
+  const MatchingOptions &
+  Weights() const
+  {
+    return m_Weights;
+  }
+  const std::vector<double> &
+  EmbeddedMoving() const
+  {
+    return m_EmbeddedMoving;
+  }
+
+private:
+  const SphereArrays &        m_Fixed;
+  const SphereArrays &        m_Moving;
+  const RegistrationOptions & m_Options;
+  unsigned int                m_FitDimension;
+  SizeValueType               m_Needed;
+  std::vector<double>         m_FitWeights;
+  MatchingOptions             m_Weights;
+  std::vector<double>         m_EmbeddedMoving;
+};
+
+/** Where the iterations start: the initial transform alone, or the moments' alignment (in 3D with
+ * its other sign flips) and, in 2D, the lowest local minima of a sweep of rotations every 10
+ * degrees, each with its voted translation. The principal axes' quarter turns would be four of
+ * them, but near-isotropic models (a round organ) have ill-defined axes, and content that one image
+ * shows and the other does not moves them and the centres of mass. */
+std::vector<Affine>
+RegistrationStarts(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options,
+                   unsigned int fitDimension, const TrimmedMatcher & matcher)
+{
   std::vector<Affine> starts;
   if (options.UseInitialTransform)
   {
-    if (options.InitialTransform.Dimension != fd)
+    if (options.InitialTransform.Dimension != fitDimension)
     {
       throw std::invalid_argument("RegisterSpheres: the initial transform has the wrong dimension");
     }
     starts.push_back(FromAlignment(options.InitialTransform));
+    return starts;
   }
-  else
+  const Moments fixedMoments = ComputeMoments(fixed, fitDimension);
+  const Moments movingMoments = ComputeMoments(moving, fitDimension);
+  const double  startScale = options.Kind == UnionOfSpheresTransformKind::Rigid
+                               ? 1.0
+                               : std::sqrt(movingMoments.covariance.trace() / fixedMoments.covariance.trace());
+  for (const Matrix & ambiguity : fitDimension == 3 ? AxisAmbiguities3D(options.TryAxisAmbiguities)
+                                                    : std::vector<Matrix>{ Matrix::Identity(2, 2) })
   {
-    // The moments' alignment; in 3D also its other sign flips.
-    for (const Matrix & ambiguity :
-         fd == 3 ? AxisAmbiguities3D(options.TryAxisAmbiguities) : std::vector<Matrix>{ Matrix::Identity(2, 2) })
+    Affine map;
+    map.M = startScale * movingMoments.axes * ambiguity * fixedMoments.axes.transpose();
+    map.o = movingMoments.center - map.M * fixedMoments.center;
+    starts.push_back(map);
+  }
+  if (fitDimension == 2 && options.TryAxisAmbiguities)
+  {
+    constexpr SizeValueType steps = 36;
+    constexpr SizeValueType sweptStarts = 4;
+    const TranslationVotes  votes(fixed,
+                                 EmbedSpheres(fixed, matcher.Weights()),
+                                 matcher.FitWeights(),
+                                 moving,
+                                 matcher.EmbeddedMoving(),
+                                 startScale);
+    std::vector<Affine>     swept(steps);
+    std::vector<double>     costs(steps);
+    for (SizeValueType k = 0; k < steps; ++k)
     {
-      Affine map;
-      map.M = startScale * mm.axes * ambiguity * mf.axes.transpose();
-      map.o = mm.center - map.M * mf.center;
-      starts.push_back(map);
+      const double angle = 2.0 * Math::pi * static_cast<double>(k) / static_cast<double>(steps);
+      swept[k].M = Matrix(2, 2);
+      swept[k].M << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+      swept[k].M *= startScale;
+      swept[k].o = votes.Translation(swept[k].M);
+      costs[k] = matcher.Match(swept[k]).MeanCost;
     }
-    // In 2D, rotations every 10 degrees, each with its voted translation, ranked by their matches'
-    // mean cost: the lowest local minima are the other starts. The principal axes' quarter turns
-    // would be four of them, but near-isotropic models (a round organ) have ill-defined axes, and
-    // content that one image shows and the other does not moves them and the centres of mass.
-    if (fd == 2 && options.TryAxisAmbiguities)
+    for (const SizeValueType k : LowestCyclicMinima(costs, sweptStarts))
     {
-      constexpr SizeValueType steps = 36;
-      constexpr SizeValueType sweptStarts = 4;
-      const TranslationVotes votes(fixed, EmbedSpheres(fixed, weights), fitWeights, moving, embeddedMoving, startScale);
-      std::vector<Affine>    swept(steps);
-      std::vector<double>    costs(steps);
-      for (SizeValueType k = 0; k < steps; ++k)
-      {
-        const double angle = 2.0 * Math::pi * static_cast<double>(k) / static_cast<double>(steps);
-        swept[k].M = Matrix(2, 2);
-        swept[k].M << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
-        swept[k].M *= startScale;
-        swept[k].o = votes.Translation(swept[k].M);
-        costs[k] = matchUnder(swept[k]).MeanCost;
-      }
-      for (const SizeValueType k : LowestCyclicMinima(costs, sweptStarts))
-      {
-        starts.push_back(swept[k]);
-      }
+      starts.push_back(swept[k]);
     }
   }
-  for (Affine map : starts)
+  return starts;
+}
+
+/** One start's iterations (match, fit to the kept pairs, until the map moves less than Tolerance);
+ * the kept pairs' centres of the last fit go to `keptFixed` and `keptMoving`. */
+RegistrationResult
+IterateFrom(Affine map, const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options,
+            unsigned int fitDimension, const TrimmedMatcher & matcher, std::vector<double> & keptFixed,
+            std::vector<double> & keptMoving)
+{
+  const unsigned int dimension = fixed.Dimension;
+  const auto [lower, upper] = CenterBounds(fixed, fitDimension);
+  RegistrationResult  result;
+  std::vector<double> keptWeights;
+  for (result.Iterations = 1; result.Iterations <= options.MaximumNumberOfIterations; ++result.Iterations)
   {
-    RegistrationResult  result;
-    std::vector<double> f;
-    std::vector<double> m;
-    std::vector<double> w;
-    for (result.Iterations = 1; result.Iterations <= options.MaximumNumberOfIterations; ++result.Iterations)
+    const TrimmedMatches matches = matcher.Match(map);
+    keptFixed.clear();
+    keptMoving.clear();
+    keptWeights.clear();
+    for (const SizeValueType i : matches.Kept)
     {
-      const TrimmedMatches matches = matchUnder(map);
-      f.clear();
-      m.clear();
-      w.clear();
-      for (const SizeValueType i : matches.Kept)
-      {
-        const SizeValueType j = matches.Partners[i];
-        f.insert(f.end(), &fixed.Centers[i * D], &fixed.Centers[i * D] + fd);
-        m.insert(m.end(), &moving.Centers[j * D], &moving.Centers[j * D] + fd);
-        w.push_back(fitWeights[i]);
-      }
-      const SizeValueType   kept = matches.Kept.size();
-      const SphereAlignment fitted = FitTransform(fd, options.Kind, f.data(), m.data(), w.data(), kept);
-      const Affine          next = FromAlignment(fitted);
-      const double          change = Change(map, next, lower, upper);
-      map = next;
-      result.MeanCost = matches.MeanCost;
-      result.PairsKept = kept;
-      if (change < options.Tolerance)
-      {
-        break;
-      }
+      const SizeValueType j = matches.Partners[i];
+      keptFixed.insert(keptFixed.end(), &fixed.Centers[i * dimension], &fixed.Centers[i * dimension] + fitDimension);
+      keptMoving.insert(
+        keptMoving.end(), &moving.Centers[j * dimension], &moving.Centers[j * dimension] + fitDimension);
+      keptWeights.push_back(matcher.FitWeights()[i]);
     }
-    result.Iterations = std::min(result.Iterations, options.MaximumNumberOfIterations);
-    result.Transform = ToAlignment(map, options.Kind, fd);
+    const SizeValueType   kept = matches.Kept.size();
+    const SphereAlignment fitted =
+      FitTransform(fitDimension, options.Kind, keptFixed.data(), keptMoving.data(), keptWeights.data(), kept);
+    const Affine next = FromAlignment(fitted);
+    const double change = Change(map, next, lower, upper);
+    map = next;
+    result.MeanCost = matches.MeanCost;
+    result.PairsKept = kept;
+    if (change < options.Tolerance)
+    {
+      break;
+    }
+  }
+  result.Iterations = std::min(result.Iterations, options.MaximumNumberOfIterations);
+  result.Transform = ToAlignment(map, options.Kind, fitDimension);
+  return result;
+}
+} // namespace
+
+RegistrationResult
+RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const RegistrationOptions & options)
+{
+  const unsigned int        fitDimension = CheckRegistration(fixed, moving, options);
+  const unsigned int        dimension = fixed.Dimension;
+  const TrimmedMatcher      matcher(fixed, moving, options, fitDimension);
+  const std::vector<Affine> starts = RegistrationStarts(fixed, moving, options, fitDimension, matcher);
+
+  // Every start iterates; the lowest mean cost of the kept matches wins.
+  RegistrationResult best;
+  best.MeanCost = std::numeric_limits<double>::infinity();
+  std::vector<double> bestFixed; // the kept pairs of the best start
+  std::vector<double> bestMoving;
+  for (const Affine & start : starts)
+  {
+    std::vector<double>      keptFixed;
+    std::vector<double>      keptMoving;
+    const RegistrationResult result =
+      IterateFrom(start, fixed, moving, options, fitDimension, matcher, keptFixed, keptMoving);
     if (result.MeanCost < best.MeanCost)
     {
       best = result;
-      bestFixed.swap(f);
-      bestMoving.swap(m);
+      bestFixed.swap(keptFixed);
+      bestMoving.swap(keptMoving);
     }
   }
   best.Starts = static_cast<unsigned int>(starts.size());
-  if (options.RefineBySurfaces && fd == D)
+  if (options.RefineBySurfaces && fitDimension == dimension)
   {
     const std::vector<double>        surfaceFixed = SampleUnionBoundary(fixed, options.NumberOfSurfaceSamples);
     const std::vector<double>        surfaceMoving = SampleUnionBoundary(moving, options.NumberOfSurfaceSamples);
-    const std::vector<SizeValueType> oneLabelFixed(surfaceFixed.size() / D, 0);
-    const std::vector<SizeValueType> oneLabelMoving(surfaceMoving.size() / D, 0);
+    const std::vector<SizeValueType> oneLabelFixed(surfaceFixed.size() / dimension, 0);
+    const std::vector<SizeValueType> oneLabelMoving(surfaceMoving.size() / dimension, 0);
     best.Transform = RefineAlignmentByClosestPoints(best.Transform,
                                                     surfaceFixed,
                                                     oneLabelFixed,
@@ -648,8 +729,8 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   double       sum = 0.0;
   for (SizeValueType i = 0; i < best.PairsKept; ++i)
   {
-    sum += (map.M * Eigen::Map<const Vector>(&bestFixed[i * fd], fd) + map.o -
-            Eigen::Map<const Vector>(&bestMoving[i * fd], fd))
+    sum += (map.M * Eigen::Map<const Vector>(&bestFixed[i * fitDimension], fitDimension) + map.o -
+            Eigen::Map<const Vector>(&bestMoving[i * fitDimension], fitDimension))
              .squaredNorm();
   }
   best.RMS = std::sqrt(sum / static_cast<double>(best.PairsKept));
