@@ -148,8 +148,7 @@ public:
   /**@}*/
   /**@{*/
   /** How each level's images become unions (default HeightFieldModelOptions's defaults). */
-  void
-  SetModelOptions(const HeightFieldModelOptions & options);
+  itkSetMacro(ModelOptions, HeightFieldModelOptions);
   itkGetConstReferenceMacro(ModelOptions, HeightFieldModelOptions);
   /**@}*/
   /**@{*/

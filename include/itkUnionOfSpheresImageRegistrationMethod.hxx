@@ -20,7 +20,6 @@
 
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkBinShrinkImageFilter.h"
-#include "itkUnionOfSpheresModelCache.h"
 #include <algorithm>
 #include <exception>
 #include <utility>
@@ -86,16 +85,6 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetShrinkFactorsPerLe
   if (factors != m_ShrinkFactorsPerLevel)
   {
     m_ShrinkFactorsPerLevel = factors;
-    this->Modified();
-  }
-}
-
-template <typename TImage, typename TTransform>
-void
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetModelOptions(const HeightFieldModelOptions & options)
-{
-  if (AssignIfChanged(m_ModelOptions, options))
-  {
     this->Modified();
   }
 }

@@ -22,7 +22,6 @@
 #include "itkObjectFactory.h"
 #include "itkUnionOfSpheres.h"
 #include "itkUnionOfSpheresMatching.h"
-#include "itkUnionOfSpheresModelCache.h"
 
 namespace itk
 {
@@ -106,14 +105,7 @@ public:
   /**@{*/
   /** The cost's weights, the candidates, the normalisation of lengths, the fate of extra spheres and
    * the cross-fade limit (MatchingOptions; its defaults). */
-  void
-  SetMatchingOptions(const MatchingOptions & options)
-  {
-    if (AssignIfChanged(m_MatchingOptions, options))
-    {
-      this->Modified();
-    }
-  }
+  itkSetMacro(MatchingOptions, MatchingOptions);
   itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
   /**@}*/
   /**@{*/

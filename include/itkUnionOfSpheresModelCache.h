@@ -49,20 +49,6 @@ ModelsAreOutOfDate(std::initializer_list<const DataObject *> inputs, SizeValueTy
   return false;
 }
 
-/** Sets `member` to `value` and returns whether they differed, so that a setter of an options struct
- * marks its object modified only for a real change. */
-template <typename TOptions>
-bool
-AssignIfChanged(TOptions & member, const TOptions & value)
-{
-  if (member == value)
-  {
-    return false;
-  }
-  member = value;
-  return true;
-}
-
 } // end namespace itk
 
 #endif

@@ -155,16 +155,14 @@ public:
   /** How each image becomes a union: height scale and offset, inversion, bottom sample stride,
    * sphericity and target count of the simplification (HeightFieldModelOptions; its defaults, so
    * HeightScale 0 means 16 mean pixel spacings). A change builds the unions again. */
-  void
-  SetModelOptions(const HeightFieldModelOptions & options);
+  itkSetMacro(ModelOptions, HeightFieldModelOptions);
   itkGetConstReferenceMacro(ModelOptions, HeightFieldModelOptions);
   /**@}*/
   /**@{*/
   /** How the unions are matched: the cost's weights, candidates and the rest of MatchingOptions
    * (its defaults, except CrossFadeLimit 0.6). A change matches the unions again without building
    * them again. */
-  void
-  SetMatchingOptions(const MatchingOptions & options);
+  itkSetMacro(MatchingOptions, MatchingOptions);
   itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
   /**@}*/
   /**@{*/
@@ -175,8 +173,7 @@ public:
   /**@}*/
   /**@{*/
   /** CorrespondenceField: the field's fit and refinement. */
-  void
-  SetFieldOptions(const CorrespondenceFieldOptions & options);
+  itkSetMacro(FieldOptions, CorrespondenceFieldOptions);
   itkGetConstReferenceMacro(FieldOptions, CorrespondenceFieldOptions);
   /**@}*/
   /**@{*/

@@ -80,36 +80,6 @@ UnionOfSpheresMorphImageFilter<TImage>::DefaultMatchingOptions()
 }
 
 template <typename TImage>
-void
-UnionOfSpheresMorphImageFilter<TImage>::SetModelOptions(const HeightFieldModelOptions & options)
-{
-  if (AssignIfChanged(m_ModelOptions, options))
-  {
-    this->Modified();
-  }
-}
-
-template <typename TImage>
-void
-UnionOfSpheresMorphImageFilter<TImage>::SetMatchingOptions(const MatchingOptions & options)
-{
-  if (AssignIfChanged(m_MatchingOptions, options))
-  {
-    this->Modified();
-  }
-}
-
-template <typename TImage>
-void
-UnionOfSpheresMorphImageFilter<TImage>::SetFieldOptions(const CorrespondenceFieldOptions & options)
-{
-  if (AssignIfChanged(m_FieldOptions, options))
-  {
-    this->Modified();
-  }
-}
-
-template <typename TImage>
 auto
 UnionOfSpheresMorphImageFilter<TImage>::BuildModel(const ImageType * image, double lo, double hi) ->
   typename UnionOfSpheresType::Pointer

@@ -181,8 +181,7 @@ public:
   /**@}*/
   /**@{*/
   /** The matching's options for the sphere residual (MatchSpheres()'s defaults). */
-  void
-  SetMatchingOptions(const MatchingOptions & options);
+  itkSetMacro(MatchingOptions, MatchingOptions);
   itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
   /**@}*/
   /**@{*/

@@ -142,16 +142,6 @@ private:
 
 template <typename TLabelImage>
 void
-UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::SetMatchingOptions(const MatchingOptions & options)
-{
-  if (AssignIfChanged(m_MatchingOptions, options))
-  {
-    this->Modified();
-  }
-}
-
-template <typename TLabelImage>
-void
 UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::EnlargeOutputRequestedRegion(DataObject * output)
 {
   Superclass::EnlargeOutputRequestedRegion(output);

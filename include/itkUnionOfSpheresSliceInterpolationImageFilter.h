@@ -179,15 +179,13 @@ public:
   /**@{*/
   /** Grey mode: how a slice becomes a union (HeightFieldModelOptions; AutomaticHeightScaleInSpacings
    * defaults to 8 here, BottomSampleStride to 6). */
-  void
-  SetModelOptions(const HeightFieldModelOptions & options);
+  itkSetMacro(ModelOptions, HeightFieldModelOptions);
   itkGetConstReferenceMacro(ModelOptions, HeightFieldModelOptions);
   /**@}*/
   /**@{*/
   /** Grey mode: the matching's weights and candidates (defaults: PositionWeight 1, RadiusWeight 4,
    * FeatureWeight 0, HeightWeight 4, 16 candidates, CrossFadeLimit 0.6). */
-  void
-  SetMatchingOptions(const MatchingOptions & options);
+  itkSetMacro(MatchingOptions, MatchingOptions);
   itkGetConstReferenceMacro(MatchingOptions, MatchingOptions);
   /**@}*/
   /**@{*/
@@ -204,8 +202,7 @@ public:
   /**@}*/
   /**@{*/
   /** Grey mode, CorrespondenceField: the field's fit and refinement. */
-  void
-  SetFieldOptions(const CorrespondenceFieldOptions & options);
+  itkSetMacro(FieldOptions, CorrespondenceFieldOptions);
   itkGetConstReferenceMacro(FieldOptions, CorrespondenceFieldOptions);
   /**@}*/
   /**@{*/

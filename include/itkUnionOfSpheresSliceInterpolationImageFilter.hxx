@@ -24,7 +24,6 @@
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkLinearInterpolateImageFunction.h"
-#include "itkUnionOfSpheresModelCache.h"
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -99,39 +98,6 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultF
   options.Levels = 2;
   options.CubicSampling = true;
   return options;
-}
-
-template <typename TInputImage, typename TOutputImage>
-void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetModelOptions(
-  const HeightFieldModelOptions & options)
-{
-  if (AssignIfChanged(m_ModelOptions, options))
-  {
-    this->Modified();
-  }
-}
-
-template <typename TInputImage, typename TOutputImage>
-void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetMatchingOptions(
-  const MatchingOptions & options)
-{
-  if (AssignIfChanged(m_MatchingOptions, options))
-  {
-    this->Modified();
-  }
-}
-
-template <typename TInputImage, typename TOutputImage>
-void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::SetFieldOptions(
-  const CorrespondenceFieldOptions & options)
-{
-  if (AssignIfChanged(m_FieldOptions, options))
-  {
-    this->Modified();
-  }
 }
 
 template <typename TInputImage, typename TOutputImage>
