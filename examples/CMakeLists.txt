@@ -78,6 +78,8 @@ if(BUILD_TESTING)
     "rm -f out.mha && $<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --sagittal nodir/x.png; test -e out.mha && echo OUT-WRITTEN")
   uos_refusal(SlicesOverAFile "existing exists and is a file; a DICOM series needs a new directory"
     "touch existing && $<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz existing --factor 2")
+  uos_refusal(SpheresLabelNotInTheImage "ShapeC.png has no pixel of --label 7: the object is empty"
+    "$<TARGET_FILE:uos> spheres ${in}/ShapeC.png s.vtk --binary --label 7")
   uos_refusal(SlicesDamagedDicom "the DICOM file cut/2392 is damaged"
     "rm -rf cut && mkdir cut && cp ${in}/CT5N/* cut/ && truncate -s 1968 cut/2392 && $<TARGET_FILE:uos> slices cut out.mha --factor 2")
   set_tests_properties(uos.slices.TwoDimensionalImageIsRefused PROPERTIES

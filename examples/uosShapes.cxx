@@ -151,9 +151,11 @@ ShapeFrames(const Arguments & args, Json & json)
     const auto builder = itk::BinaryImageToUnionOfSpheresFilter<Image, Spheres>::New();
     builder->SetInput(shape->GetOutput());
     builder->SetForegroundValue(1);
+    builder->Update();
     typename Spheres::Pointer spheres = builder->GetOutput();
     const auto                simplifier = itk::UnionOfSpheresSimplifyFilter<Spheres>::New();
-    if (filter->GetTargetNumberOfSpheres() > 0)
+    // A frame with fewer spheres than --target is written as it is (the simplifier refuses to grow).
+    if (filter->GetTargetNumberOfSpheres() > 0 && spheres->GetNumberOfSpheres() > filter->GetTargetNumberOfSpheres())
     {
       simplifier->SetInput(spheres);
       simplifier->SetTargetNumberOfSpheres(filter->GetTargetNumberOfSpheres());

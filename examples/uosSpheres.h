@@ -113,7 +113,14 @@ BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & 
   Stopwatch watch;
   builder->Update();
   const double seconds = watch.Seconds();
-  const auto   fidelity = itk::MeasureBinaryFidelity(image.GetPointer(), foreground, builder->GetOutput());
+  if (builder->GetOutput()->GetNumberOfSpheres() == 0)
+  {
+    throw std::invalid_argument(fileName +
+                                (args.Has("label") ? " has no pixel of --label " + std::to_string(foreground)
+                                                   : std::string(" has no non-zero pixel")) +
+                                ": the object is empty");
+  }
+  const auto fidelity = itk::MeasureBinaryFidelity(image.GetPointer(), foreground, builder->GetOutput());
   json.Add("spheres", static_cast<double>(builder->GetOutput()->GetNumberOfSpheres()));
   json.Add("points", static_cast<double>(builder->GetNumberOfBoundaryPoints()));
   json.Add("seconds", seconds);
