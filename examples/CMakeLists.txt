@@ -12,7 +12,8 @@ add_executable(uos
   uosVolumes.cxx
 )
 find_package(ZLIB REQUIRED)
-target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES} ZLIB::ZLIB)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${PROJECT_SOURCE_DIR}/test/Input")
 install(TARGETS uos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

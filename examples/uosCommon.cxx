@@ -17,6 +17,7 @@
  *=========================================================================*/
 #include "uosCommon.h"
 #include "itksys/SystemTools.hxx"
+#include <nlohmann/json.hpp>
 #include "itkImageFileWriter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
@@ -148,24 +149,31 @@ Json::Add(const std::string & key, double value)
   m_Fields.push_back({ key, s.str(), s.str() });
 }
 
+namespace
+{
+/** A string as a JSON string: nlohmann-json escapes quotes, backslashes and control characters
+ * (a newline in a file name), and replaces bytes that are not UTF-8. */
+std::string
+Quoted(const std::string & text)
+{
+  return nlohmann::json(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+} // namespace
+
 void
 Json::Add(const std::string & key, const std::string & value)
 {
-  std::string quoted = "\"";
-  for (const char c : value)
-  {
-    if (c == '"' || c == '\\')
-    {
-      quoted += '\\';
-    }
-    quoted += c;
-  }
-  m_Fields.push_back({ key, quoted + "\"", value });
+  m_Fields.push_back({ key, Quoted(value), value });
 }
 
 void
 Json::AddRaw(const std::string & key, const std::string & json)
 {
+  // Parsed to be sure it is JSON; written as given.
+  if (!nlohmann::json::accept(json))
+  {
+    throw std::logic_error("Json::AddRaw: not JSON: " + json);
+  }
   m_Fields.push_back({ key, json, json });
 }
 
@@ -175,7 +183,7 @@ Json::Str() const
   std::string s = "{";
   for (std::size_t i = 0; i < m_Fields.size(); ++i)
   {
-    s += (i ? ", \"" : "\"") + m_Fields[i].Key + "\": " + m_Fields[i].Json;
+    s += (i ? ", " : "") + Quoted(m_Fields[i].Key) + ": " + m_Fields[i].Json;
   }
   return s + "}";
 }
