@@ -83,6 +83,22 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> spheres ${in}/ShapeC.png s.vtk --binary --label 7")
   uos_refusal(SlicesDamagedDicom "the DICOM file cut/2392 is damaged"
     "rm -rf cut && mkdir cut && cp ${in}/CT5N/* cut/ && truncate -s 1968 cut/2392 && $<TARGET_FILE:uos> slices cut out.mha --factor 2")
+  uos_refusal(NrrdNanSpacing "nan.nrrd has a geometry that is not finite \\('spacings: nan nan'\\)"
+    "printf 'NRRD0004\\ntype: uchar\\ndimension: 2\\nsizes: 4 4\\nspacings: nan nan\\nencoding: raw\\n\\n' > nan.nrrd && head -c 16 /dev/zero >> nan.nrrd && $<TARGET_FILE:uos> spheres nan.nrrd s.vtk")
+  uos_refusal(EvaluateNanVoxel "nanvoxel.mha has a voxel that is not finite \\(nan\\) at \\[0, 0, 1\\]"
+    "printf 'NDims = 3\\nDimSize = 4 4 3\\nElementType = MET_FLOAT\\nElementDataFile = LOCAL\\n' > nanvoxel.mha && head -c 64 /dev/zero >> nanvoxel.mha && printf '\\000\\000\\300\\177' >> nanvoxel.mha && head -c 124 /dev/zero >> nanvoxel.mha && $<TARGET_FILE:uos> evaluate nanvoxel.mha --keep 2")
+  uos_refusal(BinaryNanPixel "nanlabel.nrrd has a pixel that is not finite \\(nan\\) at \\[0, 0\\]"
+    "printf 'NRRD0004\\ntype: float\\ndimension: 2\\nsizes: 2 2\\nencoding: raw\\nendian: little\\n\\n\\000\\000\\300\\177' > nanlabel.nrrd && head -c 12 /dev/zero >> nanlabel.nrrd && $<TARGET_FILE:uos> spheres nanlabel.nrrd s.vtk --binary")
+  uos_refusal(MorphFramesRequired "--frames is required: give it a whole number from 2 to 10000"
+    "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png f%d.png")
+  uos_refusal(MorphDifferentGrids "FatMRISlice.png \\(256 x 256 pixels.*lie on different grids .*give --resample"
+    "$<TARGET_FILE:uos> morph ${in}/BrainProtonDensitySliceBorder20.png ${in}/FatMRISlice.png f%d.png --frames 2")
+  uos_refusal(SpheresNegativeHeightScale "--height-scale takes a number of at least 0, not -1"
+    "$<TARGET_FILE:uos> spheres ${in}/FatMRISlice.png s.vtk --height-scale -1")
+  # Float labels are objects as they are: 0.5 is not cast to 0.
+  add_test(NAME uos.spheres.BinaryFloatLabelsKeepTheirValue COMMAND sh -c "mkdir -p ${scratch} && cd ${scratch} && printf 'NRRD0004\\ntype: float\\ndimension: 2\\nsizes: 2 2\\nencoding: raw\\nendian: little\\n\\n' > half.nrrd && for i in 1 2 3 4; do printf '\\000\\000\\000\\077' >> half.nrrd; done && $<TARGET_FILE:uos> spheres half.nrrd s.vtk --binary --json")
+  set_tests_properties(uos.spheres.BinaryFloatLabelsKeepTheirValue PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"coverage\": 1")
   set_tests_properties(uos.slices.TwoDimensionalImageIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "is a 2D image \\(one slice\\); slice interpolation needs a volume")
 endif()

@@ -99,14 +99,37 @@ Arguments::GetNumber(const std::string & name, double fallback) const
 }
 
 double
+Arguments::GetNumberAtLeast(const std::string & name, double fallback, double low) const
+{
+  if (!this->Has(name))
+  {
+    return fallback;
+  }
+  const double value = this->GetNumber(name, fallback);
+  if (value < low)
+  {
+    std::ostringstream message;
+    message << std::setprecision(15) << "--" << name << " takes a number of at least " << low << ", not "
+            << this->Get(name);
+    throw std::invalid_argument(message.str());
+  }
+  return value;
+}
+
+double
 Arguments::GetWholeNumber(const std::string & name, double fallback, double low, double high) const
 {
   const double value = this->GetNumber(name, fallback);
   if (value != std::floor(value) || value < low || value > high)
   {
+    // A fallback outside the range marks an option without default: a required one.
     std::ostringstream message;
-    message << std::setprecision(15) << "--" << name << " takes a whole number from " << low << " to " << high
-            << ", not " << this->Get(name);
+    message << std::setprecision(15) << "--" << name << (this->Has(name) ? " takes" : " is required: give it")
+            << " a whole number from " << low << " to " << high;
+    if (this->Has(name))
+    {
+      message << ", not " << this->Get(name);
+    }
     throw std::invalid_argument(message.str());
   }
   return value;

@@ -62,6 +62,10 @@ public:
   Get(const std::string & name, const std::string & fallback = "") const;
   double
   GetNumber(const std::string & name, double fallback) const;
+  /** Option `name` as a number of at least `low`; absent, `fallback` (which may mean "automatic"
+   * and lie below `low`). A smaller value throws, naming the option. */
+  double
+  GetNumberAtLeast(const std::string & name, double fallback, double low) const;
   /** Option `name` (`fallback` if absent) as a whole number in [low, high], checked before any
    * cast to an integer type; otherwise it throws, naming the option and the range. */
   double

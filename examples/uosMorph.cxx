@@ -19,7 +19,10 @@
 #include "itkUnionOfSpheresMorphImageFilter.h"
 #include "uosCommon.h"
 
+#include <cmath>
 #include <iostream>
+#include <sstream>
+#include <string>
 
 namespace uos
 {
@@ -32,8 +35,8 @@ void
 ConfigureMorph(const Arguments & args, TFilter * morph)
 {
   itk::HeightFieldModelOptions model = morph->GetModelOptions();
-  model.HeightScale = args.GetNumber("height-scale", model.HeightScale);
-  model.HeightOffset = args.GetNumber("height-offset", model.HeightOffset);
+  model.HeightScale = args.GetNumberAtLeast("height-scale", model.HeightScale, 0.0);
+  model.HeightOffset = args.GetNumberAtLeast("height-offset", model.HeightOffset, 0.0);
   model.InvertIntensity = args.Has("invert");
   model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
   model.TargetNumberOfSpheres = static_cast<itk::SizeValueType>(args.GetWholeNumber("target", 0, 0, 1e9));
@@ -64,6 +67,36 @@ ConfigureMorph(const Arguments & args, TFilter * morph)
   {
     morph->ConsistencyFallbackOff();
     morph->SetOcclusionMargin(1.0);
+  }
+}
+
+/** Refuses, in the command line's terms, two images the filter would refuse: on different grids. */
+void
+CheckSameGrid(const itk::ImageIOBase & a, const itk::ImageIOBase & b, const std::string & nameA,
+              const std::string & nameB)
+{
+  const auto describe = [](const itk::ImageIOBase & io) {
+    std::ostringstream text;
+    text << io.GetDimensions(0) << " x " << io.GetDimensions(1) << " pixels, origin (" << io.GetOrigin(0) << ", "
+         << io.GetOrigin(1) << "), spacing (" << io.GetSpacing(0) << ", " << io.GetSpacing(1) << ")";
+    return text.str();
+  };
+  const double tolerance = 1e-6 * a.GetSpacing(0);
+  bool         same = true;
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    same = same && a.GetDimensions(d) == b.GetDimensions(d) && std::abs(a.GetOrigin(d) - b.GetOrigin(d)) <= tolerance &&
+           std::abs(a.GetSpacing(d) - b.GetSpacing(d)) <= tolerance;
+    for (unsigned int e = 0; e < 2; ++e)
+    {
+      same = same && std::abs(a.GetDirection(d)[e] - b.GetDirection(d)[e]) <= 1e-6;
+    }
+  }
+  if (!same)
+  {
+    throw std::invalid_argument(nameA + " (" + describe(a) + ") and " + nameB + " (" + describe(b) +
+                                ") lie on different grids (directions compared too): give --resample to "
+                                "resample B onto A's grid");
   }
 }
 
@@ -190,6 +223,13 @@ Morph(int argc, char ** argv)
   auto io = itk::ImageIOFactory::CreateImageIO(args.Positionals()[0].c_str(), itk::IOFileModeEnum::ReadMode);
   io->SetFileName(args.Positionals()[0]);
   io->ReadImageInformation();
+  auto ioB = itk::ImageIOFactory::CreateImageIO(args.Positionals()[1].c_str(), itk::IOFileModeEnum::ReadMode);
+  ioB->SetFileName(args.Positionals()[1]);
+  ioB->ReadImageInformation();
+  if (!args.Has("resample"))
+  {
+    CheckSameGrid(*io, *ioB, args.Positionals()[0], args.Positionals()[1]);
+  }
   if (io->GetNumberOfComponents() == 3 && io->GetComponentType() == itk::IOComponentEnum::UCHAR)
   {
     MorphColourFrames(args, json);
@@ -203,9 +243,6 @@ Morph(int argc, char ** argv)
   }
   // Both images are read with one pixel type: A's, unless B's differs (then float), so that B's
   // values are never cast into a type that cannot hold them.
-  auto ioB = itk::ImageIOFactory::CreateImageIO(args.Positionals()[1].c_str(), itk::IOFileModeEnum::ReadMode);
-  ioB->SetFileName(args.Positionals()[1]);
-  ioB->ReadImageInformation();
   const auto component = ioB->GetComponentType() == io->GetComponentType() && ioB->GetNumberOfComponents() == 1
                            ? io->GetComponentType()
                            : itk::IOComponentEnum::FLOAT;

@@ -188,7 +188,7 @@ RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Argu
   method->SetMovingImage(moving);
   method->SetShrinkFactorsPerLevel(levels);
   itk::HeightFieldModelOptions model;
-  model.HeightScale = args.GetNumber("height-scale", 0.0);
+  model.HeightScale = args.GetNumberAtLeast("height-scale", 0.0, 0.0);
   model.InvertIntensity = args.Has("invert");
   model.Sphericity = args.GetNumber("sphericity", 0.65);
   method->SetModelOptions(model);

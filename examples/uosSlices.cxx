@@ -35,6 +35,7 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace uos
 {
@@ -61,7 +62,7 @@ ConfigureSliceFilter(const Arguments & args, SliceFilter * filter)
                                                    : itk::UnionOfSpheresRenderMode::CorrespondenceField);
   itk::HeightFieldModelOptions model = filter->GetModelOptions();
   model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
-  model.HeightScale = args.GetNumber("height-scale", model.HeightScale);
+  model.HeightScale = args.GetNumberAtLeast("height-scale", model.HeightScale, 0.0);
   model.BottomSampleStride =
     static_cast<unsigned int>(args.GetWholeNumber("bottom-stride", model.BottomSampleStride, 1, 1024));
   filter->SetModelOptions(model);
@@ -709,9 +710,20 @@ Evaluate(int argc, char ** argv)
   const auto       factor = static_cast<itk::IndexValueType>(keep);
   const VolumeFile truthFile = ReadVolume(args.Positionals()[0]);
   const Volume *   truth = truthFile.Image;
-  auto             filter = MakeSliceFilter(args, truth);
-  const unsigned   axis = filter->GetSliceAxis();
-  const bool       labels = filter->GetLabelMode();
+  // A voxel that is not finite would make every score undefined; the rebuilt slices never see it.
+  for (itk::ImageRegionConstIterator<Volume> it(truth, truth->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    if (!std::isfinite(it.Get()))
+    {
+      std::ostringstream message;
+      message << args.Positionals()[0] << " has a voxel that is not finite (" << it.Get() << ") at " << it.GetIndex()
+              << "; the scores against it would be undefined";
+      throw std::invalid_argument(message.str());
+    }
+  }
+  auto           filter = MakeSliceFilter(args, truth);
+  const unsigned axis = filter->GetSliceAxis();
+  const bool     labels = filter->GetLabelMode();
 
   // The kept slices as a volume of K times the spacing.
   const auto & region = truth->GetLargestPossibleRegion();

@@ -30,8 +30,8 @@ BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json)
 {
   auto builder = GreyBuilder::New();
   builder->SetInput(image);
-  builder->SetHeightScale(args.GetNumber("height-scale", 0.0));
-  builder->SetHeightOffset(args.GetNumber("height-offset", -1.0));
+  builder->SetHeightScale(args.GetNumberAtLeast("height-scale", 0.0, 0.0));
+  builder->SetHeightOffset(args.GetNumberAtLeast("height-offset", -1.0, 0.0));
   builder->SetInvertIntensity(args.Has("invert"));
   WatchProgress(builder, "spheres");
   Stopwatch watch;

@@ -20,6 +20,7 @@
 
 #include "itkBinaryImageToUnionOfSpheresFilter.h"
 #include "itkImage.h"
+#include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkImageToUnionOfSpheresFilter.h"
 #include "itkMesh.h"
@@ -28,6 +29,7 @@
 #include "itkUnionOfSpheresVTKWriter.h"
 #include "uosCommon.h"
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace uos
@@ -89,24 +91,28 @@ BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & 
 {
   using LabelImage = itk::Image<int, VDimension>;
   using Spheres = itk::UnionOfSpheres<double, VDimension>;
-  auto image = ReadImage<LabelImage>(fileName);
-  int  foreground = 1;
-  if (args.Has("label"))
+  // Read as double, so that a float file's labels (0.5, NaN, 1e30) are seen as they are, never cast
+  // to an integer type that cannot hold them; the object becomes the 1s of a 0/1 image.
+  const auto   values = ReadImage<itk::Image<double, VDimension>>(fileName);
+  const double label =
+    args.Has("label") ? args.GetWholeNumber("label", 1, -std::ldexp(1.0, 53), std::ldexp(1.0, 53)) : 0.0;
+  auto image = LabelImage::New();
+  image->CopyInformation(values);
+  image->SetRegions(values->GetLargestPossibleRegion());
+  image->Allocate();
+  itk::ImageRegionConstIterator<itk::Image<double, VDimension>> in(values, values->GetLargestPossibleRegion());
+  for (itk::ImageRegionIterator<LabelImage> out(image, image->GetLargestPossibleRegion()); !out.IsAtEnd(); ++in, ++out)
   {
-    foreground = static_cast<int>(args.GetWholeNumber("label",
-                                                      1,
-                                                      static_cast<double>(itk::NumericTraits<int>::NonpositiveMin()),
-                                                      static_cast<double>(itk::NumericTraits<int>::max())));
-  }
-  else
-  {
-    // Without --label every non-zero pixel is the object.
-    for (itk::ImageRegionIterator<LabelImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+    if (!std::isfinite(in.Get()))
     {
-      it.Set(it.Get() != 0);
+      std::ostringstream message;
+      message << fileName << " has a pixel that is not finite (" << in.Get() << ") at " << out.GetIndex();
+      throw std::invalid_argument(message.str());
     }
+    out.Set(args.Has("label") ? in.Get() == label : in.Get() != 0.0);
   }
-  auto builder = itk::BinaryImageToUnionOfSpheresFilter<LabelImage, Spheres>::New();
+  const int foreground = 1;
+  auto      builder = itk::BinaryImageToUnionOfSpheresFilter<LabelImage, Spheres>::New();
   builder->SetInput(image);
   builder->SetForegroundValue(foreground);
   WatchProgress(builder, "spheres");
@@ -115,10 +121,10 @@ BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & 
   const double seconds = watch.Seconds();
   if (builder->GetOutput()->GetNumberOfSpheres() == 0)
   {
-    throw std::invalid_argument(fileName +
-                                (args.Has("label") ? " has no pixel of --label " + std::to_string(foreground)
-                                                   : std::string(" has no non-zero pixel")) +
-                                ": the object is empty");
+    throw std::invalid_argument(
+      fileName +
+      (args.Has("label") ? " has no pixel of --label " + args.Get("label") : std::string(" has no non-zero pixel")) +
+      ": the object is empty");
   }
   const auto fidelity = itk::MeasureBinaryFidelity(image.GetPointer(), foreground, builder->GetOutput());
   json.Add("spheres", static_cast<double>(builder->GetOutput()->GetNumberOfSpheres()));

@@ -459,6 +459,28 @@ CheckMetaImageData(const std::string & path, std::uint64_t claimed)
   }
 }
 
+/** ITK's NRRD reader takes a spacing or direction of nan or inf as 1 mm; the header is read for
+ * them here. */
+void
+CheckNrrdGeometry(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  std::string   line;
+  while (std::getline(file, line) && !line.empty() && line != "\r")
+  {
+    const std::string lower = itksys::SystemTools::LowerCase(line);
+    for (const char * field : { "spacings:", "space directions:", "space origin:", "thicknesses:" })
+    {
+      if (lower.rfind(field, 0) == 0 &&
+          (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos))
+      {
+        throw std::runtime_error(path + " has a geometry that is not finite ('" + line +
+                                 "'); a voxel size must be positive and finite");
+      }
+    }
+  }
+}
+
 } // namespace
 
 itk::ImageIOBase::Pointer
@@ -492,6 +514,14 @@ CheckImageFile(const std::string & path)
                                "); give one 2D or 3D image");
     }
   }
+  const std::string lower = itksys::SystemTools::LowerCase(path);
+  const auto        endsWith = [&lower](const std::string & tail) {
+    return lower.size() >= tail.size() && lower.compare(lower.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (endsWith(".nrrd") || endsWith(".nhdr"))
+  {
+    CheckNrrdGeometry(path);
+  }
   const unsigned int spatial = std::min(dimensions, 3u);
   for (unsigned int d = 0; d < spatial; ++d)
   {
@@ -517,11 +547,7 @@ CheckImageFile(const std::string & path)
   }
   // The pixels the header claims, against what the file holds.
   const std::uint64_t claimed = io->GetImageSizeInBytes();
-  const std::string   lower = itksys::SystemTools::LowerCase(path);
-  const auto          endsWith = [&lower](const std::string & tail) {
-    return lower.size() >= tail.size() && lower.compare(lower.size() - tail.size(), tail.size(), tail) == 0;
-  };
-  std::uint64_t held = claimed;
+  std::uint64_t       held = claimed;
   if (endsWith(".gz"))
   {
     held = InflatedSize(path);
