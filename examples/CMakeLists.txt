@@ -95,6 +95,14 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> morph ${in}/BrainProtonDensitySliceBorder20.png ${in}/FatMRISlice.png f%d.png --frames 2")
   uos_refusal(SpheresNegativeHeightScale "--height-scale takes a number of at least 0, not -1"
     "$<TARGET_FILE:uos> spheres ${in}/FatMRISlice.png s.vtk --height-scale -1")
+  uos_refusal(SlicesOverMaximumMemory "the output of 256 x 256 x 3393 voxels needs about 2.78 GB, more than --max-memory 0.5 GB"
+    "rm -f big.mha && $<TARGET_FILE:uos> slices ${in}/CraniumCTInferior.mha big.mha --factor 64 --max-memory 0.5; test -e big.mha && echo OUT-WRITTEN")
+  uos_refusal(MontageOverMaximumMemory "the montage of 10000 frames of 256 x 256 pixels needs about 3.28 GB"
+    "rm -f mf0.png && $<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png mf%d.png --frames 10000 --montage m.png --max-memory 1; test -e mf0.png && echo OUT-WRITTEN")
+  uos_refusal(MeshGridOverMaximumMemory "the grid of 2.2e\\+16 voxels at --spacing 0.0001 needs about"
+    "$<TARGET_FILE:uos> shapes ${in}/ShapeBox.off ${in}/ShapeSphere.off sh%d.mha --frames 3 --spacing 0.0001")
+  uos_refusal(MaximumMemoryNotANumber "--max-memory takes a number, not 'abc'"
+    "$<TARGET_FILE:uos> spheres ${in}/FatMRISlice.png s.vtk --max-memory abc")
   # Float labels are objects as they are: 0.5 is not cast to 0.
   add_test(NAME uos.spheres.BinaryFloatLabelsKeepTheirValue COMMAND sh -c "mkdir -p ${scratch} && cd ${scratch} && printf 'NRRD0004\\ntype: float\\ndimension: 2\\nsizes: 2 2\\nencoding: raw\\nendian: little\\n\\n' > half.nrrd && for i in 1 2 3 4; do printf '\\000\\000\\000\\077' >> half.nrrd; done && $<TARGET_FILE:uos> spheres half.nrrd s.vtk --binary --json")
   set_tests_properties(uos.spheres.BinaryFloatLabelsKeepTheirValue PROPERTIES

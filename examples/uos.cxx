@@ -52,7 +52,9 @@ PrintUsage(std::ostream & os)
   {
     os << "  " << s.name << std::string(10 - std::strlen(s.name), ' ') << s.summary << "\n";
   }
-  os << "\n'uos SUBCOMMAND --help' describes one. Images: any format ITK reads (PNG, NRRD, NIfTI, MetaImage).\n";
+  os << "\n'uos SUBCOMMAND --help' describes one. Images: any format ITK reads (PNG, NRRD, NIfTI, MetaImage).\n"
+        "Every subcommand takes --max-memory GB: work estimated to need more is refused before it starts\n"
+        "(default: three quarters of the machine's memory).\n";
 }
 } // namespace
 

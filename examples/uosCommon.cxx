@@ -16,6 +16,7 @@
  *
  *=========================================================================*/
 #include "uosCommon.h"
+#include "itksys/SystemInformation.hxx"
 #include "itksys/SystemTools.hxx"
 #include <nlohmann/json.hpp>
 #include "itkImageFileWriter.h"
@@ -145,7 +146,7 @@ Arguments::Expect(std::size_t n, const std::vector<std::string> & known) const
   }
   for (const auto & option : m_Options)
   {
-    bool found = false;
+    bool found = option.first == "max-memory";
     for (const auto & k : known)
     {
       found = found || k == option.first;
@@ -154,6 +155,24 @@ Arguments::Expect(std::size_t n, const std::vector<std::string> & known) const
     {
       throw std::invalid_argument("unknown option --" + option.first + " (see --help)");
     }
+  }
+  this->GetNumberAtLeast("max-memory", 0.0, 0.001);
+}
+
+void
+CheckMemory(const Arguments & args, double bytes, const std::string & what)
+{
+  itksys::SystemInformation machine;
+  machine.RunMemoryCheck();
+  const double machineGB = static_cast<double>(machine.GetTotalPhysicalMemory()) * 1048576.0 / 1e9;
+  const double limitGB = args.GetNumberAtLeast("max-memory", 0.75 * machineGB, 0.001);
+  if (bytes > limitGB * 1e9)
+  {
+    std::ostringstream message;
+    message << std::setprecision(3) << what << " needs about " << bytes / 1e9 << " GB, more than --max-memory "
+            << limitGB << " GB" << (args.Has("max-memory") ? "" : " (three quarters of this machine's memory)")
+            << "; ask for less, or raise --max-memory";
+    throw std::invalid_argument(message.str());
   }
 }
 

@@ -103,6 +103,12 @@ constexpr double MaximumSliceFactor = 64;
 void
 CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs);
 
+/** Throws std::invalid_argument, before anything is allocated, if `bytes` (an estimate of the peak
+ * memory of `what`) exceeds --max-memory GB (every command's option; default three quarters of
+ * the machine's physical memory). */
+void
+CheckMemory(const Arguments & args, double bytes, const std::string & what);
+
 /** The files of frames 0 .. frames - 1 of a printf pattern, and `montage` if not empty. */
 std::vector<std::string>
 FramePaths(const std::string & pattern, unsigned int frames, const std::string & montage);
@@ -236,15 +242,28 @@ MontageView(const TImage * frame)
 }
 
 /** Runs `filter` (an image filter with SetT and GetRenderSeconds) at t = i / (frames - 1) for
- * i = 0..frames-1, writes each frame to FrameFileName(pattern, i) (as an image, or by `writeFrame`
- * when it is given) and, if `montageFile` is not empty, all of them side by side (MontageView).
- * Returns the seconds spent rendering. */
+ * i = 0..frames-1, writes each frame to FrameFileName(pattern, i) (pattern: the third positional
+ * of `args`; as an image, or by `writeFrame` when it is given) and, with --montage FILE, all of
+ * them side by side (MontageView), after checking that they fit in --max-memory. Returns the
+ * seconds spent rendering. */
 template <typename TFilter>
 double
-WriteFrames(TFilter * filter, const std::string & pattern, unsigned int frames, const std::string & montageFile,
+WriteFrames(TFilter * filter, const Arguments & args, unsigned int frames,
             const std::function<void(const typename TFilter::OutputImageType *, const std::string &)> & writeFrame = {})
 {
   using Image = typename TFilter::OutputImageType;
+  const std::string pattern = args.Positionals()[2];
+  const std::string montageFile = args.Get("montage");
+  if (!montageFile.empty())
+  {
+    filter->UpdateOutputInformation();
+    const auto & size = filter->GetOutput()->GetLargestPossibleRegion().GetSize();
+    // Each frame's view is held as float until the 8-bit montage is made.
+    CheckMemory(args,
+                5.0 * frames * static_cast<double>(size[0]) * static_cast<double>(size[1]),
+                "the montage of " + std::to_string(frames) + " frames of " + std::to_string(size[0]) + " x " +
+                  std::to_string(size[1]) + " pixels");
+  }
   std::vector<itk::Image<float, 2>::ConstPointer> montage;
   double                                          renderSeconds = 0.0;
   for (unsigned int i = 0; i < frames; ++i)

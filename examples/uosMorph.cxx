@@ -110,7 +110,7 @@ WriteMorphFrames(const Arguments & args, TFilter * filter, const TMorph * morph,
   FrameFileName(pattern, 0);
   WatchProgress(filter, "morph");
   Stopwatch    total;
-  const double renderSeconds = WriteFrames(filter, pattern, frames, args.Get("montage", ""));
+  const double renderSeconds = WriteFrames(filter, args, frames);
   json.Add("frames", frames);
   json.Add("spheres_a", static_cast<double>(morph->GetSpheresA()->GetNumberOfSpheres()));
   json.Add("spheres_b", static_cast<double>(morph->GetSpheresB()->GetNumberOfSpheres()));

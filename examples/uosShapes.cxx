@@ -21,7 +21,9 @@
 #include "uosCommon.h"
 #include "uosSpheres.h"
 
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 namespace uos
 {
@@ -44,11 +46,12 @@ RasteriseMesh(const TriangleMesh * mesh, const itk::ImageBase<3> * grid, const A
   return raster->GetOutput();
 }
 
-/** A grid over both meshes' bounds and two voxels more, `spacing` apart (0: the largest extent /
- * 128). */
+/** A grid over both meshes' bounds and two voxels more, --spacing apart (default the largest
+ * extent / 128), refused if the shapes on it would not fit in --max-memory. */
 ByteVolume::Pointer
-GridAround(const TriangleMesh * a, const TriangleMesh * b, double spacing)
+GridAround(const TriangleMesh * a, const TriangleMesh * b, const Arguments & args)
 {
+  double                spacing = args.GetNumber("spacing", 0.0);
   ByteVolume::PointType low;
   ByteVolume::PointType high;
   double                extent = 0.0;
@@ -66,6 +69,16 @@ GridAround(const TriangleMesh * a, const TriangleMesh * b, double spacing)
   {
     throw std::invalid_argument("--spacing must be positive (and the meshes not empty)");
   }
+  double voxels = 1.0;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    voxels *= std::ceil((high[d] - low[d]) / spacing) + 5.0;
+  }
+  // Measured with the bundled box and sphere at the default spacing: about 60 bytes per voxel (two
+  // rasterised shapes, their signed distances, the frames).
+  std::ostringstream what;
+  what << "the grid of " << std::setprecision(3) << voxels << " voxels at --spacing " << spacing;
+  CheckMemory(args, 64.0 * voxels, what.str());
   const auto           grid = ByteVolume::New();
   ByteVolume::SizeType size;
   for (unsigned int d = 0; d < 3; ++d)
@@ -95,7 +108,7 @@ ReadShapes(const Arguments & args, Json & json)
     {
       const auto mesh1 = ReadMesh(a);
       const auto mesh2 = ReadMesh(b);
-      const auto grid = GridAround(mesh1, mesh2, args.GetNumber("spacing", 0.0));
+      const auto grid = GridAround(mesh1, mesh2, args);
       return { RasteriseMesh(mesh1, grid, args, json, "a"), RasteriseMesh(mesh2, grid, args, json, "b") };
     }
     if (meshA || meshB)
@@ -164,9 +177,8 @@ ShapeFrames(const Arguments & args, Json & json)
     WriteSpheres(spheres.GetPointer(), fileName);
   };
   Stopwatch    total;
-  const double renderSeconds =
-    args.Has("spheres") ? WriteFrames(filter.GetPointer(), pattern, frames, args.Get("montage", ""), writeSpheres)
-                        : WriteFrames(filter.GetPointer(), pattern, frames, args.Get("montage", ""));
+  const double renderSeconds = args.Has("spheres") ? WriteFrames(filter.GetPointer(), args, frames, writeSpheres)
+                                                   : WriteFrames(filter.GetPointer(), args, frames);
   json.Add("frames", frames);
   json.Add("dimension", VDimension);
   json.Add("scale", filter->GetMatching().Alignment.Scale);

@@ -136,9 +136,10 @@ CheckVolumeFormat(const std::string & path)
   }
 }
 
-/** Throws when --spacing asks for more than MaximumSliceFactor new slices per gap. */
+/** Throws when --spacing asks for more than MaximumSliceFactor new slices per gap, or the output
+ * would not fit in --max-memory. */
 void
-CheckSliceFactor(SliceFilter * filter)
+CheckSliceRequest(const Arguments & args, SliceFilter * filter)
 {
   filter->UpdateOutputInformation();
   if (filter->GetSliceFactor() > MaximumSliceFactor)
@@ -147,6 +148,16 @@ CheckSliceFactor(SliceFilter * filter)
                                 " asks for a slice factor of " + std::to_string(filter->GetSliceFactor()) +
                                 "; at most " + std::to_string(static_cast<int>(MaximumSliceFactor)));
   }
+  // Measured on a 256 x 256 x 54 CT at factors 2 to 8: peak = about 8 bytes per output voxel (the
+  // output, its written copy) and 30 per input voxel (slice models, fields); rounded up.
+  const auto & size = filter->GetOutput()->GetLargestPossibleRegion().GetSize();
+  const double outputVoxels =
+    static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]);
+  const double inputVoxels = static_cast<double>(filter->GetInput()->GetLargestPossibleRegion().GetNumberOfPixels());
+  CheckMemory(args,
+              12.0 * outputVoxels + 32.0 * inputVoxels,
+              "the output of " + std::to_string(size[0]) + " x " + std::to_string(size[1]) + " x " +
+                std::to_string(size[2]) + " voxels");
 }
 
 /** Whether a file (not a DICOM directory) holds a volume of 8-bit RGB pixels. */
@@ -185,7 +196,7 @@ ColourSlices(const Arguments & args)
   ConfigureSliceFilter(args, filter->GetModifiableSliceInterpolator());
   SetSliceFactor(args, filter->GetModifiableSliceInterpolator());
   filter->UpdateOutputInformation();
-  CheckSliceFactor(filter->GetModifiableSliceInterpolator());
+  CheckSliceRequest(args, filter->GetModifiableSliceInterpolator());
   WatchProgress(filter, "slices");
   Stopwatch watch;
   filter->Update();
@@ -643,7 +654,7 @@ Slices(int argc, char ** argv)
   const VolumeFile input = ReadVolume(args.Positionals()[0]);
   auto             filter = MakeSliceFilter(args, input.Image);
   SetSliceFactor(args, filter);
-  CheckSliceFactor(filter);
+  CheckSliceRequest(args, filter);
   Stopwatch watch;
   filter->Update();
   const double   seconds = watch.Seconds();
@@ -750,6 +761,7 @@ Evaluate(int argc, char ** argv)
   }
   filter->SetInput(sparse);
   filter->SetNumberOfIntermediateSlices(static_cast<unsigned int>(factor - 1));
+  CheckSliceRequest(args, filter);
   Stopwatch uosWatch;
   filter->Update();
   const double uosSeconds = uosWatch.Seconds();
