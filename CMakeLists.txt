@@ -42,10 +42,11 @@ option(UnionOfSpheres_BUILD_EXAMPLES "Build the uos command line" ON)
 option(UnionOfSpheres_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(UnionOfSpheres_SANITIZE)
   # Pointer overflow stays recoverable so that one finding inside ITK 5.2 can be suppressed
-  # (.ci/ubsan-suppressions.txt); every other UBSan finding stops the test.
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-    -fsanitize-recover=pointer-overflow)
-  add_link_options(-fsanitize=address,undefined)
+  # (.ci/ubsan-suppressions.txt); every other UBSan finding stops the test. float-cast-overflow
+  # (a NaN or out-of-range value cast to an integer) is not part of "undefined"; it is added.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined,float-cast-overflow -fsanitize-recover=pointer-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
