@@ -54,12 +54,14 @@ void
 ConfigureSphereRegistration(TMethod * method, const Arguments & args)
 {
   const itk::MatchingOptions weights = ParseMatchingOptions(args);
-  method->SetPositionWeight(weights.PositionWeight);
-  method->SetRadiusWeight(weights.RadiusWeight);
-  method->SetHeightWeight(weights.HeightWeight);
-  method->SetRefineBySurfaces(!args.Has("no-surface-refine"));
-  method->SetTrimFraction(args.GetNumber("trim", method->GetTrimFraction()));
-  method->SetOutlierFactor(args.GetNumber("outlier-factor", method->GetOutlierFactor()));
+  itk::RegistrationOptions   options = method->GetOptions();
+  options.PositionWeight = weights.PositionWeight;
+  options.RadiusWeight = weights.RadiusWeight;
+  options.HeightWeight = weights.HeightWeight;
+  options.RefineBySurfaces = !args.Has("no-surface-refine");
+  options.TrimFraction = args.GetNumber("trim", options.TrimFraction);
+  options.OutlierFactor = args.GetNumber("outlier-factor", options.OutlierFactor);
+  method->SetOptions(options);
 }
 
 /** iterations, pairs_kept and rms of a registration. */

@@ -73,6 +73,21 @@ struct UnionOfSpheres_EXPORT SphereAlignment
   std::array<double, 3> Offset{ { 0, 0, 0 } };
   /** Uniform scale of the map (the radii are multiplied by it). */
   double Scale{ 1.0 };
+
+  /**@{*/
+  /** Equal when every entry is. */
+  bool
+  operator==(const SphereAlignment & other) const
+  {
+    return std::tie(Dimension, Matrix, Offset, Scale) ==
+           std::tie(other.Dimension, other.Matrix, other.Offset, other.Scale);
+  }
+  bool
+  operator!=(const SphereAlignment & other) const
+  {
+    return !(*this == other);
+  }
+  /**@}*/
 };
 
 /** \brief The spheres mapped by an alignment: centres by the map, radii times its scale. */

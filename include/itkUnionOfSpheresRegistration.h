@@ -90,7 +90,53 @@ struct UnionOfSpheres_EXPORT RegistrationOptions
   bool RefineBySurfaces{ true };
   /** Samples of each union's boundary for RefineBySurfaces, >= 1. */
   SizeValueType NumberOfSurfaceSamples{ 20000 };
+
+  /** Every option, in order: what comparison and printing go through. */
+  auto
+  Tied() const
+  {
+    return std::tie(Kind,
+                    FitDimension,
+                    MaximumNumberOfIterations,
+                    Tolerance,
+                    TrimFraction,
+                    OutlierFactor,
+                    TryAxisAmbiguities,
+                    UseInitialTransform,
+                    InitialTransform,
+                    PositionWeight,
+                    RadiusWeight,
+                    HeightWeight,
+                    RefineBySurfaces,
+                    NumberOfSurfaceSamples);
+  }
+  /**@{*/
+  /** Equal when every option is. */
+  bool
+  operator==(const RegistrationOptions & other) const
+  {
+    return Tied() == other.Tied();
+  }
+  bool
+  operator!=(const RegistrationOptions & other) const
+  {
+    return !(*this == other);
+  }
+  /**@}*/
 };
+
+/** Prints the options a caller sets (not Kind, FitDimension or the initial transform) as
+ * `MaximumNumberOfIterations 30, Tolerance 1e-05, ...` (for PrintSelf). */
+inline std::ostream &
+operator<<(std::ostream & os, const RegistrationOptions & options)
+{
+  return os << "MaximumNumberOfIterations " << options.MaximumNumberOfIterations << ", Tolerance " << options.Tolerance
+            << ", TrimFraction " << options.TrimFraction << ", OutlierFactor " << options.OutlierFactor
+            << " (0 = off), TryAxisAmbiguities " << options.TryAxisAmbiguities << ", PositionWeight "
+            << options.PositionWeight << ", RadiusWeight " << options.RadiusWeight << ", HeightWeight "
+            << options.HeightWeight << ", RefineBySurfaces " << options.RefineBySurfaces << ", NumberOfSurfaceSamples "
+            << options.NumberOfSurfaceSamples;
+}
 
 /** \brief The result of RegisterSpheres(). */
 struct UnionOfSpheres_EXPORT RegistrationResult

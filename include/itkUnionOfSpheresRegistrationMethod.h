@@ -62,7 +62,8 @@ namespace itk
  * Inputs: FixedSpheres (input 0) and MovingSpheres (input 1). Height fields: simplify them first,
  * a few thousand spheres each is plenty. Binary shapes: the surface refinement is as exact as the
  * unions' boundaries, so simplify little or not at all.
- * Parameters (defaults, ranges):
+ * Parameters: InitialTransform, and Options, a RegistrationOptions whose fields are (defaults,
+ * ranges):
  * - MaximumNumberOfIterations (30, >= 1) per start.
  * - Tolerance (1e-5, > 0): the convergence threshold, a fraction of the bounding box's diagonal.
  * - TrimFraction (0.2, [0, 0.9]): share of the matches with the largest residuals left out of each
@@ -73,9 +74,9 @@ namespace itk
  *   the frame, say).
  * - TryAxisAmbiguities (on): the other orientations above; off, only the principal axes as
  *   computed.
- * - InitialTransform (none): if set, the only start; refine a registration of coarse unions (binned
- *   images) on finer ones this way: the coarse one finds the rotation, the fine one the last tenth
- *   of a degree (UnionOfSpheresImageRegistrationMethod does this for two grey images).
+ * - InitialTransform (none; set by SetInitialTransform): if set, the only start; refine a registration of coarse unions
+ * (binned images) on finer ones this way: the coarse one finds the rotation, the fine one the last tenth of a degree
+ * (UnionOfSpheresImageRegistrationMethod does this for two grey images).
  * - PositionWeight (1), RadiusWeight (1), HeightWeight (1): the matching cost's terms, as in
  *   UnionOfSpheresMatcher, by which each mapped fixed sphere finds its partner.
  * - RefineBySurfaces (on): the closest-point refinement on the unions' boundaries (at most
@@ -158,60 +159,12 @@ public:
   itkGetConstObjectMacro(InitialTransform, TransformType);
   /**@}*/
   /**@{*/
-  /** Iteration limit per start, >= 1 (default 30). */
-  itkSetMacro(MaximumNumberOfIterations, unsigned int);
-  itkGetConstMacro(MaximumNumberOfIterations, unsigned int);
-  /**@}*/
-  /**@{*/
-  /** Convergence threshold: the largest move of a corner of the fixed union's bounding box between
-   * two iterations, as a fraction of its diagonal, > 0 (default 1e-5). */
-  itkSetMacro(Tolerance, double);
-  itkGetConstMacro(Tolerance, double);
-  /**@}*/
-  /**@{*/
-  /** Share of the matches with the largest residuals left out of each fit, [0, 0.9] (default 0.2). */
-  itkSetMacro(TrimFraction, double);
-  itkGetConstMacro(TrimFraction, double);
-  /**@}*/
-  /**@{*/
-  /** Matches whose residual is more than this many times the median residual are also left out,
-   * down to half of the matches; >= 1, or 0 for off (default 2). */
-  itkSetMacro(OutlierFactor, double);
-  itkGetConstMacro(OutlierFactor, double);
-  /**@}*/
-  /**@{*/
-  /** Start also from the other orientations (3D: the axes' sign flips; 2D: the rotation sweep's
-   * minima) and keep the best (default on); off, only from the axes as computed. */
-  itkSetMacro(TryAxisAmbiguities, bool);
-  itkGetConstMacro(TryAxisAmbiguities, bool);
-  itkBooleanMacro(TryAxisAmbiguities);
-  /**@}*/
-  /**@{*/
-  /** Weight of the matching cost's position term, > 0 (default 1). */
-  itkSetMacro(PositionWeight, double);
-  itkGetConstMacro(PositionWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Weight of the matching cost's radius term, >= 0 (default 1). */
-  itkSetMacro(RadiusWeight, double);
-  itkGetConstMacro(RadiusWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Weight of the height within the position term (height fields), >= 0 (default 1). */
-  itkSetMacro(HeightWeight, double);
-  itkGetConstMacro(HeightWeight, double);
-  /**@}*/
-  /**@{*/
-  /** Refine the fit by closest points between the unions' boundaries, for unions of the transform's
-   * dimension (default on). */
-  itkSetMacro(RefineBySurfaces, bool);
-  itkGetConstMacro(RefineBySurfaces, bool);
-  itkBooleanMacro(RefineBySurfaces);
-  /**@}*/
-  /**@{*/
-  /** Samples of each union's boundary for RefineBySurfaces, >= 1 (default 20000). */
-  itkSetMacro(NumberOfSurfaceSamples, SizeValueType);
-  itkGetConstMacro(NumberOfSurfaceSamples, SizeValueType);
+  /** The registration's options (RegistrationOptions: iterations, tolerance, trimming, starts,
+   * matching weights, surface refinement, with their defaults and ranges). Kind and FitDimension
+   * follow TransformType and the initial transform follows SetInitialTransform: those fields of
+   * the struct are not used. */
+  itkSetMacro(Options, RegistrationOptions);
+  itkGetConstReferenceMacro(Options, RegistrationOptions);
   /**@}*/
 
   /**@{*/
@@ -259,16 +212,7 @@ protected:
 
 private:
   typename TransformType::ConstPointer m_InitialTransform{};
-  unsigned int                         m_MaximumNumberOfIterations{ 30 };
-  double                               m_Tolerance{ 1e-5 };
-  double                               m_TrimFraction{ 0.2 };
-  double                               m_OutlierFactor{ 2.0 };
-  bool                                 m_TryAxisAmbiguities{ true };
-  double                               m_PositionWeight{ 1.0 };
-  double                               m_RadiusWeight{ 1.0 };
-  double                               m_HeightWeight{ 1.0 };
-  bool                                 m_RefineBySurfaces{ true };
-  SizeValueType                        m_NumberOfSurfaceSamples{ 20000 };
+  RegistrationOptions                  m_Options{};
   unsigned int                         m_NumberOfIterations{ 0 };
   SizeValueType                        m_NumberOfPairsKept{ 0 };
   double                               m_RMS{ 0.0 };

@@ -143,22 +143,12 @@ UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::Gen
   {
     itkExceptionMacro("the fixed and the moving unions of spheres must not be empty");
   }
-  RegistrationOptions options;
+  RegistrationOptions options = m_Options;
   options.Kind = Kind;
   options.FitDimension = TransformDimension;
-  options.MaximumNumberOfIterations = m_MaximumNumberOfIterations;
-  options.Tolerance = m_Tolerance;
-  options.TrimFraction = m_TrimFraction;
-  options.OutlierFactor = m_OutlierFactor;
-  options.TryAxisAmbiguities = m_TryAxisAmbiguities;
-  options.PositionWeight = m_PositionWeight;
-  options.RadiusWeight = m_RadiusWeight;
-  options.HeightWeight = m_HeightWeight;
-  options.RefineBySurfaces = m_RefineBySurfaces;
-  options.NumberOfSurfaceSamples = m_NumberOfSurfaceSamples;
-  if (m_InitialTransform)
+  options.UseInitialTransform = m_InitialTransform != nullptr;
+  if (options.UseInitialTransform)
   {
-    options.UseInitialTransform = true;
     options.InitialTransform = ToAlignment(m_InitialTransform);
   }
   RegistrationResult result;
@@ -189,16 +179,7 @@ UnionOfSpheresRegistrationMethod<TFixedSpheres, TMovingSpheres, TTransform>::Pri
                                                            : "Affine")
      << std::endl;
   os << indent << "InitialTransform: " << m_InitialTransform.GetPointer() << std::endl;
-  os << indent << "MaximumNumberOfIterations: " << m_MaximumNumberOfIterations << std::endl;
-  os << indent << "Tolerance: " << m_Tolerance << std::endl;
-  os << indent << "TrimFraction: " << m_TrimFraction << std::endl;
-  os << indent << "OutlierFactor: " << m_OutlierFactor << std::endl;
-  os << indent << "TryAxisAmbiguities: " << m_TryAxisAmbiguities << std::endl;
-  os << indent << "PositionWeight: " << m_PositionWeight << std::endl;
-  os << indent << "RadiusWeight: " << m_RadiusWeight << std::endl;
-  os << indent << "HeightWeight: " << m_HeightWeight << std::endl;
-  os << indent << "RefineBySurfaces: " << m_RefineBySurfaces << std::endl;
-  os << indent << "NumberOfSurfaceSamples: " << m_NumberOfSurfaceSamples << std::endl;
+  os << indent << "Options: " << m_Options << std::endl;
   os << indent << "NumberOfIterations: " << m_NumberOfIterations << ", NumberOfPairsKept: " << m_NumberOfPairsKept
      << ", RMS: " << m_RMS << ", MeanCost: " << m_MeanCost << std::endl;
 }

@@ -226,7 +226,9 @@ TEST(UnionOfSpheresRegistration, RecoversRotationsOfARoundSliceWithIllDefinedPri
   auto       method = itk::UnionOfSpheresImageRegistrationMethod<Image, Rigid2D>::New();
   method->SetFixedImage(fixed);
   method->SetMovingImage(Moved(fixed, truth));
-  method->GetModifiableSphereRegistration()->SetOutlierFactor(0.0);
+  auto options = method->GetSphereRegistration()->GetOptions();
+  options.OutlierFactor = 0.0;
+  method->GetModifiableSphereRegistration()->SetOptions(options);
   method->Update();
   const double rms = MappingRMS(fixed.GetPointer(), method->GetTransform(), truth.GetPointer());
   std::cout << "-60 degrees, shift (13, 17), no outlier factor: mapping RMS " << rms << " mm" << std::endl;
@@ -286,7 +288,9 @@ TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAlikeOnAnyThreadCountAn
   // Nothing changed: no new run. A parameter of the sphere registration is a change.
   method->Update();
   EXPECT_EQ(runs, 1u);
-  method->GetModifiableSphereRegistration()->SetMaximumNumberOfIterations(1);
+  auto options = method->GetSphereRegistration()->GetOptions();
+  options.MaximumNumberOfIterations = 1;
+  method->GetModifiableSphereRegistration()->SetOptions(options);
   method->Update();
   EXPECT_EQ(runs, 2u);
   EXPECT_EQ(method->GetLevelResults()[1].NumberOfIterations, 1u);
@@ -294,7 +298,7 @@ TEST(UnionOfSpheresRegistration, ImageMethodRunsItsLevelsAlikeOnAnyThreadCountAn
   std::ostringstream printed;
   method->Print(printed);
   EXPECT_NE(printed.str().find("ShrinkFactorsPerLevel: 4 2"), std::string::npos);
-  EXPECT_NE(printed.str().find("MaximumNumberOfIterations: 1"), std::string::npos);
+  EXPECT_NE(printed.str().find("MaximumNumberOfIterations 1,"), std::string::npos);
 
   // Bad input: no levels, a zero factor, a binning that leaves less than 2x2 pixels, no moving image.
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
@@ -703,7 +707,9 @@ TEST(UnionOfSpheresRegistration, RecoversA3DRigidMotionAndASimilarity)
     if (!simplified)
     {
       // Without the refinement the spheres' fit alone is several times off.
-      rigid->SetRefineBySurfaces(false);
+      auto options = rigid->GetOptions();
+      options.RefineBySurfaces = false;
+      rigid->SetOptions(options);
       rigid->Update();
       EXPECT_GT(RotationDifferenceDegrees(rigid->GetTransform()->GetMatrix(), euler->GetMatrix(), 1, 1),
                 2.0 * rigidAngle);
@@ -733,7 +739,9 @@ TEST(UnionOfSpheresRegistration, TransformTypesChooseTheirFitByKindNotParameterC
   auto rigid = itk::UnionOfSpheresRegistrationMethod<Solid, Solid, Rigid3D>::New();
   rigid->SetFixedSpheres(SolidSpheres(solid, true));
   rigid->SetMovingSpheres(SolidSpheres(MovedSolid(solid.GetPointer(), grow.GetPointer()), true));
-  rigid->SetRefineBySurfaces(false);
+  auto options = rigid->GetOptions();
+  options.RefineBySurfaces = false;
+  rigid->SetOptions(options);
   rigid->Update();
   const auto matrix = rigid->GetTransform()->GetMatrix();
   const auto gram = matrix.GetTranspose() * matrix.GetVnlMatrix();
