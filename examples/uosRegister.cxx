@@ -23,6 +23,7 @@
 #include "itkSimilarity3DTransform.h"
 #include "itkTransformFileWriter.h"
 #include "itkUnionOfSpheresIntensityRefinement.h"
+#include "itkUnionOfSpheresBinaryImageRegistrationMethod.h"
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkVersorRigid3DTransform.h"
@@ -47,8 +48,7 @@ WithGreyRegistrationOptions(std::vector<std::string> own)
   return own;
 }
 
-/** The sphere registration's parameters from --weights, --trim, --outlier-factor and
- * --no-surface-refine. */
+/** The sphere registration's parameters from --weights, --trim and --outlier-factor. */
 template <typename TMethod>
 void
 ConfigureSphereRegistration(TMethod * method, const Arguments & args)
@@ -58,7 +58,6 @@ ConfigureSphereRegistration(TMethod * method, const Arguments & args)
   options.PositionWeight = weights.PositionWeight;
   options.RadiusWeight = weights.RadiusWeight;
   options.HeightWeight = weights.HeightWeight;
-  options.RefineBySurfaces = !args.Has("no-surface-refine");
   options.TrimFraction = args.GetNumber("trim", options.TrimFraction);
   options.OutlierFactor = args.GetNumber("outlier-factor", options.OutlierFactor);
   method->SetOptions(options);
@@ -71,23 +70,6 @@ ReportFit(unsigned int iterations, itk::SizeValueType pairsKept, double rms, Jso
   json.Add("iterations", iterations);
   json.Add("pairs_kept", static_cast<double>(pairsKept));
   json.Add("rms", rms);
-}
-
-/** The transform each update of a registration method makes anew: it outlives the method. */
-template <typename TTransform, typename TSpheres>
-typename TTransform::ConstPointer
-RunRegistration(const TSpheres * fixed, const TSpheres * moving, const Arguments & args, Json & json)
-{
-  using Method = itk::UnionOfSpheresRegistrationMethod<TSpheres, TSpheres, TTransform>;
-  auto method = Method::New();
-  method->SetFixedSpheres(fixed);
-  method->SetMovingSpheres(moving);
-  ConfigureSphereRegistration(method.GetPointer(), args);
-  Stopwatch watch;
-  method->Update();
-  json.Add("register_seconds", watch.Seconds());
-  ReportFit(method->GetNumberOfIterations(), method->GetNumberOfPairsKept(), method->GetRMS(), json);
-  return method->GetTransform();
 }
 
 /** matrix, offset, angle_degrees (2D) and scale of a transform. */
@@ -248,13 +230,39 @@ template <unsigned int VDimension, typename TTransform>
 void
 RegisterBinary(const Arguments & args, Json & json)
 {
-  Json       a;
-  Json       b;
-  const auto spheresFixed = BuildBinarySpheres<VDimension>(args.Positionals()[0], args, a);
-  const auto spheresMoving = BuildBinarySpheres<VDimension>(args.Positionals()[1], args, b);
-  json.AddRaw("fixed", a.Str());
-  json.AddRaw("moving", b.Str());
-  const auto transform = RunRegistration<TTransform>(spheresFixed.GetPointer(), spheresMoving.GetPointer(), args, json);
+  using Method = itk::UnionOfSpheresBinaryImageRegistrationMethod<itk::Image<int, VDimension>, TTransform>;
+  auto method = Method::New();
+  for (unsigned int j = 0; j < 2; ++j)
+  {
+    const auto object = ReadObject<VDimension>(args.Positionals()[j], args);
+    if (!itk::UnionOfSpheresImageStages::JointIntensityRange<itk::Image<int, VDimension>>({ object }).second)
+    {
+      throw std::invalid_argument(EmptyObjectMessage(args.Positionals()[j], args));
+    }
+    j == 0 ? method->SetFixedImage(object) : method->SetMovingImage(object);
+  }
+  if (args.Has("shrink"))
+  {
+    method->SetShrinkFactor(static_cast<unsigned int>(args.GetWholeNumber("shrink", 0, 1, 64)));
+  }
+  method->SetTargetNumberOfSpheres(
+    static_cast<itk::SizeValueType>(args.GetWholeNumber("target", method->GetTargetNumberOfSpheres(), 0, 1e9)));
+  if (args.Has("no-surface-refine"))
+  {
+    method->SetNumberOfSurfaceSamples(0);
+  }
+  ConfigureSphereRegistration(method->GetModifiableSphereRegistration(), args);
+  WatchProgress(method, "register");
+  method->Update();
+  const auto * spheres = method->GetSphereRegistration();
+  json.Add("shrink", method->GetEffectiveShrinkFactor());
+  json.Add("fixed_spheres", static_cast<double>(method->GetNumberOfFixedSpheres()));
+  json.Add("moving_spheres", static_cast<double>(method->GetNumberOfMovingSpheres()));
+  json.Add("model_seconds", method->GetModelSeconds());
+  json.Add("register_seconds", method->GetRegistrationSeconds());
+  json.Add("surface_fit_seconds", method->GetSurfaceFitSeconds());
+  ReportFit(spheres->GetNumberOfIterations(), spheres->GetNumberOfPairsKept(), spheres->GetRMS(), json);
+  typename TTransform::ConstPointer transform = method->GetTransform();
   ReportTransform(transform.GetPointer(), args, json);
   if (args.Has("resampled"))
   {
@@ -274,39 +282,44 @@ Register(int argc, char ** argv)
   Arguments args(argc, argv, 2, { "binary", "invert", "refine", "no-surface-refine", "json", "help" });
   if (args.Has("help"))
   {
-    std::cout << "usage: uos register FIXED MOVING --transform rigid|similarity|affine [--out T.tfm]\n"
-                 "                   [--resampled OUT] [--refine] [--binary | --label V] [--shrink F]\n"
-                 "                   [--sphericity S] [--weights wp,ws,wf,wz] [--trim F] [--outlier-factor K]\n"
-                 "                   [--no-surface-refine] [--json]\n"
-                 "Registers two images by matching their unions of spheres, with no starting guess: moments,\n"
-                 "then matching, least-squares fit and trimming repeated, from every orientation the\n"
-                 "axes leave open (2D: a sweep of the rotation, each angle placed where like spheres vote).\n"
-                 "Grey 2D images (height fields; every start on the images binned F x F, --shrink F\n"
-                 "default 2, then one refinement on the full images) or, with --binary / --label V, the\n"
-                 "objects of 2D or 3D binary images, whose fit is then refined by closest points between\n"
-                 "the unions' boundaries. --weights as in uos match (wf does not apply: partners are the\n"
-                 "nearest by position, radius and height).\n"
-                 "  --sphericity S    how much the unions are simplified (default 0.65; up to 1, least)\n"
-                 "  --trim F          share of the matches with the largest residuals each fit leaves out\n"
-                 "                    (default 0.2, 0 to 0.9)\n"
-                 "  --outlier-factor K  each fit also leaves out matches more than K times the median\n"
-                 "                    residual off, down to half of them (default 2, at least 1; 0: off)\n"
-                 "  --no-surface-refine  (binary) the spheres' fit as it is\n"
-                 "  --out T.tfm       the transform as an ITK transform file\n"
-                 "  --resampled OUT   the moving image resampled onto the fixed grid\n"
-                 "  --refine          (grey) the binned images' result as the start of ITK's v4 intensity\n"
-                 "                    registration (mean squares, regular-step gradient descent) on the full\n"
-                 "                    images, in place of the full images' spheres (a third of the time; it\n"
-                 "                    ends at the mean squares optimum); spheres_result keeps the spheres' own\n"
-                 "                    transform\n"
-                 "  --json            matrix (row-major) and offset (x_moving = matrix * x_fixed + offset,\n"
-                 "                    ITK's convention), angle_degrees (2D), scale, iterations, pairs_kept,\n"
-                 "                    rms (mm), seconds per stage\n";
+    std::cout
+      << "usage: uos register FIXED MOVING --transform rigid|similarity|affine [--out T.tfm]\n"
+         "                   [--resampled OUT] [--refine] [--binary | --label V] [--shrink F]\n"
+         "                   [--sphericity S | --target N] [--weights wp,ws,wf,wz] [--trim F]\n"
+         "                   [--outlier-factor K]\n"
+         "                   [--no-surface-refine] [--json]\n"
+         "Registers two images by matching their unions of spheres, with no starting guess: moments,\n"
+         "then matching, least-squares fit and trimming repeated, from every orientation the\n"
+         "axes leave open (2D: a sweep of the rotation, each angle placed where like spheres vote).\n"
+         "Grey 2D images (height fields; every start on the images binned F x F, --shrink F\n"
+         "default 2, then one refinement on the full images) or, with --binary / --label V, the\n"
+         "objects of 2D or 3D binary images: their unions built on the images binned F x F (x F)\n"
+         "(--shrink F, default the least that leaves 300000 pixels) and simplified to --target N spheres (default\n"
+         "4000), then the fit refined by closest points between the objects' boundary pixels where\n"
+         "the two grids overlap. --weights as in uos match (wf does not apply: partners are the\n"
+         "nearest by position, radius and height).\n"
+         "  --sphericity S    (grey) how much the unions are simplified (default 0.65; up to 1, least)\n"
+         "  --trim F          share of the matches with the largest residuals each fit leaves out\n"
+         "                    (default 0.2, 0 to 0.9)\n"
+         "  --outlier-factor K  each fit also leaves out matches more than K times the median\n"
+         "                    residual off, down to half of them (default 2, at least 1; 0: off)\n"
+         "  --no-surface-refine  (binary) the spheres' fit as it is, without the boundary fit\n"
+         "  --out T.tfm       the transform as an ITK transform file\n"
+         "  --resampled OUT   the moving image resampled onto the fixed grid\n"
+         "  --refine          (grey) the binned images' result as the start of ITK's v4 intensity\n"
+         "                    registration (mean squares, regular-step gradient descent) on the full\n"
+         "                    images, in place of the full images' spheres (a third of the time; it\n"
+         "                    ends at the mean squares optimum); spheres_result keeps the spheres' own\n"
+         "                    transform\n"
+         "  --json            matrix (row-major) and offset (x_moving = matrix * x_fixed + offset,\n"
+         "                    ITK's convention), angle_degrees (2D), scale, iterations, pairs_kept,\n"
+         "                    rms (mm), seconds per stage\n";
     return 0;
   }
-  args.Expect(2,
-              WithGreyRegistrationOptions(
-                { "transform", "out", "refine", "resampled", "binary", "label", "no-surface-refine", "json" }));
+  args.Expect(
+    2,
+    WithGreyRegistrationOptions(
+      { "transform", "out", "refine", "resampled", "binary", "label", "target", "no-surface-refine", "json" }));
   CheckOutputs({ args.Positionals()[0], args.Positionals()[1] }, { args.Get("out"), args.Get("resampled") });
   const std::string kind = args.Get("transform", "rigid");
   if (kind != "rigid" && kind != "similarity" && kind != "affine")
@@ -322,8 +335,7 @@ Register(int argc, char ** argv)
   Stopwatch total;
   json.Add("transform", kind);
   const bool binary = args.Has("binary") || args.Has("label");
-  // Simplified unions register much faster (a 3D label of 100k spheres: 12 s instead of 98 s);
-  // the surface refinement of binary shapes is the more exact the less they are simplified.
+  // Simplified grey unions register much faster.
   args.SetDefault("sphericity", "0.65");
   if (dimension == 2 && !binary)
   {

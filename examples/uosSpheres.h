@@ -83,16 +83,15 @@ SimplifyIfAsked(TSpheres * spheres, const Arguments & args, Json & json)
   return simplified;
 }
 
-/** Builds the union of the object of a 2D or 3D binary image file (non-zero pixels, or those equal
- * to --label), measures it, simplifies it if asked, and adds the figures to `json`. */
+/** The object of a 2D or 3D binary or label image file as a 0/1 image: its non-zero pixels, or
+ * those equal to --label. Read as double, so that a float file's labels (0.5, NaN, 1e30) are seen
+ * as they are, never cast to an integer type that cannot hold them; a pixel that is not finite is
+ * refused. */
 template <unsigned int VDimension>
-typename itk::UnionOfSpheres<double, VDimension>::Pointer
-BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & json)
+typename itk::Image<int, VDimension>::Pointer
+ReadObject(const std::string & fileName, const Arguments & args)
 {
   using LabelImage = itk::Image<int, VDimension>;
-  using Spheres = itk::UnionOfSpheres<double, VDimension>;
-  // Read as double, so that a float file's labels (0.5, NaN, 1e30) are seen as they are, never cast
-  // to an integer type that cannot hold them; the object becomes the 1s of a 0/1 image.
   const auto   values = ReadImage<itk::Image<double, VDimension>>(fileName);
   const double label =
     args.Has("label") ? args.GetWholeNumber("label", 1, -std::ldexp(1.0, 53), std::ldexp(1.0, 53)) : 0.0;
@@ -111,8 +110,29 @@ BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & 
     }
     out.Set(args.Has("label") ? in.Get() == label : in.Get() != 0.0);
   }
-  const int foreground = 1;
-  auto      builder = itk::BinaryImageToUnionOfSpheresFilter<LabelImage, Spheres>::New();
+  return image;
+}
+
+/** The message for an object file without a pixel of the object. */
+inline std::string
+EmptyObjectMessage(const std::string & fileName, const Arguments & args)
+{
+  return fileName +
+         (args.Has("label") ? " has no pixel of --label " + args.Get("label") : std::string(" has no non-zero pixel")) +
+         ": the object is empty";
+}
+
+/** Builds the union of the object of a 2D or 3D binary image file (ReadObject()), measures it,
+ * simplifies it if asked, and adds the figures to `json`. */
+template <unsigned int VDimension>
+typename itk::UnionOfSpheres<double, VDimension>::Pointer
+BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & json)
+{
+  using LabelImage = itk::Image<int, VDimension>;
+  using Spheres = itk::UnionOfSpheres<double, VDimension>;
+  const auto image = ReadObject<VDimension>(fileName, args);
+  const int  foreground = 1;
+  auto       builder = itk::BinaryImageToUnionOfSpheresFilter<LabelImage, Spheres>::New();
   builder->SetInput(image);
   builder->SetForegroundValue(foreground);
   WatchProgress(builder, "spheres");
@@ -121,10 +141,7 @@ BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & 
   const double seconds = watch.Seconds();
   if (builder->GetOutput()->GetNumberOfSpheres() == 0)
   {
-    throw std::invalid_argument(
-      fileName +
-      (args.Has("label") ? " has no pixel of --label " + args.Get("label") : std::string(" has no non-zero pixel")) +
-      ": the object is empty");
+    throw std::invalid_argument(EmptyObjectMessage(fileName, args));
   }
   const auto fidelity = itk::MeasureBinaryFidelity(image.GetPointer(), foreground, builder->GetOutput());
   json.Add("spheres", static_cast<double>(builder->GetOutput()->GetNumberOfSpheres()));

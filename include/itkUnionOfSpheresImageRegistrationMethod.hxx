@@ -169,35 +169,14 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
   {
     LevelResult level;
     level.ShrinkFactor = factor;
-    // The two unions are independent: built side by side on the filter's threader (CGAL's
-    // triangulation is single-threaded); the first error is rethrown as it was thrown.
+    // The two unions are independent: built side by side on the filter's threader.
     const ImageType *                    images[2] = { fixed, moving };
     double *                             seconds[2] = { &level.FixedModelSeconds, &level.MovingModelSeconds };
     typename UnionOfSpheresType::Pointer spheres[2];
-    std::exception_ptr                   errors[2];
-    MultiThreaderBase *                  threader = this->GetMultiThreader();
-    threader->SetNumberOfWorkUnits(std::min(2u, this->GetNumberOfWorkUnits()));
-    threader->ParallelizeArray(
-      0,
-      2,
-      [&](SizeValueType j) {
-        try
-        {
-          spheres[j] = BuildModel(images[j], factor, lo, hi, *seconds[j]);
-        }
-        catch (...)
-        {
-          errors[j] = std::current_exception();
-        }
-      },
-      nullptr);
-    for (const auto & error : errors)
-    {
-      if (error)
-      {
-        std::rethrow_exception(error);
-      }
-    }
+    UnionOfSpheresImageStages::RunTwoSideBySide(
+      this->GetMultiThreader(), this->GetNumberOfWorkUnits(), [&](SizeValueType j) {
+        spheres[j] = BuildModel(images[j], factor, lo, hi, *seconds[j]);
+      });
     const auto & fixedSpheres = spheres[0];
     const auto & movingSpheres = spheres[1];
     level.NumberOfFixedSpheres = fixedSpheres->GetNumberOfSpheres();

@@ -25,11 +25,13 @@
 #include "itkInterpolateImageFunction.h"
 #include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkMinimumMaximumImageCalculator.h"
+#include "itkMultiThreaderBase.h"
 #include "itkUnionOfSpheresInterpolation.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <ostream>
 #include <tuple>
 #include <type_traits>
@@ -112,6 +114,38 @@ inline double
 SecondsSince(std::chrono::steady_clock::time_point start)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/** Runs job(0) and job(1) side by side on `threader` (two work units at most, `workUnits` if fewer;
+ * CGAL's triangulations are single-threaded, so two unions are best built this way) and rethrows
+ * the first error as it was thrown. */
+template <typename TJob>
+void
+RunTwoSideBySide(MultiThreaderBase * threader, unsigned int workUnits, const TJob & job)
+{
+  std::exception_ptr errors[2];
+  threader->SetNumberOfWorkUnits(std::min(2u, workUnits));
+  threader->ParallelizeArray(
+    0,
+    2,
+    [&](SizeValueType j) {
+      try
+      {
+        job(j);
+      }
+      catch (...)
+      {
+        errors[j] = std::current_exception();
+      }
+    },
+    nullptr);
+  for (const auto & error : errors)
+  {
+    if (error)
+    {
+      std::rethrow_exception(error);
+    }
+  }
 }
 
 /** A blended value as a pixel: integer types rounded and clamped to their range. */

@@ -27,6 +27,7 @@
 #include "itkScaleVersor3DTransform.h"
 #include "itkEuler3DTransform.h"
 #include "itkAffineTransform.h"
+#include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkMultiThreaderBase.h"
 #include "itkUnionOfSpheresPointSetToPointSetMetricv4.h"
@@ -35,6 +36,7 @@
 #include "itkImageFileReader.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
+#include "itkUnionOfSpheresBinaryImageRegistrationMethod.h"
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
@@ -880,4 +882,94 @@ TEST(UnionOfSpheresRegistration, UnionBoundarySamplesLieOnTheOutlineOnly)
   UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>(
     [&] { static_cast<void>(itk::SampleUnionBoundary(circles, 0)); },
     "SampleUnionBoundary: bad dimension, arrays or number of samples");
+}
+
+namespace
+{
+/** The voxels of CraniumCTInferior above `threshold` HU, 1 inside and 0 outside. */
+Volume::Pointer
+CraniumAbove(double threshold)
+{
+  const auto ct = UnionOfSpheresTest::ReadInput<itk::Image<short, 3>>("CraniumCTInferior.mha");
+  auto       mask = Volume::New();
+  mask->CopyInformation(ct);
+  mask->SetRegions(ct->GetLargestPossibleRegion());
+  mask->Allocate();
+  itk::ImageRegionConstIterator<itk::Image<short, 3>> in(ct, ct->GetLargestPossibleRegion());
+  for (itk::ImageRegionIterator<Volume> out(mask, mask->GetLargestPossibleRegion()); !out.IsAtEnd(); ++in, ++out)
+  {
+    out.Set(in.Get() > threshold);
+  }
+  return mask;
+}
+} // namespace
+
+// A real head CT's bone (thin, detailed) and head (a smooth outline whose spheres pin its pose to a
+// few degrees only), turned 20 degrees about z and 10 about x and shifted, parts of them out of the
+// field of view: the spheres find the pose from the moments' starts, the boundary fit on the
+// overlap of the grids makes it exact.
+TEST(UnionOfSpheresRegistration, BinaryVolumesOfARealHeadFitToATenthOfADegree)
+{
+  using Rigid3D = itk::VersorRigid3DTransform<double>;
+  using Method = itk::UnionOfSpheresBinaryImageRegistrationMethod<Volume, Rigid3D>;
+  for (const double threshold : { 300.0, -300.0 })
+  {
+    const auto                      fixed = CraniumAbove(threshold);
+    const auto &                    size = fixed->GetLargestPossibleRegion().GetSize();
+    itk::ContinuousIndex<double, 3> middle;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      middle[d] = 0.5 * (static_cast<double>(size[d]) - 1.0);
+    }
+    itk::Point<double, 3> center;
+    fixed->TransformContinuousIndexToPhysicalPoint(middle, center);
+    auto truth = itk::Euler3DTransform<double>::New();
+    truth->SetCenter(center);
+    truth->SetRotation(10.0 / DegreesPerRadian, 0.0, 20.0 / DegreesPerRadian);
+    truth->SetTranslation(itk::Vector<double, 3>(std::array<double, 3>{ { 6, -4, 3 } }.data()));
+    const auto moving = MovedSolid(fixed.GetPointer(), truth.GetPointer());
+
+    Rigid3D::ConstPointer found[2];
+    for (const unsigned int workUnits : { 1u, 2u })
+    {
+      auto method = Method::New();
+      method->SetFixedImage(fixed);
+      method->SetMovingImage(moving);
+      method->SetNumberOfWorkUnits(workUnits);
+      method->Update();
+      found[workUnits - 1] = method->GetTransform();
+      if (workUnits == 1)
+      {
+        const double angle = RotationDifferenceDegrees(found[0]->GetMatrix(), truth->GetMatrix(), 1, 1);
+        const double rms = ObjectMappingRMS(fixed.GetPointer(), found[0].GetPointer(), truth.GetPointer());
+        const double spheresAngle =
+          RotationDifferenceDegrees(method->GetSpheresTransform()->GetMatrix(), truth->GetMatrix(), 1, 1);
+        std::cout << "above " << threshold << " HU, binned by " << method->GetEffectiveShrinkFactor() << ": "
+                  << method->GetNumberOfFixedSpheres() << " spheres, the spheres' fit " << spheresAngle
+                  << " degrees off, after the boundary fit " << angle << " degrees and " << rms << " mm ("
+                  << method->GetModelSeconds() << " + " << method->GetRegistrationSeconds() << " + "
+                  << method->GetSurfaceFitSeconds() << " s)" << std::endl;
+        EXPECT_LT(angle, 0.2);
+        EXPECT_LT(rms, 0.3);
+        UnionOfSpheresTest::ExpectBasicObjectMethods(method.GetPointer(),
+                                                     "UnionOfSpheresBinaryImageRegistrationMethod",
+                                                     "ProcessObject",
+                                                     { "ForegroundValue",
+                                                       "ShrinkFactor",
+                                                       "TargetNumberOfSpheres",
+                                                       "NumberOfSurfaceSamples",
+                                                       "SurfaceTrimFraction",
+                                                       "SphereRegistration" });
+      }
+    }
+    // The same for any number of threads.
+    EXPECT_EQ(found[0]->GetParameters(), found[1]->GetParameters());
+  }
+
+  // An image without the object is refused, naming what is missing.
+  auto method = Method::New();
+  method->SetFixedImage(CraniumAbove(300.0));
+  method->SetMovingImage(CraniumAbove(1e4));
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { method->Update(); },
+                                                              "the moving image has no pixel of ForegroundValue 1");
 }
