@@ -103,6 +103,13 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> shapes ${in}/ShapeBox.off ${in}/ShapeSphere.off sh%d.mha --frames 3 --spacing 0.0001")
   uos_refusal(MaximumMemoryNotANumber "--max-memory takes a number, not 'abc'"
     "$<TARGET_FILE:uos> spheres ${in}/FatMRISlice.png s.vtk --max-memory abc")
+  # A real head CT's bone is nearly symmetric about its left-right mid-plane.
+  add_test(NAME uos.mirror.HeadVolumeHasALeftRightSymmetryPlane
+    COMMAND uos mirror ${PROJECT_SOURCE_DIR}/test/Input/CraniumCTInferior.mha --threshold 300 --json)
+  set_tests_properties(uos.mirror.HeadVolumeHasALeftRightSymmetryPlane PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"symmetry_normal\": \\[0\\.99[0-9]*, -?0\\.[01][0-9]*, -?0\\.[01][0-9]*\\]")
+  uos_refusal(MirrorVolumeWithoutTheObject "CraniumCTInferior.mha has no pixel above --threshold 90000: the object is empty"
+    "$<TARGET_FILE:uos> mirror ${in}/CraniumCTInferior.mha --threshold 90000")
   # Float labels are objects as they are: 0.5 is not cast to 0.
   add_test(NAME uos.spheres.BinaryFloatLabelsKeepTheirValue COMMAND sh -c "mkdir -p ${scratch} && cd ${scratch} && printf 'NRRD0004\\ntype: float\\ndimension: 2\\nsizes: 2 2\\nencoding: raw\\nendian: little\\n\\n' > half.nrrd && for i in 1 2 3 4; do printf '\\000\\000\\000\\077' >> half.nrrd; done && $<TARGET_FILE:uos> spheres half.nrrd s.vtk --binary --json")
   set_tests_properties(uos.spheres.BinaryFloatLabelsKeepTheirValue PROPERTIES

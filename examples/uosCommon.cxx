@@ -427,9 +427,16 @@ WriteMontage(const std::vector<itk::Image<float, 2>::ConstPointer> & frames, con
   {
     throw std::invalid_argument("no frames for the montage");
   }
-  const auto size = frames[0]->GetLargestPossibleRegion().GetSize();
-  float      lo = itk::NumericTraits<float>::max();
-  float      hi = itk::NumericTraits<float>::NonpositiveMin();
+  // Frames side by side, top-aligned; a shorter one leaves black below it.
+  std::vector<itk::IndexValueType> left{ 0 };
+  itk::SizeValueType               height = 0;
+  for (const auto & frame : frames)
+  {
+    left.push_back(left.back() + static_cast<itk::IndexValueType>(frame->GetLargestPossibleRegion().GetSize(0)));
+    height = std::max(height, frame->GetLargestPossibleRegion().GetSize(1));
+  }
+  float lo = itk::NumericTraits<float>::max();
+  float hi = itk::NumericTraits<float>::NonpositiveMin();
   for (const auto & frame : frames)
   {
     for (itk::ImageRegionConstIterator<Frame> it(frame, frame->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
@@ -440,14 +447,14 @@ WriteMontage(const std::vector<itk::Image<float, 2>::ConstPointer> & frames, con
   }
   const double scale = hi > lo ? 255.0 / (hi - lo) : 0.0;
   auto         montage = Montage::New();
-  montage->SetRegions(Montage::SizeType{ { size[0] * frames.size(), size[1] } });
-  montage->Allocate();
+  montage->SetRegions(Montage::SizeType{ { static_cast<itk::SizeValueType>(left.back()), height } });
+  montage->Allocate(true);
   for (std::size_t f = 0; f < frames.size(); ++f)
   {
     for (itk::ImageRegionConstIterator<Frame> it(frames[f], frames[f]->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
     {
       const auto         index = it.GetIndex() - frames[f]->GetLargestPossibleRegion().GetIndex();
-      Montage::IndexType at{ { static_cast<itk::IndexValueType>(f * size[0]) + index[0], index[1] } };
+      Montage::IndexType at{ { left[f] + index[0], index[1] } };
       montage->SetPixel(at, static_cast<unsigned char>(std::lround((it.Get() - lo) * scale)));
     }
   }

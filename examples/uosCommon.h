@@ -201,15 +201,16 @@ ParseMatchingOptions(const Arguments & args, itk::MatchingOptions defaults = {})
 std::string
 FrameFileName(const std::string & pattern, unsigned int i);
 
-/** Writes frames (all the same size) side by side as one 8-bit PNG, the joint range mapped to
- * 0..255. */
+/** Writes frames side by side, top-aligned, as one 8-bit PNG, the joint range mapped to 0..255 (below
+ * a shorter frame: 0). */
 void
 WriteMontage(const std::vector<itk::Image<float, 2>::ConstPointer> & frames, const std::string & fileName);
 
-/** The frame to show in the montage: a 2D frame itself, the middle slice of a 3D one. */
+/** The frame to show in the montage: a 2D frame itself, the middle slice of a 3D one across
+ * `cutAxis` (2: axial in a DICOM volume, 1: coronal). */
 template <typename TImage>
 itk::Image<float, 2>::ConstPointer
-MontageView(const TImage * frame)
+MontageView(const TImage * frame, unsigned int cutAxis = 2)
 {
   using View = itk::Image<float, 2>;
   if constexpr (std::is_same<typename TImage::PixelType, itk::RGBPixel<unsigned char>>::value)
@@ -230,8 +231,8 @@ MontageView(const TImage * frame)
   else
   {
     auto region = frame->GetLargestPossibleRegion();
-    region.SetIndex(2, region.GetIndex(2) + static_cast<itk::IndexValueType>(region.GetSize(2) / 2));
-    region.SetSize(2, 0);
+    region.SetIndex(cutAxis, region.GetIndex(cutAxis) + static_cast<itk::IndexValueType>(region.GetSize(cutAxis) / 2));
+    region.SetSize(cutAxis, 0);
     const auto extract = itk::ExtractImageFilter<TImage, View>::New();
     extract->SetInput(frame);
     extract->SetExtractionRegion(region);

@@ -25,6 +25,7 @@
 #include "itkUnionOfSpheresIntensityRefinement.h"
 #include "itkUnionOfSpheresBinaryImageRegistrationMethod.h"
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
+#include "itkUnionOfSpheresMirrorSymmetry.h"
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkVersorRigid3DTransform.h"
 #include "itkEuler2DTransform.h"
@@ -154,12 +155,12 @@ WriteResampled(const TImage * fixed, const TImage * moving, const TTransform * t
   writer->Update();
 }
 
-/** Coarse to fine (UnionOfSpheresImageRegistrationMethod): every start on the images binned
- * --shrink F (default 2), then, unless `coarseOnly`, one on the full images. */
-template <typename TTransform>
-typename TTransform::ConstPointer
-RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Arguments & args, Json & json,
-                   bool coarseOnly = false)
+/** A grey registration (UnionOfSpheresImageRegistrationMethod) configured coarse to fine: every
+ * start on the images binned --shrink F (default 2), then, unless `coarseOnly`, one on the full
+ * images; --height-scale, --invert, --sphericity and the sphere registration's options. */
+template <typename TMethod>
+void
+ConfigureGreyRegistration(TMethod * method, const Arguments & args, bool coarseOnly = false)
 {
   const double              shrink = args.GetWholeNumber("shrink", 2, 1, 64);
   std::vector<unsigned int> levels{ static_cast<unsigned int>(shrink) };
@@ -167,9 +168,6 @@ RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Argu
   {
     levels.push_back(1);
   }
-  auto method = itk::UnionOfSpheresImageRegistrationMethod<GreyImage, TTransform>::New();
-  method->SetFixedImage(fixed);
-  method->SetMovingImage(moving);
   method->SetShrinkFactorsPerLevel(levels);
   itk::HeightFieldModelOptions model;
   model.HeightScale = args.GetNumberAtLeast("height-scale", 0.0, 0.0);
@@ -177,8 +175,13 @@ RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Argu
   model.Sphericity = args.GetNumber("sphericity", 0.65);
   method->SetModelOptions(model);
   ConfigureSphereRegistration(method->GetModifiableSphereRegistration(), args);
-  method->Update();
+}
 
+/** levels: the figures of each level of an updated grey registration. */
+template <typename TMethod>
+void
+ReportGreyLevels(const TMethod * method, Json & json)
+{
   std::string levelFigures;
   for (const auto & level : method->GetLevelResults())
   {
@@ -197,6 +200,54 @@ RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Argu
     levelFigures += (levelFigures.empty() ? "[" : ", ") + figures.Str();
   }
   json.AddRaw("levels", levelFigures + "]");
+}
+
+/** A binary registration (UnionOfSpheresBinaryImageRegistrationMethod) configured by --shrink,
+ * --target, --no-surface-refine and the sphere registration's options. */
+template <typename TMethod>
+void
+ConfigureBinaryRegistration(TMethod * method, const Arguments & args)
+{
+  if (args.Has("shrink"))
+  {
+    method->SetShrinkFactor(static_cast<unsigned int>(args.GetWholeNumber("shrink", 0, 1, 64)));
+  }
+  method->SetTargetNumberOfSpheres(
+    static_cast<itk::SizeValueType>(args.GetWholeNumber("target", method->GetTargetNumberOfSpheres(), 0, 1e9)));
+  if (args.Has("no-surface-refine"))
+  {
+    method->SetNumberOfSurfaceSamples(0);
+  }
+  ConfigureSphereRegistration(method->GetModifiableSphereRegistration(), args);
+}
+
+/** The figures of an updated binary registration. */
+template <typename TMethod>
+void
+ReportBinaryFit(const TMethod * method, Json & json)
+{
+  const auto * spheres = method->GetSphereRegistration();
+  json.Add("shrink", method->GetEffectiveShrinkFactor());
+  json.Add("fixed_spheres", static_cast<double>(method->GetNumberOfFixedSpheres()));
+  json.Add("moving_spheres", static_cast<double>(method->GetNumberOfMovingSpheres()));
+  json.Add("model_seconds", method->GetModelSeconds());
+  json.Add("register_seconds", method->GetRegistrationSeconds());
+  json.Add("surface_fit_seconds", method->GetSurfaceFitSeconds());
+  ReportFit(spheres->GetNumberOfIterations(), spheres->GetNumberOfPairsKept(), spheres->GetRMS(), json);
+}
+
+/** Coarse to fine (ConfigureGreyRegistration()), the levels' figures in `json`. */
+template <typename TTransform>
+typename TTransform::ConstPointer
+RegisterGreyImages(const GreyImage * fixed, const GreyImage * moving, const Arguments & args, Json & json,
+                   bool coarseOnly = false)
+{
+  auto method = itk::UnionOfSpheresImageRegistrationMethod<GreyImage, TTransform>::New();
+  method->SetFixedImage(fixed);
+  method->SetMovingImage(moving);
+  ConfigureGreyRegistration(method.GetPointer(), args, coarseOnly);
+  method->Update();
+  ReportGreyLevels(method.GetPointer(), json);
   return method->GetTransform();
 }
 
@@ -241,27 +292,10 @@ RegisterBinary(const Arguments & args, Json & json)
     }
     j == 0 ? method->SetFixedImage(object) : method->SetMovingImage(object);
   }
-  if (args.Has("shrink"))
-  {
-    method->SetShrinkFactor(static_cast<unsigned int>(args.GetWholeNumber("shrink", 0, 1, 64)));
-  }
-  method->SetTargetNumberOfSpheres(
-    static_cast<itk::SizeValueType>(args.GetWholeNumber("target", method->GetTargetNumberOfSpheres(), 0, 1e9)));
-  if (args.Has("no-surface-refine"))
-  {
-    method->SetNumberOfSurfaceSamples(0);
-  }
-  ConfigureSphereRegistration(method->GetModifiableSphereRegistration(), args);
+  ConfigureBinaryRegistration(method.GetPointer(), args);
   WatchProgress(method, "register");
   method->Update();
-  const auto * spheres = method->GetSphereRegistration();
-  json.Add("shrink", method->GetEffectiveShrinkFactor());
-  json.Add("fixed_spheres", static_cast<double>(method->GetNumberOfFixedSpheres()));
-  json.Add("moving_spheres", static_cast<double>(method->GetNumberOfMovingSpheres()));
-  json.Add("model_seconds", method->GetModelSeconds());
-  json.Add("register_seconds", method->GetRegistrationSeconds());
-  json.Add("surface_fit_seconds", method->GetSurfaceFitSeconds());
-  ReportFit(spheres->GetNumberOfIterations(), spheres->GetNumberOfPairsKept(), spheres->GetRMS(), json);
+  ReportBinaryFit(method.GetPointer(), json);
   typename TTransform::ConstPointer transform = method->GetTransform();
   ReportTransform(transform.GetPointer(), args, json);
   if (args.Has("resampled"))
@@ -385,94 +419,145 @@ Superimposed(const GreyImage * a, const GreyImage * b)
 
 } // namespace
 
+namespace
+{
+/** A point or vector of `dimension` entries as a JSON array. */
+std::string
+JsonArray(const std::array<double, 3> & values, unsigned int dimension)
+{
+  std::ostringstream text;
+  text.precision(10);
+  for (unsigned int d = 0; d < dimension; ++d)
+  {
+    text << (d ? ", " : "[") << values[d];
+  }
+  return text.str() + "]";
+}
+
+/** uos mirror on a 2D grey image (VDimension 2) or a 3D object: the symmetry, the rigid motion
+ * and (--overlay) the image and its reflection superimposed before and after, in 3D as an axial
+ * and a coronal cut. */
+template <unsigned int VDimension>
+void
+MirrorImage(const Arguments & args, unsigned int axis, Json & json)
+{
+  using Image = std::conditional_t<VDimension == 2, GreyImage, itk::Image<int, 3>>;
+  typename Image::Pointer image;
+  if constexpr (VDimension == 2)
+  {
+    image = ReadImage<GreyImage>(args.Positionals()[0]);
+    const auto range = itk::UnionOfSpheresImageStages::JointIntensityRange<GreyImage>({ image });
+    if (range.first == range.second)
+    {
+      throw std::invalid_argument("the image is constant (" + std::to_string(range.first) +
+                                  "): every line through it is a symmetry line");
+    }
+  }
+  else
+  {
+    image = ReadObject<3>(args.Positionals()[0], args);
+    if (!itk::UnionOfSpheresImageStages::JointIntensityRange<Image>({ image }).second)
+    {
+      throw std::invalid_argument(EmptyObjectMessage(args.Positionals()[0], args));
+    }
+  }
+  auto mirror = itk::UnionOfSpheresMirrorSymmetry<Image>::New();
+  mirror->SetInput(image);
+  mirror->SetMirrorAxis(axis);
+  if constexpr (VDimension == 2)
+  {
+    ConfigureGreyRegistration(mirror->GetModifiableRegistration(), args);
+  }
+  else
+  {
+    ConfigureBinaryRegistration(mirror->GetModifiableRegistration(), args);
+  }
+  WatchProgress(mirror, "mirror");
+  mirror->Update();
+  if constexpr (VDimension == 2)
+  {
+    ReportGreyLevels(mirror->GetRegistration(), json);
+  }
+  else
+  {
+    ReportBinaryFit(mirror->GetRegistration(), json);
+  }
+  const auto & plane = mirror->GetSymmetryPlane();
+  if constexpr (VDimension == 2)
+  {
+    // The line's angle from the image axis it would follow if the image were symmetric as it lies.
+    const auto & direction = image->GetDirection();
+    const double along[2] = { direction[0][1 - axis], direction[1][1 - axis] };
+    const double line[2] = { -plane.Normal[1], plane.Normal[0] };
+    double       angle = std::atan2(along[0] * line[1] - along[1] * line[0], along[0] * line[0] + along[1] * line[1]) *
+                   180.0 / itk::Math::pi;
+    angle = angle > 90.0 ? angle - 180.0 : angle <= -90.0 ? angle + 180.0 : angle;
+    json.Add("symmetry_angle_degrees", angle);
+  }
+  json.AddRaw("symmetry_normal", JsonArray(plane.Normal, VDimension));
+  json.AddRaw("symmetry_point", JsonArray(plane.Point, VDimension));
+  ReportTransform(mirror->GetTransform(), args, json);
+  if (args.Has("overlay"))
+  {
+    const Image * reflected = mirror->GetReflectedImage();
+    const auto    after = Resampled(reflected, mirror->GetTransform(), image.GetPointer());
+    std::vector<itk::Image<float, 2>::ConstPointer> views;
+    for (const unsigned int cut : VDimension == 2 ? std::vector<unsigned int>{ 2 } : std::vector<unsigned int>{ 2, 1 })
+    {
+      const auto view = MontageView<Image>(image, cut);
+      views.push_back(Superimposed(view, MontageView<Image>(reflected, cut)));
+      views.push_back(Superimposed(view, MontageView<Image>(after, cut)));
+    }
+    WriteMontage(views, args.Get("overlay"));
+  }
+}
+} // namespace
+
 int
 Mirror(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "invert", "json", "help" });
+  Arguments args(argc, argv, 2, { "invert", "binary", "no-surface-refine", "json", "help" });
   if (args.Has("help"))
   {
-    std::cout << "usage: uos mirror IMAGE [--axis x|y] [--overlay FILE.png] [--shrink F] [--sphericity S]\n"
-                 "                 [--trim F] [--outlier-factor K] [--json]\n"
-                 "Finds the mirror symmetry of a 2D image (one leg against the other): reflects the image about\n"
-                 "its centre line (--axis x, default: left-right, the line along y; y: top-bottom), registers\n"
-                 "the image to its reflection with a rigid transform by matching their spheres, and reports\n"
-                 "the symmetry line and the rigid motion that brings one side onto the other.\n"
-                 "  --overlay FILE.png  the image and its reflection superimposed, before and after\n"
-                 "  --trim, --outlier-factor  the fit's trimming, as in uos register\n"
-                 "  --json  symmetry_angle_degrees (the line's angle from the image's y axis, or x axis\n"
-                 "          with --axis y), symmetry_point (a point on the line, physical), matrix, offset\n"
-                 "          and angle_degrees of the rigid motion (fixed: the image, moving: the reflection)\n";
+    std::cout
+      << "usage: uos mirror IMAGE [--axis x|y|z] [--overlay FILE.png] [--shrink F] [--trim F]\n"
+         "                 [--outlier-factor K] [2D: --sphericity S] [3D: --threshold T | --label V | --binary]\n"
+         "                 [3D: --target N] [--json]\n"
+         "Finds the mirror symmetry of an image (one half of a head or pelvis against the other, one leg\n"
+         "against the other): reflects the image about its centre plane across --axis (default x, the\n"
+         "image's first axis: left-right in a DICOM volume), registers the image to its reflection with a\n"
+         "rigid transform by matching their spheres, and reports the symmetry plane (a line in 2D) and\n"
+         "the rigid motion that brings one side onto the other. A 2D image is registered as a grey\n"
+         "image (options as uos register); a 3D one as its object (options as uos register --binary):\n"
+         "its non-zero voxels (--binary, the default), those of --label V, or those above\n"
+         "--threshold T (a CT's bone: --threshold 300).\n"
+         "  --overlay FILE.png  the image and its reflection superimposed, before and after (3D: an\n"
+         "          axial and a coronal cut through the middle)\n"
+         "  --json  symmetry_normal (unit) and symmetry_point (on the plane, physical), 2D also\n"
+         "          symmetry_angle_degrees (the line's angle from the image's y axis, or x axis with\n"
+         "          --axis y), matrix, offset and angle_degrees (2D) of the rigid motion (fixed: the\n"
+         "          image, moving: the reflection), the registration's figures and seconds\n";
     return 0;
   }
-  args.Expect(1, WithGreyRegistrationOptions({ "axis", "overlay", "json" }));
+  args.Expect(1, WithGreyRegistrationOptions({ "axis", "overlay", "threshold", "label", "target", "json" }));
   CheckOutputs({ args.Positionals()[0] }, { args.Get("overlay") });
   args.SetDefault("sphericity", "0.65");
-  const std::string axis = args.Get("axis", "x");
-  if (axis != "x" && axis != "y")
+  const unsigned int dimension = ImageDimensionOf(args.Positionals()[0]);
+  const std::string  axisName = args.Get("axis", "x");
+  const unsigned int axis = axisName == "x" ? 0 : axisName == "y" ? 1 : axisName == "z" ? 2 : 3;
+  if (axis >= dimension)
   {
-    throw std::invalid_argument("--axis takes x or y");
+    throw std::invalid_argument(dimension == 2 ? "--axis takes x or y" : "--axis takes x, y or z");
   }
-  if (ImageDimensionOf(args.Positionals()[0]) != 2)
+  Json      json;
+  Stopwatch total;
+  if (dimension == 2)
   {
-    throw std::invalid_argument("uos mirror takes a 2D image");
+    MirrorImage<2>(args, axis, json);
   }
-  Json       json;
-  Stopwatch  total;
-  const auto image = ReadImage<GreyImage>(args.Positionals()[0]);
-  const auto range = itk::UnionOfSpheresImageStages::JointIntensityRange<GreyImage>({ image });
-  if (range.first == range.second)
+  else
   {
-    throw std::invalid_argument("the image is constant (" + std::to_string(range.first) +
-                                "): every line through it is a symmetry line");
-  }
-  const auto                      size = image->GetLargestPossibleRegion().GetSize();
-  itk::ContinuousIndex<double, 2> middle;
-  for (unsigned int d = 0; d < 2; ++d)
-  {
-    middle[d] = image->GetLargestPossibleRegion().GetIndex()[d] + 0.5 * (static_cast<double>(size[d]) - 1.0);
-  }
-  GreyImage::PointType center;
-  image->TransformContinuousIndexToPhysicalPoint(middle, center);
-  const unsigned int    across = axis == "x" ? 0 : 1;
-  std::array<double, 2> normal{ { image->GetDirection()[0][across], image->GetDirection()[1][across] } };
-  std::array<double, 2> along{ { image->GetDirection()[0][1 - across], image->GetDirection()[1][1 - across] } };
-
-  // The reflection about the centre line, its own inverse.
-  using Affine = itk::AffineTransform<double, 2>;
-  auto               reflection = Affine::New();
-  Affine::MatrixType householder;
-  for (unsigned int r = 0; r < 2; ++r)
-  {
-    for (unsigned int c = 0; c < 2; ++c)
-    {
-      householder[r][c] = (r == c ? 1.0 : 0.0) - 2.0 * normal[r] * normal[c];
-    }
-  }
-  reflection->SetCenter(center);
-  reflection->SetMatrix(householder);
-  const auto reflected = Resampled(image.GetPointer(), reflection.GetPointer(), image.GetPointer());
-
-  using Rigid = itk::Euler2DTransform<double>;
-  const auto transform = RegisterGreyImages<Rigid>(image, reflected, args, json);
-  const auto registration =
-    itk::UnionOfSpheresRegistrationMethod<GreySpheres, GreySpheres, Rigid>::ToAlignment(transform.GetPointer());
-  const auto line = itk::SymmetryLineFromMirrorRegistration(registration, { { center[0], center[1] } }, normal);
-  // The line's angle from the image axis it would follow if the image were symmetric as it lies.
-  double angle = std::atan2(along[0] * line.Direction[1] - along[1] * line.Direction[0],
-                            along[0] * line.Direction[0] + along[1] * line.Direction[1]) *
-                 180.0 / itk::Math::pi;
-  angle = angle > 90.0 ? angle - 180.0 : angle <= -90.0 ? angle + 180.0 : angle;
-  json.Add("symmetry_angle_degrees", angle);
-  std::ostringstream point;
-  point.precision(10);
-  point << "[" << line.Point[0] << ", " << line.Point[1] << "]";
-  json.AddRaw("symmetry_point", point.str());
-  ReportTransform(transform.GetPointer(), args, json);
-  if (args.Has("overlay"))
-  {
-    WriteMontage({ Superimposed(image, reflected),
-                   Superimposed(image, Resampled(reflected.GetPointer(), transform.GetPointer(), image.GetPointer())) },
-                 args.Get("overlay"));
+    MirrorImage<3>(args, axis, json);
   }
   json.Add("seconds", total.Seconds());
   json.Print(std::cout, args.Has("json"));

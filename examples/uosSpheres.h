@@ -83,10 +83,10 @@ SimplifyIfAsked(TSpheres * spheres, const Arguments & args, Json & json)
   return simplified;
 }
 
-/** The object of a 2D or 3D binary or label image file as a 0/1 image: its non-zero pixels, or
- * those equal to --label. Read as double, so that a float file's labels (0.5, NaN, 1e30) are seen
- * as they are, never cast to an integer type that cannot hold them; a pixel that is not finite is
- * refused. */
+/** The object of a 2D or 3D binary or label image file as a 0/1 image: its non-zero pixels, those
+ * equal to --label, or (a grey image, a CT in HU) those above --threshold. Read as double, so that a float file's
+ * labels (0.5, NaN, 1e30) are seen as they are, never cast to an integer type that cannot hold them; a pixel that is
+ * not finite is refused. */
 template <unsigned int VDimension>
 typename itk::Image<int, VDimension>::Pointer
 ReadObject(const std::string & fileName, const Arguments & args)
@@ -95,7 +95,8 @@ ReadObject(const std::string & fileName, const Arguments & args)
   const auto   values = ReadImage<itk::Image<double, VDimension>>(fileName);
   const double label =
     args.Has("label") ? args.GetWholeNumber("label", 1, -std::ldexp(1.0, 53), std::ldexp(1.0, 53)) : 0.0;
-  auto image = LabelImage::New();
+  const double threshold = args.GetNumber("threshold", 0.0);
+  auto         image = LabelImage::New();
   image->CopyInformation(values);
   image->SetRegions(values->GetLargestPossibleRegion());
   image->Allocate();
@@ -108,7 +109,7 @@ ReadObject(const std::string & fileName, const Arguments & args)
       message << fileName << " has a pixel that is not finite (" << in.Get() << ") at " << out.GetIndex();
       throw std::invalid_argument(message.str());
     }
-    out.Set(args.Has("label") ? in.Get() == label : in.Get() != 0.0);
+    out.Set(args.Has("label") ? in.Get() == label : args.Has("threshold") ? in.Get() > threshold : in.Get() != 0.0);
   }
   return image;
 }
@@ -118,7 +119,9 @@ inline std::string
 EmptyObjectMessage(const std::string & fileName, const Arguments & args)
 {
   return fileName +
-         (args.Has("label") ? " has no pixel of --label " + args.Get("label") : std::string(" has no non-zero pixel")) +
+         (args.Has("label")       ? " has no pixel of --label " + args.Get("label")
+          : args.Has("threshold") ? " has no pixel above --threshold " + args.Get("threshold")
+                                  : std::string(" has no non-zero pixel")) +
          ": the object is empty";
 }
 

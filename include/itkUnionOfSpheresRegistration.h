@@ -194,22 +194,28 @@ RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<
 UnionOfSpheres_EXPORT std::vector<double>
                       SampleUnionBoundary(const SphereArrays & spheres, SizeValueType maximumNumberOfSamples);
 
-/** \brief A line of the plane: a point on it and its unit direction. */
-struct UnionOfSpheres_EXPORT SymmetryLine
+/** \brief A mirror symmetry: the plane (in 2D the line) through Point with the unit normal Normal
+ * (their first Dimension entries). */
+struct UnionOfSpheres_EXPORT SymmetryPlane
 {
-  /** A point on the line. */
-  std::array<double, 2> Point{ { 0, 0 } };
-  /** The line's unit direction. */
-  std::array<double, 2> Direction{ { 0, 1 } };
+  /** Dimension of the space, 2 or 3. */
+  unsigned int Dimension{ 3 };
+  /** A point on the plane: the foot of the reflection's centre on it. */
+  std::array<double, 3> Point{ { 0, 0, 0 } };
+  /** The plane's unit normal. */
+  std::array<double, 3> Normal{ { 1, 0, 0 } };
 };
 
-/** \brief The mirror symmetry of a 2D image from the rigid registration of the image (fixed) to its
- * reflection (moving) about the line through `center` perpendicular to the unit vector `normal`:
- * if T maps the image onto the reflection F, the symmetry is F o T, a reflection about the returned
- * line. Throws std::invalid_argument if the registration is not 2D. */
-UnionOfSpheres_EXPORT SymmetryLine
-SymmetryLineFromMirrorRegistration(const SphereAlignment & registration, const std::array<double, 2> & center,
-                                   const std::array<double, 2> & normal);
+/** \brief The mirror symmetry of an image or shape from the rigid registration of it (fixed) to its
+ * reflection (moving) about the plane through `center` with the unit normal `normal` (first
+ * `registration.Dimension` entries each): if T maps the image onto the reflection F, the symmetry
+ * is F o T, a reflection about the returned plane. (If the registration leaves a small turn about
+ * the normal, F o T is a reflection composed with it: the plane is that of its reflection part,
+ * the eigenvector of the smallest eigenvalue of its linear part's symmetric part.) Throws
+ * std::invalid_argument for a dimension other than 2 or 3, or a zero normal. */
+UnionOfSpheres_EXPORT SymmetryPlane
+SymmetryFromMirrorRegistration(const SphereAlignment & registration, const std::array<double, 3> & center,
+                               const std::array<double, 3> & normal);
 
 } // end namespace itk
 

@@ -1006,31 +1006,54 @@ RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<
   return alignment;
 }
 
-SymmetryLine
-SymmetryLineFromMirrorRegistration(const SphereAlignment & registration, const std::array<double, 2> & center,
-                                   const std::array<double, 2> & normal)
+SymmetryPlane
+SymmetryFromMirrorRegistration(const SphereAlignment & registration, const std::array<double, 3> & center,
+                               const std::array<double, 3> & normal)
 {
-  if (registration.Dimension != 2)
+  const unsigned int dimension = registration.Dimension;
+  if (dimension != 2 && dimension != 3)
   {
-    throw std::invalid_argument("SymmetryLineFromMirrorRegistration: the registration must be 2D");
+    throw std::invalid_argument("SymmetryFromMirrorRegistration: the registration must be 2D or 3D");
   }
-  const Eigen::Vector2d n = Eigen::Vector2d(normal[0], normal[1]).normalized();
-  const Eigen::Matrix2d H = Eigen::Matrix2d::Identity() - 2.0 * n * n.transpose();
-  const Eigen::Vector2d c(center[0], center[1]);
-  Eigen::Matrix2d       M;
-  M << registration.Matrix[0], registration.Matrix[1], registration.Matrix[2], registration.Matrix[3];
-  const Eigen::Vector2d o(registration.Offset[0], registration.Offset[1]);
-  // S(p) = F(T(p)) = H (M p + o - c) + c, a reflection: its axis is the eigenvector of H M with
-  // eigenvalue 1, the column of H M + I of the larger norm, and it passes through (c + S(c)) / 2.
-  const Eigen::Matrix2d A = H * M;
-  const Eigen::Matrix2d P = A + Eigen::Matrix2d::Identity();
-  Eigen::Vector2d       d = P.col(0).norm() >= P.col(1).norm() ? P.col(0) : P.col(1);
-  d.normalize();
-  const Eigen::Vector2d image = A * c + H * (o - c) + c;
-  SymmetryLine          line;
-  line.Point = { { 0.5 * (c[0] + image[0]), 0.5 * (c[1] + image[1]) } };
-  line.Direction = { { d[0], d[1] } };
-  return line;
+  const Eigen::Index D = dimension;
+  Eigen::VectorXd    n = Eigen::Map<const Eigen::VectorXd>(normal.data(), D);
+  if (!(n.norm() > 0.0))
+  {
+    throw std::invalid_argument("SymmetryFromMirrorRegistration: the normal must not be zero");
+  }
+  n.normalize();
+  const Eigen::MatrixXd H = Eigen::MatrixXd::Identity(D, D) - 2.0 * n * n.transpose();
+  const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(center.data(), D);
+  const Eigen::MatrixXd M = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+    registration.Matrix.data(), D, D);
+  const Eigen::VectorXd o = Eigen::Map<const Eigen::VectorXd>(registration.Offset.data(), D);
+  // S(p) = F(T(p)) = H (M p + o - c) + c. A reflection's linear part has the eigenvalue -1 along its
+  // normal and +1 across it; the symmetric part keeps the -1 when a small turn is left over.
+  const Eigen::MatrixXd                          A = H * M;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(0.5 * (A + A.transpose()));
+  Eigen::VectorXd                                m = solver.eigenvectors().col(0);
+  // The sign of the normal the reflection was made about.
+  if (m.dot(n) < 0.0)
+  {
+    m = -m;
+  }
+  // The plane n'.p = d halves the way from c to S(c); its point is c's foot on it.
+  const Eigen::VectorXd image = A * c + H * (o - c) + c;
+  const double          d = 0.5 * m.dot(c + image);
+  const Eigen::VectorXd point = c - (m.dot(c) - d) * m;
+  SymmetryPlane         plane;
+  plane.Dimension = dimension;
+  for (Eigen::Index k = 0; k < D; ++k)
+  {
+    plane.Point[k] = point[k];
+    plane.Normal[k] = m[k];
+  }
+  if (dimension == 2)
+  {
+    plane.Point[2] = 0.0;
+    plane.Normal[2] = 0.0;
+  }
+  return plane;
 }
 
 } // end namespace itk

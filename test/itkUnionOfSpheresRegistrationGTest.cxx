@@ -38,6 +38,7 @@
 #include "itkResampleImageFilter.h"
 #include "itkUnionOfSpheresBinaryImageRegistrationMethod.h"
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
+#include "itkUnionOfSpheresMirrorSymmetry.h"
 #include "itkUnionOfSpheresRegistrationMethod.h"
 #include "itkUnionOfSpheresSimplifyFilter.h"
 #include "itkUnionOfSpheresTestHelpers.h"
@@ -556,8 +557,9 @@ TEST(UnionOfSpheresRegistration, MirrorRegistrationFindsTheSymmetryLine)
   const auto found = Register(image, reflector->GetOutput());
   const auto registration =
     itk::UnionOfSpheresRegistrationMethod<Spheres, Spheres, Rigid2D>::ToAlignment(found.GetPointer());
-  const auto line = itk::SymmetryLineFromMirrorRegistration(registration, { { 127.5, 127.5 } }, { { 1.0, 0.0 } });
-  double     angle = std::atan2(-line.Direction[0], line.Direction[1]) * DegreesPerRadian; // from +y
+  const auto line = itk::SymmetryFromMirrorRegistration(registration, { { 127.5, 127.5, 0.0 } }, { { 1.0, 0.0, 0.0 } });
+  // The line's angle from +y is its normal's from +x.
+  double angle = std::atan2(line.Normal[1], line.Normal[0]) * DegreesPerRadian;
   angle = angle > 90 ? angle - 180 : angle <= -90 ? angle + 180 : angle;
   std::cout << "mirror: symmetry line at " << angle << " degrees (true 7)";
   EXPECT_NEAR(angle, 7.0, 0.3);
@@ -972,4 +974,67 @@ TEST(UnionOfSpheresRegistration, BinaryVolumesOfARealHeadFitToATenthOfADegree)
   method->SetMovingImage(CraniumAbove(1e4));
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { method->Update(); },
                                                               "the moving image has no pixel of ForegroundValue 1");
+}
+
+// The skull made exactly symmetric about the grid's mid-plane x = 127.5 voxels (its left half
+// reflected onto the right), turned 10 degrees about z and 5 about y and shifted: the plane found
+// is the turned mid-plane.
+TEST(UnionOfSpheresRegistration, MirrorSymmetryFindsTheSymmetryPlaneOfAVolume)
+{
+  const auto bone = CraniumAbove(300.0);
+  auto       symmetric = Volume::New();
+  symmetric->CopyInformation(bone);
+  symmetric->SetRegions(bone->GetLargestPossibleRegion());
+  symmetric->Allocate();
+  const auto width = static_cast<itk::IndexValueType>(bone->GetLargestPossibleRegion().GetSize(0));
+  for (itk::ImageRegionIterator<Volume> it(symmetric, symmetric->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    auto index = it.GetIndex();
+    index[0] = std::min(index[0], width - 1 - index[0]);
+    it.Set(bone->GetPixel(index));
+  }
+  const auto &                    size = bone->GetLargestPossibleRegion().GetSize();
+  itk::ContinuousIndex<double, 3> middle;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    middle[d] = 0.5 * (static_cast<double>(size[d]) - 1.0);
+  }
+  itk::Point<double, 3> center;
+  bone->TransformContinuousIndexToPhysicalPoint(middle, center);
+  auto turn = itk::Euler3DTransform<double>::New();
+  turn->SetCenter(center);
+  turn->SetRotation(0.0, 5.0 / DegreesPerRadian, 10.0 / DegreesPerRadian);
+  turn->SetTranslation(itk::Vector<double, 3>(std::array<double, 3>{ { 4, -3, 2 } }.data()));
+  const auto image = MovedSolid(symmetric.GetPointer(), turn.GetPointer());
+
+  auto mirror = itk::UnionOfSpheresMirrorSymmetry<Volume>::New();
+  mirror->SetInput(image);
+  mirror->Update();
+  const auto & plane = mirror->GetSymmetryPlane();
+  // The true plane: the mid-plane's normal (the x axis) and centre, turned and shifted.
+  itk::Vector<double, 3> xAxis;
+  xAxis.Fill(0.0);
+  xAxis[0] = 1.0;
+  const auto trueNormal = turn->TransformVector(xAxis);
+  const auto truePoint = turn->TransformPoint(center);
+  double     cosine = 0.0;
+  double     offset = 0.0;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    cosine += plane.Normal[d] * trueNormal[d];
+    offset += (plane.Point[d] - truePoint[d]) * trueNormal[d];
+  }
+  const double angle = std::acos(std::min(1.0, std::abs(cosine))) * DegreesPerRadian;
+  std::cout << "mirror symmetry of a volume: plane " << angle << " degrees and " << std::abs(offset)
+            << " mm off the true one" << std::endl;
+  EXPECT_LT(angle, 0.3);
+  EXPECT_LT(std::abs(offset), 0.5);
+  UnionOfSpheresTest::ExpectBasicObjectMethods(mirror.GetPointer(),
+                                               "UnionOfSpheresMirrorSymmetry",
+                                               "ProcessObject",
+                                               { "MirrorAxis", "Registration", "SymmetryPlane" });
+
+  mirror->SetMirrorAxis(3);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { mirror->Update(); },
+                                                              "MirrorAxis must be below the image's dimension 3");
 }
