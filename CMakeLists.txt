@@ -20,7 +20,7 @@ endif()
 # The ITK modules the library, the tests and the command line use.
 set(UnionOfSpheres_ITK_COMPONENTS
   ITKCommon ITKEigen3 ITKMesh ITKQuadEdgeMesh ITKImageFunction ITKDistanceMap ITKConnectedComponents ITKImageSources ITKImageGrid ITKImageIntensity
-  ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG
+  ITKThresholding ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG
   ITKIOTIFF ITKIOMeshBase ITKIOMeshOFF ITKIOMeshOBJ ITKIOMeshVTK ITKTransform ITKIOTransformBase ITKIOTransformInsightLegacy ITKMetricsv4 ITKOptimizersv4
   ITKRegistrationMethodsv4 ITKPDEDeformableRegistration)
 find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_ITK_COMPONENTS})

@@ -12,6 +12,8 @@ itk_module(UnionOfSpheres
     ITKEigen3
     ITKTransform
     ITKMetricsv4
+    ITKConnectedComponents
+    ITKThresholding
   COMPILE_DEPENDS
     ITKImageSources
     ITKQuadEdgeMesh
@@ -20,7 +22,6 @@ itk_module(UnionOfSpheres
     ITKGoogleTest
     ITKOptimizersv4
     ITKRegistrationMethodsv4
-    ITKConnectedComponents
     ITKIOPNG
     ITKIOMeta
     ITKIONIFTI

@@ -464,6 +464,7 @@ MirrorImage(const Arguments & args, unsigned int axis, Json & json)
   auto mirror = itk::UnionOfSpheresMirrorSymmetry<Image>::New();
   mirror->SetInput(image);
   mirror->SetMirrorAxis(axis);
+  mirror->SetSplitObjects(args.Has("split"));
   if constexpr (VDimension == 2)
   {
     ConfigureGreyRegistration(mirror->GetModifiableRegistration(), args);
@@ -497,6 +498,14 @@ MirrorImage(const Arguments & args, unsigned int axis, Json & json)
   json.AddRaw("symmetry_normal", JsonArray(plane.Normal, VDimension));
   json.AddRaw("symmetry_point", JsonArray(plane.Point, VDimension));
   ReportTransform(mirror->GetTransform(), args, json);
+  if constexpr (VDimension == 3)
+  {
+    // The turn of the rigid motion: with --split, how far one object is turned against the mirror
+    // image of the other.
+    const auto & matrix = mirror->GetTransform()->GetMatrix();
+    const double cosine = 0.5 * (matrix[0][0] + matrix[1][1] + matrix[2][2] - 1.0);
+    json.Add("rotation_degrees", std::acos(std::max(-1.0, std::min(1.0, cosine))) * 180.0 / itk::Math::pi);
+  }
   if (args.Has("overlay"))
   {
     const Image * reflected = mirror->GetReflectedImage();
@@ -516,13 +525,13 @@ MirrorImage(const Arguments & args, unsigned int axis, Json & json)
 int
 Mirror(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "invert", "binary", "no-surface-refine", "json", "help" });
+  Arguments args(argc, argv, 2, { "invert", "binary", "split", "no-surface-refine", "json", "help" });
   if (args.Has("help"))
   {
     std::cout
       << "usage: uos mirror IMAGE [--axis x|y|z] [--overlay FILE.png] [--shrink F] [--trim F]\n"
          "                 [--outlier-factor K] [2D: --sphericity S] [3D: --threshold T | --label V | --binary]\n"
-         "                 [3D: --target N] [--json]\n"
+         "                 [3D: --target N] [3D: --split] [--json]\n"
          "Finds the mirror symmetry of an image (one half of a head or pelvis against the other, one leg\n"
          "against the other): reflects the image about its centre plane across --axis (default x, the\n"
          "image's first axis: left-right in a DICOM volume), registers the image to its reflection with a\n"
@@ -531,6 +540,9 @@ Mirror(int argc, char ** argv)
          "image (options as uos register); a 3D one as its object (options as uos register --binary):\n"
          "its non-zero voxels (--binary, the default), those of --label V, or those above\n"
          "--threshold T (a CT's bone: --threshold 300).\n"
+         "  --split  (3D) two separate objects (two legs): the one on the low side of the axis is\n"
+         "          registered to the mirror image of the other; the motion is their rigid difference\n"
+         "          (rotation_degrees: its turn), the plane the one that best maps one onto the other\n"
          "  --overlay FILE.png  the image and its reflection superimposed, before and after (3D: an\n"
          "          axial and a coronal cut through the middle)\n"
          "  --json  symmetry_normal (unit) and symmetry_point (on the plane, physical), 2D also\n"
@@ -539,7 +551,7 @@ Mirror(int argc, char ** argv)
          "          image, moving: the reflection), the registration's figures and seconds\n";
     return 0;
   }
-  args.Expect(1, WithGreyRegistrationOptions({ "axis", "overlay", "threshold", "label", "target", "json" }));
+  args.Expect(1, WithGreyRegistrationOptions({ "axis", "overlay", "threshold", "label", "target", "split", "json" }));
   CheckOutputs({ args.Positionals()[0] }, { args.Get("overlay") });
   args.SetDefault("sphericity", "0.65");
   const unsigned int dimension = ImageDimensionOf(args.Positionals()[0]);

@@ -43,7 +43,7 @@ namespace itk
  *
  * Parameters (defaults, ranges):
  * - ForegroundValue (1): the object's pixel value.
- * - ShrinkFactor (0: automatic, the smallest that bins the image to at most
+ * - ShrinkFactor (0: automatic, the smallest that bins each object's bounding box to at most
  *   MaximumBinnedPixels, 300000 pixels; else >= 1): the binning before the unions. The unions
  *   only need to find the pose within the surface fit's reach, and a volume binned by 2 has its
  *   union built about four times quicker (a quarter of the boundary).
@@ -122,7 +122,7 @@ public:
   itkSetMacro(ForegroundValue, PixelType);
   itkGetConstMacro(ForegroundValue, PixelType);
   /**@}*/
-  /** The most pixels a binned image has under the automatic ShrinkFactor. */
+  /** The most pixels a binned object's bounding box has under the automatic ShrinkFactor. */
   static constexpr SizeValueType MaximumBinnedPixels = 300000;
   /**@{*/
   /** The binning before the unions, >= 1, or 0 (default) for automatic. */

@@ -276,33 +276,51 @@ UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GenerateData()
 {
   namespace Detail = UnionOfSpheresBinaryRegistrationDetail;
   const ImageType * images[2] = { this->GetFixedImage(), this->GetMovingImage() };
-  m_EffectiveShrinkFactor = m_ShrinkFactor;
-  if (m_ShrinkFactor == 0)
-  {
-    const auto pixels = static_cast<double>(std::max(images[0]->GetLargestPossibleRegion().GetNumberOfPixels(),
-                                                     images[1]->GetLargestPossibleRegion().GetNumberOfPixels()));
-    m_EffectiveShrinkFactor = 1;
-    while (pixels / std::pow(m_EffectiveShrinkFactor, ImageDimension) > MaximumBinnedPixels)
-    {
-      ++m_EffectiveShrinkFactor;
-    }
-  }
   if (m_SurfaceTrimFraction < 0.0 || m_SurfaceTrimFraction > 0.9)
   {
     itkExceptionMacro("SurfaceTrimFraction must lie in [0, 0.9]; it is " << m_SurfaceTrimFraction);
   }
+  // Each object's bounding box (an object without a pixel is refused): the automatic binning
+  // sizes the objects, not the images, which may hold a small object in a large field.
+  double boxPixels = 0.0;
   for (unsigned int j = 0; j < 2; ++j)
   {
-    const auto & region = images[j]->GetLargestPossibleRegion();
-    bool         found = false;
-    for (ImageRegionConstIterator<ImageType> it(images[j], region); !it.IsAtEnd() && !found; ++it)
+    typename ImageType::IndexType low;
+    typename ImageType::IndexType high;
+    low.Fill(NumericTraits<IndexValueType>::max());
+    high.Fill(NumericTraits<IndexValueType>::NonpositiveMin());
+    for (ImageRegionConstIteratorWithIndex<ImageType> it(images[j], images[j]->GetLargestPossibleRegion());
+         !it.IsAtEnd();
+         ++it)
     {
-      found = it.Get() == m_ForegroundValue;
+      if (it.Get() == m_ForegroundValue)
+      {
+        for (unsigned int d = 0; d < ImageDimension; ++d)
+        {
+          low[d] = std::min(low[d], it.GetIndex()[d]);
+          high[d] = std::max(high[d], it.GetIndex()[d]);
+        }
+      }
     }
-    if (!found)
+    if (low[0] > high[0])
     {
       itkExceptionMacro("the " << (j == 0 ? "fixed" : "moving") << " image has no pixel of ForegroundValue "
                                << static_cast<typename NumericTraits<PixelType>::PrintType>(m_ForegroundValue));
+    }
+    double pixels = 1.0;
+    for (unsigned int d = 0; d < ImageDimension; ++d)
+    {
+      pixels *= static_cast<double>(high[d] - low[d] + 1);
+    }
+    boxPixels = std::max(boxPixels, pixels);
+  }
+  m_EffectiveShrinkFactor = m_ShrinkFactor;
+  if (m_ShrinkFactor == 0)
+  {
+    m_EffectiveShrinkFactor = 1;
+    while (boxPixels / std::pow(m_EffectiveShrinkFactor, ImageDimension) > MaximumBinnedPixels)
+    {
+      ++m_EffectiveShrinkFactor;
     }
   }
 

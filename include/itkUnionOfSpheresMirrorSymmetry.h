@@ -24,6 +24,7 @@
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkVersorRigid3DTransform.h"
 #include <type_traits>
+#include <utility>
 
 namespace itk
 {
@@ -44,6 +45,10 @@ namespace itk
  * Parameters (defaults, ranges):
  * - MirrorAxis (0: the image's first axis, left-right in a DICOM volume; < ImageDimension): the
  *   axis across which the image is reflected.
+ * - SplitObjects (off; 3D only): two separate objects (two legs): the two largest connected parts
+ *   of the object (face-connected), the one on the low side of the mirror axis registered to the
+ *   reflection of the other. The transform is then the rigid difference of the one against the
+ *   mirror image of the other, and the plane the one that best maps one onto the other.
  * - Registration (GetModifiableRegistration()): the rigid registration, whose parameters (3D: the
  *   ForegroundValue, binning, spheres and surface samples; 2D: the levels and height fields) are
  *   set on it; its inputs are this method's to set.
@@ -51,8 +56,9 @@ namespace itk
  * Results, after Update(): GetSymmetryPlane() (a point and the unit normal, physical),
  * GetTransform() (the rigid map of the image onto its reflection, fixed to moving, ITK's
  * convention), GetReflection() (the reflection about the grid's mid-plane) and GetReflectedImage().
- * Deterministic. Throws itk::ExceptionObject for a missing input, a MirrorAxis out of range, and
- * whatever the registration refuses (a constant 2D image, a volume without the object).
+ * Deterministic. Throws itk::ExceptionObject for a missing input, a MirrorAxis out of range,
+ * SplitObjects on a 2D image or an object in one part, and whatever the registration refuses (a
+ * constant 2D image, a volume without the object).
  *
  * \par References
  * V. Ranjan and A. Fournier, "Shape interpolations with unions of spheres" (alignment by moments,
@@ -108,6 +114,12 @@ public:
   itkSetMacro(MirrorAxis, unsigned int);
   itkGetConstMacro(MirrorAxis, unsigned int);
   /**@}*/
+  /**@{*/
+  /** Register the lower of two separate objects to the reflection of the other (default off). */
+  itkSetMacro(SplitObjects, bool);
+  itkGetConstMacro(SplitObjects, bool);
+  itkBooleanMacro(SplitObjects);
+  /**@}*/
   /** The rigid registration of the image to its reflection, to set its parameters on. */
   itkGetModifiableObjectMacro(Registration, RegistrationType);
   /** The later of this method's and the registration's modification times. */
@@ -150,10 +162,18 @@ protected:
   GenerateData() override;
 
 private:
+  /** `image` reflected by `reflection` onto its own grid. */
+  typename ImageType::Pointer
+  Reflected(const ImageType * image, const ReflectionType * reflection) const;
+  /** The two largest connected parts of `image`'s object as images of their own (the object's
+   * value inside, 0 outside), the one whose centre lies lower along `normal` first. */
+  std::pair<typename ImageType::Pointer, typename ImageType::Pointer>
+  TwoLargestObjects(const ImageType * image, const std::array<double, 3> & normal) const;
+
   unsigned int                          m_MirrorAxis{ 0 };
+  bool                                  m_SplitObjects{ false };
   typename RegistrationType::Pointer    m_Registration{};
   SymmetryPlane                         m_SymmetryPlane{};
-  typename TransformType::ConstPointer  m_Transform{};
   typename ReflectionType::ConstPointer m_Reflection{};
   typename ImageType::ConstPointer      m_ReflectedImage{};
 };

@@ -19,8 +19,12 @@
 #define itkUnionOfSpheresMirrorSymmetry_hxx
 
 #include "itkUnionOfSpheresMirrorSymmetry.h"
+#include "itkBinaryThresholdImageFilter.h"
+#include "itkConnectedComponentImageFilter.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkNearestNeighborInterpolateImageFunction.h"
+#include "itkRelabelComponentImageFilter.h"
 #include "itkResampleImageFilter.h"
 #include <algorithm>
 
@@ -82,6 +86,94 @@ UnionOfSpheresMirrorSymmetry<TImage>::GetMTime() const
 }
 
 template <typename TImage>
+auto
+UnionOfSpheresMirrorSymmetry<TImage>::Reflected(const ImageType * image, const ReflectionType * reflection) const ->
+  typename ImageType::Pointer
+{
+  const auto reflector = ResampleImageFilter<ImageType, ImageType>::New();
+  reflector->SetInput(image);
+  reflector->SetTransform(reflection);
+  reflector->SetOutputParametersFromImage(image);
+  if constexpr (ImageDimension == 3)
+  {
+    reflector->SetInterpolator(NearestNeighborInterpolateImageFunction<ImageType, double>::New());
+  }
+  else
+  {
+    reflector->SetInterpolator(LinearInterpolateImageFunction<ImageType, double>::New());
+  }
+  reflector->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  reflector->Update();
+  return reflector->GetOutput();
+}
+
+template <typename TImage>
+auto
+UnionOfSpheresMirrorSymmetry<TImage>::TwoLargestObjects(const ImageType *             image,
+                                                        const std::array<double, 3> & normal) const
+  -> std::pair<typename ImageType::Pointer, typename ImageType::Pointer>
+{
+  // Only a 3D registration has a ForegroundValue; GenerateData refuses a 2D split before this.
+  if constexpr (ImageDimension == 3)
+  {
+    using LabelImage = Image<SizeValueType, ImageDimension>;
+    const auto foreground = m_Registration->GetForegroundValue();
+    const auto object = BinaryThresholdImageFilter<ImageType, LabelImage>::New();
+    object->SetInput(image);
+    object->SetLowerThreshold(foreground);
+    object->SetUpperThreshold(foreground);
+    object->SetInsideValue(1);
+    object->SetOutsideValue(0);
+    const auto components = ConnectedComponentImageFilter<LabelImage, LabelImage>::New();
+    components->SetInput(object->GetOutput());
+    const auto bySize = RelabelComponentImageFilter<LabelImage, LabelImage>::New();
+    bySize->SetInput(components->GetOutput());
+    bySize->Update();
+    if (bySize->GetNumberOfObjects() < 2)
+    {
+      itkExceptionMacro("SplitObjects needs two separate objects; the object of ForegroundValue "
+                        << static_cast<typename NumericTraits<typename ImageType::PixelType>::PrintType>(foreground)
+                        << " has " << bySize->GetNumberOfObjects() << " connected part(s)");
+    }
+    // Labels 1 and 2 are the two largest parts; each as an image of its own, with its centre's
+    // height along the normal.
+    typename ImageType::Pointer parts[2];
+    double                      heights[2] = { 0.0, 0.0 };
+    SizeValueType               counts[2] = { 0, 0 };
+    for (unsigned int k = 0; k < 2; ++k)
+    {
+      parts[k] = ImageType::New();
+      parts[k]->CopyInformation(image);
+      parts[k]->SetRegions(image->GetLargestPossibleRegion());
+      parts[k]->Allocate(true);
+    }
+    const LabelImage * labels = bySize->GetOutput();
+    for (ImageRegionConstIteratorWithIndex<LabelImage> it(labels, labels->GetLargestPossibleRegion()); !it.IsAtEnd();
+         ++it)
+    {
+      const SizeValueType label = it.Get();
+      if (label == 1 || label == 2)
+      {
+        parts[label - 1]->SetPixel(it.GetIndex(), foreground);
+        typename ImageType::PointType point;
+        image->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+        for (unsigned int d = 0; d < ImageDimension; ++d)
+        {
+          heights[label - 1] += normal[d] * point[d];
+        }
+        ++counts[label - 1];
+      }
+    }
+    const bool firstIsLower = heights[0] / counts[0] <= heights[1] / counts[1];
+    return firstIsLower ? std::make_pair(parts[0], parts[1]) : std::make_pair(parts[1], parts[0]);
+  }
+  else
+  {
+    return {};
+  }
+}
+
+template <typename TImage>
 void
 UnionOfSpheresMirrorSymmetry<TImage>::GenerateData()
 {
@@ -120,25 +212,27 @@ UnionOfSpheresMirrorSymmetry<TImage>::GenerateData()
   reflection->SetMatrix(householder);
   m_Reflection = reflection;
 
-  const auto reflector = ResampleImageFilter<ImageType, ImageType>::New();
-  reflector->SetInput(image);
-  reflector->SetTransform(reflection);
-  reflector->SetOutputParametersFromImage(image);
-  if constexpr (ImageDimension == 3)
+  m_ReflectedImage = Reflected(image, reflection);
+  this->UpdateProgress(0.1f);
+
+  if (m_SplitObjects)
   {
-    reflector->SetInterpolator(NearestNeighborInterpolateImageFunction<ImageType, double>::New());
+    if constexpr (ImageDimension == 3)
+    {
+      const auto objects = TwoLargestObjects(image, normal);
+      m_Registration->SetFixedImage(objects.first);
+      m_Registration->SetMovingImage(Reflected(objects.second, reflection));
+    }
+    else
+    {
+      itkExceptionMacro("SplitObjects takes a 3D image's objects; this image is 2D");
+    }
   }
   else
   {
-    reflector->SetInterpolator(LinearInterpolateImageFunction<ImageType, double>::New());
+    m_Registration->SetFixedImage(image);
+    m_Registration->SetMovingImage(m_ReflectedImage);
   }
-  reflector->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  reflector->Update();
-  m_ReflectedImage = reflector->GetOutput();
-  this->UpdateProgress(0.1f);
-
-  m_Registration->SetFixedImage(image);
-  m_Registration->SetMovingImage(m_ReflectedImage);
   m_Registration->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   m_Registration->Update();
   const typename TransformType::ConstPointer transform = m_Registration->GetTransform();
@@ -156,6 +250,7 @@ UnionOfSpheresMirrorSymmetry<TImage>::PrintSelf(std::ostream & os, Indent indent
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "MirrorAxis: " << m_MirrorAxis << std::endl;
+  os << indent << "SplitObjects: " << m_SplitObjects << std::endl;
   os << indent << "Registration:" << std::endl;
   m_Registration->Print(os, indent.GetNextIndent());
   os << indent << "SymmetryPlane: point (";

@@ -1038,3 +1038,42 @@ TEST(UnionOfSpheresRegistration, MirrorSymmetryFindsTheSymmetryPlaneOfAVolume)
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { mirror->Update(); },
                                                               "MirrorAxis must be below the image's dimension 3");
 }
+
+// Two legs: the solid on the left, and on the right the mirror image of the solid turned 8 degrees
+// about z and 4 about y. The left one against the mirror image of the right is that turn.
+TEST(UnionOfSpheresRegistration, MirrorSymmetryOfTwoObjectsIsTheirRigidDifference)
+{
+  const auto            solid = MakeSolid();
+  itk::Point<double, 3> center;
+  center.Fill(32.0);
+  auto turn = itk::Euler3DTransform<double>::New();
+  turn->SetCenter(center);
+  turn->SetRotation(0.0, 4.0 / DegreesPerRadian, 8.0 / DegreesPerRadian);
+  const auto turned = MovedSolid(solid.GetPointer(), turn.GetPointer());
+  auto       legs = Volume::New();
+  legs->SetRegions(Volume::SizeType{ { 128, 64, 64 } });
+  legs->Allocate();
+  for (itk::ImageRegionIterator<Volume> it(legs, legs->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    auto       index = it.GetIndex();
+    const bool left = index[0] < 64;
+    index[0] = left ? index[0] : 127 - index[0];
+    it.Set(((left ? solid : turned)->GetPixel(index) ? 1 : 0));
+  }
+  auto mirror = itk::UnionOfSpheresMirrorSymmetry<Volume>::New();
+  mirror->SetInput(legs);
+  mirror->SplitObjectsOn();
+  mirror->Update();
+  const double angle = RotationDifferenceDegrees(mirror->GetTransform()->GetMatrix(), turn->GetMatrix(), 1, 1);
+  const double rms = ObjectMappingRMS(solid.GetPointer(), mirror->GetTransform(), turn.GetPointer());
+  std::cout << "two objects: their rigid difference " << angle << " degrees and " << rms << " voxels off the true turn"
+            << std::endl;
+  EXPECT_LT(angle, 1.0);
+  EXPECT_LT(rms, 0.5);
+
+  // One object is refused, naming what is missing.
+  mirror->SetInput(solid);
+  mirror->GetModifiableRegistration()->SetForegroundValue(255);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { mirror->Update(); },
+                                                              "SplitObjects needs two separate objects");
+}
