@@ -146,8 +146,10 @@ public:
   itkSetMacro(SurfaceTrimFraction, double);
   itkGetConstMacro(SurfaceTrimFraction, double);
   /**@}*/
+  /**@{*/
   /** The sphere registration, to set its options on. */
   itkGetModifiableObjectMacro(SphereRegistration, SphereRegistrationType);
+  /**@}*/
   /** The later of this method's and the sphere registration's modification times. */
   ModifiedTimeType
   GetMTime() const override;

@@ -120,8 +120,10 @@ public:
   itkGetConstMacro(SplitObjects, bool);
   itkBooleanMacro(SplitObjects);
   /**@}*/
+  /**@{*/
   /** The rigid registration of the image to its reflection, to set its parameters on. */
   itkGetModifiableObjectMacro(Registration, RegistrationType);
+  /**@}*/
   /** The later of this method's and the registration's modification times. */
   ModifiedTimeType
   GetMTime() const override;
