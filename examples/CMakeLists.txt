@@ -110,6 +110,10 @@ if(BUILD_TESTING)
     PASS_REGULAR_EXPRESSION "\"symmetry_normal\": \\[0\\.99[0-9]*, -?0\\.[01][0-9]*, -?0\\.[01][0-9]*\\]")
   uos_refusal(MirrorVolumeWithoutTheObject "CraniumCTInferior.mha has no pixel above --threshold 90000: the object is empty"
     "$<TARGET_FILE:uos> mirror ${in}/CraniumCTInferior.mha --threshold 90000")
+  uos_refusal(MirrorSplitOfOneObject "SplitObjects needs two separate objects; the object of ForegroundValue 1 has 1 connected part"
+    "printf 'NDims = 3\\nDimSize = 4 4 4\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > one.mha && head -c 21 /dev/zero >> one.mha && printf '\\001' >> one.mha && head -c 42 /dev/zero >> one.mha && $<TARGET_FILE:uos> mirror one.mha --split")
+  uos_refusal(MirrorAxisOutOfRange "--axis takes x or y"
+    "$<TARGET_FILE:uos> mirror ${in}/FatMRISlice.png --axis z")
   # Float labels are objects as they are: 0.5 is not cast to 0.
   add_test(NAME uos.spheres.BinaryFloatLabelsKeepTheirValue COMMAND sh -c "mkdir -p ${scratch} && cd ${scratch} && printf 'NRRD0004\\ntype: float\\ndimension: 2\\nsizes: 2 2\\nencoding: raw\\nendian: little\\n\\n' > half.nrrd && for i in 1 2 3 4; do printf '\\000\\000\\000\\077' >> half.nrrd; done && $<TARGET_FILE:uos> spheres half.nrrd s.vtk --binary --json")
   set_tests_properties(uos.spheres.BinaryFloatLabelsKeepTheirValue PROPERTIES
