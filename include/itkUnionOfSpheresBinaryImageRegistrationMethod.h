@@ -19,7 +19,7 @@
 #define itkUnionOfSpheresBinaryImageRegistrationMethod_h
 
 #include "itkImage.h"
-#include "itkUnionOfSpheresRegistrationMethod.h"
+#include "itkUnionOfSpheresImageRegistrationBase.h"
 #include <vector>
 
 namespace itk
@@ -71,7 +71,8 @@ namespace itk
  * \ingroup UnionOfSpheres
  */
 template <typename TImage, typename TTransform>
-class ITK_TEMPLATE_EXPORT UnionOfSpheresBinaryImageRegistrationMethod : public ProcessObject
+class ITK_TEMPLATE_EXPORT UnionOfSpheresBinaryImageRegistrationMethod
+  : public UnionOfSpheresImageRegistrationBase<TImage, TTransform, UnionOfSpheres<double, TImage::ImageDimension>>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresBinaryImageRegistrationMethod);
@@ -79,7 +80,8 @@ public:
   /**@{*/
   /** Standard class type aliases. */
   using Self = UnionOfSpheresBinaryImageRegistrationMethod;
-  using Superclass = ProcessObject;
+  using Superclass =
+    UnionOfSpheresImageRegistrationBase<TImage, TTransform, UnionOfSpheres<double, TImage::ImageDimension>>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
   /**@}*/
@@ -87,35 +89,21 @@ public:
   /** Method for creation through the object factory. */
   itkNewMacro(Self);
   /** Run-time type information (and related methods). */
-  itkTypeMacro(UnionOfSpheresBinaryImageRegistrationMethod, ProcessObject);
+  itkTypeMacro(UnionOfSpheresBinaryImageRegistrationMethod, UnionOfSpheresImageRegistrationBase);
 
   /** Dimension of the images, the unions and the transform. */
   static constexpr unsigned int ImageDimension = TImage::ImageDimension;
 
   /**@{*/
   /** The images', the unions', the transform's and the sphere registration's types. */
-  using ImageType = TImage;
+  using typename Superclass::ImageType;
   using PixelType = typename TImage::PixelType;
-  using UnionOfSpheresType = UnionOfSpheres<double, ImageDimension>;
-  using TransformType = TTransform;
-  using DecoratedTransformType = DataObjectDecorator<TransformType>;
-  using SphereRegistrationType = UnionOfSpheresRegistrationMethod<UnionOfSpheresType, UnionOfSpheresType, TTransform>;
+  using typename Superclass::UnionOfSpheresType;
+  using typename Superclass::TransformType;
+  using typename Superclass::DecoratedTransformType;
+  using typename Superclass::SphereRegistrationType;
   /**@}*/
 
-  /**@{*/
-  /** The fixed image (input 0). */
-  void
-  SetFixedImage(const ImageType * image);
-  const ImageType *
-  GetFixedImage() const;
-  /**@}*/
-  /**@{*/
-  /** The moving image (input 1). */
-  void
-  SetMovingImage(const ImageType * image);
-  const ImageType *
-  GetMovingImage() const;
-  /**@}*/
 
   /**@{*/
   /** The object's pixel value (default 1). */
@@ -146,21 +134,7 @@ public:
   itkSetMacro(SurfaceTrimFraction, double);
   itkGetConstMacro(SurfaceTrimFraction, double);
   /**@}*/
-  /**@{*/
-  /** The sphere registration, to set its options on. */
-  itkGetModifiableObjectMacro(SphereRegistration, SphereRegistrationType);
-  /**@}*/
-  /** The later of this method's and the sphere registration's modification times. */
-  ModifiedTimeType
-  GetMTime() const override;
 
-  /**@{*/
-  /** The transform found (fixed to moving), after Update(). */
-  const TransformType *
-  GetTransform() const;
-  DecoratedTransformType *
-  GetTransformOutput();
-  /**@}*/
   /** The sphere registration's transform, before the surface fit. */
   itkGetConstObjectMacro(SpheresTransform, TransformType);
   /**@{*/
@@ -175,13 +149,6 @@ public:
   itkGetConstMacro(RegistrationSeconds, double);
   itkGetConstMacro(SurfaceFitSeconds, double);
   /**@}*/
-
-  /** Index type of the outputs. */
-  using DataObjectPointerArraySizeType = ProcessObject::DataObjectPointerArraySizeType;
-  using Superclass::MakeOutput;
-  /** Makes the output of this index. */
-  DataObject::Pointer
-  MakeOutput(DataObjectPointerArraySizeType index) override;
 
 protected:
   UnionOfSpheresBinaryImageRegistrationMethod();
@@ -212,19 +179,18 @@ private:
   static std::vector<double>
   SamplesMappedInside(const std::vector<double> & samples, const MapType * transform, const ImageType * image);
 
-  PixelType                                m_ForegroundValue{ 1 };
-  unsigned int                             m_ShrinkFactor{ 0 };
-  unsigned int                             m_EffectiveShrinkFactor{ 1 };
-  SizeValueType                            m_TargetNumberOfSpheres{ 4000 };
-  SizeValueType                            m_NumberOfSurfaceSamples{ 20000 };
-  double                                   m_SurfaceTrimFraction{ 0.1 };
-  typename SphereRegistrationType::Pointer m_SphereRegistration{};
-  typename TransformType::ConstPointer     m_SpheresTransform{};
-  SizeValueType                            m_NumberOfFixedSpheres{ 0 };
-  SizeValueType                            m_NumberOfMovingSpheres{ 0 };
-  double                                   m_ModelSeconds{ 0.0 };
-  double                                   m_RegistrationSeconds{ 0.0 };
-  double                                   m_SurfaceFitSeconds{ 0.0 };
+  PixelType                            m_ForegroundValue{ 1 };
+  unsigned int                         m_ShrinkFactor{ 0 };
+  unsigned int                         m_EffectiveShrinkFactor{ 1 };
+  SizeValueType                        m_TargetNumberOfSpheres{ 4000 };
+  SizeValueType                        m_NumberOfSurfaceSamples{ 20000 };
+  double                               m_SurfaceTrimFraction{ 0.1 };
+  typename TransformType::ConstPointer m_SpheresTransform{};
+  SizeValueType                        m_NumberOfFixedSpheres{ 0 };
+  SizeValueType                        m_NumberOfMovingSpheres{ 0 };
+  double                               m_ModelSeconds{ 0.0 };
+  double                               m_RegistrationSeconds{ 0.0 };
+  double                               m_SurfaceFitSeconds{ 0.0 };
 };
 
 } // end namespace itk

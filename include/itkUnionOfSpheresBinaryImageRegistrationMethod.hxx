@@ -43,73 +43,12 @@ constexpr unsigned int SurfaceFitIterations = 100;
 
 template <typename TImage, typename TTransform>
 UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::UnionOfSpheresBinaryImageRegistrationMethod()
-  : m_SphereRegistration(SphereRegistrationType::New())
 {
-  this->SetNumberOfRequiredInputs(2);
-  this->SetNumberOfRequiredOutputs(1);
-  this->SetNthOutput(0, this->MakeOutput(0));
-  RegistrationOptions options = m_SphereRegistration->GetOptions();
+  // The boundary fit here works on the objects' pixels, not on the unions' boundaries.
+  SphereRegistrationType * sphereRegistration = this->GetModifiableSphereRegistration();
+  RegistrationOptions      options = sphereRegistration->GetOptions();
   options.RefineBySurfaces = false;
-  m_SphereRegistration->SetOptions(options);
-}
-
-template <typename TImage, typename TTransform>
-DataObject::Pointer
-UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::MakeOutput(DataObjectPointerArraySizeType)
-{
-  auto output = DecoratedTransformType::New();
-  output->Set(TransformType::New());
-  return output.GetPointer();
-}
-
-template <typename TImage, typename TTransform>
-void
-UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::SetFixedImage(const ImageType * image)
-{
-  this->SetNthInput(0, const_cast<ImageType *>(image));
-}
-
-template <typename TImage, typename TTransform>
-auto
-UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GetFixedImage() const -> const ImageType *
-{
-  return itkDynamicCastInDebugMode<const ImageType *>(this->GetInput(0));
-}
-
-template <typename TImage, typename TTransform>
-void
-UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::SetMovingImage(const ImageType * image)
-{
-  this->SetNthInput(1, const_cast<ImageType *>(image));
-}
-
-template <typename TImage, typename TTransform>
-auto
-UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GetMovingImage() const -> const ImageType *
-{
-  return itkDynamicCastInDebugMode<const ImageType *>(this->GetInput(1));
-}
-
-template <typename TImage, typename TTransform>
-ModifiedTimeType
-UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GetMTime() const
-{
-  // A parameter set on the sphere registration is a change of this method.
-  return std::max(Superclass::GetMTime(), m_SphereRegistration->GetMTime());
-}
-
-template <typename TImage, typename TTransform>
-auto
-UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GetTransformOutput() -> DecoratedTransformType *
-{
-  return static_cast<DecoratedTransformType *>(this->GetOutput(0));
-}
-
-template <typename TImage, typename TTransform>
-auto
-UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GetTransform() const -> const TransformType *
-{
-  return static_cast<const DecoratedTransformType *>(this->GetOutput(0))->Get();
+  sphereRegistration->SetOptions(options);
 }
 
 template <typename TImage, typename TTransform>
@@ -336,12 +275,13 @@ UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GenerateData()
   this->UpdateProgress(0.4f);
 
   start = std::chrono::steady_clock::now();
-  m_SphereRegistration->SetFixedSpheres(spheres[0]);
-  m_SphereRegistration->SetMovingSpheres(spheres[1]);
-  m_SphereRegistration->Update();
-  m_SpheresTransform = m_SphereRegistration->GetTransform();
-  m_SphereRegistration->SetFixedSpheres(nullptr);
-  m_SphereRegistration->SetMovingSpheres(nullptr);
+  SphereRegistrationType * sphereRegistration = this->GetModifiableSphereRegistration();
+  sphereRegistration->SetFixedSpheres(spheres[0]);
+  sphereRegistration->SetMovingSpheres(spheres[1]);
+  sphereRegistration->Update();
+  m_SpheresTransform = sphereRegistration->GetTransform();
+  sphereRegistration->SetFixedSpheres(nullptr);
+  sphereRegistration->SetMovingSpheres(nullptr);
   m_RegistrationSeconds = UnionOfSpheresImageStages::SecondsSince(start);
   this->UpdateProgress(0.6f);
 
@@ -394,8 +334,6 @@ UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::PrintSelf(std::
   os << indent << "TargetNumberOfSpheres: " << m_TargetNumberOfSpheres << " (0 = all)" << std::endl;
   os << indent << "NumberOfSurfaceSamples: " << m_NumberOfSurfaceSamples << " (0 = no surface fit)" << std::endl;
   os << indent << "SurfaceTrimFraction: " << m_SurfaceTrimFraction << std::endl;
-  os << indent << "SphereRegistration:" << std::endl;
-  m_SphereRegistration->Print(os, indent.GetNextIndent());
   os << indent << "NumberOfFixedSpheres: " << m_NumberOfFixedSpheres
      << ", NumberOfMovingSpheres: " << m_NumberOfMovingSpheres << ", ModelSeconds: " << m_ModelSeconds
      << ", RegistrationSeconds: " << m_RegistrationSeconds << ", SurfaceFitSeconds: " << m_SurfaceFitSeconds

@@ -19,7 +19,7 @@
 #define itkUnionOfSpheresImageRegistrationMethod_h
 
 #include "itkUnionOfSpheresImageStages.h"
-#include "itkUnionOfSpheresRegistrationMethod.h"
+#include "itkUnionOfSpheresImageRegistrationBase.h"
 #include <vector>
 
 namespace itk
@@ -69,7 +69,8 @@ namespace itk
  * \ingroup UnionOfSpheres
  */
 template <typename TImage, typename TTransform>
-class ITK_TEMPLATE_EXPORT UnionOfSpheresImageRegistrationMethod : public ProcessObject
+class ITK_TEMPLATE_EXPORT UnionOfSpheresImageRegistrationMethod
+  : public UnionOfSpheresImageRegistrationBase<TImage, TTransform, UnionOfSpheres<double, 3>>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresImageRegistrationMethod);
@@ -77,7 +78,7 @@ public:
   /**@{*/
   /** Standard class type aliases. */
   using Self = UnionOfSpheresImageRegistrationMethod;
-  using Superclass = ProcessObject;
+  using Superclass = UnionOfSpheresImageRegistrationBase<TImage, TTransform, UnionOfSpheres<double, 3>>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
   /**@}*/
@@ -85,17 +86,17 @@ public:
   /** Method for creation through the object factory. */
   itkNewMacro(Self);
   /** Run-time type information (and related methods). */
-  itkTypeMacro(UnionOfSpheresImageRegistrationMethod, ProcessObject);
+  itkTypeMacro(UnionOfSpheresImageRegistrationMethod, UnionOfSpheresImageRegistrationBase);
 
   static_assert(TImage::ImageDimension == 2, "the height-field unions are those of 2D grey images");
 
   /**@{*/
   /** The images', the unions', the transform's and the sphere registration's types. */
-  using ImageType = TImage;
-  using UnionOfSpheresType = UnionOfSpheres<double, 3>;
-  using TransformType = TTransform;
-  using DecoratedTransformType = DataObjectDecorator<TransformType>;
-  using SphereRegistrationType = UnionOfSpheresRegistrationMethod<UnionOfSpheresType, UnionOfSpheresType, TTransform>;
+  using typename Superclass::ImageType;
+  using typename Superclass::UnionOfSpheresType;
+  using typename Superclass::TransformType;
+  using typename Superclass::DecoratedTransformType;
+  using typename Superclass::SphereRegistrationType;
   /**@}*/
 
   /** What one level found, and what it took. */
@@ -121,20 +122,6 @@ public:
     double RMS{ 0.0 };
   };
 
-  /**@{*/
-  /** The fixed image (input 0). */
-  void
-  SetFixedImage(const ImageType * image);
-  const ImageType *
-  GetFixedImage() const;
-  /**@}*/
-  /**@{*/
-  /** The moving image (input 1). */
-  void
-  SetMovingImage(const ImageType * image);
-  const ImageType *
-  GetMovingImage() const;
-  /**@}*/
 
   /**@{*/
   /** The binning of each level, coarse to fine (default {2, 1}; not empty, each >= 1). */
@@ -156,34 +143,13 @@ public:
   itkSetConstObjectMacro(InitialTransform, TransformType);
   itkGetConstObjectMacro(InitialTransform, TransformType);
   /**@}*/
-  /**@{*/
-  /** The sphere registration each level runs, to set its parameters on. */
-  itkGetModifiableObjectMacro(SphereRegistration, SphereRegistrationType);
-  /**@}*/
-  /** The later of this method's and the sphere registration's modification times. */
-  ModifiedTimeType
-  GetMTime() const override;
 
-  /**@{*/
-  /** The transform found (fixed to moving), after Update(). */
-  const TransformType *
-  GetTransform() const;
-  DecoratedTransformType *
-  GetTransformOutput();
-  /**@}*/
   /** One result per level of the last update, coarse to fine. */
   const std::vector<LevelResult> &
   GetLevelResults() const
   {
     return m_LevelResults;
   }
-
-  /** Index type of the outputs. */
-  using DataObjectPointerArraySizeType = ProcessObject::DataObjectPointerArraySizeType;
-  using Superclass::MakeOutput;
-  /** Makes the output of this index. */
-  DataObject::Pointer
-  MakeOutput(DataObjectPointerArraySizeType index) override;
 
 protected:
   UnionOfSpheresImageRegistrationMethod();
@@ -200,11 +166,10 @@ private:
   typename UnionOfSpheresType::Pointer
   BuildModel(const ImageType * image, unsigned int shrinkFactor, double lo, double hi, double & seconds) const;
 
-  std::vector<unsigned int>                m_ShrinkFactorsPerLevel{ 2, 1 };
-  HeightFieldModelOptions                  m_ModelOptions{};
-  typename TransformType::ConstPointer     m_InitialTransform{};
-  typename SphereRegistrationType::Pointer m_SphereRegistration{};
-  std::vector<LevelResult>                 m_LevelResults{};
+  std::vector<unsigned int>            m_ShrinkFactorsPerLevel{ 2, 1 };
+  HeightFieldModelOptions              m_ModelOptions{};
+  typename TransformType::ConstPointer m_InitialTransform{};
+  std::vector<LevelResult>             m_LevelResults{};
 };
 
 } // end namespace itk

@@ -28,50 +28,7 @@ namespace itk
 {
 
 template <typename TImage, typename TTransform>
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::UnionOfSpheresImageRegistrationMethod()
-  : m_SphereRegistration(SphereRegistrationType::New())
-{
-  this->SetNumberOfRequiredInputs(2);
-  this->SetNumberOfRequiredOutputs(1);
-  this->SetNthOutput(0, this->MakeOutput(0));
-}
-
-template <typename TImage, typename TTransform>
-DataObject::Pointer
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::MakeOutput(DataObjectPointerArraySizeType)
-{
-  auto output = DecoratedTransformType::New();
-  output->Set(TransformType::New());
-  return output.GetPointer();
-}
-
-template <typename TImage, typename TTransform>
-void
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetFixedImage(const ImageType * image)
-{
-  this->SetNthInput(0, const_cast<ImageType *>(image));
-}
-
-template <typename TImage, typename TTransform>
-auto
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetFixedImage() const -> const ImageType *
-{
-  return itkDynamicCastInDebugMode<const ImageType *>(this->GetInput(0));
-}
-
-template <typename TImage, typename TTransform>
-void
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetMovingImage(const ImageType * image)
-{
-  this->SetNthInput(1, const_cast<ImageType *>(image));
-}
-
-template <typename TImage, typename TTransform>
-auto
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetMovingImage() const -> const ImageType *
-{
-  return itkDynamicCastInDebugMode<const ImageType *>(this->GetInput(1));
-}
+UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::UnionOfSpheresImageRegistrationMethod() = default;
 
 template <typename TImage, typename TTransform>
 void
@@ -87,29 +44,6 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::SetShrinkFactorsPerLe
     m_ShrinkFactorsPerLevel = factors;
     this->Modified();
   }
-}
-
-template <typename TImage, typename TTransform>
-ModifiedTimeType
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetMTime() const
-{
-  // A parameter set on the sphere registration is a change of this method. (The inputs each level
-  // gives it are set during the update, before the output's update time.)
-  return std::max(Superclass::GetMTime(), m_SphereRegistration->GetMTime());
-}
-
-template <typename TImage, typename TTransform>
-auto
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetTransformOutput() -> DecoratedTransformType *
-{
-  return static_cast<DecoratedTransformType *>(this->GetOutput(0));
-}
-
-template <typename TImage, typename TTransform>
-auto
-UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GetTransform() const -> const TransformType *
-{
-  return static_cast<const DecoratedTransformType *>(this->GetOutput(0))->Get();
 }
 
 template <typename TImage, typename TTransform>
@@ -161,8 +95,9 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
       itkExceptionMacro("the " << name << " image is constant (" << range.first << "): nothing to register");
     }
   }
-  const double lo = std::min(fixedRange.first, movingRange.first);
-  const double hi = std::max(fixedRange.second, movingRange.second);
+  const double             lo = std::min(fixedRange.first, movingRange.first);
+  const double             hi = std::max(fixedRange.second, movingRange.second);
+  SphereRegistrationType * sphereRegistration = this->GetModifiableSphereRegistration();
   m_LevelResults.clear();
   typename TransformType::ConstPointer start = m_InitialTransform;
   for (const unsigned int factor : m_ShrinkFactorsPerLevel)
@@ -183,25 +118,25 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::GenerateData()
     level.NumberOfMovingSpheres = movingSpheres->GetNumberOfSpheres();
 
     const auto registrationStart = std::chrono::steady_clock::now();
-    m_SphereRegistration->SetFixedSpheres(fixedSpheres);
-    m_SphereRegistration->SetMovingSpheres(movingSpheres);
-    m_SphereRegistration->SetInitialTransform(start);
-    m_SphereRegistration->Update();
+    sphereRegistration->SetFixedSpheres(fixedSpheres);
+    sphereRegistration->SetMovingSpheres(movingSpheres);
+    sphereRegistration->SetInitialTransform(start);
+    sphereRegistration->Update();
     level.RegistrationSeconds = UnionOfSpheresImageStages::SecondsSince(registrationStart);
-    level.NumberOfIterations = m_SphereRegistration->GetNumberOfIterations();
-    level.NumberOfPairsKept = m_SphereRegistration->GetNumberOfPairsKept();
-    level.RMS = m_SphereRegistration->GetRMS();
+    level.NumberOfIterations = sphereRegistration->GetNumberOfIterations();
+    level.NumberOfPairsKept = sphereRegistration->GetNumberOfPairsKept();
+    level.RMS = sphereRegistration->GetRMS();
     m_LevelResults.push_back(level);
 
     // Each update of the sphere registration makes a new transform, so this one stays as it is.
-    start = m_SphereRegistration->GetTransform();
+    start = sphereRegistration->GetTransform();
     this->UpdateProgress(static_cast<float>(m_LevelResults.size()) /
                          static_cast<float>(m_ShrinkFactorsPerLevel.size()));
   }
   // The levels' unions are not kept: they are large, and the sphere registration is set up anew.
-  m_SphereRegistration->SetFixedSpheres(nullptr);
-  m_SphereRegistration->SetMovingSpheres(nullptr);
-  m_SphereRegistration->SetInitialTransform(nullptr);
+  sphereRegistration->SetFixedSpheres(nullptr);
+  sphereRegistration->SetMovingSpheres(nullptr);
+  sphereRegistration->SetInitialTransform(nullptr);
 
   this->GetTransformOutput()->Set(start);
 }
@@ -219,8 +154,6 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::PrintSelf(std::ostrea
   os << std::endl;
   os << indent << "ModelOptions: " << m_ModelOptions << std::endl;
   os << indent << "InitialTransform: " << m_InitialTransform.GetPointer() << std::endl;
-  os << indent << "SphereRegistration:" << std::endl;
-  m_SphereRegistration->Print(os, indent.GetNextIndent());
   for (const auto & level : m_LevelResults)
   {
     os << indent << "Level (shrink " << level.ShrinkFactor << "): " << level.NumberOfFixedSpheres << " and "

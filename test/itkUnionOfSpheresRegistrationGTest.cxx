@@ -955,7 +955,7 @@ TEST(UnionOfSpheresRegistration, BinaryVolumesOfARealHeadFitToATenthOfADegree)
         EXPECT_LT(rms, 0.3);
         UnionOfSpheresTest::ExpectBasicObjectMethods(method.GetPointer(),
                                                      "UnionOfSpheresBinaryImageRegistrationMethod",
-                                                     "ProcessObject",
+                                                     "UnionOfSpheresImageRegistrationBase",
                                                      { "ForegroundValue",
                                                        "ShrinkFactor",
                                                        "TargetNumberOfSpheres",
