@@ -1,6 +1,8 @@
 # The module's description for ITK's module system (remote module or ITKModuleExternal builds).
-get_filename_component(MY_CURRENT_DIR "${CMAKE_CURRENT_LIST_FILE}" PATH)
-file(READ "${MY_CURRENT_DIR}/README.md" DOCUMENTATION)
+# A short description: the README has semicolons, which would split it into arguments.
+set(DOCUMENTATION "Unions of spheres from images and shapes: slice interpolation and morphing, \
+registration (rigid to affine, mirror symmetry in 2D and 3D) and shape interpolation, after Tam & \
+Fournier and Ranjan & Fournier.")
 
 itk_module(UnionOfSpheres
   DEPENDS

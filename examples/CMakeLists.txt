@@ -14,37 +14,37 @@ add_executable(uos
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json)
-target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${PROJECT_SOURCE_DIR}/test/Input")
+target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${UnionOfSpheres_SOURCE_DIR}/test/Input")
 install(TARGETS uos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The command line's refusals of bad input: a clear message, nothing written.
 if(BUILD_TESTING)
   add_test(NAME uos.slices.FactorZeroIsRefused
-    COMMAND uos slices ${PROJECT_SOURCE_DIR}/test/Input/KmeansTest_T1UCharRaw.nii.gz uos-refused.nii.gz --factor 0)
+    COMMAND uos slices ${UnionOfSpheres_SOURCE_DIR}/test/Input/KmeansTest_T1UCharRaw.nii.gz uos-refused.nii.gz --factor 0)
   add_test(NAME uos.slices.TwoDimensionalImageIsRefused
-    COMMAND uos slices ${PROJECT_SOURCE_DIR}/test/Input/FatMRISlice.png uos-refused.nii.gz --factor 2)
+    COMMAND uos slices ${UnionOfSpheres_SOURCE_DIR}/test/Input/FatMRISlice.png uos-refused.nii.gz --factor 2)
   add_test(NAME uos.shapes.SpheresFramesAreUnionsOfSpheres
-    COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DA=${PROJECT_SOURCE_DIR}/test/Input/ShapeC.png
-      -DB=${PROJECT_SOURCE_DIR}/test/Input/ShapeCircle.png -DOUT=${CMAKE_CURRENT_BINARY_DIR}/uos-sphere-frames
+    COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DA=${UnionOfSpheres_SOURCE_DIR}/test/Input/ShapeC.png
+      -DB=${UnionOfSpheres_SOURCE_DIR}/test/Input/ShapeCircle.png -DOUT=${CMAKE_CURRENT_BINARY_DIR}/uos-sphere-frames
       -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckSphereFrames.cmake)
   add_test(NAME uos.slices.DicomOutputValidates
-    COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DIN=${PROJECT_SOURCE_DIR}/test/Input/CT5N
+    COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DIN=${UnionOfSpheres_SOURCE_DIR}/test/Input/CT5N
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/uos-dicom-output -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckDicomOutput.cmake)
   set_tests_properties(uos.slices.DicomOutputValidates PROPERTIES SKIP_REGULAR_EXPRESSION "dciodvfy not found")
   add_test(NAME uos.mirror.ConstantImageIsRefused
-    COMMAND uos mirror ${PROJECT_SOURCE_DIR}/test/Input/Constant32x32.mha)
+    COMMAND uos mirror ${UnionOfSpheres_SOURCE_DIR}/test/Input/Constant32x32.mha)
   set_tests_properties(uos.mirror.ConstantImageIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "uos mirror: the image is constant \\(7.000000\\): every line through it is a symmetry line")
   add_test(NAME uos.register.OutlierFactorBelowOneIsRefused
-    COMMAND uos register ${PROJECT_SOURCE_DIR}/test/Input/RatLungSlice1.mha
-      ${PROJECT_SOURCE_DIR}/test/Input/RatLungSlice2.mha --outlier-factor 0.5)
+    COMMAND uos register ${UnionOfSpheres_SOURCE_DIR}/test/Input/RatLungSlice1.mha
+      ${UnionOfSpheres_SOURCE_DIR}/test/Input/RatLungSlice2.mha --outlier-factor 0.5)
   set_tests_properties(uos.register.OutlierFactorBelowOneIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "RegisterSpheres: bad options .*outlier factor 0 or >= 1")
   set_tests_properties(uos.slices.FactorZeroIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "--factor takes a whole number from 1 to 64, not 0")
   # Hostile input and outputs: each refused before any work, naming the file or option (and a
   # test that prints OUT-WRITTEN or INPUT-CHANGED fails).
-  set(in ${PROJECT_SOURCE_DIR}/test/Input)
+  set(in ${UnionOfSpheres_SOURCE_DIR}/test/Input)
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/uos-refusals)
   function(uos_refusal name expected)
     add_test(NAME uos.refusal.${name} COMMAND sh -c "mkdir -p ${scratch} && cd ${scratch} && ${ARGN}")
@@ -105,7 +105,7 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> spheres ${in}/FatMRISlice.png s.vtk --max-memory abc")
   # A real head CT's bone is nearly symmetric about its left-right mid-plane.
   add_test(NAME uos.mirror.HeadVolumeHasALeftRightSymmetryPlane
-    COMMAND uos mirror ${PROJECT_SOURCE_DIR}/test/Input/CraniumCTInferior.mha --threshold 300 --json)
+    COMMAND uos mirror ${UnionOfSpheres_SOURCE_DIR}/test/Input/CraniumCTInferior.mha --threshold 300 --json)
   set_tests_properties(uos.mirror.HeadVolumeHasALeftRightSymmetryPlane PROPERTIES
     PASS_REGULAR_EXPRESSION "\"symmetry_normal\": \\[0\\.99[0-9]*, -?0\\.[01][0-9]*, -?0\\.[01][0-9]*\\]")
   uos_refusal(MirrorVolumeWithoutTheObject "CraniumCTInferior.mha has no pixel above --threshold 90000: the object is empty"

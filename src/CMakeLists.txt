@@ -25,7 +25,7 @@ generate_export_header(UnionOfSpheres
   EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/UnionOfSpheresExport.h
   EXPORT_MACRO_NAME UnionOfSpheres_EXPORT)
 target_include_directories(UnionOfSpheres PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${UnionOfSpheres_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/UnionOfSpheres>)
 target_link_libraries(UnionOfSpheres PUBLIC ${ITK_LIBRARIES} PRIVATE CGAL::CGAL)

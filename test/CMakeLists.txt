@@ -13,7 +13,7 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresMeshGTest.cxx
   itkUnionOfSpheresStressGTest.cxx
   # The volume and DICOM series I/O of uos slices, tested here.
-  ${PROJECT_SOURCE_DIR}/examples/uosVolumes.cxx
+  ${UnionOfSpheres_SOURCE_DIR}/examples/uosVolumes.cxx
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 
@@ -22,7 +22,7 @@ if(COMMAND itk_module_test)
   creategoogletestdriver(UnionOfSpheres "${UnionOfSpheres-Test_LIBRARIES}" "${UnionOfSpheresTests}")
   target_compile_definitions(UnionOfSpheresGTestDriver PRIVATE
     UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
-  target_include_directories(UnionOfSpheresGTestDriver PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+  target_include_directories(UnionOfSpheresGTestDriver PRIVATE ${UnionOfSpheres_SOURCE_DIR}/examples)
   return()
 endif()
 
@@ -32,7 +32,7 @@ add_executable(UnionOfSpheresGTests ${UnionOfSpheresTests})
 find_package(ZLIB REQUIRED)
 target_link_libraries(UnionOfSpheresGTests PRIVATE UnionOfSpheres GTest::gtest_main ${ITK_LIBRARIES} ZLIB::ZLIB)
 target_compile_definitions(UnionOfSpheresGTests PRIVATE UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
-target_include_directories(UnionOfSpheresGTests PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+target_include_directories(UnionOfSpheresGTests PRIVATE ${UnionOfSpheres_SOURCE_DIR}/examples)
 gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
 
 # The Python wrapping cannot be built against Debian's ITK; instead every class and type that
@@ -41,7 +41,7 @@ gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
 option(UnionOfSpheres_CHECK_WRAPPING "Compile the explicit instantiations the .wrap files name" ON)
 if(UnionOfSpheres_CHECK_WRAPPING)
   include(WrappingInstantiations.cmake)
-  file(GLOB UnionOfSpheres_WRAP_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/wrapping/*.wrap)
+  file(GLOB UnionOfSpheres_WRAP_FILES CONFIGURE_DEPENDS ${UnionOfSpheres_SOURCE_DIR}/wrapping/*.wrap)
   set(UnionOfSpheres_WRAP_INSTANTIATIONS "")
   foreach(wrap ${UnionOfSpheres_WRAP_FILES})
     get_filename_component(name ${wrap} NAME_WE)
