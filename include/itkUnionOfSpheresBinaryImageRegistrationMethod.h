@@ -175,6 +175,14 @@ private:
    * not within the edge margin of the grid, thinned to NumberOfSurfaceSamples. */
   std::vector<double>
   BoundarySamples(const ImageType * image) const;
+  /** The least binning that leaves each object's bounding box at most MaximumBinnedPixels;
+   * throws for an image without the object. */
+  unsigned int
+  AutomaticShrinkFactor(const ImageType * const (&images)[2]) const;
+  /** The map `start` refined by closest points between the objects' boundary pixels, on the
+   * overlap of the two grids (SurfaceFitRounds rounds). */
+  typename TransformType::ConstPointer
+  FitSurfaces(const ImageType * const (&images)[2], const TransformType * start);
   /** `samples` whose position under `transform` lies inside `image`'s grid, away from its edge. */
   static std::vector<double>
   SamplesMappedInside(const std::vector<double> & samples, const MapType * transform, const ImageType * image);

@@ -210,15 +210,10 @@ UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::SamplesMappedIn
 }
 
 template <typename TImage, typename TTransform>
-void
-UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GenerateData()
+unsigned int
+UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::AutomaticShrinkFactor(
+  const ImageType * const (&images)[2]) const
 {
-  namespace Detail = UnionOfSpheresBinaryRegistrationDetail;
-  const ImageType * images[2] = { this->GetFixedImage(), this->GetMovingImage() };
-  if (m_SurfaceTrimFraction < 0.0 || m_SurfaceTrimFraction > 0.9)
-  {
-    itkExceptionMacro("SurfaceTrimFraction must lie in [0, 0.9]; it is " << m_SurfaceTrimFraction);
-  }
   // Each object's bounding box (an object without a pixel is refused): the automatic binning
   // sizes the objects, not the images, which may hold a small object in a large field.
   double boxPixels = 0.0;
@@ -253,15 +248,69 @@ UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GenerateData()
     }
     boxPixels = std::max(boxPixels, pixels);
   }
-  m_EffectiveShrinkFactor = m_ShrinkFactor;
-  if (m_ShrinkFactor == 0)
+  unsigned int factor = 1;
+  while (boxPixels / std::pow(factor, ImageDimension) > MaximumBinnedPixels)
   {
-    m_EffectiveShrinkFactor = 1;
-    while (boxPixels / std::pow(m_EffectiveShrinkFactor, ImageDimension) > MaximumBinnedPixels)
-    {
-      ++m_EffectiveShrinkFactor;
-    }
+    ++factor;
   }
+  return factor;
+}
+
+template <typename TImage, typename TTransform>
+auto
+UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::FitSurfaces(const ImageType * const (&images)[2],
+                                                                             const TransformType * start) ->
+  typename TransformType::ConstPointer
+{
+  namespace Detail = UnionOfSpheresBinaryRegistrationDetail;
+  // The surface fit on the overlap of the two grids, found anew from each round's map.
+  typename TransformType::ConstPointer transform = start;
+  std::vector<double>                  samples[2];
+  UnionOfSpheresImageStages::RunTwoSideBySide(this->GetMultiThreader(),
+                                              this->GetNumberOfWorkUnits(),
+                                              [&](SizeValueType j) { samples[j] = BoundarySamples(images[j]); });
+  SphereAlignment alignment = SphereRegistrationType::ToAlignment(transform);
+  for (unsigned int round = 0; round < Detail::SurfaceFitRounds; ++round)
+  {
+    const auto inverse = transform->GetInverseTransform();
+    if (!inverse)
+    {
+      break; // a singular (affine) map: no overlap to find
+    }
+    const auto          fixedSamples = SamplesMappedInside(samples[0], transform, images[1]);
+    const auto          movingSamples = SamplesMappedInside(samples[1], inverse.GetPointer(), images[0]);
+    const SizeValueType needed = ImageDimension + 1;
+    if (fixedSamples.size() < needed * ImageDimension || movingSamples.size() < needed * ImageDimension)
+    {
+      break;
+    }
+    alignment = RefineAlignmentByClosestPoints(alignment,
+                                               fixedSamples,
+                                               std::vector<SizeValueType>(fixedSamples.size() / ImageDimension, 0),
+                                               movingSamples,
+                                               std::vector<SizeValueType>(movingSamples.size() / ImageDimension, 0),
+                                               Detail::SurfaceFitIterations,
+                                               m_SurfaceTrimFraction,
+                                               SphereRegistrationType::Kind);
+    transform = SphereRegistrationType::FromAlignment(alignment);
+    this->UpdateProgress(0.6f + 0.4f * static_cast<float>(round + 1) / Detail::SurfaceFitRounds);
+  }
+  return transform;
+}
+
+template <typename TImage, typename TTransform>
+void
+UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GenerateData()
+{
+  namespace Detail = UnionOfSpheresBinaryRegistrationDetail;
+  const ImageType * images[2] = { this->GetFixedImage(), this->GetMovingImage() };
+  if (m_SurfaceTrimFraction < 0.0 || m_SurfaceTrimFraction > 0.9)
+  {
+    itkExceptionMacro("SurfaceTrimFraction must lie in [0, 0.9]; it is " << m_SurfaceTrimFraction);
+  }
+  // Called whatever ShrinkFactor is: it also refuses an image without the object.
+  const unsigned int automaticShrinkFactor = AutomaticShrinkFactor(images);
+  m_EffectiveShrinkFactor = m_ShrinkFactor > 0 ? m_ShrinkFactor : automaticShrinkFactor;
 
   // The unions, side by side.
   auto                                 start = std::chrono::steady_clock::now();
@@ -285,38 +334,8 @@ UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::GenerateData()
   m_RegistrationSeconds = UnionOfSpheresImageStages::SecondsSince(start);
   this->UpdateProgress(0.6f);
 
-  // The surface fit on the overlap of the two grids, found anew from each round's map.
   start = std::chrono::steady_clock::now();
-  typename TransformType::ConstPointer transform = m_SpheresTransform;
-  if (m_NumberOfSurfaceSamples > 0)
-  {
-    std::vector<double> samples[2];
-    UnionOfSpheresImageStages::RunTwoSideBySide(this->GetMultiThreader(),
-                                                this->GetNumberOfWorkUnits(),
-                                                [&](SizeValueType j) { samples[j] = BoundarySamples(images[j]); });
-    SphereAlignment alignment = SphereRegistrationType::ToAlignment(transform);
-    for (unsigned int round = 0; round < Detail::SurfaceFitRounds; ++round)
-    {
-      const auto          inverse = transform->GetInverseTransform();
-      const auto          fixedSamples = SamplesMappedInside(samples[0], transform, images[1]);
-      const auto          movingSamples = SamplesMappedInside(samples[1], inverse.GetPointer(), images[0]);
-      const SizeValueType needed = ImageDimension + 1;
-      if (fixedSamples.size() < needed * ImageDimension || movingSamples.size() < needed * ImageDimension)
-      {
-        break;
-      }
-      alignment = RefineAlignmentByClosestPoints(alignment,
-                                                 fixedSamples,
-                                                 std::vector<SizeValueType>(fixedSamples.size() / ImageDimension, 0),
-                                                 movingSamples,
-                                                 std::vector<SizeValueType>(movingSamples.size() / ImageDimension, 0),
-                                                 Detail::SurfaceFitIterations,
-                                                 m_SurfaceTrimFraction,
-                                                 SphereRegistrationType::Kind);
-      transform = SphereRegistrationType::FromAlignment(alignment);
-      this->UpdateProgress(0.6f + 0.4f * static_cast<float>(round + 1) / Detail::SurfaceFitRounds);
-    }
-  }
+  const auto transform = m_NumberOfSurfaceSamples > 0 ? FitSurfaces(images, m_SpheresTransform) : m_SpheresTransform;
   m_SurfaceFitSeconds = UnionOfSpheresImageStages::SecondsSince(start);
   this->GetTransformOutput()->Set(transform);
   this->UpdateProgress(1.0f);
