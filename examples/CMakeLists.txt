@@ -112,6 +112,8 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> mirror ${in}/CraniumCTInferior.mha --threshold 90000")
   uos_refusal(MirrorSplitOfOneObject "SplitObjects needs two separate objects; the object of ForegroundValue 1 has 1 connected part"
     "printf 'NDims = 3\\nDimSize = 4 4 4\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > one.mha && head -c 21 /dev/zero >> one.mha && printf '\\001' >> one.mha && head -c 42 /dev/zero >> one.mha && $<TARGET_FILE:uos> mirror one.mha --split")
+  uos_refusal(MirrorGreyVolumeWithoutThreshold "CraniumCTInferior.mha has negative or fractional values, as a grey volume does: give --threshold T"
+    "$<TARGET_FILE:uos> mirror ${in}/CraniumCTInferior.mha")
   uos_refusal(MirrorAxisOutOfRange "--axis takes x or y"
     "$<TARGET_FILE:uos> mirror ${in}/FatMRISlice.png --axis z")
   # Float labels are objects as they are: 0.5 is not cast to 0.

@@ -455,6 +455,22 @@ MirrorImage(const Arguments & args, unsigned int axis, Json & json)
   }
   else
   {
+    if (!args.Has("binary") && !args.Has("label") && !args.Has("threshold"))
+    {
+      // Without a choice the object is every non-zero voxel: wrong for a grey volume (a CT in HU).
+      const auto values = ReadImage<itk::Image<float, 3>>(args.Positionals()[0]);
+      for (itk::ImageRegionConstIterator<itk::Image<float, 3>> it(values, values->GetLargestPossibleRegion());
+           !it.IsAtEnd();
+           ++it)
+      {
+        if (it.Get() < 0.0f || it.Get() != std::floor(it.Get()))
+        {
+          throw std::invalid_argument(args.Positionals()[0] + " has negative or fractional values, as a grey volume " +
+                                      "does: give --threshold T (a CT's bone: 300), --label V, or --binary for its " +
+                                      "non-zero voxels");
+        }
+      }
+    }
     image = ReadObject<3>(args.Positionals()[0], args);
     if (!itk::UnionOfSpheresImageStages::JointIntensityRange<Image>({ image }).second)
     {
