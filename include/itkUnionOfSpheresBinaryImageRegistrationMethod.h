@@ -91,13 +91,14 @@ public:
   /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresBinaryImageRegistrationMethod, UnionOfSpheresImageRegistrationBase);
 
+  /** The images' pixel type. */
+  using PixelType = typename TImage::PixelType;
   /** Dimension of the images, the unions and the transform. */
   static constexpr unsigned int ImageDimension = TImage::ImageDimension;
 
   /**@{*/
   /** The images', the unions', the transform's and the sphere registration's types. */
   using typename Superclass::ImageType;
-  using PixelType = typename TImage::PixelType;
   using typename Superclass::UnionOfSpheresType;
   using typename Superclass::TransformType;
   using typename Superclass::DecoratedTransformType;

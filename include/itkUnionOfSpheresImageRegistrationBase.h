@@ -42,58 +42,66 @@ class ITK_TEMPLATE_EXPORT UnionOfSpheresImageRegistrationBase : public ProcessOb
 public:
   ITK_DISALLOW_COPY_AND_MOVE(UnionOfSpheresImageRegistrationBase);
 
-  /**@{*/
-  /** Standard class type aliases. */
+  /** This class. */
   using Self = UnionOfSpheresImageRegistrationBase;
+  /** Its base. */
   using Superclass = ProcessObject;
+  /** A smart pointer to it. */
   using Pointer = SmartPointer<Self>;
+  /** A smart pointer to it, const. */
   using ConstPointer = SmartPointer<const Self>;
-  /**@}*/
 
   /** Run-time type information (and related methods). */
   itkTypeMacro(UnionOfSpheresImageRegistrationBase, ProcessObject);
 
-  /**@{*/
-  /** The images', the unions', the transform's and the sphere registration's types. */
+  /** The images' type. */
   using ImageType = TImage;
+  /** The unions' type. */
   using UnionOfSpheresType = TSpheres;
+  /** The transform's type. */
   using TransformType = TTransform;
+  /** The output: the transform as a data object. */
   using DecoratedTransformType = DataObjectDecorator<TransformType>;
+  /** The sphere registration's type. */
   using SphereRegistrationType = UnionOfSpheresRegistrationMethod<TSpheres, TSpheres, TTransform>;
-  /**@}*/
 
-  /**@{*/
-  /** The fixed image (input 0). */
+  /** Sets the fixed image (input 0). */
   void
   SetFixedImage(const ImageType * image);
+  /** The fixed image (input 0). */
   const ImageType *
   GetFixedImage() const;
-  /**@}*/
-  /**@{*/
-  /** The moving image (input 1). */
+  /** Sets the moving image (input 1). */
   void
   SetMovingImage(const ImageType * image);
+  /** The moving image (input 1). */
   const ImageType *
   GetMovingImage() const;
-  /**@}*/
 
-  /**@{*/
   /** The sphere registration the method runs, to set its options on (its inputs and initial
    * transform are the method's to set). */
-  itkGetModifiableObjectMacro(SphereRegistration, SphereRegistrationType);
-  /**@}*/
+  SphereRegistrationType *
+  GetModifiableSphereRegistration()
+  {
+    return m_SphereRegistration.GetPointer();
+  }
+  /** The sphere registration the method runs. */
+  const SphereRegistrationType *
+  GetSphereRegistration() const
+  {
+    return m_SphereRegistration.GetPointer();
+  }
   /** The later of this method's and the sphere registration's modification times. */
   ModifiedTimeType
   GetMTime() const override;
 
-  /**@{*/
   /** The transform found (fixed to moving, ITK's convention, as ResampleImageFilter takes it),
    * after Update(). */
   const TransformType *
   GetTransform() const;
+  /** The output: the transform found, as a data object. */
   DecoratedTransformType *
   GetTransformOutput();
-  /**@}*/
 
   /** Index type of the outputs. */
   using DataObjectPointerArraySizeType = ProcessObject::DataObjectPointerArraySizeType;
