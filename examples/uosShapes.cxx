@@ -16,6 +16,7 @@
  *
  *=========================================================================*/
 #include "itkBinaryThresholdImageFilter.h"
+#include "itkUnionOfSpheresBinaryObjectUnion.h"
 #include "itkUnionOfSpheresShapeInterpolationImageFilter.h"
 #include "itkUnionOfSpheresToImageFilter.h"
 #include "uosCommon.h"
@@ -161,19 +162,10 @@ ShapeFrames(const Arguments & args, Json & json)
     shape->SetUpperThreshold(filter->GetBackgroundValue());
     shape->SetInsideValue(0);
     shape->SetOutsideValue(1);
-    const auto builder = itk::BinaryImageToUnionOfSpheresFilter<Image, Spheres>::New();
-    builder->SetInput(shape->GetOutput());
-    builder->SetForegroundValue(1);
-    builder->Update();
-    typename Spheres::Pointer spheres = builder->GetOutput();
-    const auto                simplifier = itk::UnionOfSpheresSimplifyFilter<Spheres>::New();
+    shape->Update();
     // A frame with fewer spheres than --target is written as it is (the simplifier refuses to grow).
-    if (filter->GetTargetNumberOfSpheres() > 0 && spheres->GetNumberOfSpheres() > filter->GetTargetNumberOfSpheres())
-    {
-      simplifier->SetInput(spheres);
-      simplifier->SetTargetNumberOfSpheres(filter->GetTargetNumberOfSpheres());
-      spheres = simplifier->GetOutput();
-    }
+    const auto spheres =
+      itk::BinaryObjectUnion<Image, Spheres>(shape->GetOutput(), 1, filter->GetTargetNumberOfSpheres());
     WriteSpheres(spheres.GetPointer(), fileName);
   };
   Stopwatch    total;

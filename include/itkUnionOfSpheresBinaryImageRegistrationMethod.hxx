@@ -19,10 +19,9 @@
 #define itkUnionOfSpheresBinaryImageRegistrationMethod_hxx
 
 #include "itkUnionOfSpheresBinaryImageRegistrationMethod.h"
-#include "itkBinaryImageToUnionOfSpheresFilter.h"
+#include "itkUnionOfSpheresBinaryObjectUnion.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkUnionOfSpheresImageStages.h"
-#include "itkUnionOfSpheresSimplifyFilter.h"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -111,24 +110,8 @@ auto
 UnionOfSpheresBinaryImageRegistrationMethod<TImage, TTransform>::BuildModel(const ImageType * image) const ->
   typename UnionOfSpheresType::Pointer
 {
-  const auto builder = BinaryImageToUnionOfSpheresFilter<MaskType, UnionOfSpheresType>::New();
-  builder->SetInput(BinnedObject(image));
-  builder->SetForegroundValue(1);
   // One thread: the other image's union is built beside it.
-  builder->SetNumberOfWorkUnits(1);
-  builder->Update();
-  typename UnionOfSpheresType::Pointer spheres = builder->GetOutput();
-  if (m_TargetNumberOfSpheres > 0 && spheres->GetNumberOfSpheres() > m_TargetNumberOfSpheres)
-  {
-    const auto simplifier = UnionOfSpheresSimplifyFilter<UnionOfSpheresType>::New();
-    simplifier->SetInput(spheres);
-    simplifier->SetTargetNumberOfSpheres(m_TargetNumberOfSpheres);
-    simplifier->SetNumberOfWorkUnits(1);
-    simplifier->Update();
-    spheres = simplifier->GetOutput();
-  }
-  spheres->DisconnectPipeline();
-  return spheres;
+  return BinaryObjectUnion<MaskType, UnionOfSpheresType>(BinnedObject(image), 1, m_TargetNumberOfSpheres, 1);
 }
 
 template <typename TImage, typename TTransform>

@@ -19,7 +19,7 @@
 #define itkUnionOfSpheresShapeInterpolationImageFilter_hxx
 
 #include "itkUnionOfSpheresShapeInterpolationImageFilter.h"
-#include "itkBinaryImageToUnionOfSpheresFilter.h"
+#include "itkUnionOfSpheresBinaryObjectUnion.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIteratorWithIndex.h"
@@ -27,7 +27,6 @@
 #include "itkSignedMaurerDistanceMapImageFilter.h"
 #include "itkUnionOfSpheresModelCache.h"
 #include "itkUnionOfSpheresRegistration.h"
-#include "itkUnionOfSpheresSimplifyFilter.h"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -232,21 +231,7 @@ auto
 UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModel(const MaskType * mask) const ->
   typename UnionOfSpheresType::Pointer
 {
-  const auto builder = BinaryImageToUnionOfSpheresFilter<MaskType, UnionOfSpheresType>::New();
-  builder->SetInput(mask);
-  builder->SetForegroundValue(1);
-  builder->Update();
-  typename UnionOfSpheresType::Pointer spheres = builder->GetOutput();
-  if (m_TargetNumberOfSpheres > 0 && spheres->GetNumberOfSpheres() > m_TargetNumberOfSpheres)
-  {
-    const auto simplifier = UnionOfSpheresSimplifyFilter<UnionOfSpheresType>::New();
-    simplifier->SetInput(spheres);
-    simplifier->SetTargetNumberOfSpheres(m_TargetNumberOfSpheres);
-    simplifier->Update();
-    spheres = simplifier->GetOutput();
-  }
-  spheres->DisconnectPipeline();
-  return spheres;
+  return BinaryObjectUnion<MaskType, UnionOfSpheresType>(mask, 1, m_TargetNumberOfSpheres);
 }
 
 template <typename TLabelImage>
