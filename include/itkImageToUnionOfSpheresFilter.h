@@ -41,6 +41,12 @@ namespace itk
  * bilinear height there) is kept; co-spherical tetrahedra give one sphere. Neighbours are spheres
  * of tetrahedra that share a face.
  *
+ * No kept sphere can be larger than the distance from its centre to the nearest top or bottom
+ * point, which the tallest height and the bottom stride bound; that bound lets the points be cut
+ * into slabs triangulated on the filter's threads (see DelaunayTiling). The spheres are exactly
+ * those of the whole triangulation and are the same, in the same order, for any number of work
+ * units.
+ *
  * The triangulation is computed in the image's own frame (index times spacing) and the result is
  * then placed by the image's origin and direction, a rigid motion that maps spheres to spheres:
  * the same pixels give the same spheres wherever the image lies, and coordinates stay small.

@@ -20,6 +20,7 @@
 
 #include "itkImageToUnionOfSpheresFilter.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkMultiThreaderBase.h"
 #include "itkUnionOfSpheresDelaunay.h"
 #include "itkUnionOfSpheresImageFrame.h"
 #include <algorithm>
@@ -252,8 +253,22 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
                      fv * ((1 - fu) * height[i + nx] + fu * height[i + nx + 1]);
     return c[2] <= h;
   };
-  DelaunaySpheres spheres =
-    ComputeDelaunaySpheres(3, points, inside, [this](float f) { this->UpdateProgress(0.1f + 0.85f * f); });
+  // No kept sphere is larger than this, which lets the points be triangulated in tiles: a centre
+  // at height z over a mask quad has a top point above it within the quad's diagonal and at most
+  // half the tallest height away in z when z is over half of it, and otherwise a bottom point
+  // within `reach` (along a pixel path to the nearest bottom sample or mask border).
+  const double   diagonal = std::sqrt(sx * sx + sy * sy);
+  const double   reach = diagonal + (bottomStride - 1) * (sx + sy);
+  const double   tallest = *std::max_element(height.begin(), height.end());
+  DelaunayTiling tiling;
+  tiling.LargestRadius = 1.001 * std::sqrt(0.25 * tallest * tallest + reach * reach);
+  tiling.Threader = this->GetMultiThreader();
+  // One work unit per thread: the pool's threads and the calling one would otherwise run more
+  // tiles at once than there are threads.
+  tiling.Threader->SetNumberOfWorkUnits(
+    std::min(this->GetNumberOfWorkUnits(), tiling.Threader->GetMaximumNumberOfThreads()));
+  DelaunaySpheres spheres = ComputeDelaunaySpheres(
+    3, points, inside, [this](float f) { this->UpdateProgress(0.1f + 0.85f * f); }, tiling);
   points = {};
   m_TriangulationSeconds = spheres.TriangulationSeconds;
   m_SphereSeconds = spheres.SphereSeconds;

@@ -26,6 +26,7 @@
 
 namespace itk
 {
+class MultiThreaderBase;
 
 /** \brief The spheres of a Delaunay triangulation, as plain arrays (see ComputeDelaunaySpheres()).
  * \ingroup UnionOfSpheres
@@ -36,16 +37,28 @@ struct UnionOfSpheres_EXPORT DelaunaySpheres
   SphereArrays Spheres{};
   /** Spheres whose cells share a face (edge in 2D), after merging. */
   UnionOfSpheresIndexLists Neighbors{};
-  /**@{*/
-  /** Finite Delaunay cells, and those whose centre the predicate kept (before merging). */
-  SizeValueType NumberOfCells{ 0 };
+  /** Delaunay cells whose centre the predicate kept (before merging). */
   SizeValueType NumberOfKeptCells{ 0 };
-  /**@}*/
-  /**@{*/
-  /** Seconds spent triangulating, and extracting, merging and linking the spheres. */
+  /** Seconds spent triangulating the tiles and extracting their spheres. */
   double TriangulationSeconds{ 0.0 };
+  /** Seconds spent joining the tiles, merging and linking the spheres. */
   double SphereSeconds{ 0.0 };
-  /**@}*/
+};
+
+/** \brief How ComputeDelaunaySpheres() may split the points into tiles triangulated apart.
+ * \ingroup UnionOfSpheres
+ */
+struct UnionOfSpheres_EXPORT DelaunayTiling
+{
+  /** A bound on the radius of every sphere the predicate keeps (0: unknown, no tiles). The points
+   * are cut into slabs along their longest axis, each triangulated with a margin of this much of
+   * its neighbours' points; a cell whose sphere lies inside its tile's points is a cell of the
+   * whole triangulation, so the spheres are exactly the untiled ones. A sphere found larger than
+   * the bound makes the whole set be triangulated untiled, still exactly. */
+  double LargestRadius{ 0.0 };
+  /** Runs the tiles in parallel when set (the predicate is then called from several threads); the
+   * tiles, and so the result, do not depend on it or on its number of work units. */
+  MultiThreaderBase * Threader{ nullptr };
 };
 
 /** Decides from a circumcentre (Dimension coordinates) whether its sphere is kept. */
@@ -59,13 +72,15 @@ using DelaunayCenterPredicate = std::function<bool(const double * center)>;
  * co-spherical cells of a degenerate configuration all have the same sphere, so face-adjacent
  * cells whose spheres agree to rounding (1e-9 of the point cloud's extent) are merged into one
  * sphere. Neighbours are the merged spheres of face-adjacent kept cells. Deterministic: the same
- * points in the same order give the same spheres in the same order. `progress`, if set, is called
+ * points in the same order give the same spheres in the same order, for any number of threads.
+ * With `tiling.LargestRadius` set, the points are triangulated in tiles (see DelaunayTiling): the
+ * same spheres, in tile order. `progress`, if set, is called
  * with a fraction in [0, 1]. Throws std::invalid_argument for a dimension other than 2 or 3 or a
  * coordinate count that is not a multiple of it. This is the only place CGAL is used for it.
  */
 UnionOfSpheres_EXPORT DelaunaySpheres
 ComputeDelaunaySpheres(unsigned int dimension, const std::vector<double> & points, const DelaunayCenterPredicate & keep,
-                       const std::function<void(float)> & progress = {});
+                       const std::function<void(float)> & progress = {}, const DelaunayTiling & tiling = {});
 
 /** \brief A triangle mesh as plain arrays: three coordinates per point, three point indices per
  * triangle.

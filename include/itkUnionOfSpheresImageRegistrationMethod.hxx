@@ -74,7 +74,7 @@ UnionOfSpheresImageRegistrationMethod<TImage, TTransform>::BuildModel(const Imag
   double buildSeconds = 0.0;
   double simplifySeconds = 0.0;
   auto   spheres = UnionOfSpheresImageStages::BuildHeightFieldUnion<ImageType>(
-    input, lo, hi, m_ModelOptions, buildSeconds, simplifySeconds);
+    input, lo, hi, m_ModelOptions, 1, buildSeconds, simplifySeconds);
   seconds = UnionOfSpheresImageStages::SecondsSince(start);
   return spheres;
 }

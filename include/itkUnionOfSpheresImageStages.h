@@ -117,8 +117,8 @@ SecondsSince(std::chrono::steady_clock::time_point start)
 }
 
 /** Runs job(0) and job(1) side by side on `threader` (two work units at most, `workUnits` if fewer;
- * CGAL's triangulations are single-threaded, so two unions are best built this way) and rethrows
- * the first error as it was thrown. */
+ * two independent unions gain more this way than from splitting each one's triangulation into
+ * tiles, which costs overlap) and rethrows the first error as it was thrown. */
 template <typename TJob>
 void
 RunTwoSideBySide(MultiThreaderBase * threader, unsigned int workUnits, const TJob & job)
@@ -184,12 +184,13 @@ JointIntensityRange(std::initializer_list<const TImage *> images)
   return { lo, hi };
 }
 
-/** The simplified height-field union of a 2D grey image with the intensity window [lo, hi]; the
- * seconds of building and of simplifying are added to the two counters. Single-threaded. */
+/** The simplified height-field union of a 2D grey image with the intensity window [lo, hi], built
+ * on `workUnits` work units (1 inside another threader's job); the seconds of building and of
+ * simplifying are added to the two counters. */
 template <typename TImage>
 typename UnionOfSpheres<double, 3>::Pointer
 BuildHeightFieldUnion(const TImage * image, double lo, double hi, const HeightFieldModelOptions & options,
-                      double & buildSeconds, double & simplifySeconds)
+                      unsigned int workUnits, double & buildSeconds, double & simplifySeconds)
 {
   using UnionOfSpheresType = UnionOfSpheres<double, 3>;
   auto       start = std::chrono::steady_clock::now();
@@ -208,6 +209,7 @@ BuildHeightFieldUnion(const TImage * image, double lo, double hi, const HeightFi
   builder->SetInvertIntensity(options.InvertIntensity);
   builder->SetIntensityWindow(lo, hi);
   builder->SetBottomSampleStride(options.BottomSampleStride);
+  builder->SetNumberOfWorkUnits(workUnits);
   builder->Update();
   buildSeconds += SecondsSince(start);
 

@@ -85,7 +85,7 @@ UnionOfSpheresMorphImageFilter<TImage>::BuildModel(const ImageType * image, doub
   typename UnionOfSpheresType::Pointer
 {
   return UnionOfSpheresImageStages::BuildHeightFieldUnion(
-    image, lo, hi, m_ModelOptions, m_BuildSeconds, m_SimplifySeconds);
+    image, lo, hi, m_ModelOptions, this->GetNumberOfWorkUnits(), m_BuildSeconds, m_SimplifySeconds);
 }
 
 template <typename TImage>

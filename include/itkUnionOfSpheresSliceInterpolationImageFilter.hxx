@@ -244,7 +244,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
     }
     double     simplifySeconds = 0.0;
     const auto spheres = UnionOfSpheresImageStages::BuildHeightFieldUnion(
-      source.GetPointer(), lo, hi, options, seconds.Model, simplifySeconds);
+      source.GetPointer(), lo, hi, options, 1, seconds.Model, simplifySeconds);
     seconds.Model += simplifySeconds;
     model->Grey = spheres->GetSphereArrays();
     model->GreyNeighbors = spheres->GetNeighbors();

@@ -16,6 +16,7 @@
  *
  *=========================================================================*/
 #include "itkUnionOfSpheresDelaunay.h"
+#include "itkMultiThreaderBase.h"
 
 #include <CGAL/Cartesian_converter.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -25,12 +26,17 @@
 #include <CGAL/Triangulation_data_structure_2.h>
 #include <CGAL/Triangulation_data_structure_3.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <exception>
+#include <tuple>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -42,19 +48,19 @@ namespace
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
 constexpr SizeValueType NotKept = std::numeric_limits<SizeValueType>::max();
+constexpr std::uint32_t NoNeighbor = std::numeric_limits<std::uint32_t>::max();
 
-/** What a cell (a face in 2D) stands for: first the index of its kept circumsphere, then that of
- * its merged sphere; NotKept until set, so infinite cells are never kept and need no test of
- * their own. */
+/** The index of a cell's (a face's in 2D) kept circumsphere among its tile's; NotKept until set,
+ * so infinite cells are never kept and need no test of their own. */
 struct CellSphere
 {
   SizeValueType Index{ NotKept };
 };
 
-using Tds2 = CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_2<Kernel>,
+using Tds2 = CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_with_info_2<SizeValueType, Kernel>,
                                                   CGAL::Triangulation_face_base_with_info_2<CellSphere, Kernel>>;
 using Delaunay2 = CGAL::Delaunay_triangulation_2<Kernel, Tds2>;
-using Tds3 = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_3<Kernel>,
+using Tds3 = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_with_info_3<SizeValueType, Kernel>,
                                                   CGAL::Triangulation_cell_base_with_info_3<CellSphere, Kernel>>;
 using Delaunay3 = CGAL::Delaunay_triangulation_3<Kernel, Tds3>;
 
@@ -94,6 +100,24 @@ LongestSquaredEdge(const std::array<TPoint, VCount> & points)
   return longest;
 }
 
+/** A cell's vertices in the order of their point indices, so that a cell found by two tiles gets
+ * the same circumcentre to the last bit from both. */
+template <typename TCellHandle, typename TPoint, std::size_t VCount>
+std::array<TPoint, VCount>
+SortedVertices(const TCellHandle & cell)
+{
+  std::array<int, VCount> order;
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(
+    order.begin(), order.end(), [&cell](int a, int b) { return cell->vertex(a)->info() < cell->vertex(b)->info(); });
+  std::array<TPoint, VCount> points;
+  for (std::size_t i = 0; i < VCount; ++i)
+  {
+    points[i] = cell->vertex(order[i])->point();
+  }
+  return points;
+}
+
 /** What differs between 2D and 3D; the rest of the algorithm is shared. */
 template <unsigned int VDimension>
 struct DelaunayTraits;
@@ -116,16 +140,12 @@ struct DelaunayTraits<2>
   {
     return dt.finite_face_handles();
   }
-  static SizeValueType
-  NumberOfCells(const Triangulation & dt)
+  /** The circumcentre and a point on the circle. */
+  static std::pair<Point, Point>
+  Circumcircle(const CellHandle & c)
   {
-    return dt.dimension() == 2 ? dt.number_of_faces() : 0;
-  }
-  static Point
-  Circumcenter(const CellHandle & c)
-  {
-    const std::array<Point, 3> p{ { c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point() } };
-    return RobustCircumcenter(2.0 * CGAL::area(p[0], p[1], p[2]), LongestSquaredEdge(p), p[0], p[1], p[2]);
+    const auto p = SortedVertices<CellHandle, Point, 3>(c);
+    return { RobustCircumcenter(2.0 * CGAL::area(p[0], p[1], p[2]), LongestSquaredEdge(p), p[0], p[1], p[2]), p[0] };
   }
 };
 
@@ -147,19 +167,14 @@ struct DelaunayTraits<3>
   {
     return dt.finite_cell_handles();
   }
-  static SizeValueType
-  NumberOfCells(const Triangulation & dt)
+  /** The circumcentre and a point on the sphere. */
+  static std::pair<Point, Point>
+  Circumcircle(const CellHandle & c)
   {
-    return dt.dimension() == 3 ? dt.number_of_finite_cells() : 0;
-  }
-  static Point
-  Circumcenter(const CellHandle & c)
-  {
-    const std::array<Point, 4> p{
-      { c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point() }
-    };
-    return RobustCircumcenter(
-      6.0 * CGAL::volume(p[0], p[1], p[2], p[3]), LongestSquaredEdge(p), p[0], p[1], p[2], p[3]);
+    const auto p = SortedVertices<CellHandle, Point, 4>(c);
+    return { RobustCircumcenter(
+               6.0 * CGAL::volume(p[0], p[1], p[2], p[3]), LongestSquaredEdge(p), p[0], p[1], p[2], p[3]),
+             p[0] };
   }
 };
 
@@ -197,94 +212,101 @@ private:
   std::vector<SizeValueType> m_Parent;
 };
 
+/** A slab of the points along one axis: the tile keeps the cells whose centres lie in
+ * [OwnLow, OwnHigh) and triangulates the points in [PointLow, PointHigh], which holds the former
+ * with a margin of the largest radius on both sides. */
+struct Tile
+{
+  double OwnLow{ 0.0 };
+  double OwnHigh{ 0.0 };
+  double PointLow{ 0.0 };
+  double PointHigh{ 0.0 };
+};
+
+/** A face (an edge in 2D) of a kept cell whose sphere reaches into another tile's points, by its
+ * sorted point indices: where two tiles' cells meet, they are matched by these. */
+struct TileFace
+{
+  std::array<SizeValueType, 3> Points{ { NotKept, NotKept, NotKept } };
+  SizeValueType                Cell{ 0 };
+
+  bool
+  operator<(const TileFace & other) const
+  {
+    return std::tie(Points, Cell) < std::tie(other.Points, other.Cell);
+  }
+};
+
+/** The kept cells a tile owns, in the triangulation's order. */
+struct TileCells
+{
+  std::vector<double> Centers{};
+  std::vector<double> Radii{};
+  /** Per cell and face, the kept cell of this tile across it, or NoNeighbor (32 bits: these are
+   * the bulk of the memory that outlives the triangulation). */
+  std::vector<std::uint32_t> Neighbors{};
+  std::vector<TileFace>      Faces{};
+  /** False when a kept cell's sphere is not inside the tile's points: the radius bound was wrong. */
+  bool Verified{ true };
+};
+
+/** Triangulates one tile's points and keeps the cells it owns. A cell whose sphere lies inside the
+ * tile's points is a cell of the whole triangulation: the points it would have to be empty of are
+ * all there. Its circumcentre is computed from its vertices in index order, so a cell two tiles
+ * both hold lands in exactly one of them. */
 template <unsigned int VDimension>
-DelaunaySpheres
-ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate & keep,
-               const std::function<void(float)> & progress)
+TileCells
+TriangulateTile(const std::vector<double> & points, const std::vector<SizeValueType> & byAxis, unsigned int axis,
+                const std::vector<Tile> & tiles, SizeValueType t, const DelaunayCenterPredicate & keep,
+                double tolerance)
 {
   using Traits = DelaunayTraits<VDimension>;
-  const auto report = [&progress](float f) {
-    if (progress)
-    {
-      progress(f);
-    }
-  };
-
-  const SizeValueType                 numberOfPoints = points.size() / VDimension;
-  std::vector<typename Traits::Point> cgalPoints;
-  cgalPoints.reserve(numberOfPoints);
-  double extent = 0.0;
-  for (unsigned int d = 0; d < VDimension; ++d)
+  const Tile & tile = tiles[t];
+  const auto   coordinate = [&points, axis](SizeValueType i) { return points[i * VDimension + axis]; };
+  const auto   first = std::lower_bound(
+    byAxis.begin(), byAxis.end(), tile.PointLow, [&](SizeValueType i, double v) { return coordinate(i) < v; });
+  const auto last =
+    std::upper_bound(first, byAxis.end(), tile.PointHigh, [&](double v, SizeValueType i) { return v < coordinate(i); });
+  std::vector<std::pair<typename Traits::Point, SizeValueType>> tilePoints;
+  tilePoints.reserve(last - first);
+  for (auto i = first; i != last; ++i)
   {
-    double lo = std::numeric_limits<double>::infinity();
-    double hi = -lo;
-    for (SizeValueType i = 0; i < numberOfPoints; ++i)
-    {
-      lo = std::min(lo, points[i * VDimension + d]);
-      hi = std::max(hi, points[i * VDimension + d]);
-    }
-    extent = std::max(extent, hi - lo);
+    tilePoints.emplace_back(Traits::MakePoint(&points[*i * VDimension]), *i);
   }
-  for (SizeValueType i = 0; i < numberOfPoints; ++i)
-  {
-    cgalPoints.push_back(Traits::MakePoint(&points[i * VDimension]));
-  }
-
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
   // Range insertion sorts the points spatially first (Hilbert order), which is what makes
   // a 500k-point triangulation take seconds rather than minutes.
-  typename Traits::Triangulation dt(cgalPoints.begin(), cgalPoints.end());
-  cgalPoints = {};
-  report(0.6f);
+  typename Traits::Triangulation dt(tilePoints.begin(), tilePoints.end());
+  tilePoints = {};
 
-  DelaunaySpheres result;
-  result.Spheres.Dimension = VDimension;
-  const auto triangulated = Clock::now();
-  result.TriangulationSeconds = std::chrono::duration<double>(triangulated - start).count();
-  result.NumberOfCells = Traits::NumberOfCells(dt);
-
-  // Circumsphere of every finite cell; keep those whose centre the caller accepts.
-  // Reserved up front: growing them cell by cell showed in the profile (a tenth of the extraction).
-  std::vector<double> centers;
-  std::vector<double> radii;
-  centers.reserve(result.NumberOfCells * VDimension);
-  radii.reserve(result.NumberOfCells);
+  TileCells cells;
   for (auto cell : Traits::Cells(dt))
   {
-    const auto c = Traits::Circumcenter(cell);
+    const auto circle = Traits::Circumcircle(cell);
     double     center[VDimension];
     for (unsigned int d = 0; d < VDimension; ++d)
     {
-      center[d] = c[d];
+      center[d] = circle.first[d];
     }
-    if (!keep(center))
+    if (!(center[axis] >= tile.OwnLow && center[axis] < tile.OwnHigh) || !keep(center))
     {
       continue;
     }
-    cell->info().Index = radii.size();
-    for (unsigned int d = 0; d < VDimension; ++d)
+    const double radius = std::sqrt(CGAL::to_double(CGAL::squared_distance(circle.first, circle.second)));
+    if (center[axis] - radius - tolerance < tile.PointLow || center[axis] + radius + tolerance > tile.PointHigh)
     {
-      centers.push_back(center[d]);
+      cells.Verified = false;
+      return cells;
     }
-    radii.push_back(std::sqrt(CGAL::to_double(CGAL::squared_distance(c, cell->vertex(0)->point()))));
+    if (cells.Radii.size() >= NoNeighbor)
+    {
+      throw std::length_error("ComputeDelaunaySpheres: more kept cells than a tile can index");
+    }
+    cell->info().Index = cells.Radii.size();
+    cells.Centers.insert(cells.Centers.end(), center, center + VDimension);
+    cells.Radii.push_back(radius);
   }
-  result.NumberOfKeptCells = radii.size();
-  report(0.8f);
 
-  // Merge face-adjacent cells with the same sphere: co-spherical points (every flat image region)
-  // make many cells of one sphere, and these always connect through shared faces.
-  const double mergeTolerance = 1e-9 * extent;
-  const auto   sameSphere = [&](SizeValueType a, SizeValueType b) {
-    double d2 = 0.0;
-    for (unsigned int d = 0; d < VDimension; ++d)
-    {
-      const double diff = centers[a * VDimension + d] - centers[b * VDimension + d];
-      d2 += diff * diff;
-    }
-    return d2 <= mergeTolerance * mergeTolerance && std::abs(radii[a] - radii[b]) <= mergeTolerance;
-  };
-  DisjointSets sets(radii.size());
+  cells.Neighbors.reserve(cells.Radii.size() * Traits::FacesPerCell);
   for (auto cell : Traits::Cells(dt))
   {
     const SizeValueType a = cell->info().Index;
@@ -295,12 +317,241 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
     for (int f = 0; f < Traits::FacesPerCell; ++f)
     {
       const SizeValueType b = cell->neighbor(f)->info().Index;
-      if (b != NotKept && sameSphere(a, b))
+      cells.Neighbors.push_back(b == NotKept ? NoNeighbor : static_cast<std::uint32_t>(b));
+    }
+    // Where two tiles' cells share a face, its points lie in both tiles' points (each cell's
+    // sphere is inside its own tile's), so only such faces are matched between tiles.
+    for (int f = 0; f < Traits::FacesPerCell; ++f)
+    {
+      TileFace face;
+      face.Cell = a;
+      double low = std::numeric_limits<double>::infinity();
+      double high = -low;
+      for (int v = 0, k = 0; v < Traits::FacesPerCell; ++v)
       {
-        sets.Unite(a, b);
+        if (v != f)
+        {
+          face.Points[k++] = cell->vertex(v)->info();
+          low = std::min(low, cell->vertex(v)->point()[axis]);
+          high = std::max(high, cell->vertex(v)->point()[axis]);
+        }
+      }
+      bool inAnotherTile = false;
+      for (SizeValueType other = 0; other < tiles.size(); ++other)
+      {
+        inAnotherTile |= other != t && low >= tiles[other].PointLow && high <= tiles[other].PointHigh;
+      }
+      if (inAnotherTile)
+      {
+        std::sort(face.Points.begin(), face.Points.begin() + VDimension);
+        cells.Faces.push_back(face);
       }
     }
   }
+  return cells;
+}
+
+/** Splits the points into slabs along their longest axis, so that the tiles can be triangulated
+ * apart; one tile when no radius bound is given or the points are few. The split depends on the
+ * points alone, never on the number of threads. */
+std::vector<Tile>
+MakeTiles(double low, double high, double largestRadius, SizeValueType numberOfPoints, double tolerance)
+{
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  // Two tiles as soon as the points are enough to gain from two threads, then an even number of
+  // tiles of at most maximumPointsPerTile, which keeps two threads equally busy; a tile is at least
+  // minimumWidthInMargins margins wide, so that the overlap stays small.
+  constexpr SizeValueType minimumPointsToSplit = 20000;
+  constexpr SizeValueType maximumPointsPerTile = 300000;
+  constexpr double        minimumWidthInMargins = 8.0;
+  const double            margin = largestRadius + tolerance;
+  const double            width = high - low;
+  SizeValueType           numberOfTiles = 1;
+  if (largestRadius > 0.0 && std::isfinite(largestRadius) && numberOfPoints >= minimumPointsToSplit)
+  {
+    numberOfTiles = 2 * ((numberOfPoints + 2 * maximumPointsPerTile - 1) / (2 * maximumPointsPerTile));
+    const double widest = std::floor(width / (minimumWidthInMargins * margin));
+    numberOfTiles = static_cast<SizeValueType>(std::max(1.0, std::min<double>(numberOfTiles, widest)));
+  }
+  std::vector<Tile> tiles(numberOfTiles);
+  for (SizeValueType t = 0; t < numberOfTiles; ++t)
+  {
+    tiles[t].OwnLow = t == 0 ? -infinity : low + width * t / numberOfTiles;
+    tiles[t].OwnHigh = t + 1 == numberOfTiles ? infinity : low + width * (t + 1) / numberOfTiles;
+    tiles[t].PointLow = t == 0 ? -infinity : tiles[t].OwnLow - margin;
+    tiles[t].PointHigh = t + 1 == numberOfTiles ? infinity : tiles[t].OwnHigh + margin;
+  }
+  return tiles;
+}
+
+template <unsigned int VDimension>
+DelaunaySpheres
+ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate & keep,
+               const std::function<void(float)> & progress, const DelaunayTiling & tiling)
+{
+  using Traits = DelaunayTraits<VDimension>;
+  constexpr int faces = Traits::FacesPerCell;
+  const auto    report = [&progress](float f) {
+    if (progress)
+    {
+      progress(f);
+    }
+  };
+
+  const SizeValueType numberOfPoints = points.size() / VDimension;
+  double              extent = 0.0;
+  unsigned int        axis = 0;
+  double              axisLow = 0.0;
+  double              axisHigh = 0.0;
+  for (unsigned int d = 0; d < VDimension; ++d)
+  {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (SizeValueType i = 0; i < numberOfPoints; ++i)
+    {
+      lo = std::min(lo, points[i * VDimension + d]);
+      hi = std::max(hi, points[i * VDimension + d]);
+    }
+    if (hi - lo > extent)
+    {
+      extent = hi - lo;
+      axis = d;
+      axisLow = lo;
+      axisHigh = hi;
+    }
+  }
+  const double            tolerance = 1e-9 * extent;
+  const std::vector<Tile> tiles = MakeTiles(axisLow, axisHigh, tiling.LargestRadius, numberOfPoints, 1e3 * tolerance);
+  std::vector<SizeValueType> byAxis(numberOfPoints);
+  std::iota(byAxis.begin(), byAxis.end(), SizeValueType{ 0 });
+  if (tiles.size() > 1)
+  {
+    // Stable, so that a tile's points keep their given order whatever the split.
+    std::stable_sort(byAxis.begin(), byAxis.end(), [&points, axis](SizeValueType a, SizeValueType b) {
+      return points[a * VDimension + axis] < points[b * VDimension + axis];
+    });
+  }
+
+  using Clock = std::chrono::steady_clock;
+  const auto                      start = Clock::now();
+  std::vector<TileCells>          tileCells(tiles.size());
+  std::vector<std::exception_ptr> errors(tiles.size());
+  const auto                      triangulate = [&](SizeValueType t) {
+    try
+    {
+      tileCells[t] = TriangulateTile<VDimension>(points, byAxis, axis, tiles, t, keep, 1e3 * tolerance);
+    }
+    catch (...)
+    {
+      errors[t] = std::current_exception();
+    }
+  };
+  if (tiling.Threader && tiles.size() > 1)
+  {
+    tiling.Threader->ParallelizeArray(0, tiles.size(), triangulate, nullptr);
+  }
+  else
+  {
+    for (SizeValueType t = 0; t < tiles.size(); ++t)
+    {
+      triangulate(t);
+    }
+  }
+  byAxis = {};
+  for (SizeValueType t = 0; t < tiles.size(); ++t)
+  {
+    if (errors[t])
+    {
+      std::rethrow_exception(errors[t]);
+    }
+    if (!tileCells[t].Verified)
+    {
+      // A sphere larger than the promised bound: the whole triangulation, untiled, is still exact.
+      return ComputeSpheres<VDimension>(points, keep, progress, DelaunayTiling{});
+    }
+  }
+  report(0.8f);
+
+  // The tiles' cells as one list, in tile order.
+  DelaunaySpheres result;
+  result.Spheres.Dimension = VDimension;
+  const auto triangulated = Clock::now();
+  result.TriangulationSeconds = std::chrono::duration<double>(triangulated - start).count();
+  std::vector<SizeValueType> offsets(1, 0);
+  SizeValueType              numberOfFaces = 0;
+  for (const auto & cells : tileCells)
+  {
+    offsets.push_back(offsets.back() + cells.Radii.size());
+    numberOfFaces += cells.Faces.size();
+  }
+  std::vector<double>   centers;
+  std::vector<double>   radii;
+  std::vector<TileFace> tileFaces;
+  centers.reserve(offsets.back() * VDimension);
+  radii.reserve(offsets.back());
+  tileFaces.reserve(numberOfFaces);
+  for (SizeValueType t = 0; t < tiles.size(); ++t)
+  {
+    TileCells & cells = tileCells[t];
+    centers.insert(centers.end(), cells.Centers.begin(), cells.Centers.end());
+    radii.insert(radii.end(), cells.Radii.begin(), cells.Radii.end());
+    for (TileFace face : cells.Faces)
+    {
+      face.Cell += offsets[t];
+      tileFaces.push_back(face);
+    }
+    cells.Centers = {};
+    cells.Radii = {};
+    cells.Faces = {};
+  }
+  result.NumberOfKeptCells = radii.size();
+
+  // Kept cells of different tiles that share a face are neighbours; a face has two cells.
+  std::sort(tileFaces.begin(), tileFaces.end());
+  std::vector<std::pair<SizeValueType, SizeValueType>> crossTile;
+  for (SizeValueType i = 0; i + 1 < tileFaces.size(); ++i)
+  {
+    if (tileFaces[i].Points == tileFaces[i + 1].Points && tileFaces[i].Cell != tileFaces[i + 1].Cell)
+    {
+      crossTile.emplace_back(tileFaces[i].Cell, tileFaces[i + 1].Cell);
+      crossTile.emplace_back(tileFaces[i + 1].Cell, tileFaces[i].Cell);
+    }
+  }
+  tileFaces = {};
+  const auto forEachCellPair = [&](auto visit) {
+    for (SizeValueType t = 0; t < tiles.size(); ++t)
+    {
+      const auto & neighbors = tileCells[t].Neighbors;
+      for (SizeValueType i = 0; i < neighbors.size(); ++i)
+      {
+        if (neighbors[i] != NoNeighbor)
+        {
+          visit(offsets[t] + i / faces, offsets[t] + neighbors[i]);
+        }
+      }
+    }
+    for (const auto & pair : crossTile)
+    {
+      visit(pair.first, pair.second);
+    }
+  };
+
+  // Merge adjacent cells with the same sphere: co-spherical points (every flat image region)
+  // make many cells of one sphere, and these always connect through shared faces.
+  const double mergeTolerance = 1e-9 * extent;
+  DisjointSets sets(radii.size());
+  forEachCellPair([&](SizeValueType a, SizeValueType b) {
+    double d2 = 0.0;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      const double diff = centers[a * VDimension + d] - centers[b * VDimension + d];
+      d2 += diff * diff;
+    }
+    if (d2 <= mergeTolerance * mergeTolerance && std::abs(radii[a] - radii[b]) <= mergeTolerance)
+    {
+      sets.Unite(a, b);
+    }
+  });
 
   // Number the merged spheres in order of their first cell.
   std::vector<SizeValueType> sphereOfCell(radii.size());
@@ -313,51 +564,28 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
     {
       sphereOfCell[i] = result.Spheres.Radii.size();
       result.Spheres.Radii.push_back(radii[i]);
-      for (unsigned int d = 0; d < VDimension; ++d)
-      {
-        result.Spheres.Centers.push_back(centers[i * VDimension + d]);
-      }
+      result.Spheres.Centers.insert(
+        result.Spheres.Centers.end(), centers.begin() + i * VDimension, centers.begin() + (i + 1) * VDimension);
     }
     else
     {
       sphereOfCell[i] = sphereOfCell[root];
     }
   }
-  // Each kept cell now stands for its merged sphere. Freed before the neighbour lists are made,
-  // while the triangulation still holds its memory.
-  for (auto cell : Traits::Cells(dt))
-  {
-    if (cell->info().Index != NotKept)
-    {
-      cell->info().Index = sphereOfCell[cell->info().Index];
-    }
-  }
   centers = {};
-  radii = {};
   sets = DisjointSets(0);
-  sphereOfCell = {};
 
-  // Neighbours: the spheres of face-adjacent cells. Count, fill, then sort and deduplicate each
+  // Neighbours: the spheres of adjacent cells. Count, fill, then sort and deduplicate each
   // (short) list in place, packing the lists to the front of the one array: linear in the number of
   // faces, unlike sorting all pairs, and no second copy of the pairs.
   const SizeValueType numberOfSpheres = result.Spheres.Radii.size();
   const auto          forEachNeighborPair = [&](auto visit) {
-    for (auto cell : Traits::Cells(dt))
-    {
-      const SizeValueType a = cell->info().Index;
-      if (a == NotKept)
+    forEachCellPair([&](SizeValueType a, SizeValueType b) {
+      if (sphereOfCell[a] != sphereOfCell[b])
       {
-        continue;
+        visit(sphereOfCell[a], sphereOfCell[b]);
       }
-      for (int f = 0; f < Traits::FacesPerCell; ++f)
-      {
-        const SizeValueType b = cell->neighbor(f)->info().Index;
-        if (b != NotKept && b != a)
-        {
-          visit(a, b);
-        }
-      }
-    }
+    });
   };
   std::vector<SizeValueType> fill(numberOfSpheres + 1, 0);
   forEachNeighborPair([&fill](SizeValueType a, SizeValueType) { ++fill[a + 1]; });
@@ -388,7 +616,7 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
 
 DelaunaySpheres
 ComputeDelaunaySpheres(unsigned int dimension, const std::vector<double> & points, const DelaunayCenterPredicate & keep,
-                       const std::function<void(float)> & progress)
+                       const std::function<void(float)> & progress, const DelaunayTiling & tiling)
 {
   if (dimension != 2 && dimension != 3)
   {
@@ -398,7 +626,8 @@ ComputeDelaunaySpheres(unsigned int dimension, const std::vector<double> & point
   {
     throw std::invalid_argument("ComputeDelaunaySpheres: coordinate count is not a multiple of the dimension");
   }
-  return dimension == 2 ? ComputeSpheres<2>(points, keep, progress) : ComputeSpheres<3>(points, keep, progress);
+  return dimension == 2 ? ComputeSpheres<2>(points, keep, progress, tiling)
+                        : ComputeSpheres<3>(points, keep, progress, tiling);
 }
 
 } // end namespace itk

@@ -20,6 +20,8 @@
 #include "itkImageToUnionOfSpheresFilter.h"
 #include "itkImageFileReader.h"
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkMultiThreaderBase.h"
+#include "itkUnionOfSpheresDelaunay.h"
 #include "itkUnionOfSpheresFidelity.h"
 #include "itkUnionOfSpheresVTKWriter.h"
 #include "itkUnionOfSpheresTestHelpers.h"
@@ -28,6 +30,10 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <random>
+#include <set>
+#include <tuple>
+#include <utility>
 
 namespace
 {
@@ -85,6 +91,121 @@ TEST(ImageToUnionOfSpheres, RealBrainSliceIsReproduced)
       EXPECT_NE(std::find(back.begin(), back.end(), s), back.end());
     }
   }
+}
+
+namespace
+{
+/** A lattice of nx x ny x nz points of spacing 1, each moved by up to `jitter` along each axis. */
+std::vector<double>
+LatticePoints(unsigned int nx, unsigned int ny, unsigned int nz, double jitter)
+{
+  std::mt19937                           random(7);
+  std::uniform_real_distribution<double> move(-jitter, jitter);
+  std::vector<double>                    points;
+  for (unsigned int z = 0; z < nz; ++z)
+  {
+    for (unsigned int y = 0; y < ny; ++y)
+    {
+      for (unsigned int x = 0; x < nx; ++x)
+      {
+        points.insert(points.end(), { x + move(random), y + move(random), z + move(random) });
+      }
+    }
+  }
+  return points;
+}
+
+/** A sphere as integers (micrometres of a unit of length), so that sets of them compare exactly
+ * while rounding-level differences between equal spheres vanish. */
+using SphereKey = std::array<long long, 4>;
+
+SphereKey
+KeyOf(const itk::DelaunaySpheres & spheres, itk::SizeValueType s)
+{
+  const auto round = [](double v) { return std::llround(v * 1e6); };
+  return { { round(spheres.Spheres.Centers[3 * s]),
+             round(spheres.Spheres.Centers[3 * s + 1]),
+             round(spheres.Spheres.Centers[3 * s + 2]),
+             round(spheres.Spheres.Radii[s]) } };
+}
+
+/** The spheres and their neighbour pairs, independent of their order. */
+std::pair<std::set<SphereKey>, std::set<std::pair<SphereKey, SphereKey>>>
+UnorderedUnion(const itk::DelaunaySpheres & spheres)
+{
+  std::set<SphereKey>                       keys;
+  std::set<std::pair<SphereKey, SphereKey>> pairs;
+  for (itk::SizeValueType s = 0; s < spheres.Spheres.GetNumberOfSpheres(); ++s)
+  {
+    keys.insert(KeyOf(spheres, s));
+    for (const auto t : spheres.Neighbors[s])
+    {
+      pairs.emplace(KeyOf(spheres, s), KeyOf(spheres, t));
+    }
+  }
+  return { keys, pairs };
+}
+
+} // namespace
+
+TEST(ComputeDelaunaySpheres, TilesGiveExactlyTheWholeTriangulation)
+{
+  // A jittered lattice (general position) and a plain one (co-spherical cubes of eight points,
+  // whose cells merge across the tiles' seam). Every point of the box is within half a cube's
+  // diagonal of a lattice node, so no kept sphere is larger than that plus the jitter.
+  auto threader = itk::MultiThreaderBase::New();
+  threader->SetNumberOfWorkUnits(2);
+  for (const double jitter : { 0.3, 0.0 })
+  {
+    const auto points = LatticePoints(70, 60, 6, jitter);
+    const auto inside = [](const double * c) {
+      return c[0] > 1.0 && c[0] < 68.0 && c[1] > 1.0 && c[1] < 58.0 && c[2] > 1.0 && c[2] < 4.0;
+    };
+    itk::DelaunayTiling tiling;
+    tiling.LargestRadius = (0.5 + jitter) * std::sqrt(3.0);
+    tiling.Threader = threader;
+    const auto whole = itk::ComputeDelaunaySpheres(3, points, inside);
+    const auto tiled = itk::ComputeDelaunaySpheres(3, points, inside, {}, tiling);
+    ASSERT_GT(whole.Spheres.GetNumberOfSpheres(), 1000u);
+    EXPECT_EQ(tiled.NumberOfKeptCells, whole.NumberOfKeptCells) << "jitter " << jitter;
+    EXPECT_EQ(tiled.Spheres.GetNumberOfSpheres(), whole.Spheres.GetNumberOfSpheres()) << "jitter " << jitter;
+    const auto a = UnorderedUnion(whole);
+    const auto b = UnorderedUnion(tiled);
+    EXPECT_TRUE(a.first == b.first) << "jitter " << jitter;
+    EXPECT_TRUE(a.second == b.second) << "jitter " << jitter;
+
+    // A bound that is too small is caught (spheres of the jittered lattice cross the seam by
+    // more than it), and the points are triangulated whole instead.
+    if (jitter > 0.0)
+    {
+      tiling.LargestRadius = 0.05;
+      const auto fallback = itk::ComputeDelaunaySpheres(3, points, inside, {}, tiling);
+      EXPECT_EQ(fallback.Spheres.Radii, whole.Spheres.Radii);
+      EXPECT_EQ(fallback.Neighbors.Items, whole.Neighbors.Items);
+    }
+  }
+}
+
+TEST(ImageToUnionOfSpheres, SameUnionForAnyNumberOfThreads)
+{
+  const auto image = ReadInput("BrainProtonDensitySliceBorder20.png");
+  const auto build = [&image](unsigned int workUnits) {
+    auto builder = BuilderType::New();
+    builder->SetInput(image);
+    builder->SetNumberOfWorkUnits(workUnits);
+    builder->Update();
+    return SpheresType::Pointer(builder->GetOutput());
+  };
+  const auto one = build(1);
+  const auto two = build(2);
+  ASSERT_EQ(one->GetNumberOfSpheres(), two->GetNumberOfSpheres());
+  for (itk::SizeValueType s = 0; s < one->GetNumberOfSpheres(); ++s)
+  {
+    ASSERT_EQ(one->GetCenter(s), two->GetCenter(s)) << "sphere " << s;
+    ASSERT_EQ(one->GetRadius(s), two->GetRadius(s)) << "sphere " << s;
+  }
+  EXPECT_EQ(one->GetNeighbors().Items, two->GetNeighbors().Items);
+  EXPECT_EQ(one->GetNeighbors().Offsets, two->GetNeighbors().Offsets);
 }
 
 TEST(ImageToUnionOfSpheres, WallSamplingReducesHeightError)
