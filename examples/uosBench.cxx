@@ -17,10 +17,12 @@
  *=========================================================================*/
 #include "uosSpheres.h"
 
+#include "itkEuler2DTransform.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
 #include "itkUnionOfSpheresAssignment.h"
+#include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkUnionOfSpheresMatching.h"
 #include "vnl/vnl_hungarian_algorithm.h"
 
@@ -177,6 +179,72 @@ BenchAssign(const Arguments & args)
 
 } // namespace
 
+/** The registration of the bundled brain slice to its turned and shifted copies, with the
+ * defaults of uos register, against the data's documented motions. */
+int
+BenchRegister(const Arguments & args)
+{
+  using Rigid = itk::Euler2DTransform<double>;
+  const auto            fixed = ReadImage<GreyImage>(UnionOfSpheres_DATA_DIR "/BrainProtonDensitySliceBorder20.png");
+  auto                  rotated = Rigid::New();
+  Rigid::InputPointType center;
+  center[0] = 110.5;
+  center[1] = 128.5;
+  rotated->SetCenter(center);
+  rotated->SetAngle(10.0 * std::acos(-1.0) / 180.0);
+  auto                    shifted = Rigid::New();
+  Rigid::OutputVectorType shift;
+  shift[0] = 13.0;
+  shift[1] = 17.0;
+  shifted->SetTranslation(shift);
+  const std::pair<const char *, Rigid::Pointer> pairs[] = { { "BrainProtonDensitySliceRotated10.png", rotated },
+                                                            { "BrainProtonDensitySliceShifted13x17y.png", shifted } };
+  std::string                                   cases = "[";
+  for (const auto & pair : pairs)
+  {
+    const auto moving = ReadImage<GreyImage>(std::string(UnionOfSpheres_DATA_DIR "/") + pair.first);
+    auto       method = itk::UnionOfSpheresImageRegistrationMethod<GreyImage, Rigid>::New();
+    method->SetFixedImage(fixed);
+    method->SetMovingImage(moving);
+    ResetPeakMemory();
+    Stopwatch watch;
+    method->Update();
+    const double seconds = watch.Seconds();
+    const auto * found = method->GetTransform();
+    // The RMS distance between where the found and the true motions take the fixed image's pixels.
+    double             squares = 0.0;
+    itk::SizeValueType count = 0;
+    for (itk::ImageRegionConstIteratorWithIndex<GreyImage> it(fixed, fixed->GetLargestPossibleRegion()); !it.IsAtEnd();
+         ++it)
+    {
+      GreyImage::PointType p;
+      fixed->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+      squares += found->TransformPoint(p).SquaredEuclideanDistanceTo(pair.second->TransformPoint(p));
+      ++count;
+    }
+    Json json;
+    json.Add("moving", pair.first);
+    json.Add("seconds", seconds);
+    json.Add("angle_error_degrees", (found->GetAngle() - pair.second->GetAngle()) * 180.0 / std::acos(-1.0));
+    json.Add("mapping_rms_mm", std::sqrt(squares / count));
+    json.Add("peak_mb", PeakMemoryMB());
+    if (!args.Has("json"))
+    {
+      json.Print(std::cout, false);
+      std::cout << std::endl;
+    }
+    cases += (cases.size() > 1 ? ", " : "") + json.Str();
+  }
+  if (args.Has("json"))
+  {
+    Json all;
+    all.Add("benchmark", "register");
+    all.AddRaw("cases", cases + "]");
+    all.Print(std::cout, true);
+  }
+  return 0;
+}
+
 int
 Bench(int argc, char ** argv)
 {
@@ -193,13 +261,23 @@ Bench(int argc, char ** argv)
                  "(default: the bundled BrainProtonDensitySliceBorder20.png) resampled to 72x66, 256x256\n"
                  "and 512x512 (--quick: the two smaller sizes), one case at a time, and prints points,\n"
                  "spheres, seconds, peak memory and fidelity per case, and the simplification stage\n"
-                 "(default sphericity 0.65). --json: one JSON object.\n";
+                 "(default sphericity 0.65), with the seconds of the build on one thread beside those on\n"
+                 "all (threads). --json: one JSON object.\n\n"
+                 "usage: uos bench register [--json]\n"
+                 "Registers the bundled brain slice to its copies turned by 10 degrees and shifted by\n"
+                 "(13, 17) mm with the defaults of uos register, and prints seconds, the angle's error,\n"
+                 "the RMS distance between the found and the true motions over the slice, and peak memory.\n";
     return args.Has("help") ? 0 : 2;
   }
   if (!args.Positionals().empty() && args.Positionals()[0] == "assign")
   {
     args.Expect(1, { "json", "n", "vnl", "sparse" });
     return BenchAssign(args);
+  }
+  if (!args.Positionals().empty() && args.Positionals()[0] == "register")
+  {
+    args.Expect(1, { "json" });
+    return BenchRegister(args);
   }
   args.Expect(1, { "json", "quick", "real", "height-scale", "height-offset", "invert", "sphericity", "target" });
   if (!args.Has("target"))
@@ -208,7 +286,7 @@ Bench(int argc, char ** argv)
   }
   if (args.Positionals()[0] != "spheres")
   {
-    throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] + "' (known: spheres, assign)");
+    throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] + "' (known: spheres, register, assign)");
   }
   const auto real =
     ReadImage<GreyImage>(args.Get("real", UnionOfSpheres_DATA_DIR "/BrainProtonDensitySliceBorder20.png"));
@@ -231,6 +309,10 @@ Bench(int argc, char ** argv)
       Json json;
       json.Add("image", image.first);
       json.Add("size", std::to_string(size.first) + "x" + std::to_string(size.second));
+      Json oneThread;
+      BuildGreySpheres(image.second, args, oneThread, 1);
+      json.Add("threads", static_cast<double>(itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads()));
+      json.AddRaw("one_thread_seconds", oneThread.Get("seconds"));
       ResetPeakMemory();
       BuildGreySpheres(image.second, args, json);
       json.Add("peak_mb", PeakMemoryMB());

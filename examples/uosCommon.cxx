@@ -220,6 +220,19 @@ Json::AddRaw(const std::string & key, const std::string & json)
 }
 
 std::string
+Json::Get(const std::string & key) const
+{
+  for (const auto & field : m_Fields)
+  {
+    if (field.Key == key)
+    {
+      return field.Json;
+    }
+  }
+  throw std::out_of_range("Json::Get: no field " + key);
+}
+
+std::string
 Json::Str() const
 {
   std::string s = "{";

@@ -124,6 +124,9 @@ public:
   /** A nested object or array given as JSON text. */
   void
   AddRaw(const std::string & key, const std::string & json);
+  /** The JSON text of the field `key`; throws std::out_of_range if there is none. */
+  std::string
+  Get(const std::string & key) const;
   std::string
   Str() const;
   /** The object as JSON (one line) or as `key: value` lines for people. */

@@ -26,13 +26,17 @@ namespace uos
 {
 
 GreySpheres::Pointer
-BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json)
+BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json, unsigned int workUnits)
 {
   auto builder = GreyBuilder::New();
   builder->SetInput(image);
   builder->SetHeightScale(args.GetNumberAtLeast("height-scale", 0.0, 0.0));
   builder->SetHeightOffset(args.GetNumberAtLeast("height-offset", -1.0, 0.0));
   builder->SetInvertIntensity(args.Has("invert"));
+  if (workUnits > 0)
+  {
+    builder->SetNumberOfWorkUnits(workUnits);
+  }
   WatchProgress(builder, "spheres");
   Stopwatch watch;
   builder->Update();

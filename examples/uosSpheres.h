@@ -156,9 +156,10 @@ BuildBinarySpheres(const std::string & fileName, const Arguments & args, Json & 
 }
 
 /** Builds the union of a grey image with the height options of `args` (--height-scale,
- * --height-offset, --invert), measures it, and adds the figures to `json`. */
+ * --height-offset, --invert) on `workUnits` work units (0: ITK's default), measures it, and adds
+ * the figures to `json`. */
 GreySpheres::Pointer
-BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json);
+BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json, unsigned int workUnits = 0);
 
 /** Writes a union of spheres as VTK polydata. */
 template <typename TSpheres>
