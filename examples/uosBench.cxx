@@ -309,13 +309,14 @@ Bench(int argc, char ** argv)
       Json json;
       json.Add("image", image.first);
       json.Add("size", std::to_string(size.first) + "x" + std::to_string(size.second));
+      ResetPeakMemory();
+      BuildGreySpheres(image.second, args, json);
+      json.Add("peak_mb", PeakMemoryMB());
+      // After the measure of memory, which the freed heap of this build would inflate.
       Json oneThread;
       BuildGreySpheres(image.second, args, oneThread, 1);
       json.Add("threads", static_cast<double>(itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads()));
       json.AddRaw("one_thread_seconds", oneThread.Get("seconds"));
-      ResetPeakMemory();
-      BuildGreySpheres(image.second, args, json);
-      json.Add("peak_mb", PeakMemoryMB());
       if (!args.Has("json"))
       {
         json.Print(std::cout, false);

@@ -30,6 +30,9 @@
 #include <map>
 #include <regex>
 #include <unistd.h>
+#ifdef __GLIBC__
+#  include <malloc.h>
+#endif
 
 namespace uos
 {
@@ -298,6 +301,10 @@ PeakMemoryMB()
 void
 ResetPeakMemory()
 {
+#ifdef __GLIBC__
+  // Heap freed by earlier work would otherwise count as this work's.
+  malloc_trim(0);
+#endif
   // Writing 5 to clear_refs resets the peak resident set size (Linux 4.0 and later).
   std::ofstream("/proc/self/clear_refs") << "5";
 }

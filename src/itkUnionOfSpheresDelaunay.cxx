@@ -37,6 +37,7 @@
 #include <cstdint>
 #include <exception>
 #include <tuple>
+#include <utility>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -106,14 +107,16 @@ template <typename TCellHandle, typename TPoint, std::size_t VCount>
 std::array<TPoint, VCount>
 SortedVertices(const TCellHandle & cell)
 {
-  std::array<int, VCount> order;
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(
-    order.begin(), order.end(), [&cell](int a, int b) { return cell->vertex(a)->info() < cell->vertex(b)->info(); });
+  std::array<std::pair<SizeValueType, int>, VCount> order;
+  for (std::size_t i = 0; i < VCount; ++i)
+  {
+    order[i] = { cell->vertex(static_cast<int>(i))->info(), static_cast<int>(i) };
+  }
+  std::sort(order.begin(), order.end());
   std::array<TPoint, VCount> points;
   for (std::size_t i = 0; i < VCount; ++i)
   {
-    points[i] = cell->vertex(order[i])->point();
+    points[i] = cell->vertex(order[i].second)->point();
   }
   return points;
 }
