@@ -337,8 +337,8 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderGr
   rendered->Allocate();
   UnionOfSpheresImageStages::BlendTracked<SliceImageType>(
     a.Image, b.Image, *interpolatorA, *interpolatorB, moves, region, region, t, m_ConsistencyFallback, rendered);
-  this->WriteSlice(this->GetOutput(), outputSlice, [&rendered](const typename SliceImageType::IndexType & index) {
-    return rendered->GetPixel(index);
+  this->WriteSlice(this->GetOutput(), outputSlice, [&rendered](const typename SliceImageType::IndexType & pixel) {
+    return rendered->GetPixel(pixel);
   });
   seconds.Render += UnionOfSpheresImageStages::SecondsSince(start);
 }
