@@ -14,7 +14,8 @@ add_executable(uos
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json)
-target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${UnionOfSpheres_SOURCE_DIR}/test/Input")
+target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${UnionOfSpheres_SOURCE_DIR}/test/Input"
+  UnionOfSpheres_VERSION_STRING="${UnionOfSpheres_VERSION}")
 install(TARGETS uos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The command line's refusals of bad input: a clear message, nothing written.
@@ -31,6 +32,9 @@ if(BUILD_TESTING)
     COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DIN=${UnionOfSpheres_SOURCE_DIR}/test/Input/CT5N
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/uos-dicom-output -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckDicomOutput.cmake)
   set_tests_properties(uos.slices.DicomOutputValidates PROPERTIES SKIP_REGULAR_EXPRESSION "dciodvfy not found")
+  add_test(NAME uos.VersionNamesTheModuleAndITK COMMAND uos --version)
+  set_tests_properties(uos.VersionNamesTheModuleAndITK PROPERTIES
+    PASS_REGULAR_EXPRESSION "^uos \\(UnionOfSpheres\\) ${UnionOfSpheres_VERSION}, ITK [0-9]+\\.[0-9]+")
   add_test(NAME uos.mirror.ConstantImageIsRefused
     COMMAND uos mirror ${UnionOfSpheres_SOURCE_DIR}/test/Input/Constant32x32.mha)
   set_tests_properties(uos.mirror.ConstantImageIsRefused PROPERTIES

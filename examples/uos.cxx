@@ -19,6 +19,7 @@
 
 #include "uosCommon.h"
 #include "itkMacro.h"
+#include "itkVersion.h"
 
 #include <cstring>
 #include <iostream>
@@ -40,14 +41,14 @@ const Subcommand subcommands[] = {
   { "evaluate", uos::Evaluate, "leave-out test of slice interpolation: UoS against linear, PSNR/SSIM/MAE or Dice" },
   { "register", uos::Register, "register two images by matching their spheres: rigid, similarity, affine" },
   { "shapes", uos::Shapes, "in-between shapes of two binary or label images, 2D or 3D: frames, montage" },
-  { "mirror", uos::Mirror, "find the mirror symmetry line of a 2D image by registering it to its reflection" },
-  { "bench", uos::Bench, "benchmarks: bench spheres (image to spheres), bench assign (exact assignment)" },
+  { "mirror", uos::Mirror, "the mirror symmetry line or plane of an image or volume, or two objects' difference" },
+  { "bench", uos::Bench, "benchmarks: bench spheres, bench register, bench assign (exact assignment)" },
 };
 
 void
 PrintUsage(std::ostream & os)
 {
-  os << "usage: uos SUBCOMMAND [ARGS] [--json] [--help]\n\nsubcommands:\n";
+  os << "usage: uos SUBCOMMAND [ARGS] [--json] [--help]\n       uos --version\n\nsubcommands:\n";
   for (const auto & s : subcommands)
   {
     os << "  " << s.name << std::string(10 - std::strlen(s.name), ' ') << s.summary << "\n";
@@ -65,6 +66,12 @@ main(int argc, char ** argv)
   {
     PrintUsage(argc < 2 ? std::cerr : std::cout);
     return argc < 2 ? 2 : 0;
+  }
+  if (std::strcmp(argv[1], "--version") == 0)
+  {
+    std::cout << "uos (UnionOfSpheres) " << UnionOfSpheres_VERSION_STRING << ", ITK " << itk::Version::GetITKVersion()
+              << std::endl;
+    return 0;
   }
   for (const auto & s : subcommands)
   {
