@@ -109,6 +109,12 @@ set(UnionOfSpheres_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/UnionOfSphere
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/UnionOfSpheres)
 install(FILES ${CMAKE_BINARY_DIR}/src/UnionOfSpheresExport.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/UnionOfSpheres)
 install(EXPORT UnionOfSpheresTargets NAMESPACE UnionOfSpheres:: DESTINATION ${UnionOfSpheres_INSTALL_CMAKE_DIR})
+get_target_property(UnionOfSpheres_LIBRARY_TYPE UnionOfSpheres TYPE)
+if(UnionOfSpheres_LIBRARY_TYPE STREQUAL "STATIC_LIBRARY")
+  set(UnionOfSpheres_STATIC ON)
+else()
+  set(UnionOfSpheres_STATIC OFF)
+endif()
 configure_package_config_file(cmake/UnionOfSpheresConfig.cmake.in
   ${CMAKE_BINARY_DIR}/UnionOfSpheresConfig.cmake
   INSTALL_DESTINATION ${UnionOfSpheres_INSTALL_CMAKE_DIR})

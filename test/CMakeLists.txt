@@ -35,6 +35,16 @@ target_compile_definitions(UnionOfSpheresGTests PRIVATE UnionOfSpheres_TEST_INPU
 target_include_directories(UnionOfSpheresGTests PRIVATE ${UnionOfSpheres_SOURCE_DIR}/examples)
 gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
 
+# The installed package taken as a user's project takes it, with ITK found before and after the
+# module. Not in a sanitizer build: the consumer is compiled without the sanitizers.
+if(NOT UnionOfSpheres_SANITIZE)
+  add_test(NAME UnionOfSpheresPackage.ConsumerProjectBuildsWithITKFoundBeforeOrAfter
+    COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/Consumer
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/consumer -DIMAGE=${UnionOfSpheres_TEST_INPUT}/ShapeCircle.png
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckConsumer.cmake)
+  set_tests_properties(UnionOfSpheresPackage.ConsumerProjectBuildsWithITKFoundBeforeOrAfter PROPERTIES TIMEOUT 900)
+endif()
+
 # The Python wrapping cannot be built against Debian's ITK; instead every class and type that
 # wrapping/*.wrap names is compiled as an explicit instantiation (WrappingInstantiations.cmake),
 # and three wrong .wrap files must fail to compile, with the compiler naming what is wrong.

@@ -1,0 +1,17 @@
+# A project that uses the installed module as a user's would: ITK found before or after it.
+cmake_minimum_required(VERSION 3.16.3)
+# C as well: Debian's ITK configuration checks HDF5 with the C compiler.
+project(UnionOfSpheresConsumer LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 17)
+option(ITK_FIRST "find_package(ITK) and include(ITK_USE_FILE) before find_package(UnionOfSpheres)" ON)
+if(ITK_FIRST)
+  find_package(ITK REQUIRED)
+  include(${ITK_USE_FILE})
+  find_package(UnionOfSpheres REQUIRED)
+else()
+  find_package(UnionOfSpheres REQUIRED)
+  find_package(ITK REQUIRED)
+  include(${ITK_USE_FILE})
+endif()
+add_executable(consumer consumer.cxx)
+target_link_libraries(consumer PRIVATE UnionOfSpheres::UnionOfSpheres ${ITK_LIBRARIES})
