@@ -32,6 +32,8 @@
 #include <numeric>
 #include <iostream>
 #include <random>
+#include <string>
+#include <utility>
 
 namespace uos
 {
@@ -98,6 +100,44 @@ RealImage(const GreyImage * real, unsigned int nx, unsigned int ny)
   out->SetOrigin(0.0);
   return out;
 }
+
+/** The cases of a benchmark: each printed for people as it ends, or all at the end as one JSON
+ * object {"benchmark": name, "cases": [...]}. */
+class BenchCases
+{
+public:
+  BenchCases(std::string name, bool asJson)
+    : m_Name(std::move(name))
+    , m_AsJson(asJson)
+  {}
+  void
+  Add(const Json & json)
+  {
+    if (!m_AsJson)
+    {
+      json.Print(std::cout, false);
+      std::cout << std::endl;
+    }
+    m_Cases += (m_Cases.size() > 1 ? ", " : "") + json.Str();
+  }
+  int
+  Finish() const
+  {
+    if (m_AsJson)
+    {
+      Json all;
+      all.Add("benchmark", m_Name);
+      all.AddRaw("cases", m_Cases + "]");
+      all.Print(std::cout, true);
+    }
+    return 0;
+  }
+
+private:
+  std::string m_Name;
+  bool        m_AsJson;
+  std::string m_Cases{ "[" };
+};
 
 /** Sparse assignment over the k nearest columns plus one edge that guarantees an assignment. */
 int
@@ -199,7 +239,7 @@ BenchRegister(const Arguments & args)
   shifted->SetTranslation(shift);
   const std::pair<const char *, Rigid::Pointer> pairs[] = { { "BrainProtonDensitySliceRotated10.png", rotated },
                                                             { "BrainProtonDensitySliceShifted13x17y.png", shifted } };
-  std::string                                   cases = "[";
+  BenchCases                                    cases("register", args.Has("json"));
   for (const auto & pair : pairs)
   {
     const auto moving = ReadImage<GreyImage>(std::string(UnionOfSpheres_DATA_DIR "/") + pair.first);
@@ -228,21 +268,9 @@ BenchRegister(const Arguments & args)
     json.Add("angle_error_degrees", (found->GetAngle() - pair.second->GetAngle()) * 180.0 / std::acos(-1.0));
     json.Add("mapping_rms_mm", std::sqrt(squares / count));
     json.Add("peak_mb", PeakMemoryMB());
-    if (!args.Has("json"))
-    {
-      json.Print(std::cout, false);
-      std::cout << std::endl;
-    }
-    cases += (cases.size() > 1 ? ", " : "") + json.Str();
+    cases.Add(json);
   }
-  if (args.Has("json"))
-  {
-    Json all;
-    all.Add("benchmark", "register");
-    all.AddRaw("cases", cases + "]");
-    all.Print(std::cout, true);
-  }
-  return 0;
+  return cases.Finish();
 }
 
 int
@@ -296,7 +324,7 @@ Bench(int argc, char ** argv)
   {
     sizes.emplace_back(512, 512);
   }
-  std::string cases = "[";
+  BenchCases cases("spheres", args.Has("json"));
   for (const auto & size : sizes)
   {
     const std::pair<const char *, GreyImage::Pointer> images[] = {
@@ -317,22 +345,10 @@ Bench(int argc, char ** argv)
       BuildGreySpheres(image.second, args, oneThread, 1);
       json.Add("threads", static_cast<double>(itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads()));
       json.AddRaw("one_thread_seconds", oneThread.Get("seconds"));
-      if (!args.Has("json"))
-      {
-        json.Print(std::cout, false);
-        std::cout << std::endl;
-      }
-      cases += (cases.size() > 1 ? ", " : "") + json.Str();
+      cases.Add(json);
     }
   }
-  if (args.Has("json"))
-  {
-    Json all;
-    all.Add("benchmark", "spheres");
-    all.AddRaw("cases", cases + "]");
-    all.Print(std::cout, true);
-  }
-  return 0;
+  return cases.Finish();
 }
 
 } // namespace uos
