@@ -35,14 +35,20 @@ target_compile_definitions(UnionOfSpheresGTests PRIVATE UnionOfSpheres_TEST_INPU
 target_include_directories(UnionOfSpheresGTests PRIVATE ${UnionOfSpheres_SOURCE_DIR}/examples)
 gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
 
-# The installed package taken as a user's project takes it, with ITK found before and after the
-# module. Not in a sanitizer build: the consumer is compiled without the sanitizers.
+# The README's C++ snippets compile (not twice: the sanitizer build skips them).
 if(NOT UnionOfSpheres_SANITIZE)
-  add_test(NAME UnionOfSpheresPackage.ConsumerProjectBuildsWithITKFoundBeforeOrAfter
+  include(ReadmeSnippets.cmake)
+endif()
+
+# The installed package taken as a user's project takes it: with ITK found before and after the
+# module, and as the README's CMake snippet says. Not in a sanitizer build: the consumers are
+# compiled without the sanitizers.
+if(NOT UnionOfSpheres_SANITIZE)
+  add_test(NAME UnionOfSpheresPackage.ConsumerProjectsBuildAndRun
     COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/Consumer
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/consumer -DIMAGE=${UnionOfSpheres_TEST_INPUT}/ShapeCircle.png
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckConsumer.cmake)
-  set_tests_properties(UnionOfSpheresPackage.ConsumerProjectBuildsWithITKFoundBeforeOrAfter PROPERTIES TIMEOUT 900)
+      -DREADME=${UnionOfSpheres_SOURCE_DIR}/README.md -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckConsumer.cmake)
+  set_tests_properties(UnionOfSpheresPackage.ConsumerProjectsBuildAndRun PROPERTIES TIMEOUT 900)
 endif()
 
 # The Python wrapping cannot be built against Debian's ITK; instead every class and type that

@@ -1,6 +1,7 @@
-# Installs the built module into OUT/prefix, then configures, builds and runs the project in
-# SOURCE against it, with ITK found before and after the module; each must read IMAGE and build
-# its union.
+# Installs the built module into OUT/prefix, then configures, builds and runs user projects
+# against it: the one in SOURCE with ITK found before and after the module, and, given README,
+# the README's CMake snippet as a project around SOURCE/consumer.cxx. Each must read IMAGE and
+# build its union.
 foreach(variable BUILD SOURCE OUT IMAGE)
   if(NOT DEFINED ${variable})
     message(FATAL_ERROR "CheckConsumer.cmake needs -D${variable}=...")
@@ -12,23 +13,44 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${OUT}/pref
 if(result)
   message(FATAL_ERROR "installing the module failed: ${errors}")
 endif()
-foreach(itkFirst ON OFF)
-  set(build ${OUT}/build-itk-first-${itkFirst})
-  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${build} -DCMAKE_BUILD_TYPE=Release
-    -DCMAKE_PREFIX_PATH=${OUT}/prefix -DITK_FIRST=${itkFirst}
+
+# Configures, builds and runs the project in `source` (its program `program`), as `label`.
+function(check_project label source program)
+  set(build ${OUT}/build-${label})
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${source} -B ${build} -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_PREFIX_PATH=${OUT}/prefix ${ARGN}
     RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE errors)
   if(result)
-    message(FATAL_ERROR "configuring the consumer (ITK_FIRST=${itkFirst}) failed:\n${output}\n${errors}")
+    message(FATAL_ERROR "configuring ${label} failed:\n${output}\n${errors}")
   endif()
   execute_process(COMMAND ${CMAKE_COMMAND} --build ${build}
     RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE errors)
   if(result)
-    message(FATAL_ERROR "building the consumer (ITK_FIRST=${itkFirst}) failed:\n${output}\n${errors}")
+    message(FATAL_ERROR "building ${label} failed:\n${output}\n${errors}")
   endif()
-  execute_process(COMMAND ${build}/consumer ${IMAGE} RESULT_VARIABLE result OUTPUT_VARIABLE output
+  execute_process(COMMAND ${build}/${program} ${IMAGE} RESULT_VARIABLE result OUTPUT_VARIABLE output
     ERROR_VARIABLE errors)
   if(result OR NOT output MATCHES "spheres: [1-9]")
-    message(FATAL_ERROR "the consumer (ITK_FIRST=${itkFirst}) did not build a union: ${output}${errors}")
+    message(FATAL_ERROR "${label} did not build a union: ${output}${errors}")
   endif()
-  message(STATUS "ITK_FIRST=${itkFirst}: ${output}")
-endforeach()
+  message(STATUS "${label}: ${output}")
+endfunction()
+
+check_project(itk-first ${SOURCE} consumer -DITK_FIRST=ON)
+check_project(itk-after ${SOURCE} consumer -DITK_FIRST=OFF)
+
+if(DEFINED README)
+  set(fence "```")
+  file(READ ${README} readme)
+  string(FIND "${readme}" "${fence}cmake\ncmake_minimum_required" start)
+  if(start EQUAL -1)
+    message(FATAL_ERROR "${README} has no CMake snippet of a whole project")
+  endif()
+  math(EXPR start "${start} + 9")
+  string(SUBSTRING "${readme}" ${start} -1 snippet)
+  string(FIND "${snippet}" "${fence}" end)
+  string(SUBSTRING "${snippet}" 0 ${end} snippet)
+  file(WRITE ${OUT}/readme-project/CMakeLists.txt "${snippet}")
+  configure_file(${SOURCE}/consumer.cxx ${OUT}/readme-project/myTool.cxx COPYONLY)
+  check_project(readme-snippet ${OUT}/readme-project myTool)
+endif()
