@@ -17,12 +17,19 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# The ITK modules the library, the tests and the command line use.
-set(UnionOfSpheres_ITK_COMPONENTS
-  ITKCommon ITKEigen3 ITKMesh ITKQuadEdgeMesh ITKImageFunction ITKDistanceMap ITKConnectedComponents ITKImageSources ITKImageGrid ITKImageIntensity
-  ITKThresholding ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOGDCM ITKIOVTK ITKIOJPEG
-  ITKIOTIFF ITKIOMeshBase ITKIOMeshOFF ITKIOMeshOBJ ITKIOMeshVTK ITKTransform ITKIOTransformBase ITKIOTransformInsightLegacy ITKMetricsv4 ITKOptimizersv4
-  ITKRegistrationMethodsv4 ITKPDEDeformableRegistration)
+# The ITK modules: those itk-module.cmake declares for the library and its tests (read here with a
+# stand-in for ITK's itk_module(), so that the list is kept once; GoogleTest comes from the system),
+# and those the command line adds (more image, mesh and transform IO, and ITK's demons).
+macro(itk_module name)
+  cmake_parse_arguments(_UnionOfSpheres_Module "EXCLUDE_FROM_DEFAULT;ENABLE_SHARED" "DESCRIPTION"
+    "DEPENDS;COMPILE_DEPENDS;TEST_DEPENDS" ${ARGN})
+  set(UnionOfSpheres_ITK_COMPONENTS ${_UnionOfSpheres_Module_DEPENDS} ${_UnionOfSpheres_Module_COMPILE_DEPENDS}
+    ${_UnionOfSpheres_Module_TEST_DEPENDS})
+endmacro()
+include(${CMAKE_CURRENT_SOURCE_DIR}/itk-module.cmake)
+list(REMOVE_ITEM UnionOfSpheres_ITK_COMPONENTS ITKTestKernel ITKGoogleTest)
+list(APPEND UnionOfSpheres_ITK_COMPONENTS ITKImageIntensity ITKIOImageBase ITKIONRRD ITKIOVTK ITKIOJPEG ITKIOTIFF
+  ITKIOMeshOBJ ITKIOMeshVTK ITKIOTransformBase ITKIOTransformInsightLegacy ITKPDEDeformableRegistration)
 find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_ITK_COMPONENTS})
 
 # (b) Standalone against an ITK that ships ITKModuleExternal.cmake.

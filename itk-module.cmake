@@ -14,16 +14,15 @@ itk_module(UnionOfSpheres
     ITKEigen3
     ITKTransform
     ITKMetricsv4
+    ITKOptimizersv4
+    ITKRegistrationMethodsv4
     ITKConnectedComponents
     ITKThresholding
   COMPILE_DEPENDS
-    ITKImageSources
     ITKQuadEdgeMesh
   TEST_DEPENDS
     ITKTestKernel
     ITKGoogleTest
-    ITKOptimizersv4
-    ITKRegistrationMethodsv4
     ITKIOPNG
     ITKIOMeta
     ITKIONIFTI
