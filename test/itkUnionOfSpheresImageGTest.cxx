@@ -231,12 +231,7 @@ TEST(ImageToUnionOfSpheres, SimilarityOfTheImageGridMapsTheSpheres)
   origin[0] = -10.0;
   origin[1] = 5.0;
   moved->SetOrigin(origin);
-  const double             angle = 30.0 * std::acos(-1.0) / 180.0;
-  ImageType::DirectionType direction;
-  direction(0, 0) = std::cos(angle);
-  direction(0, 1) = -std::sin(angle);
-  direction(1, 0) = std::sin(angle);
-  direction(1, 1) = std::cos(angle);
+  const auto direction = UnionOfSpheresTest::TurnedDirection<ImageType>(30.0 * UnionOfSpheresTest::Pi / 180.0);
   moved->SetDirection(direction);
 
   const auto a = BuildSpheres(plain);

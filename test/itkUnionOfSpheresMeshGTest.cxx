@@ -23,6 +23,7 @@
 #include "itkRegularSphereMeshSource.h"
 #include "itkTriangleCell.h"
 #include "itkUnionOfSpheresToImageFilter.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <array>
 #include <cmath>
@@ -110,17 +111,11 @@ BoxMesh(const Corner & low, const Corner & high, unsigned int triangles = 12)
 Image::Pointer
 Grid(const Corner & center)
 {
-  const auto           image = Image::New();
-  Image::SpacingType   spacing;
-  Image::SizeType      size;
-  Image::PointType     origin;
-  Image::DirectionType direction;
-  const double         angle = 0.3;
-  direction.SetIdentity();
-  direction[0][0] = std::cos(angle);
-  direction[0][1] = -std::sin(angle);
-  direction[1][0] = std::sin(angle);
-  direction[1][1] = std::cos(angle);
+  const auto         image = Image::New();
+  Image::SpacingType spacing;
+  Image::SizeType    size;
+  Image::PointType   origin;
+  const auto         direction = UnionOfSpheresTest::TurnedDirection<Image>(0.3);
   for (unsigned int d = 0; d < 3; ++d)
   {
     spacing[d] = 0.9 + 0.1 * d;

@@ -360,12 +360,7 @@ TEST(UnionOfSpheresShapes, PhysicalSpaceGivesTheSameShapes)
   const auto reference = Frame<Image2>(plain, 0.5);
 
   // Both inputs on a grid with spacing 0.5, an origin and a 30 degree direction: the same pixels.
-  Image2::DirectionType direction;
-  const double          angle = 30.0 * UnionOfSpheresTest::Pi / 180.0;
-  direction[0][0] = std::cos(angle);
-  direction[0][1] = -std::sin(angle);
-  direction[1][0] = std::sin(angle);
-  direction[1][1] = std::cos(angle);
+  const auto direction = UnionOfSpheresTest::TurnedDirection<Image2>(30.0 * UnionOfSpheresTest::Pi / 180.0);
   for (Image2 * image : { c.GetPointer(), disc.GetPointer() })
   {
     image->SetSpacing(0.5);

@@ -51,14 +51,7 @@ MakeMovingDisc(unsigned int slices, typename TImage::PixelType inside, bool ramp
   const double origin[3] = { -12.0, 4.0, 30.0 };
   image->SetSpacing(spacing);
   image->SetOrigin(origin);
-  typename TImage::DirectionType direction;
-  const double                   angle = 0.3;
-  direction.SetIdentity();
-  direction[0][0] = std::cos(angle);
-  direction[0][1] = -std::sin(angle);
-  direction[1][0] = std::sin(angle);
-  direction[1][1] = std::cos(angle);
-  image->SetDirection(direction);
+  image->SetDirection(UnionOfSpheresTest::TurnedDirection<TImage>(0.3));
   for (itk::ImageRegionIterator<TImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
   {
     const auto & index = it.GetIndex();

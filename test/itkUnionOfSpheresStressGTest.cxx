@@ -26,6 +26,7 @@
 #include "itkUnionOfSpheresMorphImageFilter.h"
 #include "itkUnionOfSpheresShapeInterpolationImageFilter.h"
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
+#include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <cmath>
 #include <limits>
@@ -64,14 +65,8 @@ public:
     }
     image->SetSpacing(spacing);
     image->SetOrigin(origin);
-    const double                   angle = std::uniform_real_distribution<double>(-3.2, 3.2)(m_Random);
-    typename TImage::DirectionType direction;
-    direction.SetIdentity();
-    direction[0][0] = std::cos(angle);
-    direction[0][1] = -std::sin(angle);
-    direction[1][0] = std::sin(angle);
-    direction[1][1] = std::cos(angle);
-    image->SetDirection(direction);
+    const double angle = std::uniform_real_distribution<double>(-3.2, 3.2)(m_Random);
+    image->SetDirection(UnionOfSpheresTest::TurnedDirection<TImage>(angle));
     const unsigned int kind = m_Random() % 3;
     const double       level = std::uniform_real_distribution<double>(-1000.0, 1000.0)(m_Random);
     for (itk::ImageRegionIterator<TImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
@@ -187,12 +182,7 @@ TEST(UnionOfSpheresStress, MorphOnRandomPairsGivesBackImageAAtTimeZero)
         morph->SetInput2(b);
         morph->SetT(0.0);
         morph->Update();
-        itk::ImageRegionConstIterator<Image2> in(a, a->GetLargestPossibleRegion());
-        for (itk::ImageRegionConstIterator<Image2> it(morph->GetOutput(), a->GetLargestPossibleRegion()); !it.IsAtEnd();
-             ++it, ++in)
-        {
-          ASSERT_EQ(it.Get(), in.Get()) << "trial " << trial << " at " << it.GetIndex();
-        }
+        UnionOfSpheresTest::ExpectSamePixels<Image2>(a, morph->GetOutput(), "trial " + std::to_string(trial));
       },
       trial);
   }
@@ -222,13 +212,7 @@ TEST(UnionOfSpheresStress, BinaryBuilderAndShapesOnRandomMasks)
         shapes->SetInput2(b);
         shapes->SetT(0.0);
         shapes->Update();
-        itk::ImageRegionConstIterator<Binary2> in(a, a->GetLargestPossibleRegion());
-        for (itk::ImageRegionConstIterator<Binary2> it(shapes->GetOutput(), a->GetLargestPossibleRegion());
-             !it.IsAtEnd();
-             ++it, ++in)
-        {
-          ASSERT_EQ(it.Get(), in.Get()) << "trial " << trial << " at " << it.GetIndex();
-        }
+        UnionOfSpheresTest::ExpectSamePixels<Binary2>(a, shapes->GetOutput(), "trial " + std::to_string(trial));
       },
       trial);
   }

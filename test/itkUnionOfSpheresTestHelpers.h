@@ -19,6 +19,8 @@
 #define itkUnionOfSpheresTestHelpers_h
 
 #include "itkImageFileReader.h"
+#include "itkImageRegionConstIterator.h"
+#include <cmath>
 #include <gtest/gtest.h>
 #include <sstream>
 #include <string>
@@ -27,6 +29,34 @@
 namespace UnionOfSpheresTest
 {
 constexpr double Pi = 3.14159265358979323846;
+
+/** An image direction that turns the first two axes by `angle` radians and keeps the others. */
+template <typename TImage>
+typename TImage::DirectionType
+TurnedDirection(double angle)
+{
+  typename TImage::DirectionType direction;
+  direction.SetIdentity();
+  direction[0][0] = std::cos(angle);
+  direction[0][1] = -std::sin(angle);
+  direction[1][0] = std::sin(angle);
+  direction[1][1] = std::cos(angle);
+  return direction;
+}
+
+/** Asserts that `actual` holds the pixels of `expected` over the latter's region; `context` names
+ * the case in the message. */
+template <typename TImage>
+void
+ExpectSamePixels(const TImage * expected, const TImage * actual, const std::string & context)
+{
+  itk::ImageRegionConstIterator<TImage> in(expected, expected->GetLargestPossibleRegion());
+  for (itk::ImageRegionConstIterator<TImage> it(actual, expected->GetLargestPossibleRegion()); !it.IsAtEnd();
+       ++it, ++in)
+  {
+    ASSERT_EQ(it.Get(), in.Get()) << context << " at " << it.GetIndex();
+  }
+}
 
 /** An image of test/Input. */
 template <typename TImage>
