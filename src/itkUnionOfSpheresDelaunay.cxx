@@ -367,9 +367,11 @@ MakeTiles(double low, double high, double largestRadius, SizeValueType numberOfP
   constexpr SizeValueType minimumPointsToSplit = 20000;
   constexpr SizeValueType maximumPointsPerTile = 300000;
   constexpr double        minimumWidthInMargins = 8.0;
-  const double            margin = largestRadius + tolerance;
-  const double            width = high - low;
-  SizeValueType           numberOfTiles = 1;
+  // TriangulateTile accepts a sphere whose reach, plus `tolerance` for rounding, stays inside the
+  // tile's points: a sphere of exactly the bound, with its centre rounded across the seam, passes.
+  const double  margin = largestRadius + 2.0 * tolerance;
+  const double  width = high - low;
+  SizeValueType numberOfTiles = 1;
   if (largestRadius > 0.0 && std::isfinite(largestRadius) && numberOfPoints >= minimumPointsToSplit)
   {
     numberOfTiles = 2 * ((numberOfPoints + 2 * maximumPointsPerTile - 1) / (2 * maximumPointsPerTile));

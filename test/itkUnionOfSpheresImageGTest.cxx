@@ -167,6 +167,8 @@ TEST(ComputeDelaunaySpheres, TilesGiveExactlyTheWholeTriangulation)
     const auto whole = itk::ComputeDelaunaySpheres(3, points, inside);
     const auto tiled = itk::ComputeDelaunaySpheres(3, points, inside, {}, tiling);
     ASSERT_GT(whole.Spheres.GetNumberOfSpheres(), 1000u);
+    // Tiles list their spheres tile by tile: another order shows that the points were tiled.
+    EXPECT_NE(tiled.Spheres.Centers, whole.Spheres.Centers) << "jitter " << jitter;
     EXPECT_EQ(tiled.NumberOfKeptCells, whole.NumberOfKeptCells) << "jitter " << jitter;
     EXPECT_EQ(tiled.Spheres.GetNumberOfSpheres(), whole.Spheres.GetNumberOfSpheres()) << "jitter " << jitter;
     const auto a = UnorderedUnion(whole);
