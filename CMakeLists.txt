@@ -22,8 +22,9 @@ endif()
 # and those the command line adds (more image, mesh and transform IO, and ITK's demons).
 macro(itk_module name)
   cmake_parse_arguments(_UnionOfSpheres_Module "EXCLUDE_FROM_DEFAULT;ENABLE_SHARED" "DESCRIPTION"
-    "DEPENDS;COMPILE_DEPENDS;TEST_DEPENDS" ${ARGN})
-  set(UnionOfSpheres_ITK_COMPONENTS ${_UnionOfSpheres_Module_DEPENDS} ${_UnionOfSpheres_Module_COMPILE_DEPENDS}
+    "DEPENDS;PRIVATE_DEPENDS;COMPILE_DEPENDS;TEST_DEPENDS" ${ARGN})
+  set(UnionOfSpheres_ITK_COMPONENTS ${_UnionOfSpheres_Module_DEPENDS} ${_UnionOfSpheres_Module_PRIVATE_DEPENDS}
+    ${_UnionOfSpheres_Module_COMPILE_DEPENDS}
     ${_UnionOfSpheres_Module_TEST_DEPENDS})
 endmacro()
 include(${CMAKE_CURRENT_SOURCE_DIR}/itk-module.cmake)

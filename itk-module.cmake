@@ -18,6 +18,10 @@ itk_module(UnionOfSpheres
     ITKRegistrationMethodsv4
     ITKConnectedComponents
     ITKThresholding
+    ITKIOImageBase
+  PRIVATE_DEPENDS
+    ITKIOGDCM
+    ITKZLIB
   COMPILE_DEPENDS
     ITKQuadEdgeMesh
   TEST_DEPENDS
@@ -29,7 +33,6 @@ itk_module(UnionOfSpheres
     ITKIOMeshBase
     ITKIOMeshOFF
     ITKIOGDCM
-    ITKZLIB
   DESCRIPTION
     "${DOCUMENTATION}"
   EXCLUDE_FROM_DEFAULT

@@ -9,11 +9,9 @@ add_executable(uos
   uosRegister.cxx
   uosSlices.cxx
   uosShapes.cxx
-  uosVolumes.cxx
 )
-find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json)
+target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES} nlohmann_json::nlohmann_json)
 target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${UnionOfSpheres_SOURCE_DIR}/test/Input"
   UnionOfSpheres_VERSION_STRING="${UnionOfSpheres_VERSION}")
 install(TARGETS uos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -312,7 +312,7 @@ ResetPeakMemory()
 unsigned int
 ImageDimensionOf(const std::string & fileName)
 {
-  const auto   io = CheckImageFile(fileName);
+  const auto   io = VolumeIO::CheckImageFile(fileName);
   unsigned int dimension = io->GetNumberOfDimensions();
   // A 3D file of one slice is a 2D image.
   while (dimension > 2 && io->GetDimensions(dimension - 1) == 1)

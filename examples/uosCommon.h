@@ -31,7 +31,7 @@
 #include "itkRGBPixel.h"
 #include "itkRGBToLuminanceImageFilter.h"
 #include "itkUnionOfSpheresMatching.h"
-#include "uosVolumes.h"
+#include "itkUnionOfSpheresVolumeIO.h"
 
 #include <chrono>
 #include <cstdio>
@@ -45,6 +45,9 @@
 
 namespace uos
 {
+
+namespace VolumeIO = itk::UnionOfSpheresVolumeIO;
+using Volume = VolumeIO::VolumeType;
 
 /** Command-line arguments: positionals and --name [value] options. */
 class Arguments
@@ -171,12 +174,12 @@ ResetPeakMemory();
 unsigned int
 ImageDimensionOf(const std::string & fileName);
 
-/** An image file, checked first (CheckImageFile()). */
+/** An image file, checked first (VolumeIO::CheckImageFile()). */
 template <typename TImage>
 typename TImage::Pointer
 ReadImage(const std::string & fileName)
 {
-  CheckImageFile(fileName);
+  VolumeIO::CheckImageFile(fileName);
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(fileName);
   reader->Update();

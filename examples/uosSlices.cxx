@@ -27,7 +27,6 @@
 #include "itkUnionOfSpheresColorSliceInterpolationImageFilter.h"
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include "uosCommon.h"
-#include "uosVolumes.h"
 #include "itksys/SystemTools.hxx"
 
 #include <algorithm>
@@ -121,7 +120,7 @@ SetSliceFactor(const Arguments & args, SliceFilter * filter)
 void
 CheckVolumeFormat(const std::string & path)
 {
-  if (IsDicomDirectoryPath(path))
+  if (VolumeIO::IsDicomDirectoryPath(path))
   {
     return;
   }
@@ -164,7 +163,7 @@ CheckSliceRequest(const Arguments & args, SliceFilter * filter)
 bool
 IsColourVolumeFile(const std::string & path)
 {
-  if (IsDicomDirectoryPath(path))
+  if (VolumeIO::IsDicomDirectoryPath(path))
   {
     return false;
   }
@@ -646,13 +645,13 @@ Slices(int argc, char ** argv)
   args.Expect(2, known);
   CheckOutputs({ args.Positionals()[0] }, { args.Positionals()[1], args.Get("sagittal") });
   CheckVolumeFormat(args.Positionals()[1]);
-  CheckVolumeOutput(args.Positionals()[1]);
+  VolumeIO::CheckVolumeOutput(args.Positionals()[1]);
   if (IsColourVolumeFile(args.Positionals()[0]))
   {
     return ColourSlices(args);
   }
-  const VolumeFile input = ReadVolume(args.Positionals()[0]);
-  auto             filter = MakeSliceFilter(args, input.Image);
+  const VolumeIO::VolumeFile input = VolumeIO::ReadVolume(args.Positionals()[0]);
+  auto                       filter = MakeSliceFilter(args, input.Image);
   SetSliceFactor(args, filter);
   CheckSliceRequest(args, filter);
   Stopwatch watch;
@@ -665,7 +664,7 @@ Slices(int argc, char ** argv)
   {
     acquired[k] = true;
   }
-  WriteVolume(output, args.Positionals()[1], input.Component, input.Tags, acquired);
+  VolumeIO::WriteVolume(output, args.Positionals()[1], input.Component, input.Tags, acquired);
 
   Json         json;
   const auto & inSize = input.Image->GetLargestPossibleRegion().GetSize();
@@ -717,10 +716,10 @@ Evaluate(int argc, char ** argv)
   std::vector<std::string> known = sliceOptions;
   known.push_back("keep");
   args.Expect(1, known);
-  const double     keep = args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor);
-  const auto       factor = static_cast<itk::IndexValueType>(keep);
-  const VolumeFile truthFile = ReadVolume(args.Positionals()[0]);
-  const Volume *   truth = truthFile.Image;
+  const double               keep = args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor);
+  const auto                 factor = static_cast<itk::IndexValueType>(keep);
+  const VolumeIO::VolumeFile truthFile = VolumeIO::ReadVolume(args.Positionals()[0]);
+  const Volume *             truth = truthFile.Image;
   // A voxel that is not finite would make every score undefined; the rebuilt slices never see it.
   for (itk::ImageRegionConstIterator<Volume> it(truth, truth->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
   {

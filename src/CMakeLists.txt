@@ -10,6 +10,7 @@ set(UnionOfSpheres_SRCS
   itkUnionOfSpheresMatching.cxx
   itkUnionOfSpheresMeshSpheres.cxx
   itkUnionOfSpheresRegistration.cxx
+  itkUnionOfSpheresVolumeIO.cxx
 )
 
 if(COMMAND itk_module_add_library)
@@ -28,7 +29,9 @@ target_include_directories(UnionOfSpheres PUBLIC
   $<BUILD_INTERFACE:${UnionOfSpheres_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/UnionOfSpheres>)
-target_link_libraries(UnionOfSpheres PUBLIC ${ITK_LIBRARIES} PRIVATE CGAL::CGAL)
+# Debian's ITK takes zlib from the system, which ITK_LIBRARIES leaves out.
+find_package(ZLIB REQUIRED)
+target_link_libraries(UnionOfSpheres PUBLIC ${ITK_LIBRARIES} PRIVATE CGAL::CGAL ZLIB::ZLIB)
 target_compile_features(UnionOfSpheres PUBLIC cxx_std_17)
 set_target_properties(UnionOfSpheres PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 install(TARGETS UnionOfSpheres EXPORT UnionOfSpheresTargets

@@ -12,8 +12,6 @@ set(UnionOfSpheresTests
   itkUnionOfSpheresShapesGTest.cxx
   itkUnionOfSpheresMeshGTest.cxx
   itkUnionOfSpheresStressGTest.cxx
-  # The volume and DICOM series I/O of uos slices, tested here.
-  ${UnionOfSpheres_SOURCE_DIR}/examples/uosVolumes.cxx
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 
@@ -22,17 +20,14 @@ if(COMMAND itk_module_test)
   creategoogletestdriver(UnionOfSpheres "${UnionOfSpheres-Test_LIBRARIES}" "${UnionOfSpheresTests}")
   target_compile_definitions(UnionOfSpheresGTestDriver PRIVATE
     UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
-  target_include_directories(UnionOfSpheresGTestDriver PRIVATE ${UnionOfSpheres_SOURCE_DIR}/examples)
   return()
 endif()
 
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(UnionOfSpheresGTests ${UnionOfSpheresTests})
-find_package(ZLIB REQUIRED)
-target_link_libraries(UnionOfSpheresGTests PRIVATE UnionOfSpheres GTest::gtest_main ${ITK_LIBRARIES} ZLIB::ZLIB)
+target_link_libraries(UnionOfSpheresGTests PRIVATE UnionOfSpheres GTest::gtest_main ${ITK_LIBRARIES})
 target_compile_definitions(UnionOfSpheresGTests PRIVATE UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
-target_include_directories(UnionOfSpheresGTests PRIVATE ${UnionOfSpheres_SOURCE_DIR}/examples)
 gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
 
 # The README's C++ snippets compile (not twice: the sanitizer build skips them).

@@ -23,7 +23,7 @@
 #include "itkMetaDataObject.h"
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include "itksys/SystemTools.hxx"
-#include "uosVolumes.h"
+#include "itkUnionOfSpheresVolumeIO.h"
 #include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <fstream>
@@ -31,6 +31,7 @@
 
 namespace
 {
+namespace VolumeIO = itk::UnionOfSpheresVolumeIO;
 const std::string Input = UnionOfSpheres_TEST_INPUT;
 
 std::string
@@ -51,7 +52,7 @@ Tag(const itk::MetaDataDictionary & tags, const std::string & key)
 }
 
 void
-ExpectSameGrid(const uos::Volume * a, const uos::Volume * b)
+ExpectSameGrid(const VolumeIO::VolumeType * a, const VolumeIO::VolumeType * b)
 {
   EXPECT_EQ(a->GetLargestPossibleRegion().GetSize(), b->GetLargestPossibleRegion().GetSize());
   for (unsigned int d = 0; d < 3; ++d)
@@ -67,7 +68,7 @@ ExpectSameGrid(const uos::Volume * a, const uos::Volume * b)
 
 /** Every file's own ImagePositionPatient against the volume's slice origins. */
 void
-ExpectSlicePositions(const uos::VolumeFile & read, const uos::Volume * expected)
+ExpectSlicePositions(const VolumeIO::VolumeFile & read, const VolumeIO::VolumeType * expected)
 {
   ASSERT_EQ(read.Files.size(), expected->GetLargestPossibleRegion().GetSize(2));
   for (std::size_t k = 0; k < read.Files.size(); ++k)
@@ -75,7 +76,7 @@ ExpectSlicePositions(const uos::VolumeFile & read, const uos::Volume * expected)
     const auto io = itk::GDCMImageIO::New();
     io->SetFileName(read.Files[k]);
     io->ReadImageInformation();
-    uos::Volume::PointType position;
+    VolumeIO::VolumeType::PointType position;
     expected->TransformIndexToPhysicalPoint({ { 0, 0, static_cast<itk::IndexValueType>(k) } }, position);
     for (unsigned int d = 0; d < 3; ++d)
     {
@@ -88,36 +89,36 @@ ExpectSlicePositions(const uos::VolumeFile & read, const uos::Volume * expected)
 TEST(UnionOfSpheresVolumes, DicomSeriesRoundTripThroughUpsampling)
 {
   // Six slices of the T1 volume as a DICOM series with patient and study tags.
-  const uos::VolumeFile t1 = uos::ReadVolume(Input + "/KmeansTest_T1UCharRaw.nii.gz");
-  auto                  region = t1.Image->GetLargestPossibleRegion();
+  const VolumeIO::VolumeFile t1 = VolumeIO::ReadVolume(Input + "/KmeansTest_T1UCharRaw.nii.gz");
+  auto                       region = t1.Image->GetLargestPossibleRegion();
   region.SetIndex(2, 28);
   region.SetSize(2, 6);
-  auto crop = itk::ExtractImageFilter<uos::Volume, uos::Volume>::New();
+  auto crop = itk::ExtractImageFilter<VolumeIO::VolumeType, VolumeIO::VolumeType>::New();
   crop->SetInput(t1.Image);
   crop->SetExtractionRegion(region);
   crop->SetDirectionCollapseToIdentity();
   crop->Update();
-  const uos::Volume *     original = crop->GetOutput();
-  itk::MetaDataDictionary tags;
+  const VolumeIO::VolumeType * original = crop->GetOutput();
+  itk::MetaDataDictionary      tags;
   itk::EncapsulateMetaData<std::string>(tags, "0010|0010", "Test^Patient");
   itk::EncapsulateMetaData<std::string>(tags, "0010|0020", "UOS-0001");
   itk::EncapsulateMetaData<std::string>(tags, "0020|000d", "1.2.826.0.1.3680043.2.1125.1");
   itk::EncapsulateMetaData<std::string>(tags, "0008|0020", "20261213");
   const std::string first = ScratchDirectory("t1-series");
-  uos::WriteVolume(original, first + "/", itk::IOComponentEnum::SHORT, tags);
+  VolumeIO::WriteVolume(original, first + "/", itk::IOComponentEnum::SHORT, tags);
 
-  const uos::VolumeFile series = uos::ReadVolume(first);
+  const VolumeIO::VolumeFile series = VolumeIO::ReadVolume(first);
   ASSERT_TRUE(series.FromDicom);
   ExpectSameGrid(original, series.Image);
   ExpectSlicePositions(series, original);
-  itk::ImageRegionConstIterator<uos::Volume> a(original, original->GetLargestPossibleRegion());
-  itk::ImageRegionConstIterator<uos::Volume> b(series.Image, series.Image->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<VolumeIO::VolumeType> a(original, original->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<VolumeIO::VolumeType> b(series.Image, series.Image->GetLargestPossibleRegion());
   for (; !a.IsAtEnd(); ++a, ++b)
   {
     ASSERT_EQ(a.Get(), b.Get());
   }
 
-  auto filter = itk::UnionOfSpheresSliceInterpolationImageFilter<uos::Volume>::New();
+  auto filter = itk::UnionOfSpheresSliceInterpolationImageFilter<VolumeIO::VolumeType>::New();
   filter->SetInput(series.Image);
   filter->SetNumberOfIntermediateSlices(1);
   filter->Update();
@@ -127,10 +128,10 @@ TEST(UnionOfSpheresVolumes, DicomSeriesRoundTripThroughUpsampling)
   {
     acquired[k] = true;
   }
-  uos::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags, acquired);
+  VolumeIO::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags, acquired);
   EXPECT_FALSE(itksys::SystemTools::FileExists(second + ".uos-partial"));
 
-  const uos::VolumeFile upsampled = uos::ReadVolume(second);
+  const VolumeIO::VolumeFile upsampled = VolumeIO::ReadVolume(second);
   ExpectSameGrid(filter->GetOutput(), upsampled.Image);
   EXPECT_NEAR(upsampled.Image->GetSpacing()[2], 1.5, 1e-3);
   ExpectSlicePositions(upsampled, filter->GetOutput());
@@ -154,16 +155,16 @@ TEST(UnionOfSpheresVolumes, DicomSeriesRoundTripThroughUpsampling)
   }
   EXPECT_EQ(std::stod(Tag(upsampled.Tags, "0018|0088")), 1.5);
   // Writing over a non-empty directory is refused and leaves it alone.
-  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>(
-    [&] { static_cast<void>(uos::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags)); },
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(VolumeIO::WriteVolume(filter->GetOutput(), second, series.Component, series.Tags)); },
     "exists and is not empty");
-  EXPECT_EQ(uos::ReadVolume(second).Files.size(), 11u);
+  EXPECT_EQ(VolumeIO::ReadVolume(second).Files.size(), 11u);
 }
 
 TEST(UnionOfSpheresVolumes, CTSlicesReadInPositionOrder)
 {
-  const uos::VolumeFile ct = uos::ReadVolume(Input + "/CT5N");
-  ASSERT_EQ(ct.Image->GetLargestPossibleRegion().GetSize(), (uos::Volume::SizeType{ { 16, 16, 5 } }));
+  const VolumeIO::VolumeFile ct = VolumeIO::ReadVolume(Input + "/CT5N");
+  ASSERT_EQ(ct.Image->GetLargestPossibleRegion().GetSize(), (VolumeIO::VolumeType::SizeType{ { 16, 16, 5 } }));
   EXPECT_NEAR(ct.Image->GetSpacing()[2], 2.5, 1e-3);
   // Positions along the slice normal grow by one spacing per slice, in the order read.
   const auto normal = ct.Image->GetDirection().GetVnlMatrix().get_column(2);
@@ -185,7 +186,7 @@ TEST(UnionOfSpheresVolumes, CTSlicesReadInPositionOrder)
 
 TEST(UnionOfSpheresVolumes, BadSeriesAndImagesThrow)
 {
-  const auto files = uos::ReadVolume(Input + "/CT5N").Files;
+  const auto files = VolumeIO::ReadVolume(Input + "/CT5N").Files;
   // A missing slice: the middle file left out.
   const std::string gap = ScratchDirectory("missing-slice");
   itksys::SystemTools::MakeDirectory(gap);
@@ -196,8 +197,8 @@ TEST(UnionOfSpheresVolumes, BadSeriesAndImagesThrow)
       itksys::SystemTools::CopyAFile(files[k], gap);
     }
   }
-  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>([&] { static_cast<void>(uos::ReadVolume(gap)); },
-                                                            "the series has a missing slice");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(VolumeIO::ReadVolume(gap)); },
+                                                              "the series has a missing slice");
   // Two series in one directory.
   const std::string mixed = ScratchDirectory("mixed");
   itksys::SystemTools::MakeDirectory(mixed);
@@ -205,27 +206,27 @@ TEST(UnionOfSpheresVolumes, BadSeriesAndImagesThrow)
   {
     itksys::SystemTools::CopyAFile(file, mixed);
   }
-  const uos::VolumeFile t1 = uos::ReadVolume(Input + "/KmeansTest_T1UCharRaw.nii.gz");
-  const std::string     other = ScratchDirectory("other");
-  uos::WriteVolume(t1.Image, other, itk::IOComponentEnum::SHORT, itk::MetaDataDictionary());
+  const VolumeIO::VolumeFile t1 = VolumeIO::ReadVolume(Input + "/KmeansTest_T1UCharRaw.nii.gz");
+  const std::string          other = ScratchDirectory("other");
+  VolumeIO::WriteVolume(t1.Image, other, itk::IOComponentEnum::SHORT, itk::MetaDataDictionary());
   itksys::SystemTools::CopyAFile(other + "/IM00001.dcm", mixed);
-  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>([&] { static_cast<void>(uos::ReadVolume(mixed)); },
-                                                            "DICOM series; give a directory with one");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(VolumeIO::ReadVolume(mixed)); },
+                                                              "DICOM series; give a directory with one");
   // Empty directory, a 2D image, a missing file.
   const std::string empty = ScratchDirectory("empty");
   itksys::SystemTools::MakeDirectory(empty);
-  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>([&] { static_cast<void>(uos::ReadVolume(empty)); },
-                                                            "no DICOM series in");
-  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>(
-    [&] { static_cast<void>(uos::ReadVolume(Input + "/FatMRISlice.png")); }, "is a 2D image (one slice)");
-  UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>(
-    [&] { static_cast<void>(uos::ReadVolume(Input + "/no-such-volume.nii.gz")); }, "no such file");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(VolumeIO::ReadVolume(empty)); },
+                                                              "no DICOM series in");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(VolumeIO::ReadVolume(Input + "/FatMRISlice.png")); }, "is a 2D image (one slice)");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(VolumeIO::ReadVolume(Input + "/no-such-volume.nii.gz")); }, "no such file");
 }
 
 TEST(UnionOfSpheresVolumes, DamagedDicomFilesAreNamedInsteadOfAborting)
 {
   // GDCM aborts the process on a DICOM file cut short; the reader names the file instead.
-  const auto files = uos::ReadVolume(Input + "/CT5N").Files;
+  const auto files = VolumeIO::ReadVolume(Input + "/CT5N").Files;
   for (const std::size_t keep : { std::size_t{ 132 }, std::size_t{ 0 }, std::size_t{ 1 } })
   {
     const std::string directory = ScratchDirectory("cut-" + std::to_string(keep));
@@ -243,16 +244,16 @@ TEST(UnionOfSpheresVolumes, DamagedDicomFilesAreNamedInsteadOfAborting)
     std::ofstream(victim, std::ios::binary | std::ios::trunc) << bytes;
     try
     {
-      uos::ReadVolume(directory);
+      VolumeIO::ReadVolume(directory);
       FAIL() << "a damaged file was read (" << bytes.size() << " bytes kept)";
     }
-    catch (const std::runtime_error & e)
+    catch (const itk::ExceptionObject & e)
     {
       EXPECT_NE(std::string(e.what()).find(victim), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("damaged"), std::string::npos) << e.what();
       std::cout << e.what() << std::endl;
     }
-    UnionOfSpheresTest::ExpectThrowNaming<std::runtime_error>([&] { static_cast<void>(uos::ReadVolume(victim)); },
-                                                              "is damaged");
+    UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+      [&] { static_cast<void>(VolumeIO::ReadVolume(victim)); }, "is damaged");
   }
 }

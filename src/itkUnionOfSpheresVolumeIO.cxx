@@ -15,7 +15,7 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#include "uosVolumes.h"
+#include "itkUnionOfSpheresVolumeIO.h"
 
 #include "itkGDCMImageIO.h"
 #include "itkGDCMSeriesFileNames.h"
@@ -44,16 +44,25 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace uos
+namespace itk
+{
+namespace UnionOfSpheresVolumeIO
 {
 namespace
 {
 
+/** Every refusal: an ExceptionObject whose description is `message`. */
+[[noreturn]] void
+Fail(const std::string & message)
+{
+  throw ExceptionObject(__FILE__, __LINE__, message, "UnionOfSpheresVolumeIO");
+}
+
 std::string
-TagValue(const itk::MetaDataDictionary & tags, const std::string & key)
+TagValue(const MetaDataDictionary & tags, const std::string & key)
 {
   std::string value;
-  itk::ExposeMetaData<std::string>(tags, key, value);
+  ExposeMetaData<std::string>(tags, key, value);
   return value;
 }
 
@@ -73,8 +82,8 @@ ParseNumbers(const std::string & text)
 /** Positions of the slices along their normal, from ImagePositionPatient and
  * ImageOrientationPatient; throws for a missing slice or uneven spacing. */
 void
-CheckSlicePositions(const itk::ImageSeriesReader<Volume>::DictionaryArrayType & tags,
-                    const std::vector<std::string> &                            files)
+CheckSlicePositions(const ImageSeriesReader<VolumeType>::DictionaryArrayType & tags,
+                    const std::vector<std::string> &                           files)
 {
   std::vector<double> positions;
   for (const auto * slice : tags)
@@ -111,7 +120,7 @@ CheckSlicePositions(const itk::ImageSeriesReader<Volume>::DictionaryArrayType & 
               << itksys::SystemTools::GetFilenameName(files[k]) << " and "
               << itksys::SystemTools::GetFilenameName(files[k + 1]) << " (" << gaps[k] << " mm apart, usually " << usual
               << " mm)";
-      throw std::runtime_error(message.str());
+      Fail(message.str());
     }
   }
 }
@@ -129,13 +138,13 @@ ReadDicomSeries(const std::string & directory)
       CheckDicomFileIsWhole(file);
     }
   }
-  const auto names = itk::GDCMSeriesFileNames::New();
+  const auto names = GDCMSeriesFileNames::New();
   names->SetUseSeriesDetails(true);
   names->SetDirectory(directory);
   const auto & series = names->GetSeriesUIDs();
   if (series.empty())
   {
-    throw std::runtime_error("no DICOM series in " + directory);
+    Fail("no DICOM series in " + directory);
   }
   if (series.size() > 1)
   {
@@ -144,13 +153,12 @@ ReadDicomSeries(const std::string & directory)
     {
       list += "\n  " + uid;
     }
-    throw std::runtime_error(directory + " holds " + std::to_string(series.size()) +
-                             " DICOM series; give a directory with one:" + list);
+    Fail(directory + " holds " + std::to_string(series.size()) + " DICOM series; give a directory with one:" + list);
   }
   VolumeFile result;
   result.Files = names->GetFileNames(series.front());
-  const auto io = itk::GDCMImageIO::New();
-  const auto reader = itk::ImageSeriesReader<Volume>::New();
+  const auto io = GDCMImageIO::New();
+  const auto reader = ImageSeriesReader<VolumeType>::New();
   reader->SetImageIO(io);
   reader->SetFileNames(result.Files);
   reader->Update();
@@ -171,35 +179,35 @@ DicomNumber(double value)
 }
 
 template <typename TPixel>
-typename itk::Image<TPixel, 3>::Pointer
-RoundedCopy(const Volume * volume)
+typename Image<TPixel, 3>::Pointer
+RoundedCopy(const VolumeType * volume)
 {
-  using Output = itk::Image<TPixel, 3>;
+  using Output = Image<TPixel, 3>;
   auto output = Output::New();
   output->CopyInformation(volume);
   output->SetRegions(volume->GetLargestPossibleRegion());
   output->Allocate();
-  itk::ImageRegionConstIterator<Volume> in(volume, volume->GetLargestPossibleRegion());
-  itk::ImageRegionIterator<Output>      out(output, output->GetLargestPossibleRegion());
+  ImageRegionConstIterator<VolumeType> in(volume, volume->GetLargestPossibleRegion());
+  ImageRegionIterator<Output>          out(output, output->GetLargestPossibleRegion());
   for (; !in.IsAtEnd(); ++in, ++out)
   {
-    out.Set(itk::UnionOfSpheresImageStages::ToPixel<TPixel>(static_cast<double>(in.Get())));
+    out.Set(UnionOfSpheresImageStages::ToPixel<TPixel>(static_cast<double>(in.Get())));
   }
   return output;
 }
 
 template <typename TPixel>
 void
-WriteDicomSeries(const Volume * volume, const std::string & directory, const itk::MetaDataDictionary & source,
+WriteDicomSeries(const VolumeType * volume, const std::string & directory, const MetaDataDictionary & source,
                  const std::vector<bool> & acquired)
 {
-  using Output = itk::Image<TPixel, 3>;
+  using Output = Image<TPixel, 3>;
   const auto   image = RoundedCopy<TPixel>(volume);
   const auto & size = image->GetLargestPossibleRegion().GetSize();
   const auto & spacing = image->GetSpacing();
   const auto & direction = image->GetDirection();
   // Tags that describe the old grid or pixel scaling, or identify the old series, go.
-  itk::MetaDataDictionary common = source;
+  MetaDataDictionary common = source;
   for (const char * stale : { "0028|1050",
                               "0028|1051",
                               "0028|1052",
@@ -218,7 +226,7 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
   const auto setIfMissing = [&common](const std::string & key, const std::string & value) {
     if (TagValue(common, key).empty())
     {
-      itk::EncapsulateMetaData<std::string>(common, key, value);
+      EncapsulateMetaData<std::string>(common, key, value);
     }
   };
   // A source without DICOM tags is written as MR image storage: secondary capture, GDCM's default,
@@ -249,16 +257,16 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
     setIfMissing("0018|0020", "RM");
     setIfMissing("0018|0021", "NONE");
   }
-  itk::EncapsulateMetaData<std::string>(common, "0020|000e", NewDicomUid());
-  itk::EncapsulateMetaData<std::string>(common, "0008|103e", "UnionOfSpheres slice interpolation");
+  EncapsulateMetaData<std::string>(common, "0020|000e", NewDicomUid());
+  EncapsulateMetaData<std::string>(common, "0008|103e", "UnionOfSpheres slice interpolation");
   // A new series number; on a CT the stored values are Hounsfield units (GDCM would say US).
   const std::string sourceSeries = TagValue(source, "0020|0011");
-  itk::EncapsulateMetaData<std::string>(
+  EncapsulateMetaData<std::string>(
     common, "0020|0011", std::to_string(1000 + (sourceSeries.empty() ? 0 : std::atoi(sourceSeries.c_str()) % 100000)));
   const bool ct = TagValue(common, "0008|0060").rfind("CT", 0) == 0;
   if (ct)
   {
-    itk::EncapsulateMetaData<std::string>(common, "0028|1054", "HU");
+    EncapsulateMetaData<std::string>(common, "0028|1054", "HU");
   }
   // Acquired slices keep the source's ImageType; made ones say DERIVED\SECONDARY and how.
   std::vector<std::string> sourceType;
@@ -281,35 +289,35 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
   }
   const std::string acquiredType =
     sourceType.size() >= 2 ? sourceType[0] + "\\" + sourceType[1] + laterValues : "ORIGINAL\\PRIMARY" + laterValues;
-  itk::EncapsulateMetaData<std::string>(common, "0028|0030", DicomNumber(spacing[1]) + "\\" + DicomNumber(spacing[0]));
-  itk::EncapsulateMetaData<std::string>(common, "0018|0050", DicomNumber(spacing[2]));
-  itk::EncapsulateMetaData<std::string>(common, "0018|0088", DicomNumber(spacing[2]));
-  itk::EncapsulateMetaData<std::string>(common,
-                                        "0020|0037",
-                                        DicomNumber(direction[0][0]) + "\\" + DicomNumber(direction[1][0]) + "\\" +
-                                          DicomNumber(direction[2][0]) + "\\" + DicomNumber(direction[0][1]) + "\\" +
-                                          DicomNumber(direction[1][1]) + "\\" + DicomNumber(direction[2][1]));
+  EncapsulateMetaData<std::string>(common, "0028|0030", DicomNumber(spacing[1]) + "\\" + DicomNumber(spacing[0]));
+  EncapsulateMetaData<std::string>(common, "0018|0050", DicomNumber(spacing[2]));
+  EncapsulateMetaData<std::string>(common, "0018|0088", DicomNumber(spacing[2]));
+  EncapsulateMetaData<std::string>(common,
+                                   "0020|0037",
+                                   DicomNumber(direction[0][0]) + "\\" + DicomNumber(direction[1][0]) + "\\" +
+                                     DicomNumber(direction[2][0]) + "\\" + DicomNumber(direction[0][1]) + "\\" +
+                                     DicomNumber(direction[1][1]) + "\\" + DicomNumber(direction[2][1]));
 
-  std::vector<itk::MetaDataDictionary> slices(size[2], common);
-  std::vector<std::string>             files;
-  for (itk::SizeValueType k = 0; k < size[2]; ++k)
+  std::vector<MetaDataDictionary> slices(size[2], common);
+  std::vector<std::string>        files;
+  for (SizeValueType k = 0; k < size[2]; ++k)
   {
-    Volume::PointType position;
-    image->TransformIndexToPhysicalPoint({ { 0, 0, static_cast<itk::IndexValueType>(k) } }, position);
-    itk::EncapsulateMetaData<std::string>(slices[k],
-                                          "0020|0032",
-                                          DicomNumber(position[0]) + "\\" + DicomNumber(position[1]) + "\\" +
-                                            DicomNumber(position[2]));
-    itk::EncapsulateMetaData<std::string>(slices[k], "0020|0013", std::to_string(k + 1));
-    itk::EncapsulateMetaData<std::string>(slices[k], "0008|0018", NewDicomUid());
+    VolumeType::PointType position;
+    image->TransformIndexToPhysicalPoint({ { 0, 0, static_cast<IndexValueType>(k) } }, position);
+    EncapsulateMetaData<std::string>(slices[k],
+                                     "0020|0032",
+                                     DicomNumber(position[0]) + "\\" + DicomNumber(position[1]) + "\\" +
+                                       DicomNumber(position[2]));
+    EncapsulateMetaData<std::string>(slices[k], "0020|0013", std::to_string(k + 1));
+    EncapsulateMetaData<std::string>(slices[k], "0008|0018", NewDicomUid());
     if (acquired.empty() || (k < acquired.size() && acquired[k]))
     {
-      itk::EncapsulateMetaData<std::string>(slices[k], "0008|0008", acquiredType);
+      EncapsulateMetaData<std::string>(slices[k], "0008|0008", acquiredType);
     }
     else
     {
-      itk::EncapsulateMetaData<std::string>(slices[k], "0008|0008", "DERIVED\\SECONDARY" + laterValues);
-      itk::EncapsulateMetaData<std::string>(
+      EncapsulateMetaData<std::string>(slices[k], "0008|0008", "DERIVED\\SECONDARY" + laterValues);
+      EncapsulateMetaData<std::string>(
         slices[k], "0008|2111", "Interpolated between acquired slices by UnionOfSpheres (correspondence field)");
     }
     char name[32];
@@ -318,19 +326,19 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
   }
   // Each slice is written as a one-slice volume, so that GDCM takes SpacingBetweenSlices from its
   // spacing (ImageSeriesWriter hands it 2D slices of spacing 1 along the normal).
-  for (itk::SizeValueType k = 0; k < size[2]; ++k)
+  for (SizeValueType k = 0; k < size[2]; ++k)
   {
     auto region = image->GetLargestPossibleRegion();
-    region.SetIndex(2, region.GetIndex(2) + static_cast<itk::IndexValueType>(k));
+    region.SetIndex(2, region.GetIndex(2) + static_cast<IndexValueType>(k));
     region.SetSize(2, 1);
-    const auto slice = itk::ExtractImageFilter<Output, Output>::New();
+    const auto slice = ExtractImageFilter<Output, Output>::New();
     slice->SetInput(image);
     slice->SetExtractionRegion(region);
     slice->SetDirectionCollapseToIdentity();
-    const auto io = itk::GDCMImageIO::New();
+    const auto io = GDCMImageIO::New();
     io->KeepOriginalUIDOn();
     io->SetMetaDataDictionary(slices[k]);
-    const auto writer = itk::ImageFileWriter<Output>::New();
+    const auto writer = ImageFileWriter<Output>::New();
     writer->SetInput(slice->GetOutput());
     writer->SetImageIO(io);
     writer->SetFileName(files[k]);
@@ -341,9 +349,9 @@ WriteDicomSeries(const Volume * volume, const std::string & directory, const itk
 
 template <typename TPixel>
 void
-WriteImageFile(const Volume * volume, const std::string & path)
+WriteImageFile(const VolumeType * volume, const std::string & path)
 {
-  const auto writer = itk::ImageFileWriter<itk::Image<TPixel, 3>>::New();
+  const auto writer = ImageFileWriter<Image<TPixel, 3>>::New();
   writer->SetInput(RoundedCopy<TPixel>(volume));
   writer->SetFileName(path);
   writer->UseCompressionOn();
@@ -370,7 +378,7 @@ InflatedSize(const std::string & path)
   z_stream      stream{};
   if (inflateInit2(&stream, 16 + MAX_WBITS) != Z_OK)
   {
-    throw std::runtime_error("cannot inflate " + path);
+    Fail("cannot inflate " + path);
   }
   std::vector<char>          input(1 << 16);
   std::vector<unsigned char> output(1 << 16);
@@ -400,8 +408,8 @@ InflatedSize(const std::string & path)
   inflateEnd(&stream);
   if (status != Z_STREAM_END)
   {
-    throw std::runtime_error("the file " + path + " is cut short or damaged: its compressed data end after " +
-                             std::to_string(total) + " bytes, before the stream does");
+    Fail("the file " + path + " is cut short or damaged: its compressed data end after " + std::to_string(total) +
+         " bytes, before the stream does");
   }
   return total;
 }
@@ -452,8 +460,8 @@ CheckMetaImageData(const std::string & path, std::uint64_t claimed)
     const std::uint64_t needed = compressed ? compressedSize : claimed;
     if (held < needed)
     {
-      throw std::runtime_error(path + " is cut short: its header claims " + std::to_string(needed) + " bytes of " +
-                               (compressed ? "compressed " : "") + "pixels, the file holds " + std::to_string(held));
+      Fail(path + " is cut short: its header claims " + std::to_string(needed) + " bytes of " +
+           (compressed ? "compressed " : "") + "pixels, the file holds " + std::to_string(held));
     }
     return;
   }
@@ -474,8 +482,7 @@ CheckNrrdGeometry(const std::string & path)
       if (lower.rfind(field, 0) == 0 &&
           (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos))
       {
-        throw std::runtime_error(path + " has a geometry that is not finite ('" + line +
-                                 "'); a voxel size must be positive and finite");
+        Fail(path + " has a geometry that is not finite ('" + line + "'); a voxel size must be positive and finite");
       }
     }
   }
@@ -483,35 +490,34 @@ CheckNrrdGeometry(const std::string & path)
 
 } // namespace
 
-itk::ImageIOBase::Pointer
+ImageIOBase::Pointer
 CheckImageFile(const std::string & path)
 {
   if (!itksys::SystemTools::FileExists(path))
   {
-    throw std::runtime_error("cannot read " + path + ": no such file");
+    Fail("cannot read " + path + ": no such file");
   }
-  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  auto io = ImageIOFactory::CreateImageIO(path.c_str(), ImageIOFactory::IOFileModeEnum::ReadMode);
   if (!io)
   {
-    throw std::runtime_error("cannot read " + path + ": no ITK image reader knows this file");
+    Fail("cannot read " + path + ": no ITK image reader knows this file");
   }
   io->SetFileName(path);
   try
   {
     io->ReadImageInformation();
   }
-  catch (const itk::ExceptionObject & e)
+  catch (const ExceptionObject & e)
   {
-    throw std::runtime_error("cannot read " + path + ": " + e.GetDescription());
+    Fail("cannot read " + path + ": " + e.GetDescription());
   }
   const unsigned int dimensions = io->GetNumberOfDimensions();
   for (unsigned int d = 3; d < dimensions; ++d)
   {
     if (io->GetDimensions(d) > 1)
     {
-      throw std::runtime_error(path + " has " + std::to_string(dimensions) + " dimensions (" +
-                               std::to_string(io->GetDimensions(d)) + " along axis " + std::to_string(d) +
-                               "); give one 2D or 3D image");
+      Fail(path + " has " + std::to_string(dimensions) + " dimensions (" + std::to_string(io->GetDimensions(d)) +
+           " along axis " + std::to_string(d) + "); give one 2D or 3D image");
     }
   }
   const std::string lower = itksys::SystemTools::LowerCase(path);
@@ -527,8 +533,8 @@ CheckImageFile(const std::string & path)
   {
     if (!(io->GetSpacing(d) > 0.0) || !std::isfinite(io->GetSpacing(d)))
     {
-      throw std::runtime_error(path + " has a voxel size of " + std::to_string(io->GetSpacing(d)) + " along axis " +
-                               std::to_string(d) + "; a voxel size must be positive and finite");
+      Fail(path + " has a voxel size of " + std::to_string(io->GetSpacing(d)) + " along axis " + std::to_string(d) +
+           "; a voxel size must be positive and finite");
     }
     for (unsigned int e = 0; e < spatial; ++e)
     {
@@ -539,9 +545,8 @@ CheckImageFile(const std::string & path)
       }
       if (std::abs(dot - (d == e ? 1.0 : 0.0)) > 1e-4)
       {
-        throw std::runtime_error(path + " has a direction matrix that is not orthonormal (its columns " +
-                                 std::to_string(d) + " and " + std::to_string(e) + " have the dot product " +
-                                 std::to_string(dot) + ")");
+        Fail(path + " has a direction matrix that is not orthonormal (its columns " + std::to_string(d) + " and " +
+             std::to_string(e) + " have the dot product " + std::to_string(dot) + ")");
       }
     }
   }
@@ -562,8 +567,8 @@ CheckImageFile(const std::string & path)
   }
   if (held < claimed)
   {
-    throw std::runtime_error(path + " is cut short: its header claims " + std::to_string(claimed) +
-                             " bytes of pixels, the file holds " + std::to_string(held));
+    Fail(path + " is cut short: its header claims " + std::to_string(claimed) + " bytes of pixels, the file holds " +
+         std::to_string(held));
   }
   return io;
 }
@@ -578,7 +583,7 @@ CheckDicomFileIsWhole(const std::string & path)
     return;
   }
   const auto damaged = [&](const std::string & what) {
-    throw std::runtime_error("the DICOM file " + path + " is damaged (" + what + "); remove or replace it");
+    Fail("the DICOM file " + path + " is damaged (" + what + "); remove or replace it");
   };
   // Element by element (explicit VR little endian for the meta group and, unless the transfer
   // syntax says implicit, the data set); items of undefined length are entered, not skipped.
@@ -664,13 +669,13 @@ CheckVolumeOutput(const std::string & path)
   }
   if (!itksys::SystemTools::FileIsDirectory(directory))
   {
-    throw std::runtime_error(directory + " exists and is a file; a DICOM series needs a new directory");
+    Fail(directory + " exists and is a file; a DICOM series needs a new directory");
   }
   itksys::Directory listing;
   listing.Load(directory);
   if (listing.GetNumberOfFiles() > 2)
   {
-    throw std::runtime_error(directory + " exists and is not empty; give a new directory for the series");
+    Fail(directory + " exists and is not empty; give a new directory for the series");
   }
 }
 
@@ -703,9 +708,9 @@ ReadVolume(const std::string & path)
   const auto io = CheckImageFile(path);
   if (io->GetNumberOfDimensions() < 3 || (io->GetNumberOfDimensions() == 3 && io->GetDimensions(2) < 2))
   {
-    throw std::runtime_error(path + " is a 2D image (one slice); slice interpolation needs a volume");
+    Fail(path + " is a 2D image (one slice); slice interpolation needs a volume");
   }
-  const auto reader = itk::ImageFileReader<Volume>::New();
+  const auto reader = ImageFileReader<VolumeType>::New();
   reader->SetFileName(path);
   reader->Update();
   VolumeFile result;
@@ -715,10 +720,10 @@ ReadVolume(const std::string & path)
 }
 
 void
-WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnum component,
-            const itk::MetaDataDictionary & tags, const std::vector<bool> & acquired)
+WriteVolume(const VolumeType * volume, const std::string & path, IOComponentEnum component,
+            const MetaDataDictionary & tags, const std::vector<bool> & acquired)
 {
-  using Component = itk::IOComponentEnum;
+  using Component = IOComponentEnum;
   if (IsDicomDirectoryPath(path))
   {
     CheckVolumeOutput(path);
@@ -731,7 +736,7 @@ WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnu
     itksys::SystemTools::RemoveADirectory(partial);
     if (!itksys::SystemTools::MakeDirectory(partial))
     {
-      throw std::runtime_error("cannot create " + partial);
+      Fail("cannot create " + partial);
     }
     try
     {
@@ -756,7 +761,7 @@ WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnu
     itksys::SystemTools::RemoveADirectory(directory);
     if (std::rename(partial.c_str(), directory.c_str()) != 0)
     {
-      throw std::runtime_error("cannot rename " + partial + " to " + directory);
+      Fail("cannot rename " + partial + " to " + directory);
     }
     return;
   }
@@ -795,8 +800,9 @@ WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnu
   if (!twoFiles && std::rename(target.c_str(), path.c_str()) != 0)
   {
     std::remove(target.c_str());
-    throw std::runtime_error("cannot rename " + target + " to " + path);
+    Fail("cannot rename " + target + " to " + path);
   }
 }
 
-} // namespace uos
+} // namespace UnionOfSpheresVolumeIO
+} // namespace itk

@@ -15,39 +15,56 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef uosVolumes_h
-#define uosVolumes_h
-
-// Volumes in and out of uos slices and uos evaluate: image files and DICOM series directories.
+#ifndef itkUnionOfSpheresVolumeIO_h
+#define itkUnionOfSpheresVolumeIO_h
 
 #include "itkImage.h"
 #include "itkImageIOBase.h"
 #include "itkMetaDataDictionary.h"
+#include "UnionOfSpheresExport.h"
 
 #include <string>
 #include <vector>
 
-namespace uos
+namespace itk
+{
+/** \brief Volumes in and out of slice interpolation: image files and DICOM series directories,
+ * read with the checks that ITK's readers leave out and written so that a failure destroys
+ * nothing.
+ *
+ * What UnionOfSpheresSliceInterpolationImageFilter needs around it to take a CT or MR series and
+ * give a new one: a DICOM directory read as one volume in slice-position order (refusing several
+ * series, a missing slice or uneven spacing), and the interpolated volume written back as a new
+ * series whose made slices say they are derived. Files cut short, damaged DICOM files (GDCM
+ * aborts the process on some), non-finite voxel sizes and skewed directions are refused with an
+ * ExceptionObject that names the file and what is wrong.
+ *
+ * Reading uses ITK's image IO factories: a program registers them as usual (ITK's
+ * `ITK_IO_FACTORY_REGISTER_MANAGER`, set by `include(${ITK_USE_FILE})`).
+ * \ingroup UnionOfSpheres
+ */
+namespace UnionOfSpheresVolumeIO
 {
 
-using Volume = itk::Image<float, 3>;
+/** The volumes read and written: voxels as float, whatever the file stores. */
+using VolumeType = Image<float, 3>;
 
 /** A volume as read: voxels as float, the file's pixel component type, and, for a DICOM series,
  * the tags of its first slice. */
 struct VolumeFile
 {
-  Volume::Pointer         Image{};
-  itk::IOComponentEnum    Component{ itk::IOComponentEnum::FLOAT };
-  bool                    FromDicom{ false };
-  itk::MetaDataDictionary Tags{};
+  VolumeType::Pointer Image{};
+  IOComponentEnum     Component{ IOComponentEnum::FLOAT };
+  bool                FromDicom{ false };
+  MetaDataDictionary  Tags{};
   /** DICOM: the slices' files in the order read (by position along the slice normal). */
   std::vector<std::string> Files{};
 };
 
 /** Reads a 3D image file, or a DICOM series directory (one series, ordered by slice position).
- * Throws std::runtime_error for a 2D image, a directory with no or several series, or a series with
+ * Throws ExceptionObject for a 2D image, a directory with no or several series, or a series with
  * a missing slice (a gap of more than 1.5 times the usual spacing) or uneven spacing. */
-VolumeFile
+UnionOfSpheres_EXPORT VolumeFile
 ReadVolume(const std::string & path);
 
 /** Writes a volume with the pixel type of `component` (values rounded and clamped): a DICOM series
@@ -60,39 +77,40 @@ ReadVolume(const std::string & path);
  * is marked DERIVED\SECONDARY with a DerivationDescription.
  * A CT's RescaleType is HU. Everything is
  * written under a temporary name first and renamed at the end, so a failure leaves nothing
- * half-written. Throws std::runtime_error when `path` exists as a non-empty directory. */
-void
-WriteVolume(const Volume * volume, const std::string & path, itk::IOComponentEnum component,
-            const itk::MetaDataDictionary & tags, const std::vector<bool> & acquired = {});
+ * half-written. Throws ExceptionObject when `path` exists as a non-empty directory. */
+UnionOfSpheres_EXPORT void
+WriteVolume(const VolumeType * volume, const std::string & path, IOComponentEnum component,
+            const MetaDataDictionary & tags, const std::vector<bool> & acquired = {});
 
-/** Throws std::runtime_error when WriteVolume() would refuse `path`: a DICOM series directory
+/** Throws ExceptionObject when WriteVolume() would refuse `path`: a DICOM series directory
  * that exists as a file or is not empty (checked before the work, and again when writing). */
-void
+UnionOfSpheres_EXPORT void
 CheckVolumeOutput(const std::string & path);
 
 /** Whether WriteVolume() writes `path` as a DICOM series directory. */
-bool
+UnionOfSpheres_EXPORT bool
 IsDicomDirectoryPath(const std::string & path);
 
-/** Throws std::runtime_error, naming the file, unless a DICOM Part 10 file (the "DICM" prefix at
+/** Throws ExceptionObject, naming the file, unless a DICOM Part 10 file (the "DICM" prefix at
  * byte 128) holds its file meta information and every byte its elements claim: GDCM aborts the
  * process on a file cut short instead of failing. Files without the prefix are left alone (a
  * series reader skips what is not DICOM). */
-void
+UnionOfSpheres_EXPORT void
 CheckDicomFileIsWhole(const std::string & path);
 
 /** The image information of an image file (not a DICOM directory), after checks that ITK's
  * readers leave out: the file exists, has at most three dimensions (a fourth of size 1 is
  * allowed), a positive finite voxel size and an orthonormal direction, and holds every byte of
  * pixels its header claims (NIfTI, MetaImage and any gzip-compressed file; ITK would zero-fill a
- * file cut short). Throws std::runtime_error naming the file and what is wrong. */
-itk::ImageIOBase::Pointer
-CheckImageFile(const std::string & path);
+ * file cut short). Throws ExceptionObject naming the file and what is wrong. */
+UnionOfSpheres_EXPORT ImageIOBase::Pointer
+                      CheckImageFile(const std::string & path);
 
 /** A new DICOM UID under the 2.25 root (random). */
-std::string
-NewDicomUid();
+UnionOfSpheres_EXPORT std::string
+                      NewDicomUid();
 
-} // namespace uos
+} // namespace UnionOfSpheresVolumeIO
+} // namespace itk
 
 #endif
