@@ -12,8 +12,9 @@ add_executable(uos
 )
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES} nlohmann_json::nlohmann_json)
-target_compile_definitions(uos PRIVATE UnionOfSpheres_DATA_DIR="${UnionOfSpheres_SOURCE_DIR}/test/Input"
-  UnionOfSpheres_VERSION_STRING="${UnionOfSpheres_VERSION}")
+target_compile_definitions(uos PRIVATE UnionOfSpheres_VERSION_STRING="${UnionOfSpheres_VERSION}")
+# The installed uos finds the installed library beside it, wherever the prefix is.
+set_target_properties(uos PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS uos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The command line's refusals of bad input: a clear message, nothing written.
@@ -103,6 +104,8 @@ if(BUILD_TESTING)
     "rm -f mf0.png && $<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png mf%d.png --frames 10000 --montage m.png --max-memory 1; test -e mf0.png && echo OUT-WRITTEN")
   uos_refusal(MeshGridOverMaximumMemory "the grid of 2.2e\\+16 voxels at --spacing 0.0001 needs about"
     "$<TARGET_FILE:uos> shapes ${in}/ShapeBox.off ${in}/ShapeSphere.off sh%d.mha --frames 3 --spacing 0.0001")
+  uos_refusal(BenchWithoutData "give --data DIR, the folder of the module's test images"
+    "$<TARGET_FILE:uos> bench register")
   uos_refusal(MaximumMemoryNotANumber "--max-memory takes a number, not 'abc'"
     "$<TARGET_FILE:uos> spheres ${in}/FatMRISlice.png s.vtk --max-memory abc")
   # A real head CT's bone is nearly symmetric about its left-right mid-plane.

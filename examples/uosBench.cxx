@@ -219,13 +219,25 @@ BenchAssign(const Arguments & args)
 
 } // namespace
 
+/** A bundled image: `name` in the folder --data names (the module's test/Input); no path of the
+ * source tree is compiled in, so that an installed uos runs from anywhere. */
+std::string
+BenchImage(const Arguments & args, const std::string & name)
+{
+  if (!args.Has("data"))
+  {
+    throw std::invalid_argument("give --data DIR, the folder of the module's test images (test/Input in its source)");
+  }
+  return args.Get("data") + "/" + name;
+}
+
 /** The registration of the bundled brain slice to its turned and shifted copies, with the
  * defaults of uos register, against the data's documented motions. */
 int
 BenchRegister(const Arguments & args)
 {
   using Rigid = itk::Euler2DTransform<double>;
-  const auto            fixed = ReadImage<GreyImage>(UnionOfSpheres_DATA_DIR "/BrainProtonDensitySliceBorder20.png");
+  const auto            fixed = ReadImage<GreyImage>(BenchImage(args, "BrainProtonDensitySliceBorder20.png"));
   auto                  rotated = Rigid::New();
   Rigid::InputPointType center;
   center[0] = 110.5;
@@ -242,7 +254,7 @@ BenchRegister(const Arguments & args)
   BenchCases                                    cases("register", args.Has("json"));
   for (const auto & pair : pairs)
   {
-    const auto moving = ReadImage<GreyImage>(std::string(UnionOfSpheres_DATA_DIR "/") + pair.first);
+    const auto moving = ReadImage<GreyImage>(BenchImage(args, pair.first));
     auto       method = itk::UnionOfSpheresImageRegistrationMethod<GreyImage, Rigid>::New();
     method->SetFixedImage(fixed);
     method->SetMovingImage(moving);
@@ -284,17 +296,19 @@ Bench(int argc, char ** argv)
                  "distances between two random point sets; --vnl also times ITK's vnl_hungarian_algorithm;\n"
                  "--sparse K the sparse solver over each row's K nearest columns, plus one edge per row\n"
                  "to the column of the same rank in Z order, so that an assignment always exists.\n\n"
-                 "usage: uos bench spheres [--real IMAGE] [--quick] [--height-scale S] [--sphericity S] [--json]\n"
+                 "usage: uos bench spheres (--data DIR | --real IMAGE) [--quick] [--height-scale S]\n"
+                 "                         [--sphericity S] [--json]\n"
                  "Times image to union of spheres on a smooth synthetic image, a noisy one and a real one\n"
-                 "(default: the bundled BrainProtonDensitySliceBorder20.png) resampled to 72x66, 256x256\n"
-                 "and 512x512 (--quick: the two smaller sizes), one case at a time, and prints points,\n"
-                 "spheres, seconds, peak memory and fidelity per case, and the simplification stage\n"
-                 "(default sphericity 0.65), with the seconds of the build on one thread beside those on\n"
-                 "all (threads). --json: one JSON object.\n\n"
-                 "usage: uos bench register [--json]\n"
-                 "Registers the bundled brain slice to its copies turned by 10 degrees and shifted by\n"
-                 "(13, 17) mm with the defaults of uos register, and prints seconds, the angle's error,\n"
-                 "the RMS distance between the found and the true motions over the slice, and peak memory.\n";
+                 "(IMAGE, or BrainProtonDensitySliceBorder20.png in DIR, the module's test/Input folder)\n"
+                 "resampled to 72x66, 256x256 and 512x512 (--quick: the two smaller sizes), one case at a\n"
+                 "time, and prints points, spheres, seconds, peak memory and fidelity per case, and the\n"
+                 "simplification stage (default sphericity 0.65), with the seconds of the build on one\n"
+                 "thread beside those on all (threads). --json: one JSON object.\n\n"
+                 "usage: uos bench register --data DIR [--json]\n"
+                 "Registers the brain slice of DIR (the module's test/Input folder) to its copies turned by\n"
+                 "10 degrees and shifted by (13, 17) mm with the defaults of uos register, and prints\n"
+                 "seconds, the angle's error, the RMS distance between the found and the true motions over\n"
+                 "the slice, and peak memory.\n";
     return args.Has("help") ? 0 : 2;
   }
   if (!args.Positionals().empty() && args.Positionals()[0] == "assign")
@@ -304,10 +318,11 @@ Bench(int argc, char ** argv)
   }
   if (!args.Positionals().empty() && args.Positionals()[0] == "register")
   {
-    args.Expect(1, { "json" });
+    args.Expect(1, { "json", "data" });
     return BenchRegister(args);
   }
-  args.Expect(1, { "json", "quick", "real", "height-scale", "height-offset", "invert", "sphericity", "target" });
+  args.Expect(1,
+              { "json", "quick", "data", "real", "height-scale", "height-offset", "invert", "sphericity", "target" });
   if (!args.Has("target"))
   {
     args.SetDefault("sphericity", "0.65");
@@ -317,7 +332,7 @@ Bench(int argc, char ** argv)
     throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] + "' (known: spheres, register, assign)");
   }
   const auto real =
-    ReadImage<GreyImage>(args.Get("real", UnionOfSpheres_DATA_DIR "/BrainProtonDensitySliceBorder20.png"));
+    ReadImage<GreyImage>(args.Has("real") ? args.Get("real") : BenchImage(args, "BrainProtonDensitySliceBorder20.png"));
 
   std::vector<std::pair<unsigned int, unsigned int>> sizes = { { 72, 66 }, { 256, 256 } };
   if (!args.Has("quick"))

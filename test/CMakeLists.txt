@@ -36,13 +36,16 @@ if(NOT UnionOfSpheres_SANITIZE)
 endif()
 
 # The installed package taken as a user's project takes it: with ITK found before and after the
-# module, and as the README's CMake snippet says. Not in a sanitizer build: the consumers are
+# module, and as the README's CMake snippet says; and the installed uos runs away from the source
+# tree. Not in a sanitizer build: the consumers are
 # compiled without the sanitizers.
 if(NOT UnionOfSpheres_SANITIZE)
   add_test(NAME UnionOfSpheresPackage.ConsumerProjectsBuildAndRun
     COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/Consumer
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/consumer -DIMAGE=${UnionOfSpheres_TEST_INPUT}/ShapeCircle.png
-      -DREADME=${UnionOfSpheres_SOURCE_DIR}/README.md -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckConsumer.cmake)
+      -DREADME=${UnionOfSpheres_SOURCE_DIR}/README.md
+      $<$<TARGET_EXISTS:uos>:-DVOLUME=${UnionOfSpheres_TEST_INPUT}/KmeansTest_T1UCharRaw.nii.gz>
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckConsumer.cmake)
   set_tests_properties(UnionOfSpheresPackage.ConsumerProjectsBuildAndRun PROPERTIES TIMEOUT 900)
 endif()
 

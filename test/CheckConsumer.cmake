@@ -1,7 +1,8 @@
 # Installs the built module into OUT/prefix, then configures, builds and runs user projects
 # against it: the one in SOURCE with ITK found before and after the module, and, given README,
 # the README's CMake snippet as a project around SOURCE/consumer.cxx. Each must read IMAGE and
-# build its union.
+# build its union. Given VOLUME, the installed uos must upsample a copy of it from OUT, with no
+# path of the source tree in the program.
 foreach(variable BUILD SOURCE OUT IMAGE)
   if(NOT DEFINED ${variable})
     message(FATAL_ERROR "CheckConsumer.cmake needs -D${variable}=...")
@@ -49,4 +50,22 @@ if(DEFINED README)
   file(WRITE ${OUT}/readme-project/CMakeLists.txt "${snippet}")
   configure_file(${SOURCE}/consumer.cxx ${OUT}/readme-project/myTool.cxx COPYONLY)
   check_project(readme-snippet ${OUT}/readme-project myTool)
+endif()
+
+if(DEFINED VOLUME)
+  set(uos ${OUT}/prefix/bin/uos)
+  get_filename_component(dataDirectory ${VOLUME} DIRECTORY)
+  string(REGEX REPLACE "([][+.*()^$?|\\\\])" "\\\\\\1" dataPattern "${dataDirectory}")
+  file(STRINGS ${uos} sourcePaths REGEX "${dataPattern}")
+  if(sourcePaths)
+    message(FATAL_ERROR "the installed uos holds a path of the source tree: ${sourcePaths}")
+  endif()
+  get_filename_component(volumeName ${VOLUME} NAME)
+  file(COPY ${VOLUME} DESTINATION ${OUT}/run)
+  execute_process(COMMAND ${uos} slices ${volumeName} upsampled.nii.gz --factor 2 WORKING_DIRECTORY ${OUT}/run
+    RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE errors)
+  if(result OR NOT EXISTS ${OUT}/run/upsampled.nii.gz)
+    message(FATAL_ERROR "the installed uos slices failed: ${output}${errors}")
+  endif()
+  message(STATUS "installed uos slices: ${output}")
 endif()
