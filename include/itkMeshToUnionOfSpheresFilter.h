@@ -119,6 +119,8 @@ public:
   /**@}*/
 
 protected:
+  /** ProcessObject's SetInput(name, object), not hidden by the typed SetInput() above. */
+  using Superclass::SetInput;
   MeshToUnionOfSpheresFilter() { this->SetNumberOfRequiredInputs(1); }
   ~MeshToUnionOfSpheresFilter() override = default;
   /** Prints every parameter (and the results of the last update, if any). */

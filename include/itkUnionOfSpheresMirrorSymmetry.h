@@ -154,6 +154,8 @@ public:
   MakeOutput(DataObjectPointerArraySizeType index) override;
 
 protected:
+  /** ProcessObject's SetInput(name, object), not hidden by the typed SetInput() above. */
+  using Superclass::SetInput;
   UnionOfSpheresMirrorSymmetry();
   ~UnionOfSpheresMirrorSymmetry() override = default;
   /** Prints every parameter (and the plane of the last update). */

@@ -287,7 +287,6 @@ TEST(UnionOfSpheresMatcher, ExtraSpheresGrowOrFade)
 TEST(UnionOfSpheresMatcher, MomentsRecoverASimilarity)
 {
   using LabelImage = itk::Image<unsigned char, 2>;
-  using CirclesType = itk::UnionOfSpheres<double, 2>;
   auto reader = itk::ImageFileReader<LabelImage>::New();
   reader->SetFileName(std::string(UnionOfSpheres_TEST_INPUT) + "/ShapeC.png");
   auto builder = itk::BinaryImageToUnionOfSpheresFilter<LabelImage>::New();
