@@ -3,10 +3,17 @@ cmake_minimum_required(VERSION 3.16.3)
 project(UnionOfSpheres VERSION 0.1.0 LANGUAGES C CXX)
 
 set(UnionOfSpheres_LIBRARIES UnionOfSpheres)
+# The ITK modules the command line (examples/) needs beyond the module's own: more image, mesh and
+# transform IO, and ITK's demons.
+set(UnionOfSpheres_CLI_ITK_COMPONENTS ITKImageIntensity ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD
+  ITKIOVTK ITKIOJPEG ITKIOTIFF ITKIOGDCM ITKIOMeshBase ITKIOMeshOFF ITKIOMeshOBJ ITKIOMeshVTK ITKIOTransformBase
+  ITKIOTransformInsightLegacy ITKPDEDeformableRegistration)
 
-# (a) Inside an ITK source tree, as a remote module.
+# (a) Inside an ITK source tree, as a remote module; uos comes as the module's examples (on with
+# ITK's BUILD_EXAMPLES, as Module_UnionOfSpheres_BUILD_EXAMPLES).
 if(ITK_SOURCE_DIR OR COMMAND itk_module_impl AND NOT UnionOfSpheres_STANDALONE)
   itk_module_impl()
+  itk_module_examples()
   return()
 endif()
 
@@ -19,7 +26,7 @@ endif()
 
 # The ITK modules: those itk-module.cmake declares for the library and its tests (read here with a
 # stand-in for ITK's itk_module(), so that the list is kept once; GoogleTest comes from the system),
-# and those the command line adds (more image, mesh and transform IO, and ITK's demons).
+# and those the command line adds.
 macro(itk_module name)
   cmake_parse_arguments(_UnionOfSpheres_Module "EXCLUDE_FROM_DEFAULT;ENABLE_SHARED" "DESCRIPTION"
     "DEPENDS;PRIVATE_DEPENDS;COMPILE_DEPENDS;TEST_DEPENDS" ${ARGN})
@@ -29,14 +36,18 @@ macro(itk_module name)
 endmacro()
 include(${CMAKE_CURRENT_SOURCE_DIR}/itk-module.cmake)
 list(REMOVE_ITEM UnionOfSpheres_ITK_COMPONENTS ITKTestKernel ITKGoogleTest)
-list(APPEND UnionOfSpheres_ITK_COMPONENTS ITKImageIntensity ITKIOImageBase ITKIONRRD ITKIOVTK ITKIOJPEG ITKIOTIFF
-  ITKIOMeshOBJ ITKIOMeshVTK ITKIOTransformBase ITKIOTransformInsightLegacy ITKPDEDeformableRegistration)
+list(APPEND UnionOfSpheres_ITK_COMPONENTS ${UnionOfSpheres_CLI_ITK_COMPONENTS})
+list(REMOVE_DUPLICATES UnionOfSpheres_ITK_COMPONENTS)
 find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_ITK_COMPONENTS})
 
-# (b) Standalone against an ITK that ships ITKModuleExternal.cmake.
+# (b) Standalone against an ITK that ships ITKModuleExternal.cmake; uos as in (a), on by default.
 if(EXISTS "${ITK_CMAKE_DIR}/ITKModuleExternal.cmake" AND NOT UnionOfSpheres_STANDALONE)
   list(APPEND CMAKE_MODULE_PATH ${ITK_CMAKE_DIR})
   include(ITKModuleExternal)
+  option(Module_UnionOfSpheres_BUILD_EXAMPLES "Build the uos command line" ON)
+  if(Module_UnionOfSpheres_BUILD_EXAMPLES)
+    add_subdirectory(examples)
+  endif()
   return()
 endif()
 

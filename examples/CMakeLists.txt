@@ -1,4 +1,10 @@
-# uos, the command line: one program with a subcommand per job.
+# uos, the command line: one program with a subcommand per job. In an ITK tree or an
+# ITKModuleExternal build the module is one of ITK's, found as such with the IO uos reads and writes.
+if(COMMAND itk_module_impl)
+  find_package(ITK REQUIRED COMPONENTS UnionOfSpheres ${UnionOfSpheres_CLI_ITK_COMPONENTS})
+  include(${ITK_USE_FILE})
+  include(GNUInstallDirs)
+endif()
 add_executable(uos
   uos.cxx
   uosCommon.cxx

@@ -15,20 +15,22 @@ set(UnionOfSpheresTests
 )
 set(UnionOfSpheres_TEST_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/Input")
 
+# In an ITK tree or an ITKModuleExternal build, ITK's GoogleTest driver; otherwise the system's.
 if(COMMAND itk_module_test)
   itk_module_test()
   creategoogletestdriver(UnionOfSpheres "${UnionOfSpheres-Test_LIBRARIES}" "${UnionOfSpheresTests}")
-  target_compile_definitions(UnionOfSpheresGTestDriver PRIVATE
-    UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
-  return()
+  set(UnionOfSpheresTestTarget UnionOfSpheresGTestDriver)
+  set(UnionOfSpheresTestLibraries ${UnionOfSpheres-Test_LIBRARIES})
+else()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(UnionOfSpheresGTests ${UnionOfSpheresTests})
+  target_link_libraries(UnionOfSpheresGTests PRIVATE UnionOfSpheres GTest::gtest_main ${ITK_LIBRARIES})
+  gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
+  set(UnionOfSpheresTestTarget UnionOfSpheresGTests)
+  set(UnionOfSpheresTestLibraries UnionOfSpheres ${ITK_LIBRARIES})
 endif()
-
-find_package(GTest REQUIRED)
-include(GoogleTest)
-add_executable(UnionOfSpheresGTests ${UnionOfSpheresTests})
-target_link_libraries(UnionOfSpheresGTests PRIVATE UnionOfSpheres GTest::gtest_main ${ITK_LIBRARIES})
-target_compile_definitions(UnionOfSpheresGTests PRIVATE UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
-gtest_discover_tests(UnionOfSpheresGTests DISCOVERY_TIMEOUT 60)
+target_compile_definitions(${UnionOfSpheresTestTarget} PRIVATE UnionOfSpheres_TEST_INPUT="${UnionOfSpheres_TEST_INPUT}")
 
 # The README's C++ snippets compile (not twice: the sanitizer build skips them).
 if(NOT UnionOfSpheres_SANITIZE)
@@ -37,9 +39,9 @@ endif()
 
 # The installed package taken as a user's project takes it: with ITK found before and after the
 # module, and as the README's CMake snippet says; and the installed uos runs away from the source
-# tree. Not in a sanitizer build: the consumers are
-# compiled without the sanitizers.
-if(NOT UnionOfSpheres_SANITIZE)
+# tree. Not in a sanitizer build (the consumers are compiled without the sanitizers), nor where
+# the module is built as one of ITK's (there is no package of its own to install).
+if(NOT UnionOfSpheres_SANITIZE AND NOT COMMAND itk_module_test)
   add_test(NAME UnionOfSpheresPackage.ConsumerProjectsBuildAndRun
     COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/Consumer
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/consumer -DIMAGE=${UnionOfSpheres_TEST_INPUT}/ShapeCircle.png
@@ -63,7 +65,7 @@ if(UnionOfSpheres_CHECK_WRAPPING)
     list(APPEND UnionOfSpheres_WRAP_INSTANTIATIONS ${CMAKE_CURRENT_BINARY_DIR}/wrapping/${name}Instantiations.cxx)
   endforeach()
   add_library(UnionOfSpheresWrappingCheck OBJECT ${UnionOfSpheres_WRAP_INSTANTIATIONS})
-  target_link_libraries(UnionOfSpheresWrappingCheck PRIVATE UnionOfSpheres ${ITK_LIBRARIES})
+  target_link_libraries(UnionOfSpheresWrappingCheck PRIVATE ${UnionOfSpheresTestLibraries})
 
   # A wrong .wrap file must fail to build, for the stated reason.
   function(uos_wrapping_must_fail name reason)
@@ -71,7 +73,7 @@ if(UnionOfSpheres_CHECK_WRAPPING)
       ${CMAKE_CURRENT_BINARY_DIR}/wrapping/${name}Instantiations.cxx)
     add_library(UnionOfSpheresWrappingCheck${name} OBJECT EXCLUDE_FROM_ALL
       ${CMAKE_CURRENT_BINARY_DIR}/wrapping/${name}Instantiations.cxx)
-    target_link_libraries(UnionOfSpheresWrappingCheck${name} PRIVATE UnionOfSpheres ${ITK_LIBRARIES})
+    target_link_libraries(UnionOfSpheresWrappingCheck${name} PRIVATE ${UnionOfSpheresTestLibraries})
     add_test(NAME UnionOfSpheresWrapping.${name}IsRefused
       COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target UnionOfSpheresWrappingCheck${name})
     set_tests_properties(UnionOfSpheresWrapping.${name}IsRefused PROPERTIES PASS_REGULAR_EXPRESSION "${reason}")
