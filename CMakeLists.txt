@@ -53,6 +53,14 @@ endif()
 
 # (c) Plain standalone build, e.g. against Debian's ITK 5.2, which lacks ITKModuleExternal.cmake.
 include(${ITK_USE_FILE})
+# The module's code is compiled with the warning flags an ITK tree gives it; ITK's headers are
+# system headers here, so that what warns is the module's own code (ITK 5.2 warns in itkSize.h).
+include_directories(SYSTEM ${ITK_INCLUDE_DIRS})
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wall -Wcast-align -Wctad-maybe-unsupported -Wdisabled-optimization -Wextra -Wformat=2
+    -Wno-format-nonliteral -Wno-strict-overflow -Woverloaded-virtual -Wpointer-arith -Wshadow -Wstrict-null-sentinel
+    -Wunused -Wwrite-strings)
+endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 option(BUILD_SHARED_LIBS "Build the UnionOfSpheres library shared (keeps CGAL's link private)" ON)
