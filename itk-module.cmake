@@ -21,6 +21,7 @@ itk_module(UnionOfSpheres
     ITKIOImageBase
   PRIVATE_DEPENDS
     ITKIOGDCM
+    ITKGDCM
     ITKZLIB
   COMPILE_DEPENDS
     ITKQuadEdgeMesh
@@ -33,6 +34,7 @@ itk_module(UnionOfSpheres
     ITKIOMeshBase
     ITKIOMeshOFF
     ITKIOGDCM
+    ITKGDCM
   DESCRIPTION
     "${DOCUMENTATION}"
   EXCLUDE_FROM_DEFAULT

@@ -74,7 +74,8 @@ ReadVolume(const std::string & path);
  * the patient and study tags of `tags` (a DICOM source's first slice), or new ones, and a new
  * SeriesNumber (the source's + 1000). Slice k with acquired[k] (every slice when `acquired` is
  * empty: a plain conversion) keeps the source's ImageType (or ORIGINAL\PRIMARY); every other slice
- * is marked DERIVED\SECONDARY with a DerivationDescription.
+ * is marked DERIVED\SECONDARY with a DerivationDescription and a Source Image Sequence that names
+ * the acquired slices on either side of it (their instances in the new series).
  * A CT's RescaleType is HU. Everything is
  * written under a temporary name first and renamed at the end, so a failure leaves nothing
  * half-written. Throws ExceptionObject when `path` exists as a non-empty directory. */

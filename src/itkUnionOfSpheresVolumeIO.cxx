@@ -30,6 +30,10 @@
 #include "itkUnionOfSpheresImageStages.h"
 #include "itksys/Directory.hxx"
 #include "itksys/SystemTools.hxx"
+#include "gdcmItem.h"
+#include "gdcmReader.h"
+#include "gdcmSequenceOfItems.h"
+#include "gdcmWriter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -196,6 +200,55 @@ RoundedCopy(const VolumeType * volume)
   return output;
 }
 
+/** A UI data element: the value padded to an even length with a NUL, as DICOM has it. */
+gdcm::DataElement
+UidElement(uint16_t group, uint16_t element, std::string uid)
+{
+  if (uid.size() % 2 != 0)
+  {
+    uid.push_back('\0');
+  }
+  gdcm::DataElement uidElement(gdcm::Tag(group, element));
+  uidElement.SetVR(gdcm::VR::UI);
+  uidElement.SetByteValue(uid.data(), static_cast<uint32_t>(uid.size()));
+  return uidElement;
+}
+
+/** Adds to a written DICOM file a Source Image Sequence (0008,2112) that names the instances of
+ * class `sopClass` it was derived from; ITK's GDCMImageIO writes no sequence, GDCM does. */
+void
+AddSourceImageSequence(const std::string & file, const std::string & sopClass, const std::vector<std::string> & sources)
+{
+  gdcm::Reader reader;
+  reader.SetFileName(file.c_str());
+  if (!reader.Read())
+  {
+    Fail("cannot read back " + file + " to add its Source Image Sequence");
+  }
+  const gdcm::SmartPointer<gdcm::SequenceOfItems> sequence = new gdcm::SequenceOfItems;
+  sequence->SetLengthToUndefined();
+  for (const auto & source : sources)
+  {
+    gdcm::Item item;
+    item.SetVLToUndefined();
+    item.GetNestedDataSet().Insert(UidElement(0x0008, 0x1150, sopClass));
+    item.GetNestedDataSet().Insert(UidElement(0x0008, 0x1155, source));
+    sequence->AddItem(item);
+  }
+  gdcm::DataElement element(gdcm::Tag(0x0008, 0x2112));
+  element.SetVR(gdcm::VR::SQ);
+  element.SetValue(*sequence);
+  element.SetVLToUndefined();
+  reader.GetFile().GetDataSet().Replace(element);
+  gdcm::Writer writer;
+  writer.SetFile(reader.GetFile());
+  writer.SetFileName(file.c_str());
+  if (!writer.Write())
+  {
+    Fail("cannot write " + file + " with its Source Image Sequence");
+  }
+}
+
 template <typename TPixel>
 void
 WriteDicomSeries(const VolumeType * volume, const std::string & directory, const MetaDataDictionary & source,
@@ -298,6 +351,9 @@ WriteDicomSeries(const VolumeType * volume, const std::string & directory, const
                                      DicomNumber(direction[2][0]) + "\\" + DicomNumber(direction[0][1]) + "\\" +
                                      DicomNumber(direction[1][1]) + "\\" + DicomNumber(direction[2][1]));
 
+  const auto isAcquired = [&acquired](SizeValueType k) {
+    return acquired.empty() || (k < acquired.size() && acquired[k]);
+  };
   std::vector<MetaDataDictionary> slices(size[2], common);
   std::vector<std::string>        files;
   for (SizeValueType k = 0; k < size[2]; ++k)
@@ -310,7 +366,7 @@ WriteDicomSeries(const VolumeType * volume, const std::string & directory, const
                                        DicomNumber(position[2]));
     EncapsulateMetaData<std::string>(slices[k], "0020|0013", std::to_string(k + 1));
     EncapsulateMetaData<std::string>(slices[k], "0008|0018", NewDicomUid());
-    if (acquired.empty() || (k < acquired.size() && acquired[k]))
+    if (isAcquired(k))
     {
       EncapsulateMetaData<std::string>(slices[k], "0008|0008", acquiredType);
     }
@@ -344,6 +400,35 @@ WriteDicomSeries(const VolumeType * volume, const std::string & directory, const
     writer->SetFileName(files[k]);
     writer->UseInputMetaDataDictionaryOff();
     writer->Update();
+  }
+  // A made slice names the acquired slices on either side of it, those it was derived from.
+  for (SizeValueType k = 0; k < size[2]; ++k)
+  {
+    if (isAcquired(k))
+    {
+      continue;
+    }
+    std::vector<std::string> sources;
+    for (SizeValueType before = k; before-- > 0;)
+    {
+      if (isAcquired(before))
+      {
+        sources.push_back(TagValue(slices[before], "0008|0018"));
+        break;
+      }
+    }
+    for (SizeValueType after = k + 1; after < size[2]; ++after)
+    {
+      if (isAcquired(after))
+      {
+        sources.push_back(TagValue(slices[after], "0008|0018"));
+        break;
+      }
+    }
+    if (!sources.empty())
+    {
+      AddSourceImageSequence(files[k], TagValue(common, "0008|0016"), sources);
+    }
   }
 }
 

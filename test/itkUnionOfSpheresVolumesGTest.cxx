@@ -23,6 +23,8 @@
 #include "itkMetaDataObject.h"
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
 #include "itksys/SystemTools.hxx"
+#include "gdcmReader.h"
+#include "gdcmSequenceOfItems.h"
 #include "itkUnionOfSpheresVolumeIO.h"
 #include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
@@ -49,6 +51,39 @@ Tag(const itk::MetaDataDictionary & tags, const std::string & key)
   std::string value;
   itk::ExposeMetaData<std::string>(tags, key, value);
   return value;
+}
+
+/** A DICOM value without the NUL or space that pads it to an even length. */
+std::string
+Unpadded(std::string value)
+{
+  value.erase(value.find_last_not_of(std::string("\0 ", 2)) + 1);
+  return value;
+}
+
+/** The SOP Instance UIDs of a DICOM file's Source Image Sequence (0008,2112), read with GDCM (ITK's
+ * GDCMImageIO skips sequences). */
+std::vector<std::string>
+SourceImages(const std::string & file)
+{
+  gdcm::Reader reader;
+  reader.SetFileName(file.c_str());
+  EXPECT_TRUE(reader.Read()) << file;
+  std::vector<std::string> instances;
+  const gdcm::DataSet &    dataSet = reader.GetFile().GetDataSet();
+  const gdcm::Tag          sourceImageSequence(0x0008, 0x2112);
+  if (!dataSet.FindDataElement(sourceImageSequence))
+  {
+    return instances;
+  }
+  const auto sequence = dataSet.GetDataElement(sourceImageSequence).GetValueAsSQ();
+  for (gdcm::SequenceOfItems::SizeType i = 1; sequence && i <= sequence->GetNumberOfItems(); ++i)
+  {
+    const gdcm::DataSet &   item = sequence->GetItem(i).GetNestedDataSet();
+    const gdcm::ByteValue * uid = item.GetDataElement(gdcm::Tag(0x0008, 0x1155)).GetByteValue();
+    instances.push_back(uid ? Unpadded(std::string(uid->GetPointer(), uid->GetLength())) : std::string());
+  }
+  return instances;
 }
 
 void
@@ -142,6 +177,7 @@ TEST(UnionOfSpheresVolumes, DicomSeriesRoundTripThroughUpsampling)
   EXPECT_NE(Tag(upsampled.Tags, "0020|000e"), Tag(series.Tags, "0020|000e"));
   // Acquired slices keep their type; made ones say DERIVED\SECONDARY and how they were made.
   ASSERT_EQ(upsampled.Files.size(), 11u);
+  std::vector<std::string> instances;
   for (std::size_t k = 0; k < upsampled.Files.size(); ++k)
   {
     const auto io = itk::GDCMImageIO::New();
@@ -152,7 +188,14 @@ TEST(UnionOfSpheresVolumes, DicomSeriesRoundTripThroughUpsampling)
     EXPECT_EQ(type.rfind(k % 2 == 0 ? "ORIGINAL\\PRIMARY" : "DERIVED\\SECONDARY", 0), 0u) << k << ": " << type;
     EXPECT_EQ(derivation.empty(), k % 2 == 0) << k << ": " << derivation;
     EXPECT_NE(Tag(io->GetMetaDataDictionary(), "0020|0011"), Tag(series.Tags, "0020|0011")) << k;
+    instances.push_back(Unpadded(Tag(io->GetMetaDataDictionary(), "0008|0018")));
   }
+  // Each made slice names the acquired ones on either side as its Source Image Sequence.
+  for (std::size_t k = 1; k < upsampled.Files.size(); k += 2)
+  {
+    EXPECT_EQ(SourceImages(upsampled.Files[k]), (std::vector<std::string>{ instances[k - 1], instances[k + 1] })) << k;
+  }
+  EXPECT_TRUE(SourceImages(upsampled.Files[0]).empty());
   EXPECT_EQ(std::stod(Tag(upsampled.Tags, "0018|0088")), 1.5);
   // Writing over a non-empty directory is refused and leaves it alone.
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
