@@ -42,6 +42,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <iomanip>
 #include <random>
@@ -249,17 +250,12 @@ AddSourceImageSequence(const std::string & file, const std::string & sopClass, c
   }
 }
 
-template <typename TPixel>
-void
-WriteDicomSeries(const VolumeType * volume, const std::string & directory, const MetaDataDictionary & source,
-                 const std::vector<bool> & acquired)
+/** The tags every slice of the new series shares: the source's (a DICOM source's first slice, or
+ * none), without those of its grid, pixel scaling and identity, with a new series, and the grid
+ * of `volume`. */
+MetaDataDictionary
+SeriesTags(const MetaDataDictionary & source, const VolumeType * volume)
 {
-  using Output = Image<TPixel, 3>;
-  const auto   image = RoundedCopy<TPixel>(volume);
-  const auto & size = image->GetLargestPossibleRegion().GetSize();
-  const auto & spacing = image->GetSpacing();
-  const auto & direction = image->GetDirection();
-  // Tags that describe the old grid or pixel scaling, or identify the old series, go.
   MetaDataDictionary common = source;
   for (const char * stale : { "0028|1050",
                               "0028|1051",
@@ -316,19 +312,39 @@ WriteDicomSeries(const VolumeType * volume, const std::string & directory, const
   const std::string sourceSeries = TagValue(source, "0020|0011");
   EncapsulateMetaData<std::string>(
     common, "0020|0011", std::to_string(1000 + (sourceSeries.empty() ? 0 : std::atoi(sourceSeries.c_str()) % 100000)));
-  const bool ct = TagValue(common, "0008|0060").rfind("CT", 0) == 0;
-  if (ct)
+  if (TagValue(common, "0008|0060").rfind("CT", 0) == 0)
   {
     EncapsulateMetaData<std::string>(common, "0028|1054", "HU");
   }
-  // Acquired slices keep the source's ImageType; made ones say DERIVED\SECONDARY and how.
+  const auto & spacing = volume->GetSpacing();
+  const auto & direction = volume->GetDirection();
+  EncapsulateMetaData<std::string>(common, "0028|0030", DicomNumber(spacing[1]) + "\\" + DicomNumber(spacing[0]));
+  EncapsulateMetaData<std::string>(common, "0018|0050", DicomNumber(spacing[2]));
+  EncapsulateMetaData<std::string>(common, "0018|0088", DicomNumber(spacing[2]));
+  EncapsulateMetaData<std::string>(common,
+                                   "0020|0037",
+                                   DicomNumber(direction[0][0]) + "\\" + DicomNumber(direction[1][0]) + "\\" +
+                                     DicomNumber(direction[2][0]) + "\\" + DicomNumber(direction[0][1]) + "\\" +
+                                     DicomNumber(direction[1][1]) + "\\" + DicomNumber(direction[2][1]));
+  return common;
+}
+
+/** The ImageType (0008,0008) of the new series' slices: acquired ones keep the source's; made ones
+ * say DERIVED\SECONDARY, with the source's later values. */
+struct SliceImageTypes
+{
+  std::string Acquired{};
+  std::string Made{};
+};
+
+SliceImageTypes
+ImageTypesOf(const MetaDataDictionary & source, bool ct)
+{
   std::vector<std::string> sourceType;
+  std::istringstream       values(TagValue(source, "0008|0008"));
+  for (std::string value; std::getline(values, value, '\\');)
   {
-    std::istringstream values(TagValue(source, "0008|0008"));
-    for (std::string value; std::getline(values, value, '\\');)
-    {
-      sourceType.push_back(value.substr(0, value.find_last_not_of(' ') + 1));
-    }
+    sourceType.push_back(value.substr(0, value.find_last_not_of(' ') + 1));
   }
   std::string laterValues;
   for (std::size_t v = 2; v < sourceType.size(); ++v)
@@ -340,23 +356,62 @@ WriteDicomSeries(const VolumeType * volume, const std::string & directory, const
     // The CT and MR images' third value: a cross-section, or (MR) nothing more known.
     laterValues = ct ? "\\AXIAL" : "\\OTHER";
   }
-  const std::string acquiredType =
-    sourceType.size() >= 2 ? sourceType[0] + "\\" + sourceType[1] + laterValues : "ORIGINAL\\PRIMARY" + laterValues;
-  EncapsulateMetaData<std::string>(common, "0028|0030", DicomNumber(spacing[1]) + "\\" + DicomNumber(spacing[0]));
-  EncapsulateMetaData<std::string>(common, "0018|0050", DicomNumber(spacing[2]));
-  EncapsulateMetaData<std::string>(common, "0018|0088", DicomNumber(spacing[2]));
-  EncapsulateMetaData<std::string>(common,
-                                   "0020|0037",
-                                   DicomNumber(direction[0][0]) + "\\" + DicomNumber(direction[1][0]) + "\\" +
-                                     DicomNumber(direction[2][0]) + "\\" + DicomNumber(direction[0][1]) + "\\" +
-                                     DicomNumber(direction[1][1]) + "\\" + DicomNumber(direction[2][1]));
+  return { sourceType.size() >= 2 ? sourceType[0] + "\\" + sourceType[1] + laterValues
+                                  : "ORIGINAL\\PRIMARY" + laterValues,
+           "DERIVED\\SECONDARY" + laterValues };
+}
 
-  const auto isAcquired = [&acquired](SizeValueType k) {
+/** Each made slice names the acquired slices on either side of it, those it was derived from. */
+void
+AddSourceImageSequences(const std::vector<MetaDataDictionary> & slices, const std::vector<std::string> & files,
+                        const std::function<bool(SizeValueType)> & isAcquired)
+{
+  for (SizeValueType k = 0; k < slices.size(); ++k)
+  {
+    if (isAcquired(k))
+    {
+      continue;
+    }
+    std::vector<std::string> sources;
+    for (SizeValueType before = k; before-- > 0;)
+    {
+      if (isAcquired(before))
+      {
+        sources.push_back(TagValue(slices[before], "0008|0018"));
+        break;
+      }
+    }
+    for (SizeValueType after = k + 1; after < slices.size(); ++after)
+    {
+      if (isAcquired(after))
+      {
+        sources.push_back(TagValue(slices[after], "0008|0018"));
+        break;
+      }
+    }
+    if (!sources.empty())
+    {
+      AddSourceImageSequence(files[k], TagValue(slices[k], "0008|0016"), sources);
+    }
+  }
+}
+
+template <typename TPixel>
+void
+WriteDicomSeries(const VolumeType * volume, const std::string & directory, const MetaDataDictionary & source,
+                 const std::vector<bool> & acquired)
+{
+  using Output = Image<TPixel, 3>;
+  const auto               image = RoundedCopy<TPixel>(volume);
+  const SizeValueType      count = image->GetLargestPossibleRegion().GetSize(2);
+  const MetaDataDictionary common = SeriesTags(source, volume);
+  const SliceImageTypes    types = ImageTypesOf(source, TagValue(common, "0008|0060").rfind("CT", 0) == 0);
+  const auto               isAcquired = [&acquired](SizeValueType k) {
     return acquired.empty() || (k < acquired.size() && acquired[k]);
   };
-  std::vector<MetaDataDictionary> slices(size[2], common);
+  std::vector<MetaDataDictionary> slices(count, common);
   std::vector<std::string>        files;
-  for (SizeValueType k = 0; k < size[2]; ++k)
+  for (SizeValueType k = 0; k < count; ++k)
   {
     VolumeType::PointType position;
     image->TransformIndexToPhysicalPoint({ { 0, 0, static_cast<IndexValueType>(k) } }, position);
@@ -366,13 +421,9 @@ WriteDicomSeries(const VolumeType * volume, const std::string & directory, const
                                        DicomNumber(position[2]));
     EncapsulateMetaData<std::string>(slices[k], "0020|0013", std::to_string(k + 1));
     EncapsulateMetaData<std::string>(slices[k], "0008|0018", NewDicomUid());
-    if (isAcquired(k))
+    EncapsulateMetaData<std::string>(slices[k], "0008|0008", isAcquired(k) ? types.Acquired : types.Made);
+    if (!isAcquired(k))
     {
-      EncapsulateMetaData<std::string>(slices[k], "0008|0008", acquiredType);
-    }
-    else
-    {
-      EncapsulateMetaData<std::string>(slices[k], "0008|0008", "DERIVED\\SECONDARY" + laterValues);
       EncapsulateMetaData<std::string>(
         slices[k], "0008|2111", "Interpolated between acquired slices by UnionOfSpheres (correspondence field)");
     }
@@ -382,7 +433,7 @@ WriteDicomSeries(const VolumeType * volume, const std::string & directory, const
   }
   // Each slice is written as a one-slice volume, so that GDCM takes SpacingBetweenSlices from its
   // spacing (ImageSeriesWriter hands it 2D slices of spacing 1 along the normal).
-  for (SizeValueType k = 0; k < size[2]; ++k)
+  for (SizeValueType k = 0; k < count; ++k)
   {
     auto region = image->GetLargestPossibleRegion();
     region.SetIndex(2, region.GetIndex(2) + static_cast<IndexValueType>(k));
@@ -401,35 +452,7 @@ WriteDicomSeries(const VolumeType * volume, const std::string & directory, const
     writer->UseInputMetaDataDictionaryOff();
     writer->Update();
   }
-  // A made slice names the acquired slices on either side of it, those it was derived from.
-  for (SizeValueType k = 0; k < size[2]; ++k)
-  {
-    if (isAcquired(k))
-    {
-      continue;
-    }
-    std::vector<std::string> sources;
-    for (SizeValueType before = k; before-- > 0;)
-    {
-      if (isAcquired(before))
-      {
-        sources.push_back(TagValue(slices[before], "0008|0018"));
-        break;
-      }
-    }
-    for (SizeValueType after = k + 1; after < size[2]; ++after)
-    {
-      if (isAcquired(after))
-      {
-        sources.push_back(TagValue(slices[after], "0008|0018"));
-        break;
-      }
-    }
-    if (!sources.empty())
-    {
-      AddSourceImageSequence(files[k], TagValue(common, "0008|0016"), sources);
-    }
-  }
+  AddSourceImageSequences(slices, files, isAcquired);
 }
 
 template <typename TPixel>
