@@ -1,9 +1,11 @@
 #!/bin/sh
 # Checks the module as ITK's own builds take it, with no ITK build (CI cannot fetch ITK, so this
-# runs by hand), in two ways:
+# runs by hand), in three ways:
 # - in the ITK tree: ITK configured with Module_UnionOfSpheres, its tests and the examples on;
-# - ITKModuleExternal: ITK configured alone, then the module against that ITK.
-# Each time every translation unit of the module (src/, test/ with ITK's header tests, the uos
+# - ITKModuleExternal: ITK configured alone, then the module against that ITK;
+# - as a remote module: ITK fetching it by UnionOfSpheres.remote.cmake (this clone and its HEAD in
+#   place of the published repository) and configuring it, with tests on.
+# The first two times every translation unit of the module (src/, test/ with ITK's header tests, the uos
 # command line, the README snippets and the wrapping instantiations) is compiled syntax-only with
 # the flags the configure gives it, ITK's warning flags included. A configure error, a compile
 # error or any warning fails.
@@ -11,8 +13,10 @@
 # Usage: tools/check-itk-tree.sh ITK_SOURCE_DIR [BUILD_DIR]
 #   ITK_SOURCE_DIR  an ITK 5.4 source tree, e.g. from git archive v5.4.4 of ITK's repository
 #   BUILD_DIR       where ITK is configured with the module (default /tmp/uos-itk-tree; reused
-#                   when it exists); BUILD_DIR-itk and BUILD_DIR-external hold the second way
-# The module is linked into ITK_SOURCE_DIR/Modules/Remote/UnionOfSpheres for the first way.
+#                   when it exists); BUILD_DIR-itk and BUILD_DIR-external hold the second way,
+#                   BUILD_DIR-remote the third
+# The module is linked into ITK_SOURCE_DIR/Modules/Remote/UnionOfSpheres for the first way, and
+# cloned there with the remote file beside it for the third; both are removed at the end.
 set -eu
 
 module=$(cd "$(dirname "$0")/.." && pwd)
@@ -24,9 +28,14 @@ if [ ! -f "$itk/CMake/ITKModuleMacros.cmake" ]; then
 fi
 
 link=$itk/Modules/Remote/UnionOfSpheres
+remote=$itk/Modules/Remote/UnionOfSpheres.remote.cmake
+if [ -e "$remote" ]; then
+  echo "check-itk-tree: $remote exists; remove it" >&2
+  exit 2
+fi
 if [ -L "$link" ] || [ ! -e "$link" ]; then
   ln -sfn "$module" "$link"
-  trap 'rm -f "$link"' EXIT
+  trap 'rm -f "$remote"; if [ -L "$link" ]; then rm -f "$link"; else rm -rf "$link"; fi' EXIT
 elif [ "$(cd "$link" && pwd -P)" != "$(cd "$module" && pwd -P)" ]; then
   echo "check-itk-tree: $link exists and is another copy of the module; remove it" >&2
   exit 2
@@ -122,3 +131,20 @@ cmake -S "$module" -B "$build-external" -DITK_DIR="$build-itk" -DCMAKE_BUILD_TYP
   }
 echo "== ITKModuleExternal: the module's translation units, syntax-only with ITK's flags"
 compile_units "$build-external" "$build-external" "$module"
+
+echo "== remote module: ITK fetches it by UnionOfSpheres.remote.cmake (this clone, at HEAD), in $build-remote"
+sed -e "s|GIT_REPOSITORY .*|GIT_REPOSITORY $module|" -e "s|GIT_TAG .*|GIT_TAG $(git -C "$module" rev-parse HEAD)|" \
+  "$module/UnionOfSpheres.remote.cmake" >"$remote"
+rm -rf "$build-remote"
+cmake -S "$itk" -B "$build-remote" -DCMAKE_BUILD_TYPE=Release -DITK_BUILD_DEFAULT_MODULES=OFF \
+  -DModule_UnionOfSpheres=ON -DBUILD_TESTING=ON -DITK_WRAP_PYTHON=OFF >"$build-remote.configure.log" 2>&1 ||
+  {
+    tail -40 "$build-remote.configure.log"
+    echo "check-itk-tree: configuring ITK with the fetched module failed (log: $build-remote.configure.log)" >&2
+    exit 1
+  }
+if [ ! -f "$build-remote/Modules/Remote/UnionOfSpheres/test/CMakeFiles/UnionOfSpheresGTestDriver.dir/flags.make" ]; then
+  echo "check-itk-tree: ITK fetched the module but configured no test driver for it" >&2
+  exit 1
+fi
+echo "fetched $(git -C "$link" log --oneline -1) and configured it with its tests"
