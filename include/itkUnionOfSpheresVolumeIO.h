@@ -53,10 +53,14 @@ using VolumeType = Image<float, 3>;
  * the tags of its first slice. */
 struct VolumeFile
 {
+  /** The voxels. */
   VolumeType::Pointer Image{};
-  IOComponentEnum     Component{ IOComponentEnum::FLOAT };
-  bool                FromDicom{ false };
-  MetaDataDictionary  Tags{};
+  /** The pixel component type the file stores (WriteVolume() writes it back so). */
+  IOComponentEnum Component{ IOComponentEnum::FLOAT };
+  /** Whether it was read from a DICOM series directory. */
+  bool FromDicom{ false };
+  /** DICOM: the tags of the first slice; otherwise empty. */
+  MetaDataDictionary Tags{};
   /** DICOM: the slices' files in the order read (by position along the slice normal). */
   std::vector<std::string> Files{};
 };
@@ -73,8 +77,8 @@ ReadVolume(const std::string & path);
  * SliceThickness and SpacingBetweenSlices of the new grid, new Series and SOP Instance UIDs, and
  * the patient and study tags of `tags` (a DICOM source's first slice), or new ones, and a new
  * SeriesNumber (the source's + 1000). Slice k with acquired[k] (every slice when `acquired` is
- * empty: a plain conversion) keeps the source's ImageType (or ORIGINAL\PRIMARY); every other slice
- * is marked DERIVED\SECONDARY with a DerivationDescription and a Source Image Sequence that names
+ * empty: a plain conversion) keeps the source's ImageType (or ORIGINAL\\PRIMARY); every other slice
+ * is marked DERIVED\\SECONDARY with a DerivationDescription and a Source Image Sequence that names
  * the acquired slices on either side of it (their instances in the new series).
  * A CT's RescaleType is HU. Everything is
  * written under a temporary name first and renamed at the end, so a failure leaves nothing
