@@ -21,6 +21,8 @@
 #include "itkImage.h"
 #include "itkImageToMeshFilter.h"
 #include "itkUnionOfSpheres.h"
+#include "itkUnionOfSpheresHeightField.h"
+#include "itkUnionOfSpheresImageFrame.h"
 
 namespace itk
 {
@@ -219,6 +221,12 @@ protected:
   GenerateData() override;
 
 private:
+  /** The input's pixels as heights, and the mask, in the frame's order; sets the intensity window
+   * (when automatic) and the effective height scale and offset. Throws for a non-finite pixel, a
+   * mask that leaves no pixel and a bad HeightScale. */
+  HeightFieldArrays
+  MakeHeightField(const UnionOfSpheresImageFrame<2> & frame);
+
   double        m_HeightScale{ 0.0 };
   double        m_HeightOffset{ -1.0 };
   double        m_IntensityWindowMinimum{ 0.0 };

@@ -6,6 +6,7 @@ set(UnionOfSpheres_SRCS
   itkUnionOfSpheresClustering.cxx
   itkUnionOfSpheresCorrespondenceField.cxx
   itkUnionOfSpheresDelaunay.cxx
+  itkUnionOfSpheresHeightField.cxx
   itkUnionOfSpheresInterpolation.cxx
   itkUnionOfSpheresMatching.cxx
   itkUnionOfSpheresMeshSpheres.cxx
