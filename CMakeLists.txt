@@ -3,10 +3,10 @@ cmake_minimum_required(VERSION 3.16.3)
 project(UnionOfSpheres VERSION 0.1.0 LANGUAGES C CXX)
 
 set(UnionOfSpheres_LIBRARIES UnionOfSpheres)
-# The ITK modules the command line (examples/) needs beyond the module's own: more image, mesh and
-# transform IO, and ITK's demons.
-set(UnionOfSpheres_CLI_ITK_COMPONENTS ITKImageIntensity ITKIOImageBase ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD
-  ITKIOVTK ITKIOJPEG ITKIOTIFF ITKIOGDCM ITKIOMeshBase ITKIOMeshOFF ITKIOMeshOBJ ITKIOMeshVTK ITKIOTransformBase
+# The ITK modules the command line (examples/) needs beyond the module's public ones: the image,
+# mesh and transform IO it registers, and ITK's demons.
+set(UnionOfSpheres_CLI_ITK_COMPONENTS ITKImageIntensity ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOVTK ITKIOJPEG
+  ITKIOTIFF ITKIOGDCM ITKIOMeshBase ITKIOMeshOFF ITKIOMeshOBJ ITKIOMeshVTK ITKIOTransformBase
   ITKIOTransformInsightLegacy ITKPDEDeformableRegistration)
 
 # (a) Inside an ITK source tree, as a remote module; uos comes as the module's examples (on with

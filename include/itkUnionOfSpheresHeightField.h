@@ -37,7 +37,8 @@ struct UnionOfSpheres_EXPORT HeightFieldArrays
   double ColumnSpacing{ 1.0 };
   /** Pixel spacing along y, > 0. */
   double RowSpacing{ 1.0 };
-  /** Columns x Rows heights (x fastest), each > 0: the height of the field over the pixel. */
+  /** Columns x Rows heights (x fastest), each >= 0: the height of the field over the pixel (at 0
+   * its top and bottom samples coincide). */
   std::vector<double> Heights{};
   /** Columns x Rows flags: the pixels that belong to the field (the others are left out). */
   std::vector<bool> InMask{};
