@@ -253,35 +253,15 @@ struct TileCells
   bool Verified{ true };
 };
 
-/** Triangulates one tile's points and keeps the cells it owns. A cell whose sphere lies inside the
- * tile's points is a cell of the whole triangulation: the points it would have to be empty of are
- * all there. Its circumcentre is computed from its vertices in index order, so a cell two tiles
- * both hold lands in exactly one of them. */
+/** Keeps the cells of `dt` whose centres the tile owns and `keep` accepts, numbering them in the
+ * triangulation's order (CellSphere::Index); Verified turns false, and the rest is left, at the
+ * first whose sphere reaches beyond the tile's points. */
 template <unsigned int VDimension>
-TileCells
-TriangulateTile(const std::vector<double> & points, const std::vector<SizeValueType> & byAxis, unsigned int axis,
-                const std::vector<Tile> & tiles, SizeValueType t, const DelaunayCenterPredicate & keep,
-                double tolerance)
+void
+KeepOwnedCells(const typename DelaunayTraits<VDimension>::Triangulation & dt, const Tile & tile, unsigned int axis,
+               const DelaunayCenterPredicate & keep, double tolerance, TileCells & cells)
 {
   using Traits = DelaunayTraits<VDimension>;
-  const Tile & tile = tiles[t];
-  const auto   coordinate = [&points, axis](SizeValueType i) { return points[i * VDimension + axis]; };
-  const auto   first = std::lower_bound(
-    byAxis.begin(), byAxis.end(), tile.PointLow, [&](SizeValueType i, double v) { return coordinate(i) < v; });
-  const auto last =
-    std::upper_bound(first, byAxis.end(), tile.PointHigh, [&](double v, SizeValueType i) { return v < coordinate(i); });
-  std::vector<std::pair<typename Traits::Point, SizeValueType>> tilePoints;
-  tilePoints.reserve(last - first);
-  for (auto i = first; i != last; ++i)
-  {
-    tilePoints.emplace_back(Traits::MakePoint(&points[*i * VDimension]), *i);
-  }
-  // Range insertion sorts the points spatially first (Hilbert order), which is what makes
-  // a 500k-point triangulation take seconds rather than minutes.
-  typename Traits::Triangulation dt(tilePoints.begin(), tilePoints.end());
-  tilePoints = {};
-
-  TileCells cells;
   for (auto cell : Traits::Cells(dt))
   {
     const auto circle = Traits::Circumcircle(cell);
@@ -298,7 +278,7 @@ TriangulateTile(const std::vector<double> & points, const std::vector<SizeValueT
     if (center[axis] - radius - tolerance < tile.PointLow || center[axis] + radius + tolerance > tile.PointHigh)
     {
       cells.Verified = false;
-      return cells;
+      return;
     }
     if (cells.Radii.size() >= NoNeighbor)
     {
@@ -308,7 +288,18 @@ TriangulateTile(const std::vector<double> & points, const std::vector<SizeValueT
     cells.Centers.insert(cells.Centers.end(), center, center + VDimension);
     cells.Radii.push_back(radius);
   }
+}
 
+/** Records, for each kept cell of tile `t` and each of its faces, the kept cell across the face
+ * and, where the face's points lie in another tile's points too, the face itself: where two tiles'
+ * cells share a face, its points lie in both tiles' points (each cell's sphere is inside its own
+ * tile's), so only such faces are matched between tiles. */
+template <unsigned int VDimension>
+void
+RecordFaces(const typename DelaunayTraits<VDimension>::Triangulation & dt, const std::vector<Tile> & tiles,
+            SizeValueType t, unsigned int axis, TileCells & cells)
+{
+  using Traits = DelaunayTraits<VDimension>;
   cells.Neighbors.reserve(cells.Radii.size() * Traits::FacesPerCell);
   for (auto cell : Traits::Cells(dt))
   {
@@ -322,8 +313,6 @@ TriangulateTile(const std::vector<double> & points, const std::vector<SizeValueT
       const SizeValueType b = cell->neighbor(f)->info().Index;
       cells.Neighbors.push_back(b == NotKept ? NoNeighbor : static_cast<std::uint32_t>(b));
     }
-    // Where two tiles' cells share a face, its points lie in both tiles' points (each cell's
-    // sphere is inside its own tile's), so only such faces are matched between tiles.
     for (int f = 0; f < Traits::FacesPerCell; ++f)
     {
       TileFace face;
@@ -350,6 +339,42 @@ TriangulateTile(const std::vector<double> & points, const std::vector<SizeValueT
         cells.Faces.push_back(face);
       }
     }
+  }
+}
+
+/** Triangulates one tile's points and keeps the cells it owns. A cell whose sphere lies inside the
+ * tile's points is a cell of the whole triangulation: the points it would have to be empty of are
+ * all there. Its circumcentre is computed from its vertices in index order, so a cell two tiles
+ * both hold lands in exactly one of them. */
+template <unsigned int VDimension>
+TileCells
+TriangulateTile(const std::vector<double> & points, const std::vector<SizeValueType> & byAxis, unsigned int axis,
+                const std::vector<Tile> & tiles, SizeValueType t, const DelaunayCenterPredicate & keep,
+                double tolerance)
+{
+  using Traits = DelaunayTraits<VDimension>;
+  const Tile & tile = tiles[t];
+  const auto   coordinate = [&points, axis](SizeValueType i) { return points[i * VDimension + axis]; };
+  const auto   first = std::lower_bound(
+    byAxis.begin(), byAxis.end(), tile.PointLow, [&](SizeValueType i, double v) { return coordinate(i) < v; });
+  const auto last =
+    std::upper_bound(first, byAxis.end(), tile.PointHigh, [&](double v, SizeValueType i) { return v < coordinate(i); });
+  std::vector<std::pair<typename Traits::Point, SizeValueType>> tilePoints;
+  tilePoints.reserve(last - first);
+  for (auto i = first; i != last; ++i)
+  {
+    tilePoints.emplace_back(Traits::MakePoint(&points[*i * VDimension]), *i);
+  }
+  // Range insertion sorts the points spatially first (Hilbert order), which is what makes
+  // a 500k-point triangulation take seconds rather than minutes.
+  const typename Traits::Triangulation dt(tilePoints.begin(), tilePoints.end());
+  tilePoints = {};
+
+  TileCells cells;
+  KeepOwnedCells<VDimension>(dt, tile, axis, keep, tolerance, cells);
+  if (cells.Verified)
+  {
+    RecordFaces<VDimension>(dt, tiles, t, axis, cells);
   }
   return cells;
 }
@@ -389,25 +414,20 @@ MakeTiles(double low, double high, double largestRadius, SizeValueType numberOfP
   return tiles;
 }
 
-template <unsigned int VDimension>
-DelaunaySpheres
-ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate & keep,
-               const std::function<void(float)> & progress, const DelaunayTiling & tiling)
+/** The axis along which the points spread most, and their range on it. */
+struct LongestAxis
 {
-  using Traits = DelaunayTraits<VDimension>;
-  constexpr int faces = Traits::FacesPerCell;
-  const auto    report = [&progress](float f) {
-    if (progress)
-    {
-      progress(f);
-    }
-  };
+  unsigned int Axis{ 0 };
+  double       Low{ 0.0 };
+  double       High{ 0.0 };
+};
 
+template <unsigned int VDimension>
+LongestAxis
+FindLongestAxis(const std::vector<double> & points)
+{
   const SizeValueType numberOfPoints = points.size() / VDimension;
-  double              extent = 0.0;
-  unsigned int        axis = 0;
-  double              axisLow = 0.0;
-  double              axisHigh = 0.0;
+  LongestAxis         longest;
   for (unsigned int d = 0; d < VDimension; ++d)
   {
     double lo = std::numeric_limits<double>::infinity();
@@ -417,17 +437,21 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
       lo = std::min(lo, points[i * VDimension + d]);
       hi = std::max(hi, points[i * VDimension + d]);
     }
-    if (hi - lo > extent)
+    if (hi - lo > longest.High - longest.Low)
     {
-      extent = hi - lo;
-      axis = d;
-      axisLow = lo;
-      axisHigh = hi;
+      longest = { d, lo, hi };
     }
   }
-  const double            tolerance = 1e-9 * extent;
-  const std::vector<Tile> tiles = MakeTiles(axisLow, axisHigh, tiling.LargestRadius, numberOfPoints, 1e3 * tolerance);
-  std::vector<SizeValueType> byAxis(numberOfPoints);
+  return longest;
+}
+
+/** Every tile's kept cells, the tiles triangulated in parallel when a threader is given. */
+template <unsigned int VDimension>
+std::vector<TileCells>
+TriangulateTiles(const std::vector<double> & points, const std::vector<Tile> & tiles, unsigned int axis,
+                 const DelaunayCenterPredicate & keep, double tolerance, MultiThreaderBase * threader)
+{
+  std::vector<SizeValueType> byAxis(points.size() / VDimension);
   std::iota(byAxis.begin(), byAxis.end(), SizeValueType{ 0 });
   if (tiles.size() > 1)
   {
@@ -436,24 +460,21 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
       return points[a * VDimension + axis] < points[b * VDimension + axis];
     });
   }
-
-  using Clock = std::chrono::steady_clock;
-  const auto                      start = Clock::now();
   std::vector<TileCells>          tileCells(tiles.size());
   std::vector<std::exception_ptr> errors(tiles.size());
   const auto                      triangulate = [&](SizeValueType t) {
     try
     {
-      tileCells[t] = TriangulateTile<VDimension>(points, byAxis, axis, tiles, t, keep, 1e3 * tolerance);
+      tileCells[t] = TriangulateTile<VDimension>(points, byAxis, axis, tiles, t, keep, tolerance);
     }
     catch (...)
     {
       errors[t] = std::current_exception();
     }
   };
-  if (tiling.Threader && tiles.size() > 1)
+  if (threader && tiles.size() > 1)
   {
-    tiling.Threader->ParallelizeArray(0, tiles.size(), triangulate, nullptr);
+    threader->ParallelizeArray(0, tiles.size(), triangulate, nullptr);
   }
   else
   {
@@ -462,130 +483,149 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
       triangulate(t);
     }
   }
-  byAxis = {};
-  for (SizeValueType t = 0; t < tiles.size(); ++t)
+  for (const auto & error : errors)
   {
-    if (errors[t])
+    if (error)
     {
-      std::rethrow_exception(errors[t]);
-    }
-    if (!tileCells[t].Verified)
-    {
-      // A sphere larger than the promised bound: the whole triangulation, untiled, is still exact.
-      return ComputeSpheres<VDimension>(points, keep, progress, DelaunayTiling{});
+      std::rethrow_exception(error);
     }
   }
-  report(0.8f);
+  return tileCells;
+}
 
-  // The tiles' cells as one list, in tile order.
-  DelaunaySpheres result;
-  result.Spheres.Dimension = VDimension;
-  const auto triangulated = Clock::now();
-  result.TriangulationSeconds = std::chrono::duration<double>(triangulated - start).count();
-  std::vector<SizeValueType> offsets(1, 0);
-  SizeValueType              numberOfFaces = 0;
-  for (const auto & cells : tileCells)
-  {
-    offsets.push_back(offsets.back() + cells.Radii.size());
-    numberOfFaces += cells.Faces.size();
-  }
-  std::vector<double>   centers;
-  std::vector<double>   radii;
-  std::vector<TileFace> tileFaces;
-  centers.reserve(offsets.back() * VDimension);
-  radii.reserve(offsets.back());
-  tileFaces.reserve(numberOfFaces);
-  for (SizeValueType t = 0; t < tiles.size(); ++t)
-  {
-    TileCells & cells = tileCells[t];
-    centers.insert(centers.end(), cells.Centers.begin(), cells.Centers.end());
-    radii.insert(radii.end(), cells.Radii.begin(), cells.Radii.end());
-    for (TileFace face : cells.Faces)
-    {
-      face.Cell += offsets[t];
-      tileFaces.push_back(face);
-    }
-    cells.Centers = {};
-    cells.Radii = {};
-    cells.Faces = {};
-  }
-  result.NumberOfKeptCells = radii.size();
+/** The kept cells of all tiles as one list, in tile order, and which of them share a face. */
+struct JoinedCells
+{
+  std::vector<double> Centers{};
+  std::vector<double> Radii{};
+  /** Each tile's TileCells::Neighbors, and the index its cells start at in the joined list (one
+   * more offset, the end of the last tile's). */
+  std::vector<std::vector<std::uint32_t>> TileNeighbors{};
+  std::vector<SizeValueType>              TileOffsets{};
+  /** Both orders of each pair of cells of different tiles that share a face. */
+  std::vector<std::pair<SizeValueType, SizeValueType>> CrossTilePairs{};
 
-  // Kept cells of different tiles that share a face are neighbours; a face has two cells.
-  std::sort(tileFaces.begin(), tileFaces.end());
-  std::vector<std::pair<SizeValueType, SizeValueType>> crossTile;
-  for (SizeValueType i = 0; i + 1 < tileFaces.size(); ++i)
+  /** Calls visit(a, b) for every ordered pair of kept cells that share a face. */
+  template <typename TVisit>
+  void
+  ForEachAdjacentPair(int facesPerCell, TVisit visit) const
   {
-    if (tileFaces[i].Points == tileFaces[i + 1].Points && tileFaces[i].Cell != tileFaces[i + 1].Cell)
+    for (SizeValueType t = 0; t < TileNeighbors.size(); ++t)
     {
-      crossTile.emplace_back(tileFaces[i].Cell, tileFaces[i + 1].Cell);
-      crossTile.emplace_back(tileFaces[i + 1].Cell, tileFaces[i].Cell);
-    }
-  }
-  tileFaces = {};
-  const auto forEachCellPair = [&](auto visit) {
-    for (SizeValueType t = 0; t < tiles.size(); ++t)
-    {
-      const auto & neighbors = tileCells[t].Neighbors;
+      const auto & neighbors = TileNeighbors[t];
       for (SizeValueType i = 0; i < neighbors.size(); ++i)
       {
         if (neighbors[i] != NoNeighbor)
         {
-          visit(offsets[t] + i / faces, offsets[t] + neighbors[i]);
+          visit(TileOffsets[t] + i / facesPerCell, TileOffsets[t] + neighbors[i]);
         }
       }
     }
-    for (const auto & pair : crossTile)
+    for (const auto & pair : CrossTilePairs)
     {
       visit(pair.first, pair.second);
     }
-  };
+  }
+};
 
-  // Merge adjacent cells with the same sphere: co-spherical points (every flat image region)
-  // make many cells of one sphere, and these always connect through shared faces.
-  const double mergeTolerance = 1e-9 * extent;
-  DisjointSets sets(radii.size());
-  forEachCellPair([&](SizeValueType a, SizeValueType b) {
+/** Joins the tiles' cells, emptying `tileCells`: cells of different tiles are neighbours where
+ * they share a face, found by sorting the faces each tile kept; a face has two cells. */
+template <unsigned int VDimension>
+JoinedCells
+JoinTiles(std::vector<TileCells> & tileCells)
+{
+  JoinedCells joined;
+  joined.TileOffsets.assign(1, 0);
+  SizeValueType numberOfFaces = 0;
+  for (const auto & cells : tileCells)
+  {
+    joined.TileOffsets.push_back(joined.TileOffsets.back() + cells.Radii.size());
+    numberOfFaces += cells.Faces.size();
+  }
+  std::vector<TileFace> tileFaces;
+  joined.Centers.reserve(joined.TileOffsets.back() * VDimension);
+  joined.Radii.reserve(joined.TileOffsets.back());
+  tileFaces.reserve(numberOfFaces);
+  for (SizeValueType t = 0; t < tileCells.size(); ++t)
+  {
+    TileCells & cells = tileCells[t];
+    joined.Centers.insert(joined.Centers.end(), cells.Centers.begin(), cells.Centers.end());
+    joined.Radii.insert(joined.Radii.end(), cells.Radii.begin(), cells.Radii.end());
+    for (TileFace face : cells.Faces)
+    {
+      face.Cell += joined.TileOffsets[t];
+      tileFaces.push_back(face);
+    }
+    joined.TileNeighbors.push_back(std::move(cells.Neighbors));
+    cells = {};
+  }
+
+  std::sort(tileFaces.begin(), tileFaces.end());
+  for (SizeValueType i = 0; i + 1 < tileFaces.size(); ++i)
+  {
+    if (tileFaces[i].Points == tileFaces[i + 1].Points && tileFaces[i].Cell != tileFaces[i + 1].Cell)
+    {
+      joined.CrossTilePairs.emplace_back(tileFaces[i].Cell, tileFaces[i + 1].Cell);
+      joined.CrossTilePairs.emplace_back(tileFaces[i + 1].Cell, tileFaces[i].Cell);
+    }
+  }
+  return joined;
+}
+
+/** Merges adjacent cells with the same sphere: co-spherical points (every flat image region) make
+ * many cells of one sphere, and these always connect through shared faces. The merged spheres are
+ * numbered in order of their first cell; returns each cell's sphere. */
+template <unsigned int VDimension>
+std::vector<SizeValueType>
+MergeCoSphericalCells(const JoinedCells & cells, double tolerance, SphereArrays & spheres)
+{
+  const std::vector<double> & centers = cells.Centers;
+  const std::vector<double> & radii = cells.Radii;
+  DisjointSets                sets(radii.size());
+  cells.ForEachAdjacentPair(DelaunayTraits<VDimension>::FacesPerCell, [&](SizeValueType a, SizeValueType b) {
     double d2 = 0.0;
     for (unsigned int d = 0; d < VDimension; ++d)
     {
       const double diff = centers[a * VDimension + d] - centers[b * VDimension + d];
       d2 += diff * diff;
     }
-    if (d2 <= mergeTolerance * mergeTolerance && std::abs(radii[a] - radii[b]) <= mergeTolerance)
+    if (d2 <= tolerance * tolerance && std::abs(radii[a] - radii[b]) <= tolerance)
     {
       sets.Unite(a, b);
     }
   });
 
-  // Number the merged spheres in order of their first cell.
   std::vector<SizeValueType> sphereOfCell(radii.size());
-  result.Spheres.Radii.reserve(radii.size());
-  result.Spheres.Centers.reserve(centers.size());
+  spheres.Dimension = VDimension;
+  spheres.Radii.reserve(radii.size());
+  spheres.Centers.reserve(centers.size());
   for (SizeValueType i = 0; i < radii.size(); ++i)
   {
     const SizeValueType root = sets.Find(i);
     if (root == i)
     {
-      sphereOfCell[i] = result.Spheres.Radii.size();
-      result.Spheres.Radii.push_back(radii[i]);
-      result.Spheres.Centers.insert(
-        result.Spheres.Centers.end(), centers.begin() + i * VDimension, centers.begin() + (i + 1) * VDimension);
+      sphereOfCell[i] = spheres.Radii.size();
+      spheres.Radii.push_back(radii[i]);
+      spheres.Centers.insert(
+        spheres.Centers.end(), centers.begin() + i * VDimension, centers.begin() + (i + 1) * VDimension);
     }
     else
     {
       sphereOfCell[i] = sphereOfCell[root];
     }
   }
-  centers = {};
-  sets = DisjointSets(0);
+  return sphereOfCell;
+}
 
-  // Neighbours: the spheres of adjacent cells. Count, fill, then sort and deduplicate each
-  // (short) list in place, packing the lists to the front of the one array: linear in the number of
-  // faces, unlike sorting all pairs, and no second copy of the pairs.
-  const SizeValueType numberOfSpheres = result.Spheres.Radii.size();
-  const auto          forEachNeighborPair = [&](auto visit) {
-    forEachCellPair([&](SizeValueType a, SizeValueType b) {
+/** The neighbours of each sphere: the spheres of adjacent cells. Count, fill, then sort and
+ * deduplicate each (short) list in place, packing the lists to the front of the one array: linear
+ * in the number of faces, unlike sorting all pairs, and no second copy of the pairs. */
+UnionOfSpheresIndexLists
+SphereNeighbors(const JoinedCells & cells, int facesPerCell, const std::vector<SizeValueType> & sphereOfCell,
+                SizeValueType numberOfSpheres)
+{
+  const auto forEachNeighborPair = [&](auto visit) {
+    cells.ForEachAdjacentPair(facesPerCell, [&](SizeValueType a, SizeValueType b) {
       if (sphereOfCell[a] != sphereOfCell[b])
       {
         visit(sphereOfCell[a], sphereOfCell[b]);
@@ -598,7 +638,7 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   std::vector<SizeValueType> items(fill.back());
   forEachNeighborPair([&](SizeValueType a, SizeValueType b) { items[fill[a]++] = b; });
   // Filled, fill[s] is where list s ends.
-  UnionOfSpheresIndexLists & neighbors = result.Neighbors;
+  UnionOfSpheresIndexLists neighbors;
   neighbors.Offsets.assign(1, 0);
   neighbors.Offsets.reserve(numberOfSpheres + 1);
   for (SizeValueType s = 0; s < numberOfSpheres; ++s)
@@ -612,6 +652,45 @@ ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate
   }
   items.resize(neighbors.Offsets.back());
   neighbors.Items = std::move(items);
+  return neighbors;
+}
+
+template <unsigned int VDimension>
+DelaunaySpheres
+ComputeSpheres(const std::vector<double> & points, const DelaunayCenterPredicate & keep,
+               const std::function<void(float)> & progress, const DelaunayTiling & tiling)
+{
+  const auto report = [&progress](float f) {
+    if (progress)
+    {
+      progress(f);
+    }
+  };
+  using Clock = std::chrono::steady_clock;
+  const auto              start = Clock::now();
+  const LongestAxis       longest = FindLongestAxis<VDimension>(points);
+  const double            tolerance = 1e-9 * (longest.High - longest.Low);
+  const SizeValueType     numberOfPoints = points.size() / VDimension;
+  const std::vector<Tile> tiles =
+    MakeTiles(longest.Low, longest.High, tiling.LargestRadius, numberOfPoints, 1e3 * tolerance);
+  std::vector<TileCells> tileCells =
+    TriangulateTiles<VDimension>(points, tiles, longest.Axis, keep, 1e3 * tolerance, tiling.Threader);
+  if (std::any_of(tileCells.begin(), tileCells.end(), [](const TileCells & cells) { return !cells.Verified; }))
+  {
+    // A sphere larger than the promised bound: the whole triangulation, untiled, is still exact.
+    return ComputeSpheres<VDimension>(points, keep, progress, DelaunayTiling{});
+  }
+  report(0.8f);
+
+  DelaunaySpheres result;
+  const auto      triangulated = Clock::now();
+  result.TriangulationSeconds = std::chrono::duration<double>(triangulated - start).count();
+  JoinedCells cells = JoinTiles<VDimension>(tileCells);
+  result.NumberOfKeptCells = cells.Radii.size();
+  const std::vector<SizeValueType> sphereOfCell = MergeCoSphericalCells<VDimension>(cells, tolerance, result.Spheres);
+  cells.Centers = {}; // before the neighbour lists, which are the peak of memory
+  result.Neighbors =
+    SphereNeighbors(cells, DelaunayTraits<VDimension>::FacesPerCell, sphereOfCell, result.Spheres.Radii.size());
   result.SphereSeconds = std::chrono::duration<double>(Clock::now() - triangulated).count();
   report(1.0f);
   return result;
