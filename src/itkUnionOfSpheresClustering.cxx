@@ -199,18 +199,221 @@ Distance(const double * a, const double * b)
   return std::sqrt(d2);
 }
 
+/** The greedy clustering of ClusterSpheres(), one seed at a time: a seed (the largest sphere not
+ * yet clustered) grows the smallest ball of its members, taking the unclustered spheres nearest
+ * first, while the ball stays within the sphericity of the seed. */
+template <unsigned int VDimension>
+class BallGrower
+{
+public:
+  BallGrower(const SphereArrays & input, double sphericity, double cellSize)
+    : m_Centers(input.Centers.data())
+    , m_Radii(input.Radii.data())
+    , m_Sphericity(sphericity)
+    , m_Grid(input.Centers, cellSize)
+    , m_Clustered(input.GetNumberOfSpheres(), false)
+  {}
+
+  bool
+  IsClustered(SizeValueType s) const
+  {
+    return m_Clustered[s];
+  }
+
+  /** Grows the ball of `seed`, marks its members clustered and returns them, the seed first. */
+  const std::vector<SizeValueType> &
+  Grow(SizeValueType seed)
+  {
+    const double * seedCenter = m_Centers + seed * VDimension;
+    m_SeedRadius = m_Radii[seed];
+    m_Clustered[seed] = true;
+    m_Members.assign(1, seed);
+    m_Support.assign(1, CgalSphere(Traits::MakePoint(seedCenter), m_SeedRadius));
+    m_SupportIds.assign(1, seed);
+    std::copy(seedCenter, seedCenter + VDimension, m_BallCenter);
+    m_BallRadius = m_SeedRadius;
+    CollectCandidates(seedCenter);
+    for (const auto & candidate : m_Candidates)
+    {
+      TryAdd(candidate.second, candidate.first);
+    }
+    for (const SizeValueType s : m_Members)
+    {
+      m_Clustered[s] = true;
+    }
+    return m_Members;
+  }
+
+  const double *
+  GetBallCenter() const
+  {
+    return m_BallCenter;
+  }
+  double
+  GetBallRadius() const
+  {
+    return m_BallRadius;
+  }
+  /** Balls enlarged past CGAL's radius to cover a member its rounding left outside. */
+  SizeValueType
+  GetNumberOfEnlargedBalls() const
+  {
+    return m_NumberOfEnlargedBalls;
+  }
+
+private:
+  using Traits = MinSphereTraits<VDimension>;
+  using MinSphere = CGAL::Min_sphere_of_spheres_d<typename Traits::Type>;
+  using CgalSphere = typename Traits::Type::Sphere;
+
+  /** The unclustered spheres that an admissible ball of the seed can hold, by distance. A member
+   * s of a ball of radius R <= r_seed / sphericity that contains the seed has
+   * |c_s - c_seed| <= 2R - r_seed - r_s. */
+  void
+  CollectCandidates(const double * seedCenter)
+  {
+    const double reach = 2.0 * m_SeedRadius / m_Sphericity - m_SeedRadius;
+    m_Candidates.clear();
+    m_Grid.VisitNear(seedCenter, reach, [&](SizeValueType s) {
+      if (!m_Clustered[s])
+      {
+        const double d = Distance<VDimension>(m_Centers + s * VDimension, seedCenter);
+        if (d + m_Radii[s] <= reach)
+        {
+          m_Candidates.emplace_back(d, s);
+        }
+      }
+    });
+    std::sort(m_Candidates.begin(), m_Candidates.end());
+  }
+
+  /** Adds candidate s, at `distanceToSeed`, if the smallest ball of the members and s stays
+   * admissible. */
+  void
+  TryAdd(SizeValueType s, double distanceToSeed)
+  {
+    const double * c = m_Centers + s * VDimension;
+    if (Distance<VDimension>(c, m_BallCenter) + m_Radii[s] <= m_BallRadius)
+    {
+      m_Members.push_back(s);
+      return;
+    }
+    // Any ball holding the seed and s is at least this large.
+    const double maximumRadius = m_SeedRadius / m_Sphericity;
+    if (0.5 * (distanceToSeed + m_SeedRadius + m_Radii[s]) > maximumRadius)
+    {
+      return;
+    }
+    m_Basis.assign(m_Support.begin(), m_Support.end());
+    m_Basis.emplace_back(Traits::MakePoint(c), m_Radii[s]);
+    m_BasisIds.assign(m_SupportIds.begin(), m_SupportIds.end());
+    m_BasisIds.push_back(s);
+    m_Members.push_back(s);
+    double       trialCenter[VDimension];
+    bool         enlarged = false;
+    const double trialRadius = FitBall(maximumRadius, trialCenter, enlarged);
+    if (m_SeedRadius / trialRadius >= m_Sphericity)
+    {
+      std::copy(trialCenter, trialCenter + VDimension, m_BallCenter);
+      m_BallRadius = trialRadius;
+      m_NumberOfEnlargedBalls += enlarged;
+    }
+    else
+    {
+      m_Members.pop_back();
+    }
+  }
+
+  /** The smallest ball of the members, or one larger than `maximumRadius`. The smallest ball is
+   * that of a few of them (at most D + 1 support spheres): start from the basis (the support and
+   * the newest member), add the member that sticks out most until none does. Returns its radius,
+   * with its centre in `center`. */
+  double
+  FitBall(double maximumRadius, double * center, bool & enlarged)
+  {
+    while (true)
+    {
+      MinSphere ball(m_Basis.begin(), m_Basis.end()); // CGAL computes it lazily: not const
+      auto      it = ball.center_cartesian_begin();
+      for (unsigned int d = 0; d < VDimension; ++d, ++it)
+      {
+        center[d] = *it;
+      }
+      const double radius = ball.radius();
+      if (radius > maximumRadius)
+      {
+        return radius;
+      }
+      double        worstExcess = 0.0;
+      SizeValueType worst = 0;
+      for (const SizeValueType member : m_Members)
+      {
+        const double excess = Distance<VDimension>(m_Centers + member * VDimension, center) + m_Radii[member] - radius;
+        if (excess > worstExcess)
+        {
+          worstExcess = excess;
+          worst = member;
+        }
+      }
+      // A basis member still outside means CGAL's doubles rounded (tied inputs): enlarge.
+      const bool inBasis = std::find(m_BasisIds.begin(), m_BasisIds.end(), worst) != m_BasisIds.end();
+      if (worstExcess <= 1e-9 * radius || inBasis)
+      {
+        enlarged = worstExcess > 0.0;
+        KeepSupport(ball);
+        return radius + worstExcess;
+      }
+      m_Basis.emplace_back(Traits::MakePoint(m_Centers + worst * VDimension), m_Radii[worst]);
+      m_BasisIds.push_back(worst);
+    }
+  }
+
+  /** Keeps the basis spheres CGAL names as the support (copies of them, so equal exactly). */
+  void
+  KeepSupport(MinSphere & ball)
+  {
+    m_Support.clear();
+    m_SupportIds.clear();
+    for (SizeValueType k = 0; k < m_Basis.size(); ++k)
+    {
+      for (auto sit = ball.support_begin(); sit != ball.support_end(); ++sit)
+      {
+        if ((*sit).first == m_Basis[k].first && (*sit).second == m_Basis[k].second)
+        {
+          m_Support.push_back(m_Basis[k]);
+          m_SupportIds.push_back(m_BasisIds[k]);
+          break;
+        }
+      }
+    }
+  }
+
+  const double *               m_Centers;
+  const double *               m_Radii;
+  double                       m_Sphericity;
+  const CenterGrid<VDimension> m_Grid;
+  std::vector<bool>            m_Clustered;
+  SizeValueType                m_NumberOfEnlargedBalls{ 0 };
+  // The ball being grown.
+  double                     m_SeedRadius{ 0.0 };
+  double                     m_BallCenter[VDimension]{};
+  double                     m_BallRadius{ 0.0 };
+  std::vector<SizeValueType> m_Members{};
+  std::vector<CgalSphere>    m_Support{};
+  std::vector<SizeValueType> m_SupportIds{};
+  // Scratch, kept to reuse its memory from seed to seed.
+  std::vector<std::pair<double, SizeValueType>> m_Candidates{};
+  std::vector<CgalSphere>                       m_Basis{};
+  std::vector<SizeValueType>                    m_BasisIds{};
+};
+
 template <unsigned int VDimension>
 SphereClusters
 Cluster(const SphereArrays & input, double sphericity, const std::function<void(float)> & progress)
 {
-  using Traits = MinSphereTraits<VDimension>;
-  using MinSphere = CGAL::Min_sphere_of_spheres_d<typename Traits::Type>;
-  using CgalSphere = typename Traits::Type::Sphere;
   const SizeValueType n = input.GetNumberOfSpheres();
-  const double *      centers = input.Centers.data();
   const double *      radii = input.Radii.data();
-
-  SphereClusters result;
+  SphereClusters      result;
   result.Spheres.Dimension = VDimension;
   if (n == 0)
   {
@@ -221,147 +424,22 @@ Cluster(const SphereArrays & input, double sphericity, const std::function<void(
   std::stable_sort(
     order.begin(), order.end(), [radii](SizeValueType a, SizeValueType b) { return radii[a] > radii[b]; });
 
-  // Cells of about the median diameter: small spheres are the many, large ones query wide.
-  const double                 cellSize = std::max(2.0 * radii[order[n / 2]], 1e-12);
-  const CenterGrid<VDimension> grid(input.Centers, cellSize);
-
-  std::vector<bool>                             clustered(n, false);
-  std::vector<std::pair<double, SizeValueType>> candidates;
-  std::vector<CgalSphere>                       support;
-  std::vector<CgalSphere>                       basis;
-  std::vector<SizeValueType>                    supportIds;
-  std::vector<SizeValueType>                    basisIds;
-  std::vector<SizeValueType>                    memberIds;
-  SizeValueType                                 done = 0;
+  // Grid cells of about the median diameter: small spheres are the many, large ones query wide.
+  BallGrower<VDimension> grower(input, sphericity, std::max(2.0 * radii[order[n / 2]], 1e-12));
+  SizeValueType          done = 0;
   for (const SizeValueType seed : order)
   {
-    if (clustered[seed])
+    if (grower.IsClustered(seed))
     {
       continue;
     }
-    const double * a = centers + seed * VDimension;
-    const double   ra = radii[seed];
-    clustered[seed] = true;
-    memberIds.assign(1, seed);
-    support.assign(1, CgalSphere(Traits::MakePoint(a), ra));
-    supportIds.assign(1, seed);
-    double ballCenter[VDimension];
-    std::copy(a, a + VDimension, ballCenter);
-    double ballRadius = ra;
-
-    // A member s of an admissible ball (radius R <= ra / sphericity, containing the seed) has
-    // |c_s - c_a| <= 2R - ra - r_s.
-    const double reach = 2.0 * ra / sphericity - ra;
-    candidates.clear();
-    grid.VisitNear(a, reach, [&](SizeValueType s) {
-      if (!clustered[s])
-      {
-        const double d = Distance<VDimension>(centers + s * VDimension, a);
-        if (d + radii[s] <= reach)
-        {
-          candidates.emplace_back(d, s);
-        }
-      }
-    });
-    std::sort(candidates.begin(), candidates.end());
-
-    const double maximumRadius = ra / sphericity;
-    for (const auto & candidate : candidates)
-    {
-      const SizeValueType s = candidate.second;
-      const double *      c = centers + s * VDimension;
-      if (Distance<VDimension>(c, ballCenter) + radii[s] <= ballRadius)
-      {
-        memberIds.push_back(s);
-        continue;
-      }
-      // Any ball holding the seed and s is at least this large.
-      if (0.5 * (candidate.first + ra + radii[s]) > maximumRadius)
-      {
-        continue;
-      }
-      // The smallest ball of the members and s is that of a few of them (at most D + 1 support
-      // spheres): start from the current support and s, add the member that sticks out most
-      // until none does.
-      basis.assign(support.begin(), support.end());
-      basis.emplace_back(Traits::MakePoint(c), radii[s]);
-      basisIds.assign(supportIds.begin(), supportIds.end());
-      basisIds.push_back(s);
-      memberIds.push_back(s);
-      double trialCenter[VDimension];
-      double trialRadius = 0.0;
-      bool   enlarged = false;
-      while (true)
-      {
-        MinSphere ball(basis.begin(), basis.end());
-        auto      it = ball.center_cartesian_begin();
-        for (unsigned int d = 0; d < VDimension; ++d, ++it)
-        {
-          trialCenter[d] = *it;
-        }
-        trialRadius = ball.radius();
-        if (trialRadius > maximumRadius)
-        {
-          break;
-        }
-        double        worstExcess = 0.0;
-        SizeValueType worst = 0;
-        for (const SizeValueType member : memberIds)
-        {
-          const double excess =
-            Distance<VDimension>(centers + member * VDimension, trialCenter) + radii[member] - trialRadius;
-          if (excess > worstExcess)
-          {
-            worstExcess = excess;
-            worst = member;
-          }
-        }
-        // A basis member still outside means CGAL's doubles rounded (tied inputs): enlarge.
-        const bool inBasis = std::find(basisIds.begin(), basisIds.end(), worst) != basisIds.end();
-        if (worstExcess <= 1e-9 * trialRadius || inBasis)
-        {
-          enlarged = worstExcess > 0.0;
-          trialRadius += worstExcess;
-          // Keep the basis spheres CGAL names as the support (copies of them, so equal exactly).
-          support.clear();
-          supportIds.clear();
-          for (SizeValueType k = 0; k < basis.size(); ++k)
-          {
-            for (auto sit = ball.support_begin(); sit != ball.support_end(); ++sit)
-            {
-              if ((*sit).first == basis[k].first && (*sit).second == basis[k].second)
-              {
-                support.push_back(basis[k]);
-                supportIds.push_back(basisIds[k]);
-                break;
-              }
-            }
-          }
-          break;
-        }
-        basis.emplace_back(Traits::MakePoint(centers + worst * VDimension), radii[worst]);
-        basisIds.push_back(worst);
-      }
-      if (ra / trialRadius >= sphericity)
-      {
-        std::copy(trialCenter, trialCenter + VDimension, ballCenter);
-        ballRadius = trialRadius;
-        result.NumberOfEnlargedBalls += enlarged;
-      }
-      else
-      {
-        memberIds.pop_back();
-      }
-    }
-    for (const SizeValueType s : memberIds)
-    {
-      clustered[s] = true;
-    }
-    done += memberIds.size();
-    result.Spheres.Centers.insert(result.Spheres.Centers.end(), ballCenter, ballCenter + VDimension);
-    result.Spheres.Radii.push_back(ballRadius);
+    const std::vector<SizeValueType> & members = grower.Grow(seed);
+    done += members.size();
+    result.Spheres.Centers.insert(
+      result.Spheres.Centers.end(), grower.GetBallCenter(), grower.GetBallCenter() + VDimension);
+    result.Spheres.Radii.push_back(grower.GetBallRadius());
     result.Members.StartList();
-    for (const SizeValueType s : memberIds)
+    for (const SizeValueType s : members)
     {
       result.Members.Append(s);
     }
@@ -370,7 +448,7 @@ Cluster(const SphereArrays & input, double sphericity, const std::function<void(
       progress(0.9f * static_cast<float>(done) / static_cast<float>(n));
     }
   }
-
+  result.NumberOfEnlargedBalls = grower.GetNumberOfEnlargedBalls();
   if (progress)
   {
     progress(1.0f);
