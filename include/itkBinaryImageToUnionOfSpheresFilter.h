@@ -36,7 +36,8 @@ namespace itk
  * inside the object is kept (a centre on a pixel face is inside only if the pixels on both sides
  * are); co-spherical cells give one sphere. These are the maximal empty spheres of the boundary
  * samples, so the union approximates the object and their centres trace its medial axis.
- * Neighbours are spheres of cells that share a face.
+ * Neighbours are spheres of cells that share a face. The filter hands the object's pixels to
+ * ComputeBinaryMaskSpheres(), compiled once, which does all of this.
  *
  * As in ImageToUnionOfSpheresFilter, spheres are computed in the image's own frame and placed by
  * its origin and direction (orthonormal directions only).

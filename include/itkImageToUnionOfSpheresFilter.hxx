@@ -199,17 +199,8 @@ ImageToUnionOfSpheresFilter<TInputImage, TOutputUnionOfSpheres>::GenerateData()
   m_SphereSeconds = result.Delaunay.SphereSeconds;
   DelaunaySpheres & spheres = result.Delaunay;
 
-  output->ReserveSpheres(spheres.Spheres.GetNumberOfSpheres());
-  for (SizeValueType s = 0; s < spheres.Spheres.GetNumberOfSpheres(); ++s)
-  {
-    const double *                 c = &spheres.Spheres.Centers[3 * s];
-    const auto                     planar = frame.LocalToPhysical(c);
-    typename OutputType::PointType center;
-    center[0] = planar[0];
-    center[1] = planar[1];
-    center[2] = c[2];
-    output->AddSphere(center, spheres.Spheres.Radii[s]);
-  }
+  frame.PlaceCenters(spheres.Spheres);
+  output->AddSpheres(spheres.Spheres);
   output->SetNeighbors(std::move(spheres.Neighbors));
   this->UpdateProgress(1.0f);
 }

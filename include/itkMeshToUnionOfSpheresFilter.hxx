@@ -98,16 +98,7 @@ MeshToUnionOfSpheresFilter<TInputMesh, TOutputUnionOfSpheres>::GenerateData()
   }
 
   output->Initialize();
-  output->ReserveSpheres(spheres.Spheres.GetNumberOfSpheres());
-  for (SizeValueType s = 0; s < spheres.Spheres.GetNumberOfSpheres(); ++s)
-  {
-    typename OutputType::PointType center;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      center[d] = spheres.Spheres.Centers[3 * s + d];
-    }
-    output->AddSphere(center, spheres.Spheres.Radii[s]);
-  }
+  output->AddSpheres(spheres.Spheres);
   output->SetNeighbors(std::move(spheres.Neighbors));
   this->UpdateProgress(1.0f);
 }

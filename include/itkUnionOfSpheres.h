@@ -86,6 +86,11 @@ public:
   PointIdentifier
   AddSphere(const PointType & center, CoordinateType radius);
 
+  /** Append the spheres of plain arrays of this dimension (centres in physical space); throws if
+   * their dimension or counts do not fit. */
+  void
+  AddSpheres(const SphereArrays & spheres);
+
   /** Reserve room for n spheres. */
   void
   ReserveSpheres(PointIdentifier n);

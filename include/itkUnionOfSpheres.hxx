@@ -42,6 +42,28 @@ UnionOfSpheres<TCoordinate, VDimension>::AddSphere(const PointType & center, Coo
 
 template <typename TCoordinate, unsigned int VDimension>
 void
+UnionOfSpheres<TCoordinate, VDimension>::AddSpheres(const SphereArrays & spheres)
+{
+  if (spheres.Dimension != VDimension || spheres.Centers.size() != spheres.Radii.size() * VDimension)
+  {
+    itkExceptionMacro("AddSpheres: " << spheres.Radii.size() << " spheres with " << spheres.Centers.size()
+                                     << " coordinates in dimension " << spheres.Dimension
+                                     << ", for a union of dimension " << VDimension);
+  }
+  this->ReserveSpheres(this->GetNumberOfSpheres() + spheres.Radii.size());
+  for (SizeValueType s = 0; s < spheres.Radii.size(); ++s)
+  {
+    PointType center;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      center[d] = spheres.Centers[s * VDimension + d];
+    }
+    this->AddSphere(center, spheres.Radii[s]);
+  }
+}
+
+template <typename TCoordinate, unsigned int VDimension>
+void
 UnionOfSpheres<TCoordinate, VDimension>::ReserveSpheres(PointIdentifier n)
 {
   this->GetPoints()->reserve(n);

@@ -20,6 +20,8 @@
 
 #include "itkImageBase.h"
 #include "itkMacro.h"
+#include "itkUnionOfSpheresSphereArrays.h"
+#include <algorithm>
 #include <cmath>
 
 namespace itk
@@ -139,6 +141,19 @@ public:
       }
     }
     return p;
+  }
+
+  /** Moves the centres of `spheres` from the local frame to physical space: the first VDimension
+   * coordinates of each (a height field's height, the third of a 2D image's spheres, stays). */
+  void
+  PlaceCenters(SphereArrays & spheres) const
+  {
+    for (SizeValueType s = 0; s < spheres.GetNumberOfSpheres(); ++s)
+    {
+      double *        center = &spheres.Centers[s * spheres.Dimension];
+      const PointType p = this->LocalToPhysical(center);
+      std::copy(p.Begin(), p.End(), center);
+    }
   }
 
 private:

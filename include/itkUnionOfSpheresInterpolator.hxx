@@ -60,16 +60,7 @@ UnionOfSpheresInterpolator<TUnionOfSpheres>::EvaluateUnionOfSpheres(double t) co
 {
   const InterpolatedSpheres at = this->Evaluate(t);
   auto                      spheres = UnionOfSpheresType::New();
-  spheres->ReserveSpheres(at.Spheres.GetNumberOfSpheres());
-  for (SizeValueType k = 0; k < at.Spheres.GetNumberOfSpheres(); ++k)
-  {
-    typename UnionOfSpheresType::PointType center;
-    for (unsigned int d = 0; d < Dimension; ++d)
-    {
-      center[d] = at.Spheres.Centers[k * Dimension + d];
-    }
-    spheres->AddSphere(center, at.Spheres.Radii[k]);
-  }
+  spheres->AddSpheres(at.Spheres);
   return spheres;
 }
 

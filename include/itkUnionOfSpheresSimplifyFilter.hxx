@@ -97,18 +97,8 @@ UnionOfSpheresSimplifyFilter<TInputUnionOfSpheres, TOutputUnionOfSpheres>::Gener
   }
   m_NumberOfEnlargedBalls = clusters.NumberOfEnlargedBalls;
 
-  const SizeValueType m = clusters.Spheres.GetNumberOfSpheres();
-  output->ReserveSpheres(m);
-  for (SizeValueType s = 0; s < m; ++s)
-  {
-    typename OutputType::PointType center;
-    for (unsigned int d = 0; d < Dimension; ++d)
-    {
-      center[d] = clusters.Spheres.Centers[s * Dimension + d];
-    }
-    output->AddSphere(center, clusters.Spheres.Radii[s]);
-  }
-  if (m > 0)
+  output->AddSpheres(clusters.Spheres);
+  if (clusters.Spheres.GetNumberOfSpheres() > 0)
   {
     // Neighbours only for the clustering kept (the target search tries several).
     output->SetNeighbors(ComputeOverlappingNeighbors(clusters.Spheres));

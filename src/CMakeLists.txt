@@ -3,6 +3,7 @@ find_package(CGAL REQUIRED)
 
 set(UnionOfSpheres_SRCS
   itkUnionOfSpheresAssignment.cxx
+  itkUnionOfSpheresBinaryMask.cxx
   itkUnionOfSpheresClustering.cxx
   itkUnionOfSpheresCorrespondenceField.cxx
   itkUnionOfSpheresDelaunay.cxx

@@ -150,6 +150,60 @@ TEST(BinaryImageToUnionOfSpheres, EmptyRegionThrows)
                                                               "is too small");
 }
 
+TEST(BinaryImageToUnionOfSpheres, CoreRefusesMalformedMasks)
+{
+  itk::BinaryMaskArrays mask;
+  mask.Size[0] = 4;
+  mask.Size[1] = 3;
+  mask.Foreground.assign(11, true);
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>([&] { itk::ComputeBinaryMaskSpheres(mask); },
+                                                               "flag count");
+  mask.Foreground.assign(12, true);
+  mask.Spacing[1] = 0.0;
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>([&] { itk::ComputeBinaryMaskSpheres(mask); },
+                                                               "spacing positive");
+  mask.Spacing[1] = 1.0;
+  mask.Dimension = 4;
+  UnionOfSpheresTest::ExpectThrowNaming<std::invalid_argument>([&] { itk::ComputeBinaryMaskSpheres(mask); },
+                                                               "dimension must be 2 or 3");
+  // One pixel twice as wide as high: its long sides get a middle sample, so it is two circles,
+  // one over each half, in the pixel's own frame (its centre at the origin).
+  mask.Dimension = 2;
+  mask.Size[0] = 1;
+  mask.Size[1] = 1;
+  mask.Spacing[0] = 2.0;
+  mask.Foreground.assign(1, true);
+  const itk::BinaryMaskSpheres pixel = itk::ComputeBinaryMaskSpheres(mask);
+  EXPECT_EQ(pixel.NumberOfBoundaryPoints, 6u);
+  ASSERT_EQ(pixel.Delaunay.Spheres.GetNumberOfSpheres(), 2u);
+  for (unsigned int s = 0; s < 2; ++s)
+  {
+    EXPECT_NEAR(std::abs(pixel.Delaunay.Spheres.Centers[2 * s]), 0.5, 1e-12);
+    EXPECT_NEAR(pixel.Delaunay.Spheres.Centers[2 * s + 1], 0.0, 1e-12);
+    EXPECT_NEAR(pixel.Delaunay.Spheres.Radii[s], std::sqrt(0.5), 1e-12);
+  }
+}
+
+TEST(BinaryImageToUnionOfSpheres, AddSpheresChecksTheArrays)
+{
+  itk::SphereArrays arrays;
+  arrays.Dimension = 2;
+  arrays.Centers = { 1.0, 2.0, 3.0, 4.0 };
+  arrays.Radii = { 0.5, 1.5 };
+  auto spheres = itk::UnionOfSpheres<float, 2>::New();
+  spheres->AddSpheres(arrays);
+  spheres->AddSpheres(arrays);
+  ASSERT_EQ(spheres->GetNumberOfSpheres(), 4u);
+  EXPECT_EQ(spheres->GetCenter(3)[0], 3.0f);
+  EXPECT_EQ(spheres->GetRadius(2), 0.5f);
+  auto solids = itk::UnionOfSpheres<double, 3>::New();
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { solids->AddSpheres(arrays); },
+                                                              "in dimension 2, for a union of dimension 3");
+  arrays.Radii.pop_back();
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { spheres->AddSpheres(arrays); },
+                                                              "1 spheres with 4 coordinates");
+}
+
 TEST(UnionOfSpheresToImage, SameRasterForAnyThreadCount)
 {
   LabelImage<3>::SpacingType spacing;
