@@ -404,6 +404,148 @@ NearestCandidates(unsigned int dimension, const std::vector<double> & queries, c
   return result;
 }
 
+namespace
+{
+/** The volume-weighted moments of a union of spheres (each sphere weighs r^D). */
+struct PrincipalMoments
+{
+  double Mass{ 0.0 };
+  Vector Center{};
+  /** The principal axes, largest spread first, each pointing where the third moment is positive;
+   * right-handed. */
+  Matrix Axes{};
+  /** Whether the third moment signs axis k clearly (it does not for a symmetric shape). */
+  std::vector<bool> Signed{};
+  /** Whether the spreads along axes k and k + 1 are so close that their directions are arbitrary
+   * (a disc, a ball, a cylinder). */
+  std::vector<bool> Tied{};
+};
+
+PrincipalMoments
+ComputePrincipalMoments(const SphereArrays & s)
+{
+  const unsigned int D = s.Dimension;
+  PrincipalMoments   m;
+  m.Center = Vector::Zero(D);
+  for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+  {
+    const double w = std::pow(s.Radii[i], D);
+    m.Mass += w;
+    m.Center += w * CenterOf(s, i);
+  }
+  if (!(m.Mass > 0.0))
+  {
+    throw std::invalid_argument("AlignByMoments: the spheres have no volume");
+  }
+  m.Center /= m.Mass;
+  Matrix covariance = Matrix::Zero(D, D);
+  for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+  {
+    const Vector x = CenterOf(s, i) - m.Center;
+    covariance += std::pow(s.Radii[i], D) * x * x.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Matrix> eigen(covariance / m.Mass);
+  m.Axes = Matrix(D, D);
+  for (unsigned int k = 0; k < D; ++k)
+  {
+    m.Axes.col(k) = eigen.eigenvectors().col(D - 1 - k); // largest eigenvalue first
+  }
+  m.Signed.assign(D, false);
+  m.Tied.assign(D, false);
+  for (unsigned int k = 0; k + 1 < D; ++k)
+  {
+    const double larger = eigen.eigenvalues()[D - 1 - k];
+    m.Tied[k] = larger - eigen.eigenvalues()[D - 2 - k] <= 0.05 * larger;
+  }
+  for (unsigned int k = 0; k < D; ++k)
+  {
+    double third = 0.0;
+    for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
+    {
+      third += std::pow(s.Radii[i], D) * std::pow((CenterOf(s, i) - m.Center).dot(m.Axes.col(k)), 3);
+    }
+    const double spread = std::sqrt(std::max(0.0, eigen.eigenvalues()[D - 1 - k]));
+    m.Signed[k] = std::abs(third) > 0.05 * m.Mass * spread * spread * spread;
+    if (third < 0.0)
+    {
+      m.Axes.col(k) *= -1.0;
+    }
+  }
+  if (m.Axes.determinant() < 0.0)
+  {
+    m.Axes.col(D - 1) *= -1.0;
+  }
+  return m;
+}
+
+/** B's axes with the signs that turn A's least (the largest trace of the rotation), over the axes
+ * that either shape's third moment does not sign (a symmetric shape), so that a symmetric shape is
+ * not turned by 180 degrees for nothing. The last axis follows from right-handedness. */
+Matrix
+LeastTurningAxes(const PrincipalMoments & ma, const PrincipalMoments & mb)
+{
+  const auto D = static_cast<unsigned int>(mb.Axes.cols());
+  Matrix     leastTurn = mb.Axes;
+  double     largestTrace = (mb.Axes * ma.Axes.transpose()).trace();
+  for (unsigned int flips = 1; flips < (1u << (D - 1)); ++flips)
+  {
+    Matrix axes = mb.Axes;
+    bool   free = true;
+    for (unsigned int k = 0; k + 1 < D; ++k)
+    {
+      if ((flips >> k) & 1u)
+      {
+        free = free && !(ma.Signed[k] && mb.Signed[k]);
+        axes.col(k) *= -1.0;
+      }
+    }
+    if (axes.determinant() < 0.0)
+    {
+      axes.col(D - 1) *= -1.0;
+    }
+    const double trace = (axes * ma.Axes.transpose()).trace();
+    if (free && trace > largestTrace + 1e-12)
+    {
+      largestTrace = trace;
+      leastTurn = axes;
+    }
+  }
+  return leastTurn;
+}
+
+/** `rotation` (B's axes times A's, transposed) without the turns that arbitrary principal
+ * directions make: a disc or a ball leaves the rotation to nothing (the identity); a shape round
+ * about one axis leaves the turn about that axis free, and the least one is taken. */
+Matrix
+WithoutArbitraryTurns(const Matrix & rotation, const PrincipalMoments & ma, const PrincipalMoments & mb,
+                      const Matrix & axesB)
+{
+  const auto D = static_cast<unsigned int>(rotation.cols());
+  const auto tiedAt = [&](unsigned int k) { return ma.Tied[k] || mb.Tied[k]; };
+  if (D == 2 ? tiedAt(0) : tiedAt(0) && tiedAt(1))
+  {
+    return Matrix::Identity(D, D);
+  }
+  if (D == 2 || !(tiedAt(0) || tiedAt(1)))
+  {
+    return rotation;
+  }
+  // The free turn is about the distinct axis; trace(Q(theta) R) = trace(R) + sin(theta) trace(K R)
+  // + (1 - cos(theta)) trace(K^2 R) for the turn Q about the unit axis u (K its cross-product
+  // matrix) is largest at theta = atan2(trace(K R), -trace(K^2 R)).
+  const Vector u = axesB.col(tiedAt(0) ? 2 : 0);
+  Matrix       k = Matrix::Zero(3, 3);
+  k(0, 1) = -u[2];
+  k(0, 2) = u[1];
+  k(1, 0) = u[2];
+  k(1, 2) = -u[0];
+  k(2, 0) = -u[1];
+  k(2, 1) = u[0];
+  const double theta = std::atan2((k * rotation).trace(), -(k * k * rotation).trace());
+  return (Matrix::Identity(3, 3) + std::sin(theta) * k + (1.0 - std::cos(theta)) * k * k) * rotation;
+}
+} // namespace
+
 SphereAlignment
 AlignByMoments(const SphereArrays & a, const SphereArrays & b)
 {
@@ -413,134 +555,16 @@ AlignByMoments(const SphereArrays & a, const SphereArrays & b)
   {
     throw std::invalid_argument("AlignByMoments: the models have different dimensions");
   }
-  const unsigned int D = a.Dimension;
-  struct Moments
-  {
-    double mass{ 0.0 };
-    Vector center;
-    Matrix axes;
-    /** Whether the third moment signs axis k clearly (it does not for a symmetric shape). */
-    std::vector<bool> signed_{};
-    /** Whether the spreads along axes k and k + 1 are so close that their directions are arbitrary
-     * (a disc, a ball, a cylinder). */
-    std::vector<bool> tied{};
-  };
-  const auto moments = [D](const SphereArrays & s) {
-    Moments m;
-    m.center = Vector::Zero(D);
-    for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
-    {
-      const double w = std::pow(s.Radii[i], D);
-      m.mass += w;
-      m.center += w * CenterOf(s, i);
-    }
-    if (!(m.mass > 0.0))
-    {
-      throw std::invalid_argument("AlignByMoments: the spheres have no volume");
-    }
-    m.center /= m.mass;
-    Matrix covariance = Matrix::Zero(D, D);
-    for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
-    {
-      const Vector x = CenterOf(s, i) - m.center;
-      covariance += std::pow(s.Radii[i], D) * x * x.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Matrix> eigen(covariance / m.mass);
-    m.axes = Matrix(D, D);
-    for (unsigned int k = 0; k < D; ++k)
-    {
-      m.axes.col(k) = eigen.eigenvectors().col(D - 1 - k); // largest eigenvalue first
-    }
-    // Each axis points where the third moment is positive; the frame is right-handed.
-    m.signed_.assign(D, false);
-    m.tied.assign(D, false);
-    for (unsigned int k = 0; k + 1 < D; ++k)
-    {
-      const double larger = eigen.eigenvalues()[D - 1 - k];
-      m.tied[k] = larger - eigen.eigenvalues()[D - 2 - k] <= 0.05 * larger;
-    }
-    for (unsigned int k = 0; k < D; ++k)
-    {
-      double third = 0.0;
-      for (SizeValueType i = 0; i < s.GetNumberOfSpheres(); ++i)
-      {
-        third += std::pow(s.Radii[i], D) * std::pow((CenterOf(s, i) - m.center).dot(m.axes.col(k)), 3);
-      }
-      const double spread = std::sqrt(std::max(0.0, eigen.eigenvalues()[D - 1 - k]));
-      m.signed_[k] = std::abs(third) > 0.05 * m.mass * spread * spread * spread;
-      if (third < 0.0)
-      {
-        m.axes.col(k) *= -1.0;
-      }
-    }
-    if (m.axes.determinant() < 0.0)
-    {
-      m.axes.col(D - 1) *= -1.0;
-    }
-    return m;
-  };
-  const Moments ma = moments(a);
-  Moments       mb = moments(b);
-  // An axis that either shape's third moment does not sign (a symmetric shape) may point either
-  // way: take the signs that turn A least (the largest trace of the rotation), so that a symmetric
-  // shape is not turned by 180 degrees for nothing. The last axis follows from right-handedness.
-  Matrix leastTurn = mb.axes;
-  double largestTrace = (mb.axes * ma.axes.transpose()).trace();
-  for (unsigned int flips = 1; flips < (1u << (D - 1)); ++flips)
-  {
-    Matrix axes = mb.axes;
-    bool   free = true;
-    for (unsigned int k = 0; k + 1 < D; ++k)
-    {
-      if ((flips >> k) & 1u)
-      {
-        free = free && !(ma.signed_[k] && mb.signed_[k]);
-        axes.col(k) *= -1.0;
-      }
-    }
-    if (axes.determinant() < 0.0)
-    {
-      axes.col(D - 1) *= -1.0;
-    }
-    const double trace = (axes * ma.axes.transpose()).trace();
-    if (free && trace > largestTrace + 1e-12)
-    {
-      largestTrace = trace;
-      leastTurn = axes;
-    }
-  }
-  mb.axes = leastTurn;
-  // Where either shape's principal directions are arbitrary, they must not turn A: a disc or a ball
-  // leaves the rotation to nothing (the identity); a shape round about one axis leaves the turn
-  // about that axis free, and the least one is taken.
-  Matrix     rotation = mb.axes * ma.axes.transpose();
-  const auto tiedAt = [&](unsigned int k) { return ma.tied[k] || mb.tied[k]; };
-  if (D == 2 ? tiedAt(0) : tiedAt(0) && tiedAt(1))
-  {
-    rotation = Matrix::Identity(D, D);
-  }
-  else if (D == 3 && (tiedAt(0) || tiedAt(1)))
-  {
-    // The free turn is about the distinct axis; trace(Q(theta) R) = trace(R) + sin(theta) trace(K R)
-    // + (1 - cos(theta)) trace(K^2 R) for the turn Q about the unit axis u (K its cross-product
-    // matrix) is largest at theta = atan2(trace(K R), -trace(K^2 R)).
-    const unsigned int distinct = tiedAt(0) ? 2 : 0;
-    const Vector       u = mb.axes.col(distinct);
-    Matrix             k = Matrix::Zero(3, 3);
-    k(0, 1) = -u[2];
-    k(0, 2) = u[1];
-    k(1, 0) = u[2];
-    k(1, 2) = -u[0];
-    k(2, 0) = -u[1];
-    k(2, 1) = u[0];
-    const double theta = std::atan2((k * rotation).trace(), -(k * k * rotation).trace());
-    rotation = (Matrix::Identity(3, 3) + std::sin(theta) * k + (1.0 - std::cos(theta)) * k * k) * rotation;
-  }
-  SphereAlignment t;
+  const unsigned int     D = a.Dimension;
+  const PrincipalMoments ma = ComputePrincipalMoments(a);
+  const PrincipalMoments mb = ComputePrincipalMoments(b);
+  const Matrix           axesB = LeastTurningAxes(ma, mb);
+  const Matrix           rotation = WithoutArbitraryTurns(axesB * ma.Axes.transpose(), ma, mb, axesB);
+  SphereAlignment        t;
   t.Dimension = D;
-  t.Scale = std::pow(mb.mass / ma.mass, 1.0 / D); // volumes scale as s^D
+  t.Scale = std::pow(mb.Mass / ma.Mass, 1.0 / D); // volumes scale as s^D
   const Matrix m = t.Scale * rotation;
-  const Vector o = mb.center - m * ma.center;
+  const Vector o = mb.Center - m * ma.Center;
   for (unsigned int r = 0; r < D; ++r)
   {
     for (unsigned int c = 0; c < D; ++c)
@@ -603,6 +627,37 @@ struct CrossFadeRepairs
   std::vector<SizeValueType> RowOfColumn{};
 };
 
+/** A height-field sphere's top: its last coordinate plus its radius, the intensity it stands for. */
+double
+TopOf(const SphereArrays & s, SizeValueType i)
+{
+  return s.Centers[i * s.Dimension + s.Dimension - 1] + s.Radii[i];
+}
+
+/** Of the candidates `edges` lists for query e, the one of `others` whose top is within
+ * `tolerance` of `ownTop` at the lowest cost below `bound`; None if there is none. */
+template <typename TCostWith>
+SizeValueType
+CheapestOfLikeTop(const SparseCosts & edges, SizeValueType e, double ownTop, const SphereArrays & others,
+                  double tolerance, double bound, const TCostWith & costWith)
+{
+  SizeValueType best = SpherePair::None;
+  for (SizeValueType k = edges.Offsets[e]; k < edges.Offsets[e + 1]; ++k)
+  {
+    const SizeValueType other = edges.Columns[k];
+    if (std::abs(TopOf(others, other) - ownTop) <= tolerance)
+    {
+      const double cost = costWith(other);
+      if (cost < bound)
+      {
+        bound = cost;
+        best = other;
+      }
+    }
+  }
+  return best;
+}
+
 /** Height fields (`limit` > 0; other models are left as they are): a one-to-one pair whose tops
  * (last coordinate plus radius: the intensity) differ by more than `limit` times the range of all
  * tops would cross-fade a bright sphere into a dark one. Where the assignment had to make such
@@ -626,15 +681,14 @@ RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSph
   {
     return repairs;
   }
-  const auto top = [D](const SphereArrays & s, SizeValueType i) { return s.Centers[i * D + D - 1] + s.Radii[i]; };
-  double     lowest = std::numeric_limits<double>::infinity();
-  double     highest = -lowest;
+  double lowest = std::numeric_limits<double>::infinity();
+  double highest = -lowest;
   for (const SphereArrays * s : { &rowSpheres, &columnSpheres })
   {
     for (SizeValueType i = 0; i < s->GetNumberOfSpheres(); ++i)
     {
-      lowest = std::min(lowest, top(*s, i));
-      highest = std::max(highest, top(*s, i));
+      lowest = std::min(lowest, TopOf(*s, i));
+      highest = std::max(highest, TopOf(*s, i));
     }
   }
   const double               crossFade = limit * (highest - lowest);
@@ -644,7 +698,7 @@ RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSph
   for (SizeValueType i = 0; i < rows; ++i)
   {
     const SizeValueType j = columnOfRow[i];
-    if (std::abs(top(rowSpheres, i) - top(columnSpheres, j)) > crossFade)
+    if (std::abs(TopOf(rowSpheres, i) - TopOf(columnSpheres, j)) > crossFade)
     {
       crossRows.push_back(i);
       rowQueries.insert(rowQueries.end(), &embeddedRows[i * (D + 1)], &embeddedRows[(i + 1) * (D + 1)]);
@@ -657,38 +711,19 @@ RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSph
   }
   const SparseCosts forRows = NearestCandidates(D + 1, rowQueries, embeddedColumns, candidates, false);
   const SparseCosts forColumns = NearestCandidates(D + 1, columnQueries, embeddedRows, candidates, false);
-  // The cheapest candidate of like top, cheaper than `bound`; None if there is none.
-  const auto likeTop = [&](const SparseCosts &  edges,
-                           SizeValueType        e,
-                           double               ownTop,
-                           const SphereArrays & others,
-                           double               bound,
-                           const auto &         costWith) {
-    SizeValueType best = SpherePair::None;
-    for (SizeValueType k = edges.Offsets[e]; k < edges.Offsets[e + 1]; ++k)
-    {
-      const SizeValueType other = edges.Columns[k];
-      if (std::abs(top(others, other) - ownTop) <= 0.5 * crossFade)
-      {
-        const double cost = costWith(other);
-        if (cost < bound)
-        {
-          bound = cost;
-          best = other;
-        }
-      }
-    }
-    return best;
-  };
   for (SizeValueType e = 0; e < crossRows.size(); ++e)
   {
     const SizeValueType i = crossRows[e];
     const SizeValueType j = columnOfRow[i];
     const double        pair = pairCost(i, j, nullptr);
-    const SizeValueType column = likeTop(
-      forRows, e, top(rowSpheres, i), columnSpheres, pair, [&](SizeValueType c) { return pairCost(i, c, nullptr); });
-    const SizeValueType row = likeTop(
-      forColumns, e, top(columnSpheres, j), rowSpheres, pair, [&](SizeValueType r) { return pairCost(r, j, nullptr); });
+    const SizeValueType column =
+      CheapestOfLikeTop(forRows, e, TopOf(rowSpheres, i), columnSpheres, 0.5 * crossFade, pair, [&](SizeValueType c) {
+        return pairCost(i, c, nullptr);
+      });
+    const SizeValueType row = CheapestOfLikeTop(
+      forColumns, e, TopOf(columnSpheres, j), rowSpheres, 0.5 * crossFade, pair, [&](SizeValueType r) {
+        return pairCost(r, j, nullptr);
+      });
     if (column != SpherePair::None && row != SpherePair::None)
     {
       repairs.ColumnOfRow[i] = column;
@@ -697,12 +732,10 @@ RepairCrossFades(const SphereArrays & rowSpheres, const SphereArrays & columnSph
   }
   return repairs;
 }
-} // namespace
 
-SphereMatching
-MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA, const SphereArrays & b,
-             const UnionOfSpheresIndexLists & neighborsB, const SphereAlignment & alignment,
-             const MatchingOptions & options)
+void
+CheckMatchingInput(const SphereArrays & a, const SphereArrays & b, const SphereAlignment & alignment,
+                   const MatchingOptions & options)
 {
   CheckSpheres(a, "MatchSpheres");
   CheckSpheres(b, "MatchSpheres");
@@ -730,45 +763,106 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
   {
     throw std::invalid_argument("MatchSpheres: CrossFadeLimit must be in [0, 1]");
   }
-  const unsigned int D = a.Dimension;
-  const SphereArrays aligned = TransformSpheres(a, alignment);
-  const auto         featuresA = ComputeSphereFeatures(aligned, neighborsA);
-  const auto         featuresB = ComputeSphereFeatures(b, neighborsB);
-  double             unit = 1.0;
-  if (options.NormalizeLengths)
+}
+
+/** The costs of pairing the spheres of the aligned A with those of B (see MatchingOptions), indexed
+ * as the assignment sees them: rows are the smaller model. */
+class PairCosts
+{
+public:
+  PairCosts(const SphereArrays & aligned, const UnionOfSpheresIndexLists & neighborsA, const SphereArrays & b,
+            const UnionOfSpheresIndexLists & neighborsB, const MatchingOptions & options)
+    : m_Aligned(aligned)
+    , m_B(b)
+    , m_Options(options)
+    , m_FeaturesA(ComputeSphereFeatures(aligned, neighborsA))
+    , m_FeaturesB(ComputeSphereFeatures(b, neighborsB))
+    , m_AIsRows(aligned.GetNumberOfSpheres() <= b.GetNumberOfSpheres())
   {
-    const double sum = std::accumulate(aligned.Radii.begin(), aligned.Radii.end(), 0.0) +
-                       std::accumulate(b.Radii.begin(), b.Radii.end(), 0.0);
-    unit = sum > 0.0 ? sum / static_cast<double>(aligned.Radii.size() + b.Radii.size()) : 1.0;
+    double unit = 1.0;
+    if (options.NormalizeLengths)
+    {
+      const double sum = std::accumulate(aligned.Radii.begin(), aligned.Radii.end(), 0.0) +
+                         std::accumulate(b.Radii.begin(), b.Radii.end(), 0.0);
+      unit = sum > 0.0 ? sum / static_cast<double>(aligned.Radii.size() + b.Radii.size()) : 1.0;
+    }
+    m_InverseUnit2 = 1.0 / (unit * unit);
   }
-  const double           inverseUnit2 = 1.0 / (unit * unit);
-  constexpr unsigned int F = UnionOfSpheresFeatureBranches;
-  const auto             cost = [&](SizeValueType i, SizeValueType j, double * rotation) {
-    double position = 0.0;
+
+  /** The cost of pairing row sphere `row` with column sphere `column`; with `rotation` set, the
+   * features' best rotation is written there too. */
+  double
+  operator()(SizeValueType row, SizeValueType column, double * rotation) const
+  {
+    return m_AIsRows ? Cost(row, column, rotation) : Cost(column, row, rotation);
+  }
+
+  /** The pair of row sphere `row` and column sphere `column`, with its cost and rotation. */
+  SpherePair
+  MakePair(SizeValueType row, SizeValueType column, bool extra) const
+  {
+    SpherePair pair;
+    pair.A = m_AIsRows ? row : column;
+    pair.B = m_AIsRows ? column : row;
+    pair.Extra = extra;
+    pair.Cost = (*this)(row, column, pair.Rotation.data());
+    return pair;
+  }
+
+  bool
+  AIsRows() const
+  {
+    return m_AIsRows;
+  }
+  const SphereArrays &
+  RowSpheres() const
+  {
+    return m_AIsRows ? m_Aligned : m_B;
+  }
+  const SphereArrays &
+  ColumnSpheres() const
+  {
+    return m_AIsRows ? m_B : m_Aligned;
+  }
+
+private:
+  /** The cost of A's sphere i (aligned) with B's sphere j. */
+  double
+  Cost(SizeValueType i, SizeValueType j, double * rotation) const
+  {
+    constexpr unsigned int F = UnionOfSpheresFeatureBranches;
+    const unsigned int     D = m_B.Dimension;
+    double                 position = 0.0;
     for (unsigned int d = 0; d < D; ++d)
     {
-      const double diff = aligned.Centers[i * D + d] - b.Centers[j * D + d];
-      position += (D == 3 && d == 2 ? options.HeightWeight : 1.0) * diff * diff;
+      const double diff = m_Aligned.Centers[i * D + d] - m_B.Centers[j * D + d];
+      position += (D == 3 && d == 2 ? m_Options.HeightWeight : 1.0) * diff * diff;
     }
-    const double dr = aligned.Radii[i] - b.Radii[j];
-    const double feature = options.FeatureWeight > 0.0 || rotation
-                                         ? FeatureDistance(D, &featuresA[i * F * D], &featuresB[j * F * D], rotation)
-                                         : 0.0;
-    return options.PositionWeight * position * inverseUnit2 + options.RadiusWeight * dr * dr * inverseUnit2 +
-           options.FeatureWeight * feature;
-  };
+    const double dr = m_Aligned.Radii[i] - m_B.Radii[j];
+    const double feature = m_Options.FeatureWeight > 0.0 || rotation
+                             ? FeatureDistance(D, &m_FeaturesA[i * F * D], &m_FeaturesB[j * F * D], rotation)
+                             : 0.0;
+    return m_Options.PositionWeight * position * m_InverseUnit2 + m_Options.RadiusWeight * dr * dr * m_InverseUnit2 +
+           m_Options.FeatureWeight * feature;
+  }
 
-  // Rows are the smaller model.
-  const bool          aIsRows = a.GetNumberOfSpheres() <= b.GetNumberOfSpheres();
-  const SizeValueType rows = aIsRows ? a.GetNumberOfSpheres() : b.GetNumberOfSpheres();
-  const SizeValueType columns = aIsRows ? b.GetNumberOfSpheres() : a.GetNumberOfSpheres();
-  const auto          pairCost = [&](SizeValueType row, SizeValueType column, double * rotation) {
-    return aIsRows ? cost(row, column, rotation) : cost(column, row, rotation);
-  };
-  // The sparse candidates and the repair of cross-fades search here (linear, beside the solver).
-  const std::vector<double> embeddedRows = EmbedSpheres(aIsRows ? aligned : b, options);
-  const std::vector<double> embeddedColumns = EmbedSpheres(aIsRows ? b : aligned, options);
-  Assignment                assignment;
+  const SphereArrays &      m_Aligned;
+  const SphereArrays &      m_B;
+  const MatchingOptions &   m_Options;
+  const std::vector<double> m_FeaturesA;
+  const std::vector<double> m_FeaturesB;
+  const bool                m_AIsRows;
+  double                    m_InverseUnit2{ 1.0 };
+};
+
+/** The optimal one-to-one assignment of the rows: over all pairs (CandidatesPerSphere 0) or over
+ * the nearest in the embedded space. */
+Assignment
+AssignRows(const PairCosts & pairCost, const std::vector<double> & embeddedRows,
+           const std::vector<double> & embeddedColumns, const MatchingOptions & options)
+{
+  const SizeValueType rows = pairCost.RowSpheres().GetNumberOfSpheres();
+  const SizeValueType columns = pairCost.ColumnSpheres().GetNumberOfSpheres();
   if (options.CandidatesPerSphere == 0)
   {
     std::vector<double> dense(rows * columns);
@@ -779,97 +873,123 @@ MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA
         dense[i * columns + j] = pairCost(i, j, nullptr);
       }
     }
-    assignment = SolveDenseAssignment(rows, columns, dense);
+    return SolveDenseAssignment(rows, columns, dense);
   }
-  else
-  {
-    // d without the feature term is a squared distance in the embedded space (up to the unit, the
-    // same for all): the nearest there are the cheapest partners, however far the centres lie apart.
-    SparseCosts edges = NearestCandidates(D + 1, embeddedRows, embeddedColumns, options.CandidatesPerSphere, true);
-    for (SizeValueType i = 0; i < rows; ++i)
-    {
-      for (SizeValueType e = edges.Offsets[i]; e < edges.Offsets[i + 1]; ++e)
-      {
-        edges.Costs[e] = pairCost(i, edges.Columns[e], nullptr);
-      }
-    }
-    assignment = SolveSparseAssignment(rows, columns, edges);
-  }
-
-  SphereMatching result;
-  result.Alignment = alignment;
-  const auto makePair = [&](SizeValueType row, SizeValueType column, bool extra) {
-    SpherePair pair;
-    pair.A = aIsRows ? row : column;
-    pair.B = aIsRows ? column : row;
-    pair.Extra = extra;
-    pair.Cost = pairCost(row, column, pair.Rotation.data());
-    return pair;
-  };
-  std::vector<SizeValueType> rowOfColumn(columns, SpherePair::None);
+  // d without the feature term is a squared distance in the embedded space (up to the unit, the
+  // same for all): the nearest there are the cheapest partners, however far the centres lie apart.
+  SparseCosts edges = NearestCandidates(
+    pairCost.RowSpheres().Dimension + 1, embeddedRows, embeddedColumns, options.CandidatesPerSphere, true);
   for (SizeValueType i = 0; i < rows; ++i)
   {
-    rowOfColumn[assignment.ColumnOfRow[i]] = i;
+    for (SizeValueType e = edges.Offsets[i]; e < edges.Offsets[i + 1]; ++e)
+    {
+      edges.Costs[e] = pairCost(i, edges.Columns[e], nullptr);
+    }
   }
-  const CrossFadeRepairs repairs = RepairCrossFades(aIsRows ? aligned : b,
-                                                    aIsRows ? b : aligned,
-                                                    embeddedRows,
-                                                    embeddedColumns,
-                                                    assignment.ColumnOfRow,
-                                                    options.CrossFadeLimit,
-                                                    pairCost);
+  return SolveSparseAssignment(rows, columns, edges);
+}
+
+/** Adds the assigned pairs to `result`, one-to-one first (with the total cost and the mean
+ * displacement of A's centres) and then those the cross-fade repair made; returns each column's
+ * row, or SpherePair::None. */
+std::vector<SizeValueType>
+AddAssignedPairs(const SphereArrays & a, const SphereArrays & b, const PairCosts & pairCost,
+                 const std::vector<SizeValueType> & columnOfRow, const CrossFadeRepairs & repairs,
+                 SphereMatching & result)
+{
+  std::vector<SizeValueType> rowOfColumn(pairCost.ColumnSpheres().GetNumberOfSpheres(), SpherePair::None);
+  for (SizeValueType i = 0; i < columnOfRow.size(); ++i)
+  {
+    rowOfColumn[columnOfRow[i]] = i;
+  }
   std::vector<SpherePair> repairedPairs;
   SizeValueType           oneToOne = 0;
-  for (SizeValueType i = 0; i < rows; ++i)
+  for (SizeValueType i = 0; i < columnOfRow.size(); ++i)
   {
-    const SizeValueType j = assignment.ColumnOfRow[i];
+    const SizeValueType j = columnOfRow[i];
     if (repairs.ColumnOfRow[i] != SpherePair::None)
     {
-      repairedPairs.push_back(makePair(i, repairs.ColumnOfRow[i], true));
-      repairedPairs.push_back(makePair(repairs.RowOfColumn[j], j, true));
+      repairedPairs.push_back(pairCost.MakePair(i, repairs.ColumnOfRow[i], true));
+      repairedPairs.push_back(pairCost.MakePair(repairs.RowOfColumn[j], j, true));
       rowOfColumn[j] = repairs.RowOfColumn[j];
       continue;
     }
-    result.Pairs.push_back(makePair(i, j, false));
+    result.Pairs.push_back(pairCost.MakePair(i, j, false));
     result.TotalCost += result.Pairs.back().Cost;
     result.MeanDisplacement += (CenterOf(a, result.Pairs.back().A) - CenterOf(b, result.Pairs.back().B)).norm();
     ++oneToOne;
   }
   result.MeanDisplacement /= static_cast<double>(std::max<SizeValueType>(oneToOne, 1));
   result.Pairs.insert(result.Pairs.end(), repairedPairs.begin(), repairedPairs.end());
+  return rowOfColumn;
+}
 
-  // Extra spheres of the larger model: the partner of their nearest matched neighbour, or none.
-  const SphereArrays &       larger = aIsRows ? b : aligned;
+/** Adds a pair for each extra sphere of the larger model (the columns left without a row): with
+ * the partner of its nearest matched neighbour if ExtraSpheresGrow, or with none. */
+void
+AddExtraPairs(const PairCosts & pairCost, const std::vector<SizeValueType> & rowOfColumn, bool extraSpheresGrow,
+              SphereMatching & result)
+{
+  const SphereArrays &       larger = pairCost.ColumnSpheres();
+  const unsigned int         D = larger.Dimension;
   std::vector<double>        extraCenters;
   std::vector<double>        matchedCenters;
   std::vector<SizeValueType> extraColumns;
   std::vector<SizeValueType> matchedColumns;
-  for (SizeValueType j = 0; j < columns; ++j)
+  for (SizeValueType j = 0; j < rowOfColumn.size(); ++j)
   {
     const bool matched = rowOfColumn[j] != SpherePair::None;
     auto &     centers = matched ? matchedCenters : extraCenters;
     (matched ? matchedColumns : extraColumns).push_back(j);
     centers.insert(centers.end(), &larger.Centers[j * D], &larger.Centers[j * D] + D);
   }
-  if (!extraColumns.empty())
+  if (extraColumns.empty())
   {
-    const SparseCosts nearest = NearestCandidates(D, extraCenters, matchedCenters, 1, false);
-    for (SizeValueType e = 0; e < extraColumns.size(); ++e)
+    return;
+  }
+  const SparseCosts nearest = NearestCandidates(D, extraCenters, matchedCenters, 1, false);
+  for (SizeValueType e = 0; e < extraColumns.size(); ++e)
+  {
+    const SizeValueType column = extraColumns[e];
+    if (extraSpheresGrow)
     {
-      const SizeValueType column = extraColumns[e];
-      if (options.ExtraSpheresGrow)
-      {
-        result.Pairs.push_back(makePair(rowOfColumn[matchedColumns[nearest.Columns[e]]], column, true));
-      }
-      else
-      {
-        SpherePair pair;
-        (aIsRows ? pair.B : pair.A) = column;
-        pair.Extra = true;
-        result.Pairs.push_back(pair);
-      }
+      result.Pairs.push_back(pairCost.MakePair(rowOfColumn[matchedColumns[nearest.Columns[e]]], column, true));
+    }
+    else
+    {
+      SpherePair pair;
+      (pairCost.AIsRows() ? pair.B : pair.A) = column;
+      pair.Extra = true;
+      result.Pairs.push_back(pair);
     }
   }
+}
+} // namespace
+
+SphereMatching
+MatchSpheres(const SphereArrays & a, const UnionOfSpheresIndexLists & neighborsA, const SphereArrays & b,
+             const UnionOfSpheresIndexLists & neighborsB, const SphereAlignment & alignment,
+             const MatchingOptions & options)
+{
+  CheckMatchingInput(a, b, alignment, options);
+  const SphereArrays aligned = TransformSpheres(a, alignment);
+  const PairCosts    pairCost(aligned, neighborsA, b, neighborsB, options);
+  // The sparse candidates and the repair of cross-fades search here (linear, beside the solver).
+  const std::vector<double> embeddedRows = EmbedSpheres(pairCost.RowSpheres(), options);
+  const std::vector<double> embeddedColumns = EmbedSpheres(pairCost.ColumnSpheres(), options);
+  const Assignment          assignment = AssignRows(pairCost, embeddedRows, embeddedColumns, options);
+  const CrossFadeRepairs    repairs = RepairCrossFades(pairCost.RowSpheres(),
+                                                    pairCost.ColumnSpheres(),
+                                                    embeddedRows,
+                                                    embeddedColumns,
+                                                    assignment.ColumnOfRow,
+                                                    options.CrossFadeLimit,
+                                                    pairCost);
+  SphereMatching            result;
+  result.Alignment = alignment;
+  const std::vector<SizeValueType> rowOfColumn =
+    AddAssignedPairs(a, b, pairCost, assignment.ColumnOfRow, repairs, result);
+  AddExtraPairs(pairCost, rowOfColumn, options.ExtraSpheresGrow, result);
   return result;
 }
 
