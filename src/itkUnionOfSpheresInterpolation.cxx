@@ -304,51 +304,55 @@ SurfaceTracker::Track(const double p[2], double inA[2], double inB[2]) const
   return true;
 }
 
-std::vector<double>
-TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, const IndexValueType regionIndex[2],
-                   const SizeValueType regionSize[2], unsigned int medianRadius, MultiThreaderBase * threader)
+namespace
 {
-  IndexValueType fieldBegin[2];
-  IndexValueType fieldEnd[2];
-  for (unsigned int d = 0; d < 2; ++d)
+/** Calls row(y) for y in [first, last), on the threader's work units when given. */
+template <typename TRow>
+void
+ForEachRow(MultiThreaderBase * threader, IndexValueType first, IndexValueType last, const TRow & row)
+{
+  if (threader && last - first > 1)
   {
-    const auto bufferEnd = grid.BufferIndex[d] + static_cast<IndexValueType>(grid.BufferSize[d]);
-    const auto regionEnd = regionIndex[d] + static_cast<IndexValueType>(regionSize[d]);
-    if (regionIndex[d] < grid.BufferIndex[d] || regionEnd > bufferEnd)
-    {
-      throw std::invalid_argument("TrackDisplacements: the region is not inside the buffer");
-    }
-    fieldBegin[d] = std::max(grid.BufferIndex[d], regionIndex[d] - static_cast<IndexValueType>(medianRadius));
-    fieldEnd[d] = std::min(bufferEnd, regionEnd + static_cast<IndexValueType>(medianRadius));
+    threader->ParallelizeArray(
+      0,
+      static_cast<SizeValueType>(last - first),
+      [&row, first](SizeValueType y) { row(first + static_cast<IndexValueType>(y)); },
+      nullptr);
+    return;
   }
-  const auto parallelRows = [threader](IndexValueType first, IndexValueType last, const auto & row) {
-    if (threader && last - first > 1)
-    {
-      threader->ParallelizeArray(
-        0,
-        static_cast<SizeValueType>(last - first),
-        [&row, first](SizeValueType y) { row(first + static_cast<IndexValueType>(y)); },
-        nullptr);
-    }
-    else
-    {
-      for (IndexValueType y = first; y < last; ++y)
-      {
-        row(y);
-      }
-    }
-  };
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  for (IndexValueType y = first; y < last; ++y)
+  {
+    row(y);
+  }
+}
 
-  // Pass 1: the raw tracked moves over the region and the median window around it.
-  const auto          fieldWidth = static_cast<SizeValueType>(fieldEnd[0] - fieldBegin[0]);
-  std::vector<double> field(4 * fieldWidth * static_cast<SizeValueType>(fieldEnd[1] - fieldBegin[1]), nan);
-  const auto          fieldAt = [&](IndexValueType x, IndexValueType y) {
-    return &field[4 * (static_cast<SizeValueType>(x - fieldBegin[0]) +
-                       fieldWidth * static_cast<SizeValueType>(y - fieldBegin[1]))];
-  };
-  parallelRows(fieldBegin[1], fieldEnd[1], [&](IndexValueType y) {
-    for (IndexValueType x = fieldBegin[0]; x < fieldEnd[0]; ++x)
+/** Four moves per pixel (to A, then to B) over [Begin, End), NaN where a side is not tracked. */
+struct MoveField
+{
+  IndexValueType      Begin[2]{ 0, 0 };
+  IndexValueType      End[2]{ 0, 0 };
+  SizeValueType       Width{ 0 };
+  std::vector<double> Values{};
+
+  double *
+  At(IndexValueType x, IndexValueType y)
+  {
+    return &Values[4 * (static_cast<SizeValueType>(x - Begin[0]) + Width * static_cast<SizeValueType>(y - Begin[1]))];
+  }
+  const double *
+  At(IndexValueType x, IndexValueType y) const
+  {
+    return &Values[4 * (static_cast<SizeValueType>(x - Begin[0]) + Width * static_cast<SizeValueType>(y - Begin[1]))];
+  }
+};
+
+/** Fills `field` with the tracked moves of its pixels. */
+void
+TrackRawMoves(const SurfaceTracker & tracker, const TrackingGrid & grid, MoveField & field,
+              MultiThreaderBase * threader)
+{
+  ForEachRow(threader, field.Begin[1], field.End[1], [&](IndexValueType y) {
+    for (IndexValueType x = field.Begin[0]; x < field.End[0]; ++x)
     {
       const double u = grid.Spacing[0] * static_cast<double>(x);
       const double v = grid.Spacing[1] * static_cast<double>(y);
@@ -358,7 +362,7 @@ TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, co
       double       inB[2];
       if (tracker.Track(p, inA, inB))
       {
-        double * move = fieldAt(x, y);
+        double * move = field.At(x, y);
         move[0] = inA[0] - p[0];
         move[1] = inA[1] - p[1];
         move[2] = inB[0] - p[0];
@@ -366,58 +370,306 @@ TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, co
       }
     }
   });
-  if (medianRadius == 0 && fieldBegin[0] == regionIndex[0] && fieldBegin[1] == regionIndex[1])
+}
+
+/** Per component, the median of the covered moves of `field` within `radius` of (x, y), written to
+ * `move`; `window` is scratch. A side's two components are NaN together; the pixel's own hidden
+ * side stays hidden. */
+void
+MedianMove(const MoveField & field, IndexValueType x, IndexValueType y, IndexValueType radius,
+           std::vector<double> (&window)[4], double * move)
+{
+  const double * own = field.At(x, y);
+  for (auto & values : window)
   {
-    return field;
+    values.clear();
+  }
+  for (IndexValueType ny = std::max(field.Begin[1], y - radius); ny < std::min(field.End[1], y + radius + 1); ++ny)
+  {
+    for (IndexValueType nx = std::max(field.Begin[0], x - radius); nx < std::min(field.End[0], x + radius + 1); ++nx)
+    {
+      const double * m = field.At(nx, ny);
+      for (unsigned int c = 0; c < 4; ++c)
+      {
+        if (!std::isnan(m[c]) && !std::isnan(own[c]))
+        {
+          window[c].push_back(m[c]);
+        }
+      }
+    }
+  }
+  for (unsigned int c = 0; c < 4; ++c)
+  {
+    if (window[c].empty())
+    {
+      continue;
+    }
+    const auto middle = window[c].begin() + static_cast<std::ptrdiff_t>(window[c].size() / 2);
+    std::nth_element(window[c].begin(), middle, window[c].end());
+    move[c] = *middle;
+  }
+}
+} // namespace
+
+std::vector<double>
+TrackDisplacements(const SurfaceTracker & tracker, const TrackingGrid & grid, const IndexValueType regionIndex[2],
+                   const SizeValueType regionSize[2], unsigned int medianRadius, MultiThreaderBase * threader)
+{
+  // Pass 1: the raw tracked moves over the region and the median window around it.
+  MoveField field;
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    const auto bufferEnd = grid.BufferIndex[d] + static_cast<IndexValueType>(grid.BufferSize[d]);
+    const auto regionEnd = regionIndex[d] + static_cast<IndexValueType>(regionSize[d]);
+    if (regionIndex[d] < grid.BufferIndex[d] || regionEnd > bufferEnd)
+    {
+      throw std::invalid_argument("TrackDisplacements: the region is not inside the buffer");
+    }
+    field.Begin[d] = std::max(grid.BufferIndex[d], regionIndex[d] - static_cast<IndexValueType>(medianRadius));
+    field.End[d] = std::min(bufferEnd, regionEnd + static_cast<IndexValueType>(medianRadius));
+  }
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  field.Width = static_cast<SizeValueType>(field.End[0] - field.Begin[0]);
+  field.Values.assign(4 * field.Width * static_cast<SizeValueType>(field.End[1] - field.Begin[1]), nan);
+  TrackRawMoves(tracker, grid, field, threader);
+  if (medianRadius == 0 && field.Begin[0] == regionIndex[0] && field.Begin[1] == regionIndex[1])
+  {
+    return std::move(field.Values);
   }
 
   // Pass 2: per component, the median of the window's covered moves.
-  const auto          radius = static_cast<IndexValueType>(medianRadius);
   std::vector<double> moves(4 * regionSize[0] * regionSize[1], nan);
-  parallelRows(regionIndex[1], regionIndex[1] + static_cast<IndexValueType>(regionSize[1]), [&](IndexValueType y) {
-    std::vector<double> window[4];
-    for (IndexValueType x = regionIndex[0]; x < regionIndex[0] + static_cast<IndexValueType>(regionSize[0]); ++x)
-    {
-      const double * own = fieldAt(x, y);
-      if (std::isnan(own[0]) && std::isnan(own[2]))
+  ForEachRow(
+    threader, regionIndex[1], regionIndex[1] + static_cast<IndexValueType>(regionSize[1]), [&](IndexValueType y) {
+      std::vector<double> window[4];
+      for (IndexValueType x = regionIndex[0]; x < regionIndex[0] + static_cast<IndexValueType>(regionSize[0]); ++x)
       {
-        continue; // not covered, or hidden on both sides: nothing to take the median of
-      }
-      for (auto & values : window)
-      {
-        values.clear();
-      }
-      for (IndexValueType ny = std::max(fieldBegin[1], y - radius); ny < std::min(fieldEnd[1], y + radius + 1); ++ny)
-      {
-        for (IndexValueType nx = std::max(fieldBegin[0], x - radius); nx < std::min(fieldEnd[0], x + radius + 1); ++nx)
+        const double * own = field.At(x, y);
+        if (std::isnan(own[0]) && std::isnan(own[2]))
         {
-          const double * m = fieldAt(nx, ny);
-          for (unsigned int c = 0; c < 4; ++c)
+          continue; // not covered, or hidden on both sides: nothing to take the median of
+        }
+        MedianMove(field,
+                   x,
+                   y,
+                   static_cast<IndexValueType>(medianRadius),
+                   window,
+                   &moves[4 * (static_cast<SizeValueType>(x - regionIndex[0]) +
+                               regionSize[0] * static_cast<SizeValueType>(y - regionIndex[1]))]);
+      }
+    });
+  return moves;
+}
+
+namespace
+{
+/** The mean and covariance of a shape's samples (the third axis of a 2D shape set to 1), with a
+ * floor on the spread: a flat shape (one pixel thick) still needs an invertible covariance. */
+void
+ComputeGaussianMoments(const SphereArrays & samples, Eigen::Vector3d & mean, Eigen::Matrix3d & covariance)
+{
+  const unsigned int D = samples.Dimension;
+  const auto         n = static_cast<double>(samples.GetNumberOfSpheres());
+  mean.setZero();
+  covariance.setZero();
+  for (SizeValueType i = 0; i < samples.GetNumberOfSpheres(); ++i)
+  {
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      mean[d] += samples.Centers[i * D + d] / n;
+    }
+  }
+  for (SizeValueType i = 0; i < samples.GetNumberOfSpheres(); ++i)
+  {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      x[d] = samples.Centers[i * D + d] - mean[d];
+    }
+    covariance += x * x.transpose() / n;
+  }
+  const double floor = 1e-3 * covariance.trace() / D + std::numeric_limits<double>::min();
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    covariance(d, d) += floor;
+  }
+  if (D == 2)
+  {
+    covariance(2, 2) = 1.0;
+  }
+}
+
+/** The rotation of a similarity alignment (its matrix over its scale); throws unless the alignment
+ * is a scaled proper rotation. */
+Eigen::Matrix3d
+RotationOfSimilarity(const SphereAlignment & alignment)
+{
+  const unsigned int D = alignment.Dimension;
+  Eigen::Matrix3d    rotation = Eigen::Matrix3d::Identity();
+  for (unsigned int i = 0; i < D; ++i)
+  {
+    for (unsigned int j = 0; j < D; ++j)
+    {
+      rotation(i, j) = alignment.Matrix[i * D + j] / alignment.Scale;
+    }
+  }
+  if (!(alignment.Scale > 0.0) || !((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).norm() < 1e-6) ||
+      rotation.determinant() < 0.0)
+  {
+    throw std::invalid_argument("ShapeCorrespondence: the alignment is not a similarity (a scaled proper rotation)");
+  }
+  return rotation;
+}
+
+/** The optimal-transport map between two Gaussians' covariances, L = C^-1/2 (C^1/2 C_B C^1/2)^1/2
+ * C^-1/2 (C the first). */
+Eigen::Matrix3d
+TransportStretch(const Eigen::Matrix3d & covariance, const Eigen::Matrix3d & covarianceB)
+{
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> roots(covariance);
+  const Eigen::Matrix3d                                root = roots.operatorSqrt();
+  const Eigen::Matrix3d                                inverseRoot = roots.operatorInverseSqrt();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> middle(root * covarianceB * root);
+  return inverseRoot * middle.operatorSqrt() * inverseRoot;
+}
+
+/** The volume-weighted mean sphere radius of a model: its typical half-thickness. */
+double
+MeanRadius(const SphereArrays & s)
+{
+  double volume = 0.0;
+  double moment = 0.0;
+  for (const double r : s.Radii)
+  {
+    volume += std::pow(r, s.Dimension);
+    moment += std::pow(r, s.Dimension + 1);
+  }
+  return volume > 0.0 ? moment / volume : 0.0;
+}
+
+/** The samples of a residual field (positions and moves, D coordinates each, and weights), and the
+ * box that holds every sphere they come from. */
+struct ResidualSamples
+{
+  std::vector<double>   Positions{};
+  std::vector<double>   Moves{};
+  std::vector<double>   Weights{};
+  std::array<double, 3> Low{
+    { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
+  };
+  std::array<double, 3> High{
+    { -std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(), -std::numeric_limits<double>::max() }
+  };
+};
+
+/** Spreads the weighted moves of `samples` over the grid nodes within `reach` by a Gaussian of
+ * `sigma`, and normalises; a faint uniform sample of the mean move keeps the field defined, and
+ * smooth, everywhere. Returns D values per node, x fastest. */
+std::vector<double>
+SpreadResidual(const ResidualSamples & samples, unsigned int D, double sigma, double reach,
+               const std::array<double, 3> & origin, double spacing, const std::array<SizeValueType, 3> & size)
+{
+  SizeValueType numberOfNodes = 1;
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    numberOfNodes *= size[d];
+  }
+  const SizeValueType   strideY = size[0];
+  const SizeValueType   strideZ = size[0] * size[1];
+  const double          spread = -0.5 / (sigma * sigma);
+  std::vector<double>   weightSums(numberOfNodes, 0.0);
+  std::vector<double>   field(numberOfNodes * D, 0.0);
+  std::array<double, 3> meanMove{ { 0, 0, 0 } };
+  double                weightTotal = 0.0;
+  double                weightMaximum = 0.0;
+  for (SizeValueType k = 0; k < samples.Weights.size(); ++k)
+  {
+    const double * p = &samples.Positions[k * D];
+    const double * move = &samples.Moves[k * D];
+    const double   weight = samples.Weights[k];
+    SizeValueType  first[3] = { 0, 0, 0 };
+    SizeValueType  last[3] = { 0, 0, 0 };
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      first[d] = static_cast<SizeValueType>(std::max(0.0, std::ceil((p[d] - reach - origin[d]) / spacing)));
+      last[d] = std::min(size[d] - 1, static_cast<SizeValueType>(std::floor((p[d] + reach - origin[d]) / spacing)));
+      meanMove[d] += weight * move[d];
+    }
+    weightTotal += weight;
+    weightMaximum = std::max(weightMaximum, weight);
+    for (SizeValueType z = first[2]; z <= last[2]; ++z)
+    {
+      const double dz = D == 3 ? origin[2] + spacing * z - p[2] : 0.0;
+      for (SizeValueType y = first[1]; y <= last[1]; ++y)
+      {
+        const double dy = origin[1] + spacing * y - p[1];
+        for (SizeValueType x = first[0]; x <= last[0]; ++x)
+        {
+          const double        dx = origin[0] + spacing * x - p[0];
+          const double        w = weight * std::exp(spread * (dx * dx + dy * dy + dz * dz));
+          const SizeValueType node = z * strideZ + y * strideY + x;
+          weightSums[node] += w;
+          for (unsigned int d = 0; d < D; ++d)
           {
-            // A side's two components are NaN together; the pixel's own hidden side stays hidden.
-            if (!std::isnan(m[c]) && !std::isnan(own[c]))
-            {
-              window[c].push_back(m[c]);
-            }
+            field[node * D + d] += w * move[d];
           }
         }
       }
-      double * move = &moves[4 * (static_cast<SizeValueType>(x - regionIndex[0]) +
-                                  regionSize[0] * static_cast<SizeValueType>(y - regionIndex[1]))];
-      for (unsigned int c = 0; c < 4; ++c)
-      {
-        if (window[c].empty())
-        {
-          continue;
-        }
-        const auto middle = window[c].begin() + static_cast<std::ptrdiff_t>(window[c].size() / 2);
-        std::nth_element(window[c].begin(), middle, window[c].end());
-        move[c] = *middle;
-      }
     }
-  });
-  return moves;
+  }
+  const double faint = 1e-3 * weightMaximum;
+  for (SizeValueType node = 0; node < numberOfNodes; ++node)
+  {
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      field[node * D + d] = (field[node * D + d] + faint * meanMove[d] / weightTotal) / (weightSums[node] + faint);
+    }
+  }
+  return field;
 }
+/** The samples of the residual field of matched models: each pair's move in the aligned frame
+ * beyond the stretch, weighted by its volume. `mapA(p, q)` takes a centre of A to the aligned frame,
+ * `stretchDisplacement(q, v)` gives the stretch's move at q. */
+template <typename TMapA, typename TStretchDisplacement>
+ResidualSamples
+CollectResidualSamples(const SphereArrays & a, const SphereArrays & b, const SphereMatching & matching, double scale,
+                       const TMapA & mapA, const TStretchDisplacement & stretchDisplacement)
+{
+  const unsigned int D = a.Dimension;
+  ResidualSamples    samples;
+  for (const SpherePair & pair : matching.Pairs)
+  {
+    if (pair.A == SpherePair::None || pair.B == SpherePair::None)
+    {
+      continue;
+    }
+    if (pair.A >= a.GetNumberOfSpheres() || pair.B >= b.GetNumberOfSpheres())
+    {
+      throw std::invalid_argument("ShapeCorrespondence: the matching does not belong to these models");
+    }
+    double mapped[3];
+    mapA(&a.Centers[pair.A * D], mapped);
+    double stretchMove[3];
+    stretchDisplacement(mapped, stretchMove);
+    const double radiusA = scale * a.Radii[pair.A];
+    const double radiusB = b.Radii[pair.B];
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      const double target = b.Centers[pair.B * D + d];
+      samples.Positions.push_back(mapped[d]);
+      samples.Moves.push_back(target - mapped[d] - stretchMove[d]);
+      samples.Low[d] = std::min({ samples.Low[d], mapped[d] - radiusA, target - radiusB });
+      samples.High[d] = std::max({ samples.High[d], mapped[d] + radiusA, target + radiusB });
+    }
+    samples.Weights.push_back(std::pow(radiusA, D) + std::pow(radiusB, D));
+  }
+  if (samples.Weights.empty())
+  {
+    throw std::invalid_argument("ShapeCorrespondence: the matching has no pairs");
+  }
+  return samples;
+}
+} // namespace
 
 ShapeCorrespondence::ShapeCorrespondence(const SphereAlignment & alignment, const SphereArrays & samplesA,
                                          const SphereArrays & samplesB)
@@ -435,19 +687,7 @@ ShapeCorrespondence::ShapeCorrespondence(const SphereAlignment & alignment, cons
 
   // The alignment as a pose: scale, proper rotation, and the centres it pivots on.
   m_Scale = alignment.Scale;
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  for (unsigned int i = 0; i < D; ++i)
-  {
-    for (unsigned int j = 0; j < D; ++j)
-    {
-      rotation(i, j) = alignment.Matrix[i * D + j] / m_Scale;
-    }
-  }
-  if (!(m_Scale > 0.0) || !((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).norm() < 1e-6) ||
-      rotation.determinant() < 0.0)
-  {
-    throw std::invalid_argument("ShapeCorrespondence: the alignment is not a similarity (a scaled proper rotation)");
-  }
+  const Eigen::Matrix3d rotation = RotationOfSimilarity(alignment);
   for (unsigned int i = 0; i < D; ++i)
   {
     for (unsigned int j = 0; j < D; ++j)
@@ -455,68 +695,26 @@ ShapeCorrespondence::ShapeCorrespondence(const SphereAlignment & alignment, cons
       m_Rotation[i * D + j] = rotation(i, j);
     }
   }
-  const auto mapA = [&](const double * p, double * q) {
-    for (unsigned int i = 0; i < D; ++i)
-    {
-      q[i] = alignment.Offset[i];
-      for (unsigned int j = 0; j < D; ++j)
-      {
-        q[i] += alignment.Matrix[i * D + j] * p[j];
-      }
-    }
-  };
-  // The second-order part of the change: the optimal-transport map between the shapes' Gaussians
-  // (A's aligned), L = C'^-1/2 (C'^1/2 C_B C'^1/2)^1/2 C'^-1/2. It is symmetric positive definite,
-  // so (1 - t) I + t L stays invertible: a ball becomes an ellipsoid by stretching, not by chance
-  // pairings of its many alike spheres.
-  const auto momentsOf = [D](const SphereArrays & samples, Eigen::Vector3d & mean, Eigen::Matrix3d & covariance) {
-    const auto n = static_cast<double>(samples.GetNumberOfSpheres());
-    mean.setZero();
-    covariance.setZero();
-    for (SizeValueType i = 0; i < samples.GetNumberOfSpheres(); ++i)
-    {
-      for (unsigned int d = 0; d < D; ++d)
-      {
-        mean[d] += samples.Centers[i * D + d] / n;
-      }
-    }
-    for (SizeValueType i = 0; i < samples.GetNumberOfSpheres(); ++i)
-    {
-      Eigen::Vector3d x = Eigen::Vector3d::Zero();
-      for (unsigned int d = 0; d < D; ++d)
-      {
-        x[d] = samples.Centers[i * D + d] - mean[d];
-      }
-      covariance += x * x.transpose() / n;
-    }
-    // A flat shape (one pixel thick) still needs an invertible spread.
-    const double floor = 1e-3 * covariance.trace() / D + std::numeric_limits<double>::min();
-    for (unsigned int d = 0; d < D; ++d)
-    {
-      covariance(d, d) += floor;
-    }
-    if (D == 2)
-    {
-      covariance(2, 2) = 1.0;
-    }
-  };
   Eigen::Vector3d meanA;
   Eigen::Vector3d meanB;
   Eigen::Matrix3d covarianceA;
   Eigen::Matrix3d covarianceB;
-  momentsOf(samplesA, meanA, covarianceA);
-  momentsOf(samplesB, meanB, covarianceB);
-  for (unsigned int d = 0; d < D; ++d)
+  ComputeGaussianMoments(samplesA, meanA, covarianceA);
+  ComputeGaussianMoments(samplesB, meanB, covarianceB);
+  for (unsigned int i = 0; i < D; ++i)
   {
-    m_CenterA[d] = meanA[d];
+    m_CenterA[i] = meanA[i];
+    m_CenterB[i] = alignment.Offset[i];
+    for (unsigned int j = 0; j < D; ++j)
+    {
+      m_CenterB[i] += alignment.Matrix[i * D + j] * meanA[j];
+    }
   }
-  mapA(m_CenterA.data(), m_CenterB.data());
-  const Eigen::Matrix3d aligned = m_Scale * m_Scale * rotation * covarianceA * rotation.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> alignedRoots(aligned);
-  const Eigen::Matrix3d                                root = alignedRoots.operatorSqrt();
-  const Eigen::Matrix3d                                inverseRoot = alignedRoots.operatorInverseSqrt();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> middle(root * covarianceB * root);
-  const Eigen::Matrix3d                                stretch = inverseRoot * middle.operatorSqrt() * inverseRoot;
+  // The second-order part of the change: the optimal-transport map between the shapes' Gaussians
+  // (A's aligned). It is symmetric positive definite, so (1 - t) I + t L stays invertible: a ball
+  // becomes an ellipsoid by stretching, not by chance pairings of its many alike spheres.
+  const Eigen::Matrix3d stretch =
+    TransportStretch(m_Scale * m_Scale * rotation * covarianceA * rotation.transpose(), covarianceB);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> stretchRoots(stretch);
   Eigen::Matrix<double, 3, 3, Eigen::RowMajor>::Map(m_StretchAxes.data()) = stretchRoots.eigenvectors();
   for (unsigned int k = 0; k < 3; ++k)
@@ -551,24 +749,13 @@ ShapeCorrespondence::AddSphereResidual(const SphereArrays & a, const SphereArray
   {
     throw std::invalid_argument("ShapeCorrespondence: sigma must be >= 0 and finite");
   }
-  // The typical half-thickness of the shapes: the volume-weighted mean sphere radius of each model,
-  // in the aligned frame.
-  const auto meanRadius = [D](const SphereArrays & s) {
-    double volume = 0.0;
-    double moment = 0.0;
-    for (const double r : s.Radii)
-    {
-      volume += std::pow(r, D);
-      moment += std::pow(r, D + 1);
-    }
-    return volume > 0.0 ? moment / volume : 0.0;
-  };
-  m_Sigma = sigma > 0.0 ? sigma : m_Scale * meanRadius(a) + meanRadius(b);
+  // By default the typical half-thickness of the shapes, in the aligned frame.
+  m_Sigma = sigma > 0.0 ? sigma : m_Scale * MeanRadius(a) + MeanRadius(b);
   if (!(m_Sigma > 0.0) || !std::isfinite(m_Sigma))
   {
     throw std::invalid_argument("ShapeCorrespondence: the models have no volume");
   }
-  const auto mapA = [&](const double * p, double * q) {
+  const auto mapA = [this, D](const double * p, double * q) {
     for (unsigned int i = 0; i < D; ++i)
     {
       q[i] = m_CenterB[i];
@@ -578,46 +765,8 @@ ShapeCorrespondence::AddSphereResidual(const SphereArrays & a, const SphereArray
       }
     }
   };
-
-  // The samples of the residual field: each pair's move in the aligned frame beyond the stretch,
-  // weighted by its volume.
-  std::vector<double>   positions;
-  std::vector<double>   moves;
-  std::vector<double>   weights;
-  std::array<double, 3> low{
-    { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
-  };
-  std::array<double, 3> high{ { -low[0], -low[0], -low[0] } };
-  for (const SpherePair & pair : matching.Pairs)
-  {
-    if (pair.A == SpherePair::None || pair.B == SpherePair::None)
-    {
-      continue;
-    }
-    if (pair.A >= a.GetNumberOfSpheres() || pair.B >= b.GetNumberOfSpheres())
-    {
-      throw std::invalid_argument("ShapeCorrespondence: the matching does not belong to these models");
-    }
-    double mapped[3];
-    mapA(&a.Centers[pair.A * D], mapped);
-    double stretchMove[3];
-    this->StretchDisplacement(mapped, stretchMove);
-    const double radiusA = m_Scale * a.Radii[pair.A];
-    const double radiusB = b.Radii[pair.B];
-    for (unsigned int d = 0; d < D; ++d)
-    {
-      const double target = b.Centers[pair.B * D + d];
-      positions.push_back(mapped[d]);
-      moves.push_back(target - mapped[d] - stretchMove[d]);
-      low[d] = std::min({ low[d], mapped[d] - radiusA, target - radiusB });
-      high[d] = std::max({ high[d], mapped[d] + radiusA, target + radiusB });
-    }
-    weights.push_back(std::pow(radiusA, D) + std::pow(radiusB, D));
-  }
-  if (weights.empty())
-  {
-    throw std::invalid_argument("ShapeCorrespondence: the matching has no pairs");
-  }
+  const ResidualSamples samples = CollectResidualSamples(
+    a, b, matching, m_Scale, mapA, [this](const double * q, double * v) { this->StretchDisplacement(q, v); });
 
   // Grid over all spheres plus the Gaussian's reach; far points clamp to its border.
   const double reach = 3.0 * m_Sigma;
@@ -625,73 +774,23 @@ ShapeCorrespondence::AddSphereResidual(const SphereArrays & a, const SphereArray
   double nodes = 1.0;
   for (unsigned int d = 0; d < D; ++d)
   {
-    nodes *= (high[d] - low[d] + 2.0 * reach) / m_GridSpacing + 1.0;
+    nodes *= (samples.High[d] - samples.Low[d] + 2.0 * reach) / m_GridSpacing + 1.0;
   }
   constexpr double maximumNodes = 4.0e6;
   if (nodes > maximumNodes)
   {
     m_GridSpacing *= std::pow(nodes / maximumNodes, 1.0 / D);
   }
-  SizeValueType numberOfNodes = 1;
   for (unsigned int d = 0; d < D; ++d)
   {
-    m_GridOrigin[d] = low[d] - reach;
-    m_GridSize[d] = static_cast<SizeValueType>(std::ceil((high[d] - low[d] + 2.0 * reach) / m_GridSpacing)) + 1;
-    numberOfNodes *= m_GridSize[d];
+    m_GridOrigin[d] = samples.Low[d] - reach;
+    m_GridSize[d] =
+      static_cast<SizeValueType>(std::ceil((samples.High[d] - samples.Low[d] + 2.0 * reach) / m_GridSpacing)) + 1;
   }
-  std::vector<double> weightSums(numberOfNodes, 0.0);
-  m_Field.assign(numberOfNodes * D, 0.0);
+  m_Field = SpreadResidual(samples, D, m_Sigma, reach, m_GridOrigin, m_GridSpacing, m_GridSize);
   m_HasResidual = true;
-  const SizeValueType   strideY = m_GridSize[0];
-  const SizeValueType   strideZ = m_GridSize[0] * m_GridSize[1];
-  const double          spread = -0.5 / (m_Sigma * m_Sigma);
-  std::array<double, 3> meanMove{ { 0, 0, 0 } };
-  double                weightTotal = 0.0;
-  double                weightMaximum = 0.0;
-  for (SizeValueType k = 0; k < weights.size(); ++k)
-  {
-    const double * p = &positions[k * D];
-    SizeValueType  first[3] = { 0, 0, 0 };
-    SizeValueType  last[3] = { 0, 0, 0 };
-    for (unsigned int d = 0; d < D; ++d)
-    {
-      first[d] = static_cast<SizeValueType>(std::max(0.0, std::ceil((p[d] - reach - m_GridOrigin[d]) / m_GridSpacing)));
-      last[d] = std::min(m_GridSize[d] - 1,
-                         static_cast<SizeValueType>(std::floor((p[d] + reach - m_GridOrigin[d]) / m_GridSpacing)));
-      meanMove[d] += weights[k] * moves[k * D + d];
-    }
-    weightTotal += weights[k];
-    weightMaximum = std::max(weightMaximum, weights[k]);
-    for (SizeValueType z = first[2]; z <= last[2]; ++z)
-    {
-      const double dz = D == 3 ? m_GridOrigin[2] + m_GridSpacing * z - p[2] : 0.0;
-      for (SizeValueType y = first[1]; y <= last[1]; ++y)
-      {
-        const double dy = m_GridOrigin[1] + m_GridSpacing * y - p[1];
-        for (SizeValueType x = first[0]; x <= last[0]; ++x)
-        {
-          const double        dx = m_GridOrigin[0] + m_GridSpacing * x - p[0];
-          const double        w = weights[k] * std::exp(spread * (dx * dx + dy * dy + dz * dz));
-          const SizeValueType node = z * strideZ + y * strideY + x;
-          weightSums[node] += w;
-          for (unsigned int d = 0; d < D; ++d)
-          {
-            m_Field[node * D + d] += w * moves[k * D + d];
-          }
-        }
-      }
-    }
-  }
-  // A faint uniform sample of the mean move keeps the field defined, and smooth, everywhere.
-  const double faint = 1e-3 * weightMaximum;
-  for (SizeValueType node = 0; node < numberOfNodes; ++node)
-  {
-    for (unsigned int d = 0; d < D; ++d)
-    {
-      m_Field[node * D + d] = (m_Field[node * D + d] + faint * meanMove[d] / weightTotal) / (weightSums[node] + faint);
-    }
-  }
 }
+
 
 void
 ShapeCorrespondence::StretchDisplacement(const double * q, double * v) const
