@@ -737,6 +737,136 @@ RegisterSpheres(const SphereArrays & fixed, const SphereArrays & moving, const R
   return best;
 }
 
+namespace
+{
+/** A grid of cells over a union of spheres, each listing the spheres whose boxes reach it: for the
+ * test whether a point lies inside another sphere. At most 64 cells along the longest side. */
+class SphereBoxGrid
+{
+public:
+  SphereBoxGrid(const SphereArrays & spheres, const Vector & lower, const Vector & upper, double meanRadius)
+    : m_Dimension(spheres.Dimension)
+    , m_Lower(lower)
+    , m_Cell(std::max(meanRadius, (upper - lower).maxCoeff() / 64.0))
+  {
+    const unsigned int D = m_Dimension;
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      m_Cells[d] = static_cast<SizeValueType>((upper[d] - lower[d]) / m_Cell) + 1;
+    }
+    m_Lists.resize(m_Cells[0] * m_Cells[1] * m_Cells[2]);
+    for (SizeValueType i = 0; i < spheres.GetNumberOfSpheres(); ++i)
+    {
+      std::array<SizeValueType, 3> low{ { 0, 0, 0 } };
+      std::array<SizeValueType, 3> high{ { 0, 0, 0 } };
+      for (unsigned int d = 0; d < D; ++d)
+      {
+        low[d] = CellOf(spheres.Centers[i * D + d] - spheres.Radii[i], d);
+        high[d] = CellOf(spheres.Centers[i * D + d] + spheres.Radii[i], d);
+      }
+      for (SizeValueType z = low[2]; z <= high[2]; ++z)
+      {
+        for (SizeValueType y = low[1]; y <= high[1]; ++y)
+        {
+          for (SizeValueType x = low[0]; x <= high[0]; ++x)
+          {
+            m_Lists[(z * m_Cells[1] + y) * m_Cells[0] + x].push_back(i);
+          }
+        }
+      }
+    }
+  }
+
+  /** The spheres whose boxes reach the cell of point p. */
+  const std::vector<SizeValueType> &
+  SpheresNear(const double * p) const
+  {
+    std::array<SizeValueType, 3> at{ { 0, 0, 0 } };
+    for (unsigned int d = 0; d < m_Dimension; ++d)
+    {
+      at[d] = CellOf(p[d], d);
+    }
+    return m_Lists[(at[2] * m_Cells[1] + at[1]) * m_Cells[0] + at[0]];
+  }
+
+private:
+  SizeValueType
+  CellOf(double x, unsigned int d) const
+  {
+    return std::min<SizeValueType>(m_Cells[d] - 1,
+                                   static_cast<SizeValueType>(std::max(0.0, (x - m_Lower[d]) / m_Cell)));
+  }
+
+  unsigned int                            m_Dimension;
+  Vector                                  m_Lower;
+  double                                  m_Cell;
+  std::array<SizeValueType, 3>            m_Cells{ { 1, 1, 1 } };
+  std::vector<std::vector<SizeValueType>> m_Lists{};
+};
+
+/** Direction k of `count` evenly spread ones, scaled by r about c: equal angles on a circle, a
+ * Fibonacci lattice on a sphere. */
+std::array<double, 3>
+SurfacePoint(unsigned int D, const double * c, double r, SizeValueType k, SizeValueType count)
+{
+  std::array<double, 3> p{ { 0, 0, 0 } };
+  if (D == 2)
+  {
+    const double angle = 2.0 * Math::pi * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
+    p[0] = c[0] + r * std::cos(angle);
+    p[1] = c[1] + r * std::sin(angle);
+    return p;
+  }
+  const double z = 1.0 - 2.0 * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
+  const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
+  const double angle = 2.39996322972865332 * static_cast<double>(k); // the golden angle
+  p[0] = c[0] + r * ring * std::cos(angle);
+  p[1] = c[1] + r * ring * std::sin(angle);
+  p[2] = c[2] + r * z;
+  return p;
+}
+
+/** The exposed samples of every sphere, about `spacing` apart on its surface: those strictly
+ * inside no other sphere (a relative margin, so that spheres meeting at a sample both keep it). */
+std::vector<double>
+ExposedSamples(const SphereArrays & spheres, const SphereBoxGrid & grid, double spacing)
+{
+  const unsigned int  D = spheres.Dimension;
+  const double        unitMeasure = D == 3 ? 4.0 * Math::pi : 2.0 * Math::pi;
+  std::vector<double> samples;
+  for (SizeValueType i = 0; i < spheres.GetNumberOfSpheres(); ++i)
+  {
+    const double   r = spheres.Radii[i];
+    const double * c = &spheres.Centers[i * D];
+    const auto     count = std::max<SizeValueType>(
+      D == 3 ? 8 : 6, static_cast<SizeValueType>(std::round(unitMeasure * std::pow(r / spacing, D - 1))));
+    for (SizeValueType k = 0; k < count; ++k)
+    {
+      const std::array<double, 3> p = SurfacePoint(D, c, r, k, count);
+      bool                        covered = false;
+      for (const SizeValueType j : grid.SpheresNear(p.data()))
+      {
+        double squared = 0.0;
+        for (unsigned int d = 0; d < D; ++d)
+        {
+          squared += (p[d] - spheres.Centers[j * D + d]) * (p[d] - spheres.Centers[j * D + d]);
+        }
+        if (j != i && squared < spheres.Radii[j] * spheres.Radii[j] * (1.0 - 1e-9))
+        {
+          covered = true;
+          break;
+        }
+      }
+      if (!covered)
+      {
+        samples.insert(samples.end(), p.begin(), p.begin() + D);
+      }
+    }
+  }
+  return samples;
+}
+} // namespace
+
 std::vector<double>
 SampleUnionBoundary(const SphereArrays & spheres, SizeValueType maximumNumberOfSamples)
 {
@@ -763,110 +893,21 @@ SampleUnionBoundary(const SphereArrays & spheres, SizeValueType maximumNumberOfS
     lower = lower.cwiseMin(c - Vector::Constant(D, r));
     upper = upper.cwiseMax(c + Vector::Constant(D, r));
   }
-  const double unitMeasure = D == 3 ? 4.0 * Math::pi : 2.0 * Math::pi;
+  const double        unitMeasure = D == 3 ? 4.0 * Math::pi : 2.0 * Math::pi;
+  const SphereBoxGrid grid(spheres, lower, upper, meanRadius);
 
-  // A grid of cells over the union, each listing the spheres whose boxes reach it, for the test
-  // whether a sample lies inside another sphere. At most 64 cells along the longest side.
-  const double                 cell = std::max(meanRadius, (upper - lower).maxCoeff() / 64.0);
-  std::array<SizeValueType, 3> cells{ { 1, 1, 1 } };
-  for (unsigned int d = 0; d < D; ++d)
-  {
-    cells[d] = static_cast<SizeValueType>((upper[d] - lower[d]) / cell) + 1;
-  }
-  const auto cellOf = [&](double x, unsigned int d) {
-    return std::min<SizeValueType>(cells[d] - 1, static_cast<SizeValueType>(std::max(0.0, (x - lower[d]) / cell)));
-  };
-  std::vector<std::vector<SizeValueType>> grid(cells[0] * cells[1] * cells[2]);
-  for (SizeValueType i = 0; i < n; ++i)
-  {
-    std::array<SizeValueType, 3> low{ { 0, 0, 0 } };
-    std::array<SizeValueType, 3> high{ { 0, 0, 0 } };
-    for (unsigned int d = 0; d < D; ++d)
-    {
-      low[d] = cellOf(spheres.Centers[i * D + d] - spheres.Radii[i], d);
-      high[d] = cellOf(spheres.Centers[i * D + d] + spheres.Radii[i], d);
-    }
-    for (SizeValueType z = low[2]; z <= high[2]; ++z)
-    {
-      for (SizeValueType y = low[1]; y <= high[1]; ++y)
-      {
-        for (SizeValueType x = low[0]; x <= high[0]; ++x)
-        {
-          grid[(z * cells[1] + y) * cells[0] + x].push_back(i);
-        }
-      }
-    }
-  }
-
-  // The exposed samples of every sphere, `spacing` apart on its surface.
-  const auto sampleAt = [&](double spacing) {
-    std::vector<double> samples;
-    for (SizeValueType i = 0; i < n; ++i)
-    {
-      const double   r = spheres.Radii[i];
-      const double * c = &spheres.Centers[i * D];
-      // Evenly spread directions: equal angles on a circle, a Fibonacci lattice on a sphere.
-      const auto count = std::max<SizeValueType>(
-        D == 3 ? 8 : 6, static_cast<SizeValueType>(std::round(unitMeasure * std::pow(r / spacing, D - 1))));
-      for (SizeValueType k = 0; k < count; ++k)
-      {
-        std::array<double, 3> p{ { 0, 0, 0 } };
-        if (D == 2)
-        {
-          const double angle = 2.0 * Math::pi * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
-          p[0] = c[0] + r * std::cos(angle);
-          p[1] = c[1] + r * std::sin(angle);
-        }
-        else
-        {
-          const double z = 1.0 - 2.0 * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
-          const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
-          const double angle = 2.39996322972865332 * static_cast<double>(k); // the golden angle
-          p[0] = c[0] + r * ring * std::cos(angle);
-          p[1] = c[1] + r * ring * std::sin(angle);
-          p[2] = c[2] + r * z;
-        }
-        std::array<SizeValueType, 3> at{ { 0, 0, 0 } };
-        for (unsigned int d = 0; d < D; ++d)
-        {
-          at[d] = cellOf(p[d], d);
-        }
-        bool covered = false;
-        for (const SizeValueType j : grid[(at[2] * cells[1] + at[1]) * cells[0] + at[0]])
-        {
-          double squared = 0.0;
-          for (unsigned int d = 0; d < D; ++d)
-          {
-            squared += (p[d] - spheres.Centers[j * D + d]) * (p[d] - spheres.Centers[j * D + d]);
-          }
-          // Strictly inside another sphere (a relative margin, so that spheres meeting at a sample
-          // both keep it).
-          if (j != i && squared < spheres.Radii[j] * spheres.Radii[j] * (1.0 - 1e-9))
-          {
-            covered = true;
-            break;
-          }
-        }
-        if (!covered)
-        {
-          samples.insert(samples.end(), p.begin(), p.begin() + D);
-        }
-      }
-    }
-    return samples;
-  };
   // First about four raw samples for every one wanted; where most of the spheres' surfaces lie
   // inside others (a dense union), once more, finer, so that about as many as wanted are exposed
   // (at most 64 raw samples for each).
   const double initialSpacing =
     std::pow(unitMeasure * totalMeasure / (4.0 * static_cast<double>(maximumNumberOfSamples)), 1.0 / (D - 1));
-  std::vector<double> samples = sampleAt(initialSpacing);
+  std::vector<double> samples = ExposedSamples(spheres, grid, initialSpacing);
   const SizeValueType exposed = samples.size() / D;
   if (exposed < maximumNumberOfSamples)
   {
     const double shortfall =
       std::max(1.0 / 16.0, static_cast<double>(std::max<SizeValueType>(exposed, 1)) / maximumNumberOfSamples);
-    samples = sampleAt(initialSpacing * std::pow(shortfall, 1.0 / (D - 1)));
+    samples = ExposedSamples(spheres, grid, initialSpacing * std::pow(shortfall, 1.0 / (D - 1)));
   }
   // Evenly thinned to the number wanted.
   const SizeValueType found = samples.size() / D;
@@ -884,6 +925,120 @@ SampleUnionBoundary(const SphereArrays & spheres, SizeValueType maximumNumberOfS
   return samples;
 }
 
+namespace
+{
+/** Sample points, and their indices among all, for each label. */
+struct SamplesByLabel
+{
+  SamplesByLabel(unsigned int D, const std::vector<double> & points, const std::vector<SizeValueType> & labels)
+  {
+    for (SizeValueType j = 0; j < labels.size(); ++j)
+    {
+      Points[labels[j]].insert(Points[labels[j]].end(), &points[D * j], &points[D * j] + D);
+      Indices[labels[j]].push_back(j);
+    }
+  }
+
+  std::map<SizeValueType, std::vector<double>>        Points{};
+  std::map<SizeValueType, std::vector<SizeValueType>> Indices{};
+};
+
+/** A pair of samples (of A, of B) and its squared distance. */
+using ClosestPair = std::pair<double, std::pair<SizeValueType, SizeValueType>>;
+
+/** Each sample of A that has a label of B, mapped (`mapped`), with the nearest sample of B of its
+ * label. */
+std::vector<ClosestPair>
+ClosestPairs(unsigned int D, const std::vector<double> & mapped,
+             const std::map<SizeValueType, std::vector<SizeValueType>> & labelIndicesA, const SamplesByLabel & b)
+{
+  std::vector<ClosestPair> pairs;
+  for (const auto & [label, indices] : labelIndicesA)
+  {
+    std::vector<double> queries;
+    queries.reserve(D * indices.size());
+    for (const SizeValueType i : indices)
+    {
+      queries.insert(queries.end(), &mapped[D * i], &mapped[D * i] + D);
+    }
+    const SparseCosts nearest = NearestCandidates(D, queries, b.Points.at(label), 1, false);
+    for (SizeValueType q = 0; q < indices.size(); ++q)
+    {
+      const SizeValueType edge = nearest.Offsets[q];
+      pairs.push_back({ nearest.Costs[edge], { indices[q], b.Indices.at(label)[nearest.Columns[edge]] } });
+    }
+  }
+  return pairs;
+}
+
+/** The transform of `kind` that fits the kept pairs best, A's samples scaled by `keptScale` before
+ * the fit and the transform after. */
+SphereAlignment
+FitToPairs(unsigned int D, UnionOfSpheresTransformKind kind, double keptScale, const std::vector<ClosestPair> & pairs,
+           const std::vector<double> & pointsA, const std::vector<double> & pointsB)
+{
+  std::vector<double> scaledA;
+  std::vector<double> matchedB;
+  for (const auto & pair : pairs)
+  {
+    for (unsigned int d = 0; d < D; ++d)
+    {
+      scaledA.push_back(keptScale * pointsA[D * pair.second.first + d]);
+      matchedB.push_back(pointsB[D * pair.second.second + d]);
+    }
+  }
+  const SphereAlignment fitted = FitTransform(D, kind, scaledA.data(), matchedB.data(), nullptr, pairs.size());
+  SphereAlignment       alignment = fitted;
+  for (unsigned int k = 0; k < D * D; ++k)
+  {
+    alignment.Matrix[k] = keptScale * fitted.Matrix[k];
+  }
+  alignment.Scale = keptScale * fitted.Scale;
+  return alignment;
+}
+
+/** The largest extent of the points along an axis, times `scale`. */
+double
+ScaledExtent(unsigned int D, const std::vector<double> & points, double scale)
+{
+  double extent = 0.0;
+  for (unsigned int d = 0; d < D; ++d)
+  {
+    double low = std::numeric_limits<double>::infinity();
+    double high = -low;
+    for (SizeValueType i = 0; i < points.size() / D; ++i)
+    {
+      low = std::min(low, points[D * i + d]);
+      high = std::max(high, points[D * i + d]);
+    }
+    extent = std::max(extent, scale * (high - low));
+  }
+  return extent;
+}
+
+/** Maps the points by the alignment into `mapped`; returns the largest coordinate change. */
+double
+MapPoints(const SphereAlignment & alignment, const std::vector<double> & points, std::vector<double> & mapped)
+{
+  const unsigned int D = alignment.Dimension;
+  double             moved = 0.0;
+  for (SizeValueType i = 0; i < points.size() / D; ++i)
+  {
+    for (unsigned int r = 0; r < D; ++r)
+    {
+      double next = alignment.Offset[r];
+      for (unsigned int c = 0; c < D; ++c)
+      {
+        next += alignment.Matrix[r * D + c] * points[D * i + c];
+      }
+      moved = std::max(moved, std::abs(next - mapped[D * i + r]));
+      mapped[D * i + r] = next;
+    }
+  }
+  return moved;
+}
+} // namespace
+
 SphereAlignment
 RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<double> & pointsA,
                                const std::vector<SizeValueType> & labelsA, const std::vector<double> & pointsB,
@@ -897,17 +1052,11 @@ RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<
     throw std::invalid_argument("RefineAlignmentByClosestPoints: bad dimension, arrays or trim fraction");
   }
   // The samples of B by label, for nearest-sample searches within a label.
-  std::map<SizeValueType, std::vector<double>>        labelPointsB;
-  std::map<SizeValueType, std::vector<SizeValueType>> labelIndicesB;
-  for (SizeValueType j = 0; j < labelsB.size(); ++j)
-  {
-    labelPointsB[labelsB[j]].insert(labelPointsB[labelsB[j]].end(), &pointsB[D * j], &pointsB[D * j] + D);
-    labelIndicesB[labelsB[j]].push_back(j);
-  }
+  const SamplesByLabel                                b(D, pointsB, labelsB);
   std::map<SizeValueType, std::vector<SizeValueType>> labelIndicesA;
   for (SizeValueType i = 0; i < labelsA.size(); ++i)
   {
-    if (labelPointsB.count(labelsA[i]))
+    if (b.Points.count(labelsA[i]))
     {
       labelIndicesA[labelsA[i]].push_back(i);
     }
@@ -916,89 +1065,24 @@ RefineAlignmentByClosestPoints(const SphereAlignment & start, const std::vector<
   {
     throw std::invalid_argument("RefineAlignmentByClosestPoints: the shapes have no label in common");
   }
-  double extent = 0.0;
-  for (unsigned int d = 0; d < D; ++d)
-  {
-    double low = std::numeric_limits<double>::infinity();
-    double high = -low;
-    for (SizeValueType i = 0; i < labelsA.size(); ++i)
-    {
-      low = std::min(low, pointsA[D * i + d]);
-      high = std::max(high, pointsA[D * i + d]);
-    }
-    extent = std::max(extent, start.Scale * (high - low));
-  }
-
-  SphereAlignment alignment = start;
-  const auto      map = [&](SizeValueType i, double * out) {
-    for (unsigned int r = 0; r < D; ++r)
-    {
-      out[r] = alignment.Offset[r];
-      for (unsigned int c = 0; c < D; ++c)
-      {
-        out[r] += alignment.Matrix[r * D + c] * pointsA[D * i + c];
-      }
-    }
-  };
-  std::vector<double> mapped(D * labelsA.size());
-  for (SizeValueType i = 0; i < labelsA.size(); ++i)
-  {
-    map(i, &mapped[D * i]);
-  }
+  const double extent = ScaledExtent(D, pointsA, start.Scale);
+  // A rigid refinement keeps the start's scale: A is scaled by it before the fit.
+  const double        keptScale = kind == UnionOfSpheresTransformKind::Rigid ? start.Scale : 1.0;
+  SphereAlignment     alignment = start;
+  std::vector<double> mapped(D * labelsA.size(), 0.0);
+  MapPoints(alignment, pointsA, mapped);
   for (unsigned int iteration = 0; iteration < iterations; ++iteration)
   {
-    // Pairs (sample of A, nearest sample of B of its label) and their squared distances.
-    std::vector<std::pair<double, std::pair<SizeValueType, SizeValueType>>> pairs;
-    for (const auto & [label, indices] : labelIndicesA)
-    {
-      std::vector<double> queries;
-      queries.reserve(D * indices.size());
-      for (const SizeValueType i : indices)
-      {
-        queries.insert(queries.end(), &mapped[D * i], &mapped[D * i] + D);
-      }
-      const SparseCosts nearest = NearestCandidates(D, queries, labelPointsB.at(label), 1, false);
-      for (SizeValueType q = 0; q < indices.size(); ++q)
-      {
-        const SizeValueType edge = nearest.Offsets[q];
-        pairs.push_back({ nearest.Costs[edge], { indices[q], labelIndicesB.at(label)[nearest.Columns[edge]] } });
-      }
-    }
+    std::vector<ClosestPair> pairs = ClosestPairs(D, mapped, labelIndicesA, b);
     // Leave out the farthest pairs (parts that have no counterpart); ties go by index.
     const auto kept = static_cast<SizeValueType>(std::ceil((1.0 - trimFraction) * static_cast<double>(pairs.size())));
     std::nth_element(pairs.begin(), pairs.begin() + (kept - 1), pairs.end());
     pairs.resize(kept);
-    // A rigid refinement keeps the start's scale: A is scaled by it before the fit.
-    const double        keptScale = kind == UnionOfSpheresTransformKind::Rigid ? start.Scale : 1.0;
-    std::vector<double> scaledA;
-    std::vector<double> matchedB;
-    for (const auto & pair : pairs)
-    {
-      for (unsigned int d = 0; d < D; ++d)
-      {
-        scaledA.push_back(keptScale * pointsA[D * pair.second.first + d]);
-        matchedB.push_back(pointsB[D * pair.second.second + d]);
-      }
-    }
-    const SphereAlignment fitted = FitTransform(D, kind, scaledA.data(), matchedB.data(), nullptr, kept);
-    for (unsigned int k = 0; k < D * D; ++k)
-    {
-      alignment.Matrix[k] = keptScale * fitted.Matrix[k];
-    }
+    const SphereAlignment fitted = FitToPairs(D, kind, keptScale, pairs, pointsA, pointsB);
+    std::copy_n(fitted.Matrix.begin(), D * D, alignment.Matrix.begin());
     alignment.Offset = fitted.Offset;
-    alignment.Scale = keptScale * fitted.Scale;
-    double moved = 0.0;
-    for (SizeValueType i = 0; i < labelsA.size(); ++i)
-    {
-      double next[3];
-      map(i, next);
-      for (unsigned int d = 0; d < D; ++d)
-      {
-        moved = std::max(moved, std::abs(next[d] - mapped[D * i + d]));
-        mapped[D * i + d] = next[d];
-      }
-    }
-    if (moved <= 1e-6 * extent)
+    alignment.Scale = fitted.Scale;
+    if (MapPoints(alignment, pointsA, mapped) <= 1e-6 * extent)
     {
       break;
     }
