@@ -174,6 +174,140 @@ CheckMesh(const TriangleMeshArrays & mesh)
     }
   }
 }
+/** The mesh's edges (each once, with its length) and the points its triangles use. */
+struct MeshEdges
+{
+  std::map<std::pair<SizeValueType, SizeValueType>, double> Lengths{};
+  std::vector<bool>                                         Used{};
+};
+
+/** The number of parts an edge of `length` is cut into at `spacing`. */
+double
+Divisions(double length, double spacing)
+{
+  return std::max(1.0, std::ceil(length / spacing));
+}
+
+/** The edges of the mesh, and an estimate of its samples at `spacing` (the used points, the
+ * edges' inner points and the triangles' inner points): counted before sampling, so that a spacing
+ * far too fine is refused instead of exhausting memory. */
+MeshEdges
+CollectEdges(const TriangleMeshArrays & mesh, double spacing, double & estimate)
+{
+  MeshEdges edges;
+  edges.Used.assign(mesh.Points.size() / 3, false);
+  estimate = 0.0;
+  for (SizeValueType t = 0; t < mesh.Triangles.size() / 3; ++t)
+  {
+    const SizeValueType * v = &mesh.Triangles[3 * t];
+    double                longest = 0.0;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      edges.Used[v[k]] = true;
+      const double length = Distance(PointOf(mesh, v[k]), PointOf(mesh, v[(k + 1) % 3]));
+      edges.Lengths[std::minmax(v[k], v[(k + 1) % 3])] = length;
+      longest = std::max(longest, length);
+    }
+    const double n = Divisions(longest, spacing);
+    estimate += (n - 1.0) * (n - 2.0) / 2.0;
+  }
+  for (const auto & edge : edges.Lengths)
+  {
+    estimate += Divisions(edge.second, spacing) - 1.0;
+  }
+  estimate += static_cast<double>(std::count(edges.Used.begin(), edges.Used.end(), true));
+  return edges;
+}
+
+/** Appends the points a + u (b - a) + w (c - a) of the triangle's inner lattice of n divisions. */
+void
+AddTriangleInterior(const std::array<double, 3> & a, const std::array<double, 3> & b, const std::array<double, 3> & c,
+                    double n, std::vector<double> & samples)
+{
+  for (double i = 1.0; i + 1.0 < n; ++i)
+  {
+    for (double j = 1.0; i + j < n; ++j)
+    {
+      const double u = i / n;
+      const double w = j / n;
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        samples.push_back(a[d] + u * (b[d] - a[d]) + w * (c[d] - a[d]));
+      }
+    }
+  }
+}
+
+/** The samples of the mesh's surface at most `spacing` apart: its used points, the inner points of
+ * its edges and of its triangles. */
+std::vector<double>
+SampleSurface(const TriangleMeshArrays & mesh, const MeshEdges & edges, double spacing, double estimate)
+{
+  std::vector<double> samples;
+  samples.reserve(3 * static_cast<std::size_t>(estimate));
+  for (SizeValueType i = 0; i < edges.Used.size(); ++i)
+  {
+    if (edges.Used[i])
+    {
+      const auto p = PointOf(mesh, i);
+      samples.insert(samples.end(), p.begin(), p.end());
+    }
+  }
+  for (const auto & [edge, length] : edges.Lengths)
+  {
+    const double n = Divisions(length, spacing);
+    const auto   a = PointOf(mesh, edge.first);
+    const auto   b = PointOf(mesh, edge.second);
+    for (double k = 1.0; k < n; ++k)
+    {
+      const double u = k / n;
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        samples.push_back(a[d] + u * (b[d] - a[d]));
+      }
+    }
+  }
+  for (SizeValueType t = 0; t < mesh.Triangles.size() / 3; ++t)
+  {
+    // Corners in index order, so that the samples do not depend on the triangle's orientation.
+    std::array<SizeValueType, 3> corners{
+      { mesh.Triangles[3 * t], mesh.Triangles[3 * t + 1], mesh.Triangles[3 * t + 2] }
+    };
+    std::sort(corners.begin(), corners.end());
+    const auto a = PointOf(mesh, corners[0]);
+    const auto b = PointOf(mesh, corners[1]);
+    const auto c = PointOf(mesh, corners[2]);
+    AddTriangleInterior(
+      a, b, c, Divisions(std::max({ Distance(a, b), Distance(b, c), Distance(c, a) }), spacing), samples);
+  }
+  return samples;
+}
+
+/** The inside test of the mesh's triangles, its rays longer than the mesh's bounding box. */
+InsideTest
+MakeInsideTest(const TriangleMeshArrays & mesh)
+{
+  std::array<double, 3> min = PointOf(mesh, mesh.Triangles[0]);
+  std::array<double, 3> max = min;
+  std::vector<Triangle> triangles;
+  triangles.reserve(mesh.Triangles.size() / 3);
+  for (SizeValueType t = 0; t < mesh.Triangles.size() / 3; ++t)
+  {
+    const auto a = PointOf(mesh, mesh.Triangles[3 * t]);
+    const auto b = PointOf(mesh, mesh.Triangles[3 * t + 1]);
+    const auto c = PointOf(mesh, mesh.Triangles[3 * t + 2]);
+    for (const auto & p : { a, b, c })
+    {
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        min[d] = std::min(min[d], p[d]);
+        max[d] = std::max(max[d], p[d]);
+      }
+    }
+    triangles.emplace_back(Point(a[0], a[1], a[2]), Point(b[0], b[1], b[2]), Point(c[0], c[1], c[2]));
+  }
+  return InsideTest(std::move(triangles), 2.0 * Distance(min, max));
+}
 } // namespace
 
 DelaunaySpheres
@@ -185,32 +319,8 @@ ComputeMeshSpheres(const TriangleMeshArrays & mesh, double spacing, SizeValueTyp
   {
     throw std::invalid_argument("the sampling spacing must be positive and finite");
   }
-  const SizeValueType numberOfTriangles = mesh.Triangles.size() / 3;
-
-  // Count before sampling, so a spacing far too fine is refused instead of exhausting memory.
-  const auto divisions = [spacing](double length) { return std::max(1.0, std::ceil(length / spacing)); };
-  std::map<std::pair<SizeValueType, SizeValueType>, double> edges;
-  std::vector<bool>                                         used(mesh.Points.size() / 3, false);
-  double                                                    estimate = 0.0;
-  for (SizeValueType t = 0; t < numberOfTriangles; ++t)
-  {
-    const SizeValueType * v = &mesh.Triangles[3 * t];
-    double                longest = 0.0;
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      used[v[k]] = true;
-      const double length = Distance(PointOf(mesh, v[k]), PointOf(mesh, v[(k + 1) % 3]));
-      edges[std::minmax(v[k], v[(k + 1) % 3])] = length;
-      longest = std::max(longest, length);
-    }
-    const double n = divisions(longest);
-    estimate += (n - 1.0) * (n - 2.0) / 2.0;
-  }
-  for (const auto & edge : edges)
-  {
-    estimate += divisions(edge.second) - 1.0;
-  }
-  estimate += static_cast<double>(std::count(used.begin(), used.end(), true));
+  double          estimate = 0.0;
+  const MeshEdges edges = CollectEdges(mesh, spacing, estimate);
   if (estimate > static_cast<double>(maximumSamples))
   {
     std::ostringstream message;
@@ -218,75 +328,9 @@ ComputeMeshSpheres(const TriangleMeshArrays & mesh, double spacing, SizeValueTyp
             << maximumSamples << " allowed; use a larger spacing";
     throw std::invalid_argument(message.str());
   }
-
-  std::vector<double> samples;
-  samples.reserve(3 * static_cast<std::size_t>(estimate));
-  const auto add = [&samples](const std::array<double, 3> & point) {
-    samples.insert(samples.end(), point.begin(), point.end());
-  };
-  const auto along = [](const std::array<double, 3> & a, const std::array<double, 3> & b, double u) {
-    return std::array<double, 3>{ { a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]), a[2] + u * (b[2] - a[2]) } };
-  };
-  for (SizeValueType i = 0; i < used.size(); ++i)
-  {
-    if (used[i])
-    {
-      add(PointOf(mesh, i));
-    }
-  }
-  for (const auto & [edge, length] : edges)
-  {
-    const double n = divisions(length);
-    for (double k = 1.0; k < n; ++k)
-    {
-      add(along(PointOf(mesh, edge.first), PointOf(mesh, edge.second), k / n));
-    }
-  }
-  std::array<double, 3> min = PointOf(mesh, mesh.Triangles[0]);
-  std::array<double, 3> max = min;
-  for (SizeValueType t = 0; t < numberOfTriangles; ++t)
-  {
-    // Corners in index order, so that the samples do not depend on the triangle's orientation.
-    std::array<SizeValueType, 3> corners{
-      { mesh.Triangles[3 * t], mesh.Triangles[3 * t + 1], mesh.Triangles[3 * t + 2] }
-    };
-    std::sort(corners.begin(), corners.end());
-    const auto   a = PointOf(mesh, corners[0]);
-    const auto   b = PointOf(mesh, corners[1]);
-    const auto   c = PointOf(mesh, corners[2]);
-    const double n = divisions(std::max({ Distance(a, b), Distance(b, c), Distance(c, a) }));
-    for (double i = 1.0; i + 1.0 < n; ++i)
-    {
-      for (double j = 1.0; i + j < n; ++j)
-      {
-        const double u = i / n;
-        const double w = j / n;
-        add({ { a[0] + u * (b[0] - a[0]) + w * (c[0] - a[0]),
-                a[1] + u * (b[1] - a[1]) + w * (c[1] - a[1]),
-                a[2] + u * (b[2] - a[2]) + w * (c[2] - a[2]) } });
-      }
-    }
-    for (const auto & p : { a, b, c })
-    {
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        min[d] = std::min(min[d], p[d]);
-        max[d] = std::max(max[d], p[d]);
-      }
-    }
-  }
+  const std::vector<double> samples = SampleSurface(mesh, edges, spacing, estimate);
   numberOfSamples = samples.size() / 3;
-
-  std::vector<Triangle> triangles;
-  triangles.reserve(numberOfTriangles);
-  for (SizeValueType t = 0; t < numberOfTriangles; ++t)
-  {
-    const auto a = PointOf(mesh, mesh.Triangles[3 * t]);
-    const auto b = PointOf(mesh, mesh.Triangles[3 * t + 1]);
-    const auto c = PointOf(mesh, mesh.Triangles[3 * t + 2]);
-    triangles.emplace_back(Point(a[0], a[1], a[2]), Point(b[0], b[1], b[2]), Point(c[0], c[1], c[2]));
-  }
-  InsideTest inside(std::move(triangles), 2.0 * Distance(min, max));
+  InsideTest inside = MakeInsideTest(mesh);
   return ComputeDelaunaySpheres(
     3, samples, [&inside](const double * center) { return inside(center); }, progress);
 }
