@@ -146,6 +146,29 @@ protected:
   DynamicThreadedGenerateData(const OutputRegionType & region) override;
 
 private:
+  /** The pixels of a row that a sphere covers: i in [First, Last], where the squared distance from
+   * the row's pixel i to the centre, minus r^2, is (A i + B) i + C. */
+  struct CoveredRun
+  {
+    IndexValueType First{ 0 };
+    IndexValueType Last{ -1 };
+    double         A{ 0.0 };
+    double         B{ 0.0 };
+    double         C{ 0.0 };
+  };
+
+  /** The index box, within `region`, of the pixels the sphere of `planarCenter` and radius r may
+   * cover; false if there are none. */
+  bool
+  FootprintInRegion(const PointType & planarCenter, double r, const OutputRegionType & region, IndexType & low,
+                    IndexType & high) const;
+
+  /** The run of the row through `rowIndex` (its index 0 ignored) that the sphere covers, clamped to
+   * [low, high]; empty (First > Last) if it covers none. `r2` is the squared radius. */
+  CoveredRun
+  CoveredRunOfRow(IndexType rowIndex, const PointType & planarCenter, double r2, IndexValueType low,
+                  IndexValueType high) const;
+
   SizeType        m_Size{};
   IndexType       m_StartIndex{};
   PointType       m_Origin{};

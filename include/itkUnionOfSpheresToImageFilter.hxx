@@ -73,6 +73,73 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::GenerateOutputI
 }
 
 template <typename TInputUnionOfSpheres, typename TOutputImage>
+bool
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::FootprintInRegion(
+  const PointType & planarCenter, double r, const OutputRegionType & region, IndexType & low, IndexType & high) const
+{
+  // A sphere's projection on any unit axis spans +-r, so with an orthonormal direction its
+  // footprint spans +-r / spacing in index space along every axis.
+  const auto continuous = this->GetOutput()->template TransformPhysicalPointToContinuousIndex<double>(planarCenter);
+  for (unsigned int d = 0; d < ImageDimension; ++d)
+  {
+    const double extent = r / m_Spacing[d];
+    low[d] =
+      std::max<IndexValueType>(region.GetIndex()[d], static_cast<IndexValueType>(std::ceil(continuous[d] - extent)));
+    high[d] = std::min<IndexValueType>(region.GetIndex()[d] + static_cast<IndexValueType>(region.GetSize()[d]) - 1,
+                                       static_cast<IndexValueType>(std::floor(continuous[d] + extent)));
+    if (low[d] > high[d])
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+template <typename TInputUnionOfSpheres, typename TOutputImage>
+auto
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::CoveredRunOfRow(IndexType         rowIndex,
+                                                                                 const PointType & planarCenter,
+                                                                                 double r2, IndexValueType low,
+                                                                                 IndexValueType high) const
+  -> CoveredRun
+{
+  // Pixel i of the row lies at start + i step, at squared distance a i^2 + b i + c + r^2 from the
+  // centre, so the covered pixels are an interval (its ends settled by that same polynomial). Rows
+  // start at index 0, so the test does not depend on how the region is split among threads.
+  const OutputImageType * output = this->GetOutput();
+  rowIndex[0] = 0;
+  PointType start;
+  output->TransformIndexToPhysicalPoint(rowIndex, start);
+  CoveredRun run;
+  run.C = -r2;
+  for (unsigned int d = 0; d < ImageDimension; ++d)
+  {
+    const double step = output->GetDirection()[d][0] * output->GetSpacing()[0];
+    const double offset = start[d] - planarCenter[d];
+    run.A += step * step;
+    run.B += 2.0 * step * offset;
+    run.C += offset * offset;
+  }
+  const double discriminant = run.B * run.B - 4.0 * run.A * run.C;
+  if (discriminant < 0.0)
+  {
+    return run;
+  }
+  const auto covered = [&run](IndexValueType i) {
+    const double k = static_cast<double>(i);
+    return (run.A * k + run.B) * k + run.C <= 0.0;
+  };
+  const double root = std::sqrt(discriminant);
+  run.First = static_cast<IndexValueType>(std::ceil((-run.B - root) / (2.0 * run.A)));
+  run.Last = static_cast<IndexValueType>(std::floor((-run.B + root) / (2.0 * run.A)));
+  run.First += covered(run.First - 1) ? -1 : (covered(run.First) ? 0 : 1);
+  run.Last += covered(run.Last + 1) ? 1 : (covered(run.Last) ? 0 : -1);
+  run.First = std::max(run.First, low);
+  run.Last = std::min(run.Last, high);
+  return run;
+}
+
+template <typename TInputUnionOfSpheres, typename TOutputImage>
 void
 UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::DynamicThreadedGenerateData(
   const OutputRegionType & region)
@@ -97,73 +164,29 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::DynamicThreaded
     {
       planarCenter[d] = center[d];
     }
-    // A sphere's projection on any unit axis spans +-r, so with an orthonormal direction its
-    // footprint spans +-r / spacing in index space along every axis.
-    const auto continuous = output->template TransformPhysicalPointToContinuousIndex<double>(planarCenter);
-    IndexType  lo;
-    IndexType  hi;
-    bool       empty = false;
-    for (unsigned int d = 0; d < ImageDimension; ++d)
-    {
-      const double extent = r / m_Spacing[d];
-      lo[d] = std::max<IndexValueType>(regionIndex[d], static_cast<IndexValueType>(std::ceil(continuous[d] - extent)));
-      hi[d] = std::min<IndexValueType>(regionIndex[d] + static_cast<IndexValueType>(regionSize[d]) - 1,
-                                       static_cast<IndexValueType>(std::floor(continuous[d] + extent)));
-      empty = empty || lo[d] > hi[d];
-    }
-    if (empty)
+    IndexType low;
+    IndexType high;
+    if (!this->FootprintInRegion(planarCenter, r, region, low, high))
     {
       continue;
     }
-    // Row by row along axis 0: pixel i of a row lies at start + i step, at squared distance
-    // a i^2 + b i + c + r^2 from the centre, so the covered pixels are an interval (its ends
-    // settled by that same polynomial) and only they are visited. Rows start at index 0, so the
-    // test does not depend on how the region is split among threads.
+    // Row by row along axis 0: only the covered run of each row is visited.
     const double                        r2 = r * r * (1.0 + 1e-9);
     typename OutputRegionType::SizeType rowsSize;
     for (unsigned int d = 0; d < ImageDimension; ++d)
     {
-      rowsSize[d] = d == 0 ? 1 : static_cast<SizeValueType>(hi[d] - lo[d] + 1);
+      rowsSize[d] = d == 0 ? 1 : static_cast<SizeValueType>(high[d] - low[d] + 1);
     }
-    for (ImageRegionIteratorWithIndex<OutputImageType> rows(output, OutputRegionType(lo, rowsSize)); !rows.IsAtEnd();
+    for (ImageRegionIteratorWithIndex<OutputImageType> rows(output, OutputRegionType(low, rowsSize)); !rows.IsAtEnd();
          ++rows)
     {
+      const CoveredRun run = this->CoveredRunOfRow(rows.GetIndex(), planarCenter, r2, low[0], high[0]);
+      if (run.First > run.Last)
+      {
+        continue;
+      }
       IndexType index = rows.GetIndex();
-      index[0] = 0;
-      PointType start;
-      output->TransformIndexToPhysicalPoint(index, start);
-      double a = 0.0;
-      double b = 0.0;
-      double c = -r2;
-      for (unsigned int d = 0; d < ImageDimension; ++d)
-      {
-        const double step = output->GetDirection()[d][0] * output->GetSpacing()[0];
-        const double offset = start[d] - planarCenter[d];
-        a += step * step;
-        b += 2.0 * step * offset;
-        c += offset * offset;
-      }
-      const double discriminant = b * b - 4.0 * a * c;
-      if (discriminant < 0.0)
-      {
-        continue;
-      }
-      const auto covered = [&](IndexValueType i) {
-        const double k = static_cast<double>(i);
-        return (a * k + b) * k + c <= 0.0;
-      };
-      const double   root = std::sqrt(discriminant);
-      IndexValueType first = static_cast<IndexValueType>(std::ceil((-b - root) / (2.0 * a)));
-      IndexValueType last = static_cast<IndexValueType>(std::floor((-b + root) / (2.0 * a)));
-      first += covered(first - 1) ? -1 : (covered(first) ? 0 : 1);
-      last += covered(last + 1) ? 1 : (covered(last) ? 0 : -1);
-      first = std::max(first, lo[0]);
-      last = std::min(last, hi[0]);
-      if (first > last)
-      {
-        continue;
-      }
-      index[0] = first;
+      index[0] = run.First;
       OutputPixelType * pixel = output->GetBufferPointer() + output->ComputeOffset(index);
       if constexpr (HeightMode)
       {
@@ -174,10 +197,10 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::DynamicThreaded
           offset += (index[d] - regionIndex[d]) * stride;
           stride *= regionSize[d];
         }
-        for (IndexValueType i = first; i <= last; ++i, ++pixel, ++offset)
+        for (IndexValueType i = run.First; i <= run.Last; ++i, ++pixel, ++offset)
         {
           const double k = static_cast<double>(i);
-          const double d2 = (a * k + b) * k + c + r2;
+          const double d2 = (run.A * k + run.B) * k + run.C + r2;
           const double top = center[ImageDimension] + std::sqrt(std::max(0.0, r * r - d2));
           if (top > best[offset])
           {
@@ -188,7 +211,7 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::DynamicThreaded
       }
       else
       {
-        std::fill(pixel, pixel + (last - first + 1), m_InsideValue);
+        std::fill(pixel, pixel + (run.Last - run.First + 1), m_InsideValue);
       }
     }
   }
