@@ -246,6 +246,7 @@ protected:
   GenerateData() override;
 
 private:
+  using PointType = typename ImageType::PointType;
   using DistanceImageType = Image<float, ImageDimension>;
   using MaskType = Image<unsigned char, ImageDimension>;
   /** What the models were built with: a change of any of it builds them again. */
@@ -322,6 +323,11 @@ private:
   SignedDistance(const MaskType * mask);
   static double
   GreatestDepth(const DistanceImageType * map);
+  /** The label of the output at a point tracked to A and B: theirs where both have the same
+   * label, else the label of least blended distance (`blendOfLabel(k)` for label k). */
+  template <typename TBlendOfLabel>
+  PixelType
+  LabelOfTrackedPoint(const PointType & inA, const PointType & inB, const TBlendOfLabel & blendOfLabel) const;
 
   double                                        m_T{ 0.5 };
   PixelType                                     m_BackgroundValue{};

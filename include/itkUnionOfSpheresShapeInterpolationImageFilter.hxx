@@ -137,6 +137,93 @@ private:
   std::array<double, TDistanceImage::ImageDimension>                       m_Low{};
   std::array<double, TDistanceImage::ImageDimension>                       m_High{};
 };
+/** The blend at t of the signed distances of label k at a point tracked to A and to B (the last
+ * label: the whole shape), A's scaled by the alignment; a label missing from one side takes its
+ * fade distance there, and distances outside a shape count at most `outsideCap`. */
+template <typename TDistanceImage>
+class DistanceBlend
+{
+public:
+  using DistanceMaps = std::vector<typename TDistanceImage::Pointer>;
+  using PointType = typename TDistanceImage::PointType;
+
+  DistanceBlend(const DistanceMaps & mapsA, const DistanceMaps & mapsB, const std::vector<double> & fadeDistances,
+                double scaleA, double outsideCap, double t)
+    : m_SamplersA(SamplersOf(mapsA))
+    , m_SamplersB(SamplersOf(mapsB))
+    , m_FadeDistances(fadeDistances)
+    , m_ScaleA(scaleA)
+    , m_OutsideCap(outsideCap)
+    , m_T(t)
+  {}
+
+  double
+  operator()(SizeValueType k, const PointType & inA, const PointType & inB) const
+  {
+    const double distanceA = m_SamplersA[k] ? m_ScaleA * (*m_SamplersA[k])(inA) : m_FadeDistances[k];
+    const double distanceB = m_SamplersB[k] ? (*m_SamplersB[k])(inB) : m_FadeDistances[k];
+    return (1.0 - m_T) * std::min(m_OutsideCap, distanceA) + m_T * std::min(m_OutsideCap, distanceB);
+  }
+
+private:
+  using Sampler = DistanceSampler<TDistanceImage>;
+
+  static std::vector<std::unique_ptr<Sampler>>
+  SamplersOf(const DistanceMaps & maps)
+  {
+    std::vector<std::unique_ptr<Sampler>> samplers;
+    for (const auto & map : maps)
+    {
+      samplers.push_back(map ? std::make_unique<Sampler>(map.GetPointer()) : nullptr);
+    }
+    return samplers;
+  }
+
+  std::vector<std::unique_ptr<Sampler>> m_SamplersA;
+  std::vector<std::unique_ptr<Sampler>> m_SamplersB;
+  const std::vector<double> &           m_FadeDistances;
+  double                                m_ScaleA;
+  double                                m_OutsideCap;
+  double                                m_T;
+};
+
+/** The label of an image at a tracked point: its nearest pixel's, `background` outside the image. */
+template <typename TImage>
+typename TImage::PixelType
+LabelAt(const TImage * image, const typename TImage::PointType & point, typename TImage::PixelType background)
+{
+  typename TImage::IndexType index;
+  return image->TransformPhysicalPointToIndex(point, index) ? image->GetPixel(index) : background;
+}
+
+/** Calls visit(it, offset, inA, inB) for each pixel of `output` whose offset `wanted` takes, with
+ * the pixel tracked at t to A and B, on the threader's work units. */
+template <typename TImage, typename TWanted, typename TVisit>
+void
+ForEachTrackedPixel(TImage * output, MultiThreaderBase * threader, const ShapeCorrespondence & correspondence, double t,
+                    const TWanted & wanted, const TVisit & visit)
+{
+  using RegionType = typename TImage::RegionType;
+  threader->template ParallelizeImageRegion<TImage::ImageDimension>(
+    output->GetBufferedRegion(),
+    [&](const RegionType & region) {
+      typename TImage::PointType x;
+      typename TImage::PointType inA;
+      typename TImage::PointType inB;
+      for (ImageRegionIteratorWithIndex<TImage> it(output, region); !it.IsAtEnd(); ++it)
+      {
+        const OffsetValueType offset = output->ComputeOffset(it.GetIndex());
+        if (!wanted(offset))
+        {
+          continue;
+        }
+        output->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+        correspondence.Track(x.GetDataPointer(), t, inA.GetDataPointer(), inB.GetDataPointer());
+        visit(it, offset, inA, inB);
+      }
+    },
+    nullptr);
+}
 } // namespace UnionOfSpheresShapes
 
 template <typename TLabelImage>
@@ -467,6 +554,38 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::BuildModels()
 
 
 template <typename TLabelImage>
+template <typename TBlendOfLabel>
+auto
+UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::LabelOfTrackedPoint(const PointType &     inA,
+                                                                              const PointType &     inB,
+                                                                              const TBlendOfLabel & blendOfLabel) const
+  -> PixelType
+{
+  const PixelType labelA = UnionOfSpheresShapes::LabelAt(this->GetInput(0), inA, m_BackgroundValue);
+  if (labelA != m_BackgroundValue &&
+      labelA == UnionOfSpheresShapes::LabelAt(this->GetInput(1), inB, m_BackgroundValue) &&
+      std::binary_search(m_Labels.begin(), m_Labels.end(), labelA))
+  {
+    // Both inputs have the same label where the point comes from and goes to: it keeps it, as thin
+    // labels do under nearest-neighbour resampling (blended distances would thin them).
+    return labelA;
+  }
+  // Where they differ: the label that is deepest, or least far, at this point.
+  PixelType label = m_BackgroundValue;
+  double    deepest = std::numeric_limits<double>::max();
+  for (SizeValueType k = 0; k < m_Labels.size(); ++k)
+  {
+    const double blended = blendOfLabel(k);
+    if (blended < deepest)
+    {
+      deepest = blended;
+      label = m_Labels[k];
+    }
+  }
+  return label;
+}
+
+template <typename TLabelImage>
 void
 UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
 {
@@ -481,68 +600,24 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
   }
   const auto start = std::chrono::steady_clock::now();
   this->AllocateOutputs();
-  ImageType * output = this->GetOutput();
-
-  using Sampler = UnionOfSpheresShapes::DistanceSampler<DistanceImageType>;
-  const auto samplersOf = [](const DistanceMaps & maps) {
-    std::vector<std::unique_ptr<Sampler>> samplers;
-    for (const auto & map : maps)
-    {
-      samplers.push_back(map ? std::make_unique<Sampler>(map.GetPointer()) : nullptr);
-    }
-    return samplers;
-  };
-  const auto          samplersA = samplersOf(m_DistancesA);
-  const auto          samplersB = samplersOf(m_DistancesB);
+  ImageType *         output = this->GetOutput();
   const SizeValueType numberOfLabels = m_Labels.size(); // the last map is the whole shape's
-
-  const double t = m_T;
-  const double scaleA = m_Matching.Alignment.Scale;
-  const auto   blend =
-    [&](SizeValueType k, const typename ImageType::PointType & inA, const typename ImageType::PointType & inB) {
-      const double distanceA = samplersA[k] ? scaleA * (*samplersA[k])(inA) : m_FadeDistances[k];
-      const double distanceB = samplersB[k] ? (*samplersB[k])(inB) : m_FadeDistances[k];
-      return (1.0 - t) * std::min(m_OutsideCap, distanceA) + t * std::min(m_OutsideCap, distanceB);
-    };
-  // The label of an input at a tracked point: its nearest pixel's, background outside the image.
-  const ImageType * imageA = this->GetInput(0);
-  const ImageType * imageB = this->GetInput(1);
-  const auto        labelAt = [this](const ImageType * image, const typename ImageType::PointType & point) {
-    typename ImageType::IndexType index;
-    return image->TransformPhysicalPointToIndex(point, index) ? image->GetPixel(index) : m_BackgroundValue;
-  };
-  // Each pixel of the output that `wanted` takes (by its offset) tracked to A and B, in parallel.
-  using RegionType = typename ImageType::RegionType;
-  const RegionType & whole = output->GetBufferedRegion();
-  const auto         forEachPixel = [&](auto && wanted, auto && visit) {
-    this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
-      whole,
-      [&](const RegionType & region) {
-        typename ImageType::PointType x;
-        typename ImageType::PointType inA;
-        typename ImageType::PointType inB;
-        for (ImageRegionIteratorWithIndex<ImageType> it(output, region); !it.IsAtEnd(); ++it)
-        {
-          const OffsetValueType offset = output->ComputeOffset(it.GetIndex());
-          if (!wanted(offset))
-          {
-            continue;
-          }
-          output->TransformIndexToPhysicalPoint(it.GetIndex(), x);
-          m_Correspondence->Track(x.GetDataPointer(), t, inA.GetDataPointer(), inB.GetDataPointer());
-          visit(it, offset, inA, inB);
-        }
-      },
-      nullptr);
-  };
-  this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  const UnionOfSpheresShapes::DistanceBlend<DistanceImageType> blend(
+    m_DistancesA, m_DistancesB, m_FadeDistances, m_Matching.Alignment.Scale, m_OutsideCap, m_T);
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
 
   // The blend of the whole shape's distances at every pixel.
-  std::vector<float> shapeBlend(whole.GetNumberOfPixels());
-  forEachPixel([](OffsetValueType) { return true; },
-               [&](const auto &, OffsetValueType offset, const auto & inA, const auto & inB) {
-                 shapeBlend[offset] = static_cast<float>(blend(numberOfLabels, inA, inB));
-               });
+  std::vector<float> shapeBlend(output->GetBufferedRegion().GetNumberOfPixels());
+  UnionOfSpheresShapes::ForEachTrackedPixel(
+    output,
+    threader,
+    *m_Correspondence,
+    m_T,
+    [](OffsetValueType) { return true; },
+    [&](const auto &, OffsetValueType offset, const auto & inA, const auto & inB) {
+      shapeBlend[offset] = static_cast<float>(blend(numberOfLabels, inA, inB));
+    });
   this->UpdateProgress(0.4f);
 
   // The shape is where the blend is below the cut: 0, or with LinearVolume the level below which
@@ -552,38 +627,20 @@ UnionOfSpheresShapeInterpolationImageFilter<TLabelImage>::GenerateData()
     m_LinearVolume
       ? UnionOfSpheresShapes::LevelBelowWhich(
           shapeBlend,
-          static_cast<SizeValueType>(std::round(((1.0 - t) * m_VolumeA + t * m_VolumeB) / PixelVolume(output))))
+          static_cast<SizeValueType>(std::round(((1.0 - m_T) * m_VolumeA + m_T * m_VolumeB) / PixelVolume(output))))
       : 0.0;
 
   // The labels of the shape's pixels; the rest is background.
   output->FillBuffer(m_BackgroundValue);
-  forEachPixel([&](OffsetValueType offset) { return shapeBlend[offset] < cut; },
-               [&](auto & it, OffsetValueType, const auto & inA, const auto & inB) {
-                 PixelType       label = m_BackgroundValue;
-                 const PixelType labelA = labelAt(imageA, inA);
-                 if (labelA != m_BackgroundValue && labelA == labelAt(imageB, inB) &&
-                     std::binary_search(m_Labels.begin(), m_Labels.end(), labelA))
-                 {
-                   // Both inputs have the same label where the point comes from and goes to: it keeps it, as
-                   // thin labels do under nearest-neighbour resampling (blended distances would thin them).
-                   label = labelA;
-                 }
-                 else
-                 {
-                   // Where they differ: the label that is deepest, or least far, at this point.
-                   double deepest = std::numeric_limits<double>::max();
-                   for (SizeValueType k = 0; k < numberOfLabels; ++k)
-                   {
-                     const double blended = blend(k, inA, inB);
-                     if (blended < deepest)
-                     {
-                       deepest = blended;
-                       label = m_Labels[k];
-                     }
-                   }
-                 }
-                 it.Set(label);
-               });
+  UnionOfSpheresShapes::ForEachTrackedPixel(
+    output,
+    threader,
+    *m_Correspondence,
+    m_T,
+    [&](OffsetValueType offset) { return shapeBlend[offset] < cut; },
+    [&](auto & it, OffsetValueType, const auto & inA, const auto & inB) {
+      it.Set(this->LabelOfTrackedPoint(inA, inB, [&](SizeValueType k) { return blend(k, inA, inB); }));
+    });
   m_RenderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   this->UpdateProgress(1.0f);
 }
