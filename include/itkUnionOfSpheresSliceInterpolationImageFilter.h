@@ -316,6 +316,10 @@ private:
   CopyInputSlices(const InputImageType * input, OutputImageType * output) const;
   void
   InterpolatePair(const SliceModel & a, const SliceModel & b, IndexValueType pair, StageSeconds & seconds);
+  /** Labels, and grey mode by pixel tracking: interpolates the given pairs from their slices'
+   * models, in groups of as many pairs as work units. */
+  void
+  InterpolateByModels(const std::vector<IndexValueType> & pairs, double lo, double hi);
   /** The output slices of `pair` (output slices pair F + 1 .. pair F + F - 1 within `requested`). */
   std::pair<IndexValueType, IndexValueType>
   OutputSlicesOf(IndexValueType pair, const OutputRegionType & requested) const;

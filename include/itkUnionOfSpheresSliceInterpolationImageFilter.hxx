@@ -797,6 +797,14 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
     return;
   }
 
+  this->InterpolateByModels(pairs, lo, hi);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::InterpolateByModels(
+  const std::vector<IndexValueType> & pairs, double lo, double hi)
+{
   // Groups of as many pairs as work units: the group's missing slice models are built in parallel,
   // then its pairs are interpolated in parallel; models no later pair needs are released.
   const auto groupSize = static_cast<std::size_t>(std::max(1u, this->GetNumberOfWorkUnits()));

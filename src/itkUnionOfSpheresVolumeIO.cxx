@@ -827,53 +827,58 @@ ReadVolume(const std::string & path)
   return result;
 }
 
+namespace
+{
+/** Writes a DICOM series into a sibling folder first, then puts it in place of the folder `path`. */
 void
-WriteVolume(const VolumeType * volume, const std::string & path, IOComponentEnum component,
-            const MetaDataDictionary & tags, const std::vector<bool> & acquired)
+WriteDicomDirectory(const VolumeType * volume, const std::string & path, IOComponentEnum component,
+                    const MetaDataDictionary & tags, const std::vector<bool> & acquired)
 {
   using Component = IOComponentEnum;
-  if (IsDicomDirectoryPath(path))
+  CheckVolumeOutput(path);
+  std::string directory = path;
+  while (directory.size() > 1 && directory.back() == '/')
   {
-    CheckVolumeOutput(path);
-    std::string directory = path;
-    while (directory.size() > 1 && directory.back() == '/')
-    {
-      directory.pop_back();
-    }
-    const std::string partial = directory + ".uos-partial";
-    itksys::SystemTools::RemoveADirectory(partial);
-    if (!itksys::SystemTools::MakeDirectory(partial))
-    {
-      Fail("cannot create " + partial);
-    }
-    try
-    {
-      if (component == Component::UCHAR)
-      {
-        WriteDicomSeries<unsigned char>(volume, partial, tags, acquired);
-      }
-      else if (component == Component::USHORT)
-      {
-        WriteDicomSeries<unsigned short>(volume, partial, tags, acquired);
-      }
-      else
-      {
-        WriteDicomSeries<short>(volume, partial, tags, acquired);
-      }
-    }
-    catch (...)
-    {
-      itksys::SystemTools::RemoveADirectory(partial);
-      throw;
-    }
-    itksys::SystemTools::RemoveADirectory(directory);
-    if (std::rename(partial.c_str(), directory.c_str()) != 0)
-    {
-      Fail("cannot rename " + partial + " to " + directory);
-    }
-    return;
+    directory.pop_back();
   }
-  // Single-file formats go under a temporary name first; header + data pairs are written in place.
+  const std::string partial = directory + ".uos-partial";
+  itksys::SystemTools::RemoveADirectory(partial);
+  if (!itksys::SystemTools::MakeDirectory(partial))
+  {
+    Fail("cannot create " + partial);
+  }
+  try
+  {
+    if (component == Component::UCHAR)
+    {
+      WriteDicomSeries<unsigned char>(volume, partial, tags, acquired);
+    }
+    else if (component == Component::USHORT)
+    {
+      WriteDicomSeries<unsigned short>(volume, partial, tags, acquired);
+    }
+    else
+    {
+      WriteDicomSeries<short>(volume, partial, tags, acquired);
+    }
+  }
+  catch (...)
+  {
+    itksys::SystemTools::RemoveADirectory(partial);
+    throw;
+  }
+  itksys::SystemTools::RemoveADirectory(directory);
+  if (std::rename(partial.c_str(), directory.c_str()) != 0)
+  {
+    Fail("cannot rename " + partial + " to " + directory);
+  }
+}
+
+/** Writes one image file (or a header and data pair, in place) under a temporary name first. */
+void
+WriteImageFileSafely(const VolumeType * volume, const std::string & path, IOComponentEnum component)
+{
+  using Component = IOComponentEnum;
   const std::string extension = itksys::SystemTools::GetFilenameLastExtension(path);
   const bool        twoFiles = extension == ".mhd" || extension == ".hdr";
   const std::string target = twoFiles ? path
@@ -909,6 +914,21 @@ WriteVolume(const VolumeType * volume, const std::string & path, IOComponentEnum
   {
     std::remove(target.c_str());
     Fail("cannot rename " + target + " to " + path);
+  }
+}
+} // namespace
+
+void
+WriteVolume(const VolumeType * volume, const std::string & path, IOComponentEnum component,
+            const MetaDataDictionary & tags, const std::vector<bool> & acquired)
+{
+  if (IsDicomDirectoryPath(path))
+  {
+    WriteDicomDirectory(volume, path, component, tags, acquired);
+  }
+  else
+  {
+    WriteImageFileSafely(volume, path, component);
   }
 }
 
