@@ -125,6 +125,11 @@ if(BUILD_TESTING)
     "printf 'NDims = 3\\nDimSize = 4 4 4\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > one.mha && head -c 21 /dev/zero >> one.mha && printf '\\001' >> one.mha && head -c 42 /dev/zero >> one.mha && $<TARGET_FILE:uos> mirror one.mha --split")
   uos_refusal(MirrorGreyVolumeWithoutThreshold "CraniumCTInferior.mha has negative or fractional values, as a grey volume does: give --threshold T"
     "$<TARGET_FILE:uos> mirror ${in}/CraniumCTInferior.mha")
+  # --binary and --no-surface-refine, which uos mirror documents, are taken: a block centred at
+  # x = 3.5 is symmetric about that plane.
+  add_test(NAME uos.mirror.BinaryBlockIsSymmetricAboutItsMiddle COMMAND sh -c "mkdir -p ${scratch} && cd ${scratch} && printf 'NDims = 3\\nDimSize = 8 8 8\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > block.mha && for z in 0 1 2 3 4 5 6 7; do for y in 0 1 2 3 4 5 6 7; do if [ $z -ge 2 ] && [ $z -le 5 ] && [ $y -ge 2 ] && [ $y -le 5 ]; then printf '\\000\\001\\001\\001\\001\\001\\001\\000'; else head -c 8 /dev/zero; fi; done; done >> block.mha && $<TARGET_FILE:uos> mirror block.mha --binary --no-surface-refine --json")
+  set_tests_properties(uos.mirror.BinaryBlockIsSymmetricAboutItsMiddle PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"symmetry_normal\": \\[1, 0, 0\\], \"symmetry_point\": \\[3\\.5, ")
   uos_refusal(MirrorAxisOutOfRange "--axis takes x or y"
     "$<TARGET_FILE:uos> mirror ${in}/FatMRISlice.png --axis z")
   # Float labels are objects as they are: 0.5 is not cast to 0.

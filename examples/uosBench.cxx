@@ -288,7 +288,11 @@ BenchRegister(const Arguments & args)
 int
 Bench(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "json", "help", "quick", "invert", "vnl" });
+  const OptionTable assignOptions{ { "n" }, { "vnl", true }, { "sparse" } };
+  const OptionTable registerOptions{ { "data" } };
+  const OptionTable spheresOptions{ { "quick", true },   { "data" },         { "real" },       { "height-scale" },
+                                    { "height-offset" }, { "invert", true }, { "sphericity" }, { "target" } };
+  Arguments         args(argc, argv, 2, Join(Join(assignOptions, registerOptions), spheresOptions));
   if (args.Has("help") || args.Positionals().empty())
   {
     std::cout << "usage: uos bench assign [--n N] [--sparse K] [--vnl] [--json]\n"
@@ -313,16 +317,15 @@ Bench(int argc, char ** argv)
   }
   if (!args.Positionals().empty() && args.Positionals()[0] == "assign")
   {
-    args.Expect(1, { "json", "n", "vnl", "sparse" });
+    args.Expect(1, assignOptions);
     return BenchAssign(args);
   }
   if (!args.Positionals().empty() && args.Positionals()[0] == "register")
   {
-    args.Expect(1, { "json", "data" });
+    args.Expect(1, registerOptions);
     return BenchRegister(args);
   }
-  args.Expect(1,
-              { "json", "quick", "data", "real", "height-scale", "height-offset", "invert", "sphericity", "target" });
+  args.Expect(1, spheresOptions);
   if (!args.Has("target"))
   {
     args.SetDefault("sphericity", "0.65");

@@ -23,6 +23,7 @@
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -37,7 +38,15 @@
 namespace uos
 {
 
-Arguments::Arguments(int argc, char ** argv, int first, const std::vector<std::string> & flags)
+OptionTable
+Join(OptionTable table, const OptionTable & more)
+{
+  table.insert(table.end(), more.begin(), more.end());
+  return table;
+}
+
+Arguments::Arguments(int argc, char ** argv, int first, OptionTable table)
+  : m_Table(std::move(table))
 {
   for (int i = first; i < argc; ++i)
   {
@@ -45,11 +54,9 @@ Arguments::Arguments(int argc, char ** argv, int first, const std::vector<std::s
     if (word.size() > 2 && word.compare(0, 2, "--") == 0)
     {
       const std::string name = word.substr(2);
-      bool              isFlag = false;
-      for (const auto & f : flags)
-      {
-        isFlag = isFlag || f == name;
-      }
+      const bool        isFlag =
+        name == "help" || name == "json" ||
+        std::any_of(m_Table.begin(), m_Table.end(), [&name](const Option & o) { return o.IsFlag && o.Name == name; });
       if (isFlag)
       {
         m_Options[name] = "";
@@ -140,23 +147,21 @@ Arguments::GetWholeNumber(const std::string & name, double fallback, double low,
 }
 
 void
-Arguments::Expect(std::size_t n, const std::vector<std::string> & known) const
+Arguments::Expect(std::size_t n, const OptionTable & known) const
 {
   if (m_Positionals.size() != n)
   {
     throw std::invalid_argument("expected " + std::to_string(n) + " arguments, got " +
                                 std::to_string(m_Positionals.size()) + " (see --help)");
   }
-  for (const auto & option : m_Options)
+  for (const auto & given : m_Options)
   {
-    bool found = option.first == "max-memory";
-    for (const auto & k : known)
+    const bool common = given.first == "help" || given.first == "json" || given.first == "max-memory";
+    if (!common && std::none_of(known.begin(), known.end(), [&given](const Option & option) {
+          return option.Name == given.first;
+        }))
     {
-      found = found || k == option.first;
-    }
-    if (!found)
-    {
-      throw std::invalid_argument("unknown option --" + option.first + " (see --help)");
+      throw std::invalid_argument("unknown option --" + given.first + " (see --help)");
     }
   }
   this->GetNumberAtLeast("max-memory", 0.0, 0.001);

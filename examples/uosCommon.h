@@ -49,12 +49,26 @@ namespace uos
 namespace VolumeIO = itk::UnionOfSpheresVolumeIO;
 using Volume = VolumeIO::VolumeType;
 
+/** An option of a command: --Name, followed by a value unless it is a flag. */
+struct Option
+{
+  std::string Name;
+  bool        IsFlag{ false };
+};
+/** The options a command knows, each named once; every command also takes the flags --help and
+ * --json and the option --max-memory. */
+using OptionTable = std::vector<Option>;
+/** `table` followed by `more`. */
+OptionTable
+Join(OptionTable table, const OptionTable & more);
+
 /** Command-line arguments: positionals and --name [value] options. */
 class Arguments
 {
 public:
-  /** `flags` are options without a value; every other --name takes the next word. */
-  Arguments(int argc, char ** argv, int first, const std::vector<std::string> & flags);
+  /** Reads argv[first..]: a --name of a flag of `table` stands alone, every other --name takes the
+   * next word. */
+  Arguments(int argc, char ** argv, int first, OptionTable table);
 
   bool
   Has(const std::string & name) const
@@ -84,11 +98,18 @@ public:
   {
     m_Options.emplace(name, value);
   }
-  /** Throws unless exactly `n` positionals were given and every option is one of `known`. */
+  /** Throws unless exactly `n` positionals were given and every option given is in the table. */
   void
-  Expect(std::size_t n, const std::vector<std::string> & known) const;
+  Expect(std::size_t n) const
+  {
+    this->Expect(n, m_Table);
+  }
+  /** The same with the options of `known` (a part of the table, for a command of several jobs). */
+  void
+  Expect(std::size_t n, const OptionTable & known) const;
 
 private:
+  OptionTable                        m_Table;
   std::vector<std::string>           m_Positionals;
   std::map<std::string, std::string> m_Options;
 };

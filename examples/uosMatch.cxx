@@ -72,7 +72,19 @@ MatchBinary(const Arguments & args, Json & json)
 int
 Match(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "binary", "invert", "json", "help", "align" });
+  Arguments args(argc,
+                 argv,
+                 2,
+                 { { "binary", true },
+                   { "label" },
+                   { "height-scale" },
+                   { "height-offset" },
+                   { "invert", true },
+                   { "sphericity" },
+                   { "target" },
+                   { "weights" },
+                   { "candidates" },
+                   { "align", true } });
   if (args.Has("help"))
   {
     std::cout << "usage: uos match A B [--binary] [--label V] [--sphericity S | --target N]\n"
@@ -86,18 +98,7 @@ Match(int argc, char ** argv)
                  "units), seconds per stage (a and b hold each model's figures).\n";
     return 0;
   }
-  args.Expect(2,
-              { "binary",
-                "label",
-                "height-scale",
-                "height-offset",
-                "invert",
-                "sphericity",
-                "target",
-                "weights",
-                "candidates",
-                "align",
-                "json" });
+  args.Expect(2);
   if (!args.Has("target"))
   {
     args.SetDefault("sphericity", "0.65");

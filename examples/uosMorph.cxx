@@ -157,11 +157,25 @@ MorphColourFrames(const Arguments & args, Json & json)
 int
 Morph(int argc, char ** argv)
 {
-  Arguments args(
-    argc,
-    argv,
-    2,
-    { "invert", "fade", "volume", "no-rotations", "resample", "large-motion", "pixel-tracking", "json", "help" });
+  Arguments args(argc,
+                 argv,
+                 2,
+                 { { "frames" },
+                   { "montage" },
+                   { "height-scale" },
+                   { "height-offset" },
+                   { "invert", true },
+                   { "sphericity" },
+                   { "target" },
+                   { "weights" },
+                   { "candidates" },
+                   { "fade", true },
+                   { "cross-fade-limit" },
+                   { "volume", true },
+                   { "no-rotations", true },
+                   { "resample", true },
+                   { "large-motion", true },
+                   { "pixel-tracking", true } });
   if (args.Has("help"))
   {
     std::cout << "usage: uos morph A B OUT_PATTERN --frames N [--montage FILE.png] [--json]\n"
@@ -191,24 +205,7 @@ Morph(int argc, char ** argv)
                  "  --json  frames, spheres_a, spheres_b, model_builds, seconds per stage\n";
     return 0;
   }
-  args.Expect(3,
-              { "frames",
-                "montage",
-                "height-scale",
-                "height-offset",
-                "invert",
-                "sphericity",
-                "target",
-                "weights",
-                "candidates",
-                "fade",
-                "cross-fade-limit",
-                "volume",
-                "no-rotations",
-                "resample",
-                "large-motion",
-                "pixel-tracking",
-                "json" });
+  args.Expect(3);
   CheckOutputs({ args.Positionals()[0], args.Positionals()[1] },
                FramePaths(args.Positionals()[2],
                           static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames)),

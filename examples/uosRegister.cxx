@@ -41,13 +41,13 @@ namespace uos
 namespace
 {
 
-/** `own` and the options of the grey images' registration, which uos register and uos mirror share. */
-std::vector<std::string>
-WithGreyRegistrationOptions(std::vector<std::string> own)
-{
-  own.insert(own.end(), { "shrink", "sphericity", "height-scale", "invert", "weights", "trim", "outlier-factor" });
-  return own;
-}
+/** The options of the grey images' and the objects' registration, which uos register and uos mirror
+ * share. */
+const OptionTable registrationOptions{
+  { "shrink" },  { "sphericity" }, { "height-scale" },           { "invert", true },
+  { "weights" }, { "trim" },       { "outlier-factor" },         { "binary", true },
+  { "label" },   { "target" },     { "no-surface-refine", true }
+};
 
 /** The sphere registration's parameters from --weights, --trim and --outlier-factor. */
 template <typename TMethod>
@@ -313,7 +313,8 @@ RegisterBinary(const Arguments & args, Json & json)
 int
 Register(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "binary", "invert", "refine", "no-surface-refine", "json", "help" });
+  Arguments args(
+    argc, argv, 2, Join(registrationOptions, { { "transform" }, { "out" }, { "refine", true }, { "resampled" } }));
   if (args.Has("help"))
   {
     std::cout
@@ -350,10 +351,7 @@ Register(int argc, char ** argv)
          "                    rms (mm), seconds per stage\n";
     return 0;
   }
-  args.Expect(
-    2,
-    WithGreyRegistrationOptions(
-      { "transform", "out", "refine", "resampled", "binary", "label", "target", "no-surface-refine", "json" }));
+  args.Expect(2);
   CheckOutputs({ args.Positionals()[0], args.Positionals()[1] }, { args.Get("out"), args.Get("resampled") });
   const std::string kind = args.Get("transform", "rigid");
   if (kind != "rigid" && kind != "similarity" && kind != "affine")
@@ -541,7 +539,8 @@ MirrorImage(const Arguments & args, unsigned int axis, Json & json)
 int
 Mirror(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "invert", "binary", "split", "no-surface-refine", "json", "help" });
+  Arguments args(
+    argc, argv, 2, Join(registrationOptions, { { "axis" }, { "overlay" }, { "threshold" }, { "split", true } }));
   if (args.Has("help"))
   {
     std::cout
@@ -567,7 +566,7 @@ Mirror(int argc, char ** argv)
          "          image, moving: the reflection), the registration's figures and seconds\n";
     return 0;
   }
-  args.Expect(1, WithGreyRegistrationOptions({ "axis", "overlay", "threshold", "label", "target", "split", "json" }));
+  args.Expect(1);
   CheckOutputs({ args.Positionals()[0] }, { args.Get("overlay") });
   args.SetDefault("sphericity", "0.65");
   const unsigned int dimension = ImageDimensionOf(args.Positionals()[0]);

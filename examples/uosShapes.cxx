@@ -191,8 +191,22 @@ ShapeFrames(const Arguments & args, Json & json)
 int
 Shapes(int argc, char ** argv)
 {
-  Arguments args(
-    argc, argv, 2, { "no-align", "no-refine", "no-linear-volume", "sphere-residual", "spheres", "json", "help" });
+  Arguments args(argc,
+                 argv,
+                 2,
+                 { { "frames" },
+                   { "label" },
+                   { "background" },
+                   { "no-align", true },
+                   { "no-refine", true },
+                   { "no-linear-volume", true },
+                   { "spacing" },
+                   { "mesh-spacing" },
+                   { "sphere-residual", true },
+                   { "target" },
+                   { "sigma" },
+                   { "montage" },
+                   { "spheres", true } });
   if (args.Has("help"))
   {
     std::cout << "usage: uos shapes A B OUT_PATTERN --frames N [--label V] [--background B] [--no-align]\n"
@@ -230,21 +244,7 @@ Shapes(int argc, char ** argv)
                  "          seconds\n";
     return 0;
   }
-  args.Expect(3,
-              { "frames",
-                "label",
-                "background",
-                "no-align",
-                "no-refine",
-                "no-linear-volume",
-                "spacing",
-                "mesh-spacing",
-                "sphere-residual",
-                "target",
-                "sigma",
-                "montage",
-                "spheres",
-                "json" });
+  args.Expect(3);
   CheckOutputs({ args.Positionals()[0], args.Positionals()[1] },
                FramePaths(args.Positionals()[2],
                           static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames)),

@@ -42,12 +42,11 @@ namespace
 {
 using SliceFilter = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume>;
 
-const std::vector<std::string> sliceOptions{ "factor",        "spacing",          "axis",
-                                             "labels",        "sphericity",       "height-scale",
-                                             "median",        "weights",          "candidates",
-                                             "bottom-stride", "cross-fade-limit", "pixel-tracking",
-                                             "field-levels",  "field-iterations", "field-smoothing",
-                                             "json" };
+const OptionTable sliceOptions{ { "factor" },        { "spacing" },          { "axis" },
+                                { "labels", true },  { "sphericity" },       { "height-scale" },
+                                { "median" },        { "weights" },          { "candidates" },
+                                { "bottom-stride" }, { "cross-fade-limit" }, { "pixel-tracking", true },
+                                { "field-levels" },  { "field-iterations" }, { "field-smoothing" } };
 
 /** Sets the options of the command line on a slice filter (--axis, --labels, --sphericity,
  * --height-scale, --bottom-stride, --median, --weights, --candidates, --cross-fade-limit,
@@ -624,7 +623,7 @@ LabelsOf(const itk::Image<float, 2> * slice)
 int
 Slices(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "labels", "pixel-tracking", "json", "help" });
+  Arguments args(argc, argv, 2, Join(sliceOptions, { { "sagittal" } }));
   if (args.Has("help"))
   {
     std::cout << "usage: uos slices IN OUT (--factor N | --spacing S) [--axis A] [--labels] [--sagittal FILE.png]\n"
@@ -640,9 +639,7 @@ Slices(int argc, char ** argv)
                  "linear interpolation on the left, UoS on the right.\n";
     return 0;
   }
-  std::vector<std::string> known = sliceOptions;
-  known.push_back("sagittal");
-  args.Expect(2, known);
+  args.Expect(2);
   CheckOutputs({ args.Positionals()[0] }, { args.Positionals()[1], args.Get("sagittal") });
   CheckVolumeFormat(args.Positionals()[1]);
   VolumeIO::CheckVolumeOutput(args.Positionals()[1]);
@@ -700,7 +697,7 @@ Slices(int argc, char ** argv)
 int
 Evaluate(int argc, char ** argv)
 {
-  Arguments args(argc, argv, 2, { "labels", "pixel-tracking", "json", "help" });
+  Arguments args(argc, argv, 2, Join(sliceOptions, { { "keep" } }));
   if (args.Has("help"))
   {
     std::cout
@@ -713,9 +710,7 @@ Evaluate(int argc, char ** argv)
          "--labels, Dice per label, mean Dice and voxels of invented labels.\n";
     return 0;
   }
-  std::vector<std::string> known = sliceOptions;
-  known.push_back("keep");
-  args.Expect(1, known);
+  args.Expect(1);
   const double               keep = args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor);
   const auto                 factor = static_cast<itk::IndexValueType>(keep);
   const VolumeIO::VolumeFile truthFile = VolumeIO::ReadVolume(args.Positionals()[0]);

@@ -95,7 +95,17 @@ BuildMeshSpheres(const TriangleMesh * mesh, double samplingSpacing, Json & json)
 int
 Spheres(int argc, char ** argv)
 {
-  const Arguments args(argc, argv, 2, { "binary", "invert", "json", "help" });
+  const Arguments args(argc,
+                       argv,
+                       2,
+                       { { "binary", true },
+                         { "label" },
+                         { "height-scale" },
+                         { "height-offset" },
+                         { "invert", true },
+                         { "mesh-spacing" },
+                         { "sphericity" },
+                         { "target" } });
   if (args.Has("help"))
   {
     std::cout << "usage: uos spheres INPUT OUTPUT.vtk [--binary] [--label V] [--height-scale S]\n"
@@ -120,9 +130,7 @@ Spheres(int argc, char ** argv)
                  "      with simplification also simplified_spheres, simplify_seconds, sphericity.\n";
     return 0;
   }
-  args.Expect(
-    2,
-    { "binary", "label", "height-scale", "height-offset", "invert", "mesh-spacing", "sphericity", "target", "json" });
+  args.Expect(2);
   CheckOutputs({ args.Positionals()[0] }, { args.Positionals()[1] });
   Json json;
   json.Add("input", args.Positionals()[0]);
