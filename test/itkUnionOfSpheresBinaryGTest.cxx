@@ -229,3 +229,21 @@ TEST(UnionOfSpheresToImage, SameRasterForAnyThreadCount)
       rasters[0]->GetBufferPointer(), rasters[0]->GetBufferPointer() + pixels, rasters[k]->GetBufferPointer()));
   }
 }
+
+TEST(BinaryImageToUnionOfSpheres, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    itk::BinaryImageToUnionOfSpheresFilter<LabelImage<2>>::New().GetPointer(),
+    "BinaryImageToUnionOfSpheresFilter",
+    "ImageToMeshFilter",
+    { "ForegroundValue", "NumberOfBoundaryPoints" });
+}
+
+TEST(UnionOfSpheresToImage, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    itk::UnionOfSpheresToImageFilter<itk::UnionOfSpheres<double, 2>, LabelImage<2>>::New().GetPointer(),
+    "UnionOfSpheresToImageFilter",
+    "ImageSource",
+    { "Mode", "Size", "StartIndex", "Origin", "Spacing", "Direction", "InsideValue", "OutsideValue" });
+}

@@ -365,3 +365,22 @@ TEST(UnionOfSpheresVTKWriter, WritesPointsRadiiAndNeighbours)
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(writer->Write()); },
                                                               "could not write");
 }
+
+TEST(ImageToUnionOfSpheres, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    BuilderType::New().GetPointer(),
+    "ImageToUnionOfSpheresFilter",
+    "ImageToMeshFilter",
+    { "HeightScale", "HeightOffset", "IntensityWindow", "InvertIntensity", "BottomSampleStride" });
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    SpheresType::New().GetPointer(), "UnionOfSpheres", "PointSet", { "NumberOfSpheres", "NeighborLists" });
+}
+
+TEST(UnionOfSpheresVTKWriter, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(itk::UnionOfSpheresVTKWriter<SpheresType>::New().GetPointer(),
+                                               "UnionOfSpheresVTKWriter",
+                                               "ProcessObject",
+                                               { "FileName", "WriteNeighbors" });
+}

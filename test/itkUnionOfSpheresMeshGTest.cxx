@@ -325,3 +325,11 @@ TEST(MeshToUnionOfSpheres, BadMeshesAreRefused)
   expectError(BoxMesh(low, high), "more than", 1e-5);
   expectError(BoxMesh(low, high), "SamplingSpacing", -1.0);
 }
+
+TEST(MeshToUnionOfSpheres, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(itk::MeshToUnionOfSpheresFilter<MeshType>::New().GetPointer(),
+                                               "MeshToUnionOfSpheresFilter",
+                                               "MeshSource",
+                                               { "SamplingSpacing", "MaximumNumberOfSamples" });
+}

@@ -790,3 +790,12 @@ TEST(UnionOfSpheresMorph, BasicObjectMethodsPrintEveryOption)
     "Object",
     { "MatchingOptions: PositionWeight", "CrossFadeLimit", "Alignment: " });
 }
+
+TEST(UnionOfSpheresInterpolation, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    itk::UnionOfSpheresInterpolator<itk::UnionOfSpheres<double, 2>>::New().GetPointer(),
+    "UnionOfSpheresInterpolator",
+    "Object",
+    { "RadiusInterpolation", "UseFeatureRotations" });
+}

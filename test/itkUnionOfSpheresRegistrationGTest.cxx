@@ -1077,3 +1077,26 @@ TEST(UnionOfSpheresRegistration, MirrorSymmetryOfTwoObjectsIsTheirRigidDifferenc
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { mirror->Update(); },
                                                               "SplitObjects needs two separate objects");
 }
+
+TEST(UnionOfSpheresRegistration, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    itk::UnionOfSpheresRegistrationMethod<Spheres, Spheres, Rigid2D>::New().GetPointer(),
+    "UnionOfSpheresRegistrationMethod",
+    "ProcessObject",
+    { "Kind", "Options", "NumberOfIterations" });
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    itk::UnionOfSpheresImageRegistrationMethod<Image, Rigid2D>::New().GetPointer(),
+    "UnionOfSpheresImageRegistrationMethod",
+    "UnionOfSpheresImageRegistrationBase",
+    { "ShrinkFactorsPerLevel", "ModelOptions" });
+}
+
+TEST(UnionOfSpheresPointSetMetric, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    itk::UnionOfSpheresPointSetToPointSetMetricv4<itk::PointSet<double, 2>>::New().GetPointer(),
+    "UnionOfSpheresPointSetToPointSetMetricv4",
+    "PointSetToPointSetMetricv4",
+    { "RadiusWeight", "NumberOfNeighbors" });
+}

@@ -452,3 +452,12 @@ TEST(UnionOfSpheresShapes, BadInputIsRefused)
 }
 
 } // namespace
+
+TEST(UnionOfSpheresShapes, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(
+    itk::UnionOfSpheresShapeInterpolationImageFilter<Image2>::New().GetPointer(),
+    "UnionOfSpheresShapeInterpolationImageFilter",
+    "UnionOfSpheresTwoImageFilter",
+    { "T", "BackgroundValue", "AllLabels", "Label", "AlignByMoments", "RefineAlignment", "TargetNumberOfSpheres" });
+}

@@ -247,3 +247,11 @@ TEST(UnionOfSpheresSimplify, BadInput)
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(Simplify(bad, 0.65)); },
                                                               "sphere 0 has a non-finite centre");
 }
+
+TEST(UnionOfSpheresSimplify, BasicObjectMethods)
+{
+  UnionOfSpheresTest::ExpectBasicObjectMethods(SimplifierType::New().GetPointer(),
+                                               "UnionOfSpheresSimplifyFilter",
+                                               "MeshSource",
+                                               { "Sphericity", "TargetNumberOfSpheres", "MaximumNumberOfSearchSteps" });
+}
