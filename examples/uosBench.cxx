@@ -243,7 +243,7 @@ BenchRegister(const Arguments & args)
   center[0] = 110.5;
   center[1] = 128.5;
   rotated->SetCenter(center);
-  rotated->SetAngle(10.0 * std::acos(-1.0) / 180.0);
+  rotated->SetAngle(10.0 * itk::Math::pi / 180.0);
   auto                    shifted = Rigid::New();
   Rigid::OutputVectorType shift;
   shift[0] = 13.0;
@@ -277,7 +277,7 @@ BenchRegister(const Arguments & args)
     Json json;
     json.Add("moving", pair.first);
     json.Add("seconds", seconds);
-    json.Add("angle_error_degrees", (found->GetAngle() - pair.second->GetAngle()) * 180.0 / std::acos(-1.0));
+    json.Add("angle_error_degrees", (found->GetAngle() - pair.second->GetAngle()) * 180.0 / itk::Math::pi);
     json.Add("mapping_rms_mm", std::sqrt(squares / count));
     json.Add("peak_mb", PeakMemoryMB());
     cases.Add(json);

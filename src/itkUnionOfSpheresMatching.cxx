@@ -16,6 +16,7 @@
  *
  *=========================================================================*/
 #include "itkUnionOfSpheresMatching.h"
+#include "itkMath.h"
 
 #include "itk_eigen.h"
 #include ITK_EIGEN(Dense)
@@ -272,7 +273,7 @@ ComputeSphereFeatures(const SphereArrays & spheres, const UnionOfSpheresIndexLis
   constexpr unsigned int     B = UnionOfSpheresFeatureBranches;
   std::vector<double>        tips(n * B * D, 0.0);
   std::vector<SizeValueType> largest;
-  const double               twoOverPi = 2.0 / std::acos(-1.0);
+  const double               twoOverPi = 2.0 / Math::pi;
   for (SizeValueType s = 0; s < n; ++s)
   {
     largest.assign(neighbors[s].begin(), neighbors[s].end());

@@ -112,7 +112,7 @@ TEST(BinaryImageToUnionOfSpheres, BallVolumeWithAnisotropicSpacing)
   }
   const double voxelVolume = spacing[0] * spacing[1] * spacing[2];
   const double unionVolume = fidelity.AreaRatio * voxels * voxelVolume;
-  const double ballVolume = 4.0 / 3.0 * std::acos(-1.0) * 20.0 * 20.0 * 20.0;
+  const double ballVolume = 4.0 / 3.0 * UnionOfSpheresTest::Pi * 20.0 * 20.0 * 20.0;
   EXPECT_NEAR(unionVolume / ballVolume, 1.0, 0.02);
   EXPECT_GE(fidelity.Coverage, 0.98);
 }

@@ -105,7 +105,7 @@ AngleBetween(const double * a, const double * b, unsigned int d)
     }
   }
   const double c = d == 3 ? (trace - 1.0) / 2.0 : trace / 2.0;
-  return std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / std::acos(-1.0);
+  return std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / UnionOfSpheresTest::Pi;
 }
 } // namespace
 
@@ -294,7 +294,7 @@ TEST(UnionOfSpheresMatcher, MomentsRecoverASimilarity)
   builder->SetForegroundValue(255);
   builder->Update();
   const auto   a = builder->GetOutput()->GetSphereArrays();
-  const double angle = 30.0 * std::acos(-1.0) / 180.0, scale = 1.5;
+  const double angle = 30.0 * UnionOfSpheresTest::Pi / 180.0, scale = 1.5;
   auto         b = a;
   for (itk::SizeValueType i = 0; i < a.GetNumberOfSpheres(); ++i)
   {
@@ -328,7 +328,7 @@ TEST(UnionOfSpheresMatcher, MomentsTurnASymmetricShapeTheShortWay)
   }
   for (const double degrees : { 60.0, 120.0, -150.0 })
   {
-    const double angle = degrees * std::acos(-1.0) / 180.0;
+    const double angle = degrees * UnionOfSpheresTest::Pi / 180.0;
     auto         turned = bar;
     for (itk::SizeValueType i = 0; i < bar.GetNumberOfSpheres(); ++i)
     {
@@ -337,7 +337,7 @@ TEST(UnionOfSpheresMatcher, MomentsTurnASymmetricShapeTheShortWay)
       turned.Centers[2 * i + 1] = std::sin(angle) * x + std::cos(angle) * y - 3.0;
     }
     const auto   t = itk::AlignByMoments(bar, turned);
-    const double found = std::atan2(t.Matrix[2], t.Matrix[0]) * 180.0 / std::acos(-1.0);
+    const double found = std::atan2(t.Matrix[2], t.Matrix[0]) * 180.0 / UnionOfSpheresTest::Pi;
     // The bar maps onto itself under a half turn: 120 is reached as -60, -150 as 30.
     const double shortest = std::remainder(degrees, 180.0);
     EXPECT_NEAR(found, shortest, 1e-6) << degrees << " degrees";
