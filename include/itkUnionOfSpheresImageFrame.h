@@ -144,10 +144,17 @@ public:
   }
 
   /** Moves the centres of `spheres` from the local frame to physical space: the first VDimension
-   * coordinates of each (a height field's height, the third of a 2D image's spheres, stays). */
+   * coordinates of each (a height field's height, the third of a 2D image's spheres, stays).
+   * Throws if the spheres have fewer coordinates than the frame. */
   void
   PlaceCenters(SphereArrays & spheres) const
   {
+    if (spheres.Dimension < VDimension || spheres.Centers.size() != spheres.Radii.size() * spheres.Dimension)
+    {
+      itkGenericExceptionMacro("PlaceCenters: " << spheres.Radii.size() << " spheres with " << spheres.Centers.size()
+                                                << " coordinates in dimension " << spheres.Dimension
+                                                << ", for a frame of dimension " << VDimension);
+    }
     for (SizeValueType s = 0; s < spheres.GetNumberOfSpheres(); ++s)
     {
       double *        center = &spheres.Centers[s * spheres.Dimension];

@@ -21,6 +21,7 @@
 #include "itkImageFileReader.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkUnionOfSpheresFidelity.h"
+#include "itkUnionOfSpheresImageFrame.h"
 #include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <algorithm>
@@ -196,6 +197,9 @@ TEST(BinaryImageToUnionOfSpheres, AddSpheresChecksTheArrays)
   ASSERT_EQ(spheres->GetNumberOfSpheres(), 4u);
   EXPECT_EQ(spheres->GetCenter(3)[0], 3.0f);
   EXPECT_EQ(spheres->GetRadius(2), 0.5f);
+  const itk::UnionOfSpheresImageFrame<3> frame(LabelImage<3>::New().GetPointer(), 0);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { frame.PlaceCenters(arrays); },
+                                                              "in dimension 2, for a frame of dimension 3");
   auto solids = itk::UnionOfSpheres<double, 3>::New();
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { solids->AddSpheres(arrays); },
                                                               "in dimension 2, for a union of dimension 3");
