@@ -222,6 +222,15 @@ WriteImage(const TImage * image, const std::string & fileName)
 /** `defaults` with --weights wp,ws,wf,wz and --candidates K of the command line, where given. */
 itk::MatchingOptions
 ParseMatchingOptions(const Arguments & args, itk::MatchingOptions defaults = {});
+/** The options ParseMatchingOptions() reads. */
+inline const OptionTable matchingOptions{ { "weights" }, { "candidates" } };
+/** The options of a grey image's union and its simplification, which uos spheres, match and morph
+ * take: --height-scale, --height-offset, --invert, --sphericity, --target. */
+inline const OptionTable greyUnionOptions{ { "height-scale" },
+                                           { "height-offset" },
+                                           { "invert", true },
+                                           { "sphericity" },
+                                           { "target" } };
 
 /** The file name of frame i from a printf pattern with one integer conversion (%d, %03d, ...);
  * throws std::invalid_argument for any other pattern. */

@@ -75,16 +75,7 @@ Match(int argc, char ** argv)
   Arguments args(argc,
                  argv,
                  2,
-                 { { "binary", true },
-                   { "label" },
-                   { "height-scale" },
-                   { "height-offset" },
-                   { "invert", true },
-                   { "sphericity" },
-                   { "target" },
-                   { "weights" },
-                   { "candidates" },
-                   { "align", true } });
+                 Join(Join(greyUnionOptions, matchingOptions), { { "binary", true }, { "label" }, { "align", true } }));
   if (args.Has("help"))
   {
     std::cout << "usage: uos match A B [--binary] [--label V] [--sphericity S | --target N]\n"

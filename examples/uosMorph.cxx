@@ -160,22 +160,16 @@ Morph(int argc, char ** argv)
   Arguments args(argc,
                  argv,
                  2,
-                 { { "frames" },
-                   { "montage" },
-                   { "height-scale" },
-                   { "height-offset" },
-                   { "invert", true },
-                   { "sphericity" },
-                   { "target" },
-                   { "weights" },
-                   { "candidates" },
-                   { "fade", true },
-                   { "cross-fade-limit" },
-                   { "volume", true },
-                   { "no-rotations", true },
-                   { "resample", true },
-                   { "large-motion", true },
-                   { "pixel-tracking", true } });
+                 Join(Join(greyUnionOptions, matchingOptions),
+                      { { "frames" },
+                        { "montage" },
+                        { "fade", true },
+                        { "cross-fade-limit" },
+                        { "volume", true },
+                        { "no-rotations", true },
+                        { "resample", true },
+                        { "large-motion", true },
+                        { "pixel-tracking", true } }));
   if (args.Has("help"))
   {
     std::cout << "usage: uos morph A B OUT_PATTERN --frames N [--montage FILE.png] [--json]\n"

@@ -95,17 +95,7 @@ BuildMeshSpheres(const TriangleMesh * mesh, double samplingSpacing, Json & json)
 int
 Spheres(int argc, char ** argv)
 {
-  const Arguments args(argc,
-                       argv,
-                       2,
-                       { { "binary", true },
-                         { "label" },
-                         { "height-scale" },
-                         { "height-offset" },
-                         { "invert", true },
-                         { "mesh-spacing" },
-                         { "sphericity" },
-                         { "target" } });
+  const Arguments args(argc, argv, 2, Join(greyUnionOptions, { { "binary", true }, { "label" }, { "mesh-spacing" } }));
   if (args.Has("help"))
   {
     std::cout << "usage: uos spheres INPUT OUTPUT.vtk [--binary] [--label V] [--height-scale S]\n"
