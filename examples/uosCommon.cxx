@@ -38,6 +38,20 @@
 namespace uos
 {
 
+namespace
+{
+/** The options every command takes. */
+const OptionTable commonOptions{ { "help", true }, { "json", true }, { "max-memory" } };
+
+/** Whether `name` is an option of `table` (with `flag`, a flag of it). */
+bool
+InTable(const OptionTable & table, const std::string & name, bool flag)
+{
+  return std::any_of(
+    table.begin(), table.end(), [&](const Option & option) { return option.Name == name && (!flag || option.IsFlag); });
+}
+} // namespace
+
 OptionTable
 Join(OptionTable table, const OptionTable & more)
 {
@@ -54,9 +68,7 @@ Arguments::Arguments(int argc, char ** argv, int first, OptionTable table)
     if (word.size() > 2 && word.compare(0, 2, "--") == 0)
     {
       const std::string name = word.substr(2);
-      const bool        isFlag =
-        name == "help" || name == "json" ||
-        std::any_of(m_Table.begin(), m_Table.end(), [&name](const Option & o) { return o.IsFlag && o.Name == name; });
+      const bool        isFlag = InTable(commonOptions, name, true) || InTable(m_Table, name, true);
       if (isFlag)
       {
         m_Options[name] = "";
@@ -156,10 +168,7 @@ Arguments::Expect(std::size_t n, const OptionTable & known) const
   }
   for (const auto & given : m_Options)
   {
-    const bool common = given.first == "help" || given.first == "json" || given.first == "max-memory";
-    if (!common && std::none_of(known.begin(), known.end(), [&given](const Option & option) {
-          return option.Name == given.first;
-        }))
+    if (!InTable(commonOptions, given.first, false) && !InTable(known, given.first, false))
     {
       throw std::invalid_argument("unknown option --" + given.first + " (see --help)");
     }
