@@ -160,14 +160,14 @@ private:
   /** The index box, within `region`, of the pixels the sphere of `planarCenter` and radius r may
    * cover; false if there are none. */
   bool
-  FootprintInRegion(const PointType & planarCenter, double r, const OutputRegionType & region, IndexType & low,
-                    IndexType & high) const;
+  FootprintInRegion(const OutputImageType * output, const PointType & planarCenter, double r,
+                    const OutputRegionType & region, IndexType & low, IndexType & high) const;
 
   /** The run of the row through `rowIndex` (its index 0 ignored) that the sphere covers, clamped to
    * [low, high]; empty (First > Last) if it covers none. `r2` is the squared radius. */
   CoveredRun
-  CoveredRunOfRow(IndexType rowIndex, const PointType & planarCenter, double r2, IndexValueType low,
-                  IndexValueType high) const;
+  CoveredRunOfRow(const OutputImageType * output, IndexType rowIndex, const PointType & planarCenter, double r2,
+                  IndexValueType low, IndexValueType high) const;
 
   SizeType        m_Size{};
   IndexType       m_StartIndex{};

@@ -75,11 +75,12 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::GenerateOutputI
 template <typename TInputUnionOfSpheres, typename TOutputImage>
 bool
 UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::FootprintInRegion(
-  const PointType & planarCenter, double r, const OutputRegionType & region, IndexType & low, IndexType & high) const
+  const OutputImageType * output, const PointType & planarCenter, double r, const OutputRegionType & region,
+  IndexType & low, IndexType & high) const
 {
   // A sphere's projection on any unit axis spans +-r, so with an orthonormal direction its
   // footprint spans +-r / spacing in index space along every axis.
-  const auto continuous = this->GetOutput()->template TransformPhysicalPointToContinuousIndex<double>(planarCenter);
+  const auto continuous = output->template TransformPhysicalPointToContinuousIndex<double>(planarCenter);
   for (unsigned int d = 0; d < ImageDimension; ++d)
   {
     const double extent = r / m_Spacing[d];
@@ -97,8 +98,9 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::FootprintInRegi
 
 template <typename TInputUnionOfSpheres, typename TOutputImage>
 auto
-UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::CoveredRunOfRow(IndexType         rowIndex,
-                                                                                 const PointType & planarCenter,
+UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::CoveredRunOfRow(const OutputImageType * output,
+                                                                                 IndexType               rowIndex,
+                                                                                 const PointType &       planarCenter,
                                                                                  double r2, IndexValueType low,
                                                                                  IndexValueType high) const
   -> CoveredRun
@@ -106,7 +108,6 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::CoveredRunOfRow
   // Pixel i of the row lies at start + i step, at squared distance a i^2 + b i + c + r^2 from the
   // centre, so the covered pixels are an interval (its ends settled by that same polynomial). Rows
   // start at index 0, so the test does not depend on how the region is split among threads.
-  const OutputImageType * output = this->GetOutput();
   rowIndex[0] = 0;
   PointType start;
   output->TransformIndexToPhysicalPoint(rowIndex, start);
@@ -166,7 +167,7 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::DynamicThreaded
     }
     IndexType low;
     IndexType high;
-    if (!this->FootprintInRegion(planarCenter, r, region, low, high))
+    if (!this->FootprintInRegion(output, planarCenter, r, region, low, high))
     {
       continue;
     }
@@ -180,7 +181,7 @@ UnionOfSpheresToImageFilter<TInputUnionOfSpheres, TOutputImage>::DynamicThreaded
     for (ImageRegionIteratorWithIndex<OutputImageType> rows(output, OutputRegionType(low, rowsSize)); !rows.IsAtEnd();
          ++rows)
     {
-      const CoveredRun run = this->CoveredRunOfRow(rows.GetIndex(), planarCenter, r2, low[0], high[0]);
+      const CoveredRun run = this->CoveredRunOfRow(output, rows.GetIndex(), planarCenter, r2, low[0], high[0]);
       if (run.First > run.Last)
       {
         continue;
