@@ -108,10 +108,10 @@ struct LeastTwoColumns
  * Returns the rows still free, in increasing order. */
 template <typename TForEachEdge>
 std::vector<SizeValueType>
-ReduceRows(SizeValueType rows, TForEachEdge forEachEdge, DualState & state)
+ReduceRows(TForEachEdge forEachEdge, DualState & state)
 {
   std::vector<SizeValueType> freeRows;
-  for (SizeValueType i = 0; i < rows; ++i)
+  for (SizeValueType i = 0; i < state.ColumnOfRow.size(); ++i)
   {
     if (state.ColumnOfRow[i] == none)
     {
@@ -297,7 +297,6 @@ SolveDenseByShortestPaths(SizeValueType rows, SizeValueType columns, const std::
   DualState state(rows, columns);
   StartDense(rows, columns, cost, state);
   const std::vector<SizeValueType> freeRows = ReduceRows(
-    rows,
     [&cost, columns](SizeValueType i, auto visit) {
       const double * c = cost.data() + i * columns;
       for (SizeValueType j = 0; j < columns; ++j)
@@ -516,7 +515,6 @@ SolveSparse(SizeValueType rows, SizeValueType columns, const SparseCosts & costs
   DualState state(rows, columns);
   StartSparse(rows, columns, costs, previous, state);
   const std::vector<SizeValueType> freeRows = ReduceRows(
-    rows,
     [&costs](SizeValueType i, auto visit) {
       for (SizeValueType e = costs.Offsets[i]; e < costs.Offsets[i + 1]; ++e)
       {
