@@ -94,6 +94,10 @@ if(BUILD_TESTING)
     "rm -rf cut && mkdir cut && cp ${in}/CT5N/* cut/ && truncate -s 1968 cut/2392 && $<TARGET_FILE:uos> slices cut out.mha --factor 2")
   uos_refusal(NrrdNanSpacing "nan.nrrd has a geometry that is not finite \\('spacings: nan nan'\\)"
     "printf 'NRRD0004\\ntype: uchar\\ndimension: 2\\nsizes: 4 4\\nspacings: nan nan\\nencoding: raw\\n\\n' > nan.nrrd && head -c 16 /dev/zero >> nan.nrrd && $<TARGET_FILE:uos> spheres nan.nrrd s.vtk")
+  uos_refusal(MetaImageNanSpacing "nanspacing.mha has a geometry that is not finite \\('ElementSpacing = nan 1'\\)"
+    "printf 'NDims = 2\\nDimSize = 4 4\\nElementSpacing = nan 1\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > nanspacing.mha && head -c 16 /dev/zero >> nanspacing.mha && $<TARGET_FILE:uos> spheres nanspacing.mha s.vtk")
+  uos_refusal(MetaImageHeaderThatDoesNotParse "cannot read notype.mha: MetaImageIO cannot parse its header"
+    "printf 'NDims = 2\\nDimSize = 4 4\\nElementDataFile = LOCAL\\n' > notype.mha && head -c 16 /dev/zero >> notype.mha && $<TARGET_FILE:uos> spheres notype.mha s.vtk")
   uos_refusal(EvaluateNanVoxel "nanvoxel.mha has a voxel that is not finite \\(nan\\) at \\[0, 0, 1\\]"
     "printf 'NDims = 3\\nDimSize = 4 4 3\\nElementType = MET_FLOAT\\nElementDataFile = LOCAL\\n' > nanvoxel.mha && head -c 64 /dev/zero >> nanvoxel.mha && printf '\\000\\000\\300\\177' >> nanvoxel.mha && head -c 124 /dev/zero >> nanvoxel.mha && $<TARGET_FILE:uos> evaluate nanvoxel.mha --keep 2")
   uos_refusal(BinaryNanPixel "nanlabel.nrrd has a pixel that is not finite \\(nan\\) at \\[0, 0\\]"

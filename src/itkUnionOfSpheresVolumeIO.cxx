@@ -40,6 +40,7 @@
 #include "itk_zlib.h"
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -575,17 +576,25 @@ CheckMetaImageData(const std::string & path, std::uint64_t claimed)
   }
 }
 
-/** ITK's NRRD reader takes a spacing or direction of nan or inf as 1 mm; the header is read for
- * them here. */
+/** ITK's NRRD reader takes a spacing or direction of nan or inf as 1 mm, and its MetaImage reader
+ * fails on them with a stale "No such file or directory": the header's geometry fields are read
+ * for them here, from the header's first 64 KiB (a text header ends long before). */
 void
-CheckNrrdGeometry(const std::string & path)
+CheckTextHeaderGeometry(const std::string & path, const std::vector<std::string> & fields)
 {
   std::ifstream file(path, std::ios::binary);
-  std::string   line;
-  while (std::getline(file, line) && !line.empty() && line != "\r")
+  std::string   head(1 << 16, '\0');
+  file.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(file.gcount()));
+  std::istringstream lines(head);
+  for (std::string line; std::getline(lines, line) && !line.empty() && line != "\r";)
   {
     const std::string lower = itksys::SystemTools::LowerCase(line);
-    for (const char * field : { "spacings:", "space directions:", "space origin:", "thicknesses:" })
+    if (lower.rfind("elementdatafile", 0) == 0)
+    {
+      return;
+    }
+    for (const auto & field : fields)
     {
       if (lower.rfind(field, 0) == 0 &&
           (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos))
@@ -593,6 +602,151 @@ CheckNrrdGeometry(const std::string & path)
         Fail(path + " has a geometry that is not finite ('" + line + "'); a voxel size must be positive and finite");
       }
     }
+  }
+}
+
+/** ITK's NIfTI reader takes a voxel size (pixdim) of nan, inf or 0 as 1 mm; the header is read for
+ * it here (gzread reads .nii and .nii.gz alike). */
+void
+CheckNiftiVoxelSize(const std::string & path)
+{
+  constexpr int headerSize = 348;
+  unsigned char header[headerSize]{};
+  const gzFile  file = gzopen(path.c_str(), "rb");
+  if (!file)
+  {
+    return;
+  }
+  const int read = gzread(file, header, headerSize);
+  gzclose(file);
+  // A big-endian header reads its size, 348, only with its bytes swapped.
+  std::int32_t declaredSize = 0;
+  std::memcpy(&declaredSize, header, sizeof(declaredSize));
+  const bool swapped = declaredSize != headerSize;
+  const auto bytesAt = [&header, swapped](std::size_t offset, std::size_t size, void * value) {
+    unsigned char bytes[4];
+    for (std::size_t k = 0; k < size; ++k)
+    {
+      bytes[k] = header[offset + (swapped ? size - 1 - k : k)];
+    }
+    std::memcpy(value, bytes, size);
+  };
+  bytesAt(0, 4, &declaredSize);
+  if (read != headerSize || declaredSize != headerSize)
+  {
+    return; // not NIfTI-1: ITK's reader says what it is
+  }
+  std::int16_t dimensions = 0;
+  bytesAt(40, 2, &dimensions);
+  for (std::int16_t d = 1; d <= std::min<std::int16_t>(dimensions, 3); ++d)
+  {
+    float voxelSize = 0.0f;
+    bytesAt(76 + 4 * static_cast<std::size_t>(d), 4, &voxelSize);
+    if (!std::isfinite(voxelSize) || voxelSize == 0.0f)
+    {
+      std::ostringstream value;
+      value << voxelSize;
+      Fail(path + " has a voxel size of " + value.str() + " along axis " + std::to_string(d - 1) +
+           " in its header (pixdim); a voxel size must be positive and finite");
+    }
+  }
+}
+
+/** Whether `path` ends with `tail`, ignoring case. */
+bool
+EndsWith(const std::string & path, const std::string & tail)
+{
+  const std::string lower = itksys::SystemTools::LowerCase(path);
+  return lower.size() >= tail.size() && lower.compare(lower.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+/** The header checks of the formats whose ITK readers take a broken geometry as 1 mm. */
+void
+CheckHeaderGeometry(const std::string & path)
+{
+  if (EndsWith(path, ".nrrd") || EndsWith(path, ".nhdr"))
+  {
+    CheckTextHeaderGeometry(path, { "spacings:", "space directions:", "space origin:", "thicknesses:" });
+  }
+  else if (EndsWith(path, ".mha") || EndsWith(path, ".mhd"))
+  {
+    CheckTextHeaderGeometry(path,
+                            { "elementspacing",
+                              "elementsize",
+                              "offset",
+                              "origin",
+                              "position",
+                              "transformmatrix",
+                              "rotation",
+                              "orientation",
+                              "centerofrotation" });
+  }
+  else if (EndsWith(path, ".nii") || EndsWith(path, ".nii.gz") || EndsWith(path, ".hdr"))
+  {
+    CheckNiftiVoxelSize(path);
+  }
+}
+
+/** Throws for a 4D image, a voxel size that is not positive and finite, or a direction matrix that
+ * is not orthonormal, as the image IO read them. */
+void
+CheckGridOfHeader(const ImageIOBase & io, const std::string & path)
+{
+  const unsigned int dimensions = io.GetNumberOfDimensions();
+  for (unsigned int d = 3; d < dimensions; ++d)
+  {
+    if (io.GetDimensions(d) > 1)
+    {
+      Fail(path + " has " + std::to_string(dimensions) + " dimensions (" + std::to_string(io.GetDimensions(d)) +
+           " along axis " + std::to_string(d) + "); give one 2D or 3D image");
+    }
+  }
+  const unsigned int spatial = std::min(dimensions, 3u);
+  for (unsigned int d = 0; d < spatial; ++d)
+  {
+    if (!(io.GetSpacing(d) > 0.0) || !std::isfinite(io.GetSpacing(d)))
+    {
+      Fail(path + " has a voxel size of " + std::to_string(io.GetSpacing(d)) + " along axis " + std::to_string(d) +
+           "; a voxel size must be positive and finite");
+    }
+    for (unsigned int e = 0; e < spatial; ++e)
+    {
+      double dot = 0.0;
+      for (unsigned int r = 0; r < spatial; ++r)
+      {
+        dot += io.GetDirection(d)[r] * io.GetDirection(e)[r];
+      }
+      if (std::abs(dot - (d == e ? 1.0 : 0.0)) > 1e-4)
+      {
+        Fail(path + " has a direction matrix that is not orthonormal (its columns " + std::to_string(d) + " and " +
+             std::to_string(e) + " have the dot product " + std::to_string(dot) + ")");
+      }
+    }
+  }
+}
+
+/** Throws when the file holds fewer bytes of pixels than the header claims. */
+void
+CheckPixelBytes(const ImageIOBase & io, const std::string & path)
+{
+  const std::uint64_t claimed = io.GetImageSizeInBytes();
+  std::uint64_t       held = claimed;
+  if (EndsWith(path, ".gz"))
+  {
+    held = InflatedSize(path);
+  }
+  else if (EndsWith(path, ".nii"))
+  {
+    held = itksys::SystemTools::FileLength(path);
+  }
+  else if (EndsWith(path, ".mha") || EndsWith(path, ".mhd"))
+  {
+    CheckMetaImageData(path, claimed);
+  }
+  if (held < claimed)
+  {
+    Fail(path + " is cut short: its header claims " + std::to_string(claimed) + " bytes of pixels, the file holds " +
+         std::to_string(held));
   }
 }
 
@@ -610,6 +764,7 @@ CheckImageFile(const std::string & path)
   {
     Fail("cannot read " + path + ": no ITK image reader knows this file");
   }
+  CheckHeaderGeometry(path);
   io->SetFileName(path);
   try
   {
@@ -617,67 +772,16 @@ CheckImageFile(const std::string & path)
   }
   catch (const ExceptionObject & e)
   {
-    Fail("cannot read " + path + ": " + e.GetDescription());
+    // ITK's readers say "File cannot be read" with the last errno for a header they cannot parse:
+    // for a file that exists, that errno is stale ("No such file or directory").
+    const std::string reason = e.GetDescription();
+    Fail("cannot read " + path + ": " +
+         (reason.find("File cannot be read") != std::string::npos
+            ? std::string(io->GetNameOfClass()) + " cannot parse its header"
+            : reason));
   }
-  const unsigned int dimensions = io->GetNumberOfDimensions();
-  for (unsigned int d = 3; d < dimensions; ++d)
-  {
-    if (io->GetDimensions(d) > 1)
-    {
-      Fail(path + " has " + std::to_string(dimensions) + " dimensions (" + std::to_string(io->GetDimensions(d)) +
-           " along axis " + std::to_string(d) + "); give one 2D or 3D image");
-    }
-  }
-  const std::string lower = itksys::SystemTools::LowerCase(path);
-  const auto        endsWith = [&lower](const std::string & tail) {
-    return lower.size() >= tail.size() && lower.compare(lower.size() - tail.size(), tail.size(), tail) == 0;
-  };
-  if (endsWith(".nrrd") || endsWith(".nhdr"))
-  {
-    CheckNrrdGeometry(path);
-  }
-  const unsigned int spatial = std::min(dimensions, 3u);
-  for (unsigned int d = 0; d < spatial; ++d)
-  {
-    if (!(io->GetSpacing(d) > 0.0) || !std::isfinite(io->GetSpacing(d)))
-    {
-      Fail(path + " has a voxel size of " + std::to_string(io->GetSpacing(d)) + " along axis " + std::to_string(d) +
-           "; a voxel size must be positive and finite");
-    }
-    for (unsigned int e = 0; e < spatial; ++e)
-    {
-      double dot = 0.0;
-      for (unsigned int r = 0; r < spatial; ++r)
-      {
-        dot += io->GetDirection(d)[r] * io->GetDirection(e)[r];
-      }
-      if (std::abs(dot - (d == e ? 1.0 : 0.0)) > 1e-4)
-      {
-        Fail(path + " has a direction matrix that is not orthonormal (its columns " + std::to_string(d) + " and " +
-             std::to_string(e) + " have the dot product " + std::to_string(dot) + ")");
-      }
-    }
-  }
-  // The pixels the header claims, against what the file holds.
-  const std::uint64_t claimed = io->GetImageSizeInBytes();
-  std::uint64_t       held = claimed;
-  if (endsWith(".gz"))
-  {
-    held = InflatedSize(path);
-  }
-  else if (endsWith(".nii"))
-  {
-    held = itksys::SystemTools::FileLength(path);
-  }
-  else if (endsWith(".mha") || endsWith(".mhd"))
-  {
-    CheckMetaImageData(path, claimed);
-  }
-  if (held < claimed)
-  {
-    Fail(path + " is cut short: its header claims " + std::to_string(claimed) + " bytes of pixels, the file holds " +
-         std::to_string(held));
-  }
+  CheckGridOfHeader(*io, path);
+  CheckPixelBytes(*io, path);
   return io;
 }
 

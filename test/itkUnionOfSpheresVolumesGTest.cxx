@@ -28,8 +28,13 @@
 #include "itkUnionOfSpheresVolumeIO.h"
 #include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <vector>
 
 namespace
 {
@@ -298,5 +303,44 @@ TEST(UnionOfSpheresVolumes, DamagedDicomFilesAreNamedInsteadOfAborting)
     }
     UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
       [&] { static_cast<void>(VolumeIO::ReadVolume(victim)); }, "is damaged");
+  }
+}
+
+TEST(UnionOfSpheresVolumes, NiftiVoxelSizeThatIsNotFiniteIsRefused)
+{
+  // ITK's NIfTI reader takes a pixdim of nan, inf or 0 as 1 mm; the volume is refused instead.
+  const auto write = [](const std::string & path, float voxelSize) {
+    char               header[352] = {};
+    const std::int32_t headerSize = 348;
+    std::memcpy(header, &headerSize, sizeof(headerSize));
+    const std::int16_t dimensions[8] = { 3, 4, 4, 3, 1, 1, 1, 1 };
+    std::memcpy(header + 40, dimensions, sizeof(dimensions));
+    const std::int16_t floatType[2] = { 16, 32 }; // datatype FLOAT32, bits per pixel
+    std::memcpy(header + 70, floatType, sizeof(floatType));
+    const float pixdim[8] = { 1.0f, voxelSize, 1.0f, 2.0f, 1.0f, 1.0f, 1.0f, 1.0f };
+    std::memcpy(header + 76, pixdim, sizeof(pixdim));
+    const float dataOffset = 352.0f;
+    std::memcpy(header + 108, &dataOffset, sizeof(dataOffset));
+    std::memcpy(header + 344, "n+1", 4);
+    std::ofstream file(path, std::ios::binary);
+    file.write(header, sizeof(header));
+    const std::vector<float> pixels(4 * 4 * 3, 7.0f);
+    file.write(reinterpret_cast<const char *>(pixels.data()), static_cast<std::streamsize>(pixels.size() * 4));
+  };
+  const std::string directory = ScratchDirectory("nifti-voxel-size");
+  itksys::SystemTools::MakeDirectory(directory);
+  write(directory + "/good.nii", 0.5f);
+  EXPECT_DOUBLE_EQ(VolumeIO::ReadVolume(directory + "/good.nii").Image->GetSpacing()[0], 0.5);
+  for (const float voxelSize :
+       { std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 0.0f })
+  {
+    const std::string path = directory + "/bad.nii";
+    write(path, voxelSize);
+    UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(VolumeIO::ReadVolume(path)); },
+                                                                path + " has a voxel size of " +
+                                                                  (voxelSize == 0.0f       ? "0"
+                                                                   : std::isnan(voxelSize) ? "nan"
+                                                                                           : "inf") +
+                                                                  " along axis 0 in its header (pixdim)");
   }
 }
