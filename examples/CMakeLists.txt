@@ -98,6 +98,12 @@ if(BUILD_TESTING)
     "printf 'NDims = 2\\nDimSize = 4 4\\nElementSpacing = nan 1\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > nanspacing.mha && head -c 16 /dev/zero >> nanspacing.mha && $<TARGET_FILE:uos> spheres nanspacing.mha s.vtk")
   uos_refusal(MetaImageHeaderThatDoesNotParse "cannot read notype.mha: MetaImageIO cannot parse its header"
     "printf 'NDims = 2\\nDimSize = 4 4\\nElementDataFile = LOCAL\\n' > notype.mha && head -c 16 /dev/zero >> notype.mha && $<TARGET_FILE:uos> spheres notype.mha s.vtk")
+  # ITK's OFF and VTK mesh readers trust the header's counts: 34 bytes claiming 10^9 points looped
+  # for minutes or took gigabytes.
+  uos_refusal(OffMeshClaimingTooManyPoints "big.off is damaged or cut short: its header claims 1000000000 points and 1 cells, which need at least 6000000002 bytes; the file holds 34"
+    "printf 'OFF\\n1000000000 1 0\\n0 0 0\\n3 0 1 2\\n\\n' > big.off && $<TARGET_FILE:uos> spheres big.off s.vtk")
+  uos_refusal(VtkMeshClaimingTooManyIndices "big.vtk is damaged or cut short: its header claims 3 points and 4000000000 cell indices"
+    "printf '# vtk DataFile Version 3.0\\nx\\nASCII\\nDATASET POLYDATA\\nPOINTS 3 float\\n0 0 0 1 0 0 0 1 0\\nPOLYGONS 1000000000 4000000000\\n3 0 1 2\\n' > big.vtk && $<TARGET_FILE:uos> shapes big.vtk ${in}/ShapeSphere.off sh%d.mha --frames 2")
   uos_refusal(EvaluateNanVoxel "nanvoxel.mha has a voxel that is not finite \\(nan\\) at \\[0, 0, 1\\]"
     "printf 'NDims = 3\\nDimSize = 4 4 3\\nElementType = MET_FLOAT\\nElementDataFile = LOCAL\\n' > nanvoxel.mha && head -c 64 /dev/zero >> nanvoxel.mha && printf '\\000\\000\\300\\177' >> nanvoxel.mha && head -c 124 /dev/zero >> nanvoxel.mha && $<TARGET_FILE:uos> evaluate nanvoxel.mha --keep 2")
   uos_refusal(BinaryNanPixel "nanlabel.nrrd has a pixel that is not finite \\(nan\\) at \\[0, 0\\]"

@@ -19,8 +19,14 @@
 #include "itkMeshFileReader.h"
 #include "itkMeshIOFactory.h"
 #include "itkMeshToUnionOfSpheresFilter.h"
+#include "itksys/SystemTools.hxx"
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 #include <iostream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
 
 namespace uos
 {
@@ -65,9 +71,130 @@ IsMeshFile(const std::string & fileName)
          itk::MeshIOFactory::CreateMeshIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode);
 }
 
+namespace
+{
+/** What a mesh file's header claims: its points and cells, and the fewest bytes that hold them. */
+struct MeshClaims
+{
+  std::uint64_t Points{ 0 };
+  std::uint64_t Cells{ 0 };
+  const char *  CellsAre{ "cells" };
+  std::uint64_t LeastBytes{ 0 };
+};
+
+/** An OFF file's counts (ITK's OFFMeshIO): ASCII holds a point in at least "0 0 0\n" and a cell in
+ * "0\n"; binary a point in 3 floats and a cell in one count. */
+MeshClaims
+OffClaims(std::istream & file)
+{
+  std::string first;
+  std::getline(file, first);
+  const bool    binary = first.find("BINARY") != std::string::npos;
+  MeshClaims    claims;
+  std::uint64_t cells = 0;
+  if (binary)
+  {
+    std::uint32_t counts[2] = { 0, 0 };
+    file.read(reinterpret_cast<char *>(counts), sizeof(counts));
+    // OFF BINARY is big endian.
+    for (auto & count : counts)
+    {
+      count = (count >> 24) | ((count >> 8) & 0xff00u) | ((count << 8) & 0xff0000u) | (count << 24);
+    }
+    claims.Points = counts[0];
+    cells = counts[1];
+    claims.LeastBytes = 12 * claims.Points + 4 * cells;
+  }
+  else
+  {
+    std::string line;
+    while (std::getline(file, line) && line.find('#') != std::string::npos)
+    {}
+    std::istringstream counts(line);
+    counts >> claims.Points >> cells;
+    claims.LeastBytes = 6 * claims.Points + 2 * cells;
+  }
+  claims.Cells = cells;
+  return claims;
+}
+
+/** A legacy VTK file's counts (ITK's VTKPolyDataMeshIO): POINTS n, and the index counts of
+ * VERTICES, LINES, POLYGONS and TRIANGLE_STRIPS; ASCII holds a coordinate or an index in at least
+ * two bytes, binary in four. */
+MeshClaims
+VtkClaims(std::istream & file)
+{
+  MeshClaims claims;
+  claims.CellsAre = "cell indices";
+  bool        binary = false;
+  std::string line;
+  while (std::getline(file, line))
+  {
+    std::istringstream words(line);
+    std::string        keyword;
+    words >> keyword;
+    std::uint64_t count = 0;
+    std::uint64_t indices = 0;
+    if (keyword == "BINARY")
+    {
+      binary = true;
+    }
+    else if (keyword == "POINTS" && words >> count)
+    {
+      claims.Points += count;
+      claims.LeastBytes += 3 * count * (binary ? 4 : 2);
+    }
+    else if ((keyword == "VERTICES" || keyword == "LINES" || keyword == "POLYGONS" || keyword == "TRIANGLE_STRIPS") &&
+             words >> count >> indices)
+    {
+      claims.Cells += indices;
+      claims.LeastBytes += indices * (binary ? 4 : 2);
+    }
+  }
+  return claims;
+}
+} // namespace
+
+void
+CheckMeshFile(const std::string & fileName)
+{
+  std::ifstream file(fileName, std::ios::binary);
+  if (!file)
+  {
+    throw std::runtime_error("cannot read " + fileName + ": no such file, or it is not readable");
+  }
+  std::string first;
+  std::getline(file, first);
+  file.seekg(0);
+  MeshClaims claims;
+  if (first.find("OFF") != std::string::npos)
+  {
+    claims = OffClaims(file);
+  }
+  else if (first.rfind("# vtk DataFile", 0) == 0)
+  {
+    claims = VtkClaims(file);
+  }
+  else
+  {
+    return; // OBJ and the rest count what they find instead of trusting a header
+  }
+  const std::uint64_t held = itksys::SystemTools::FileLength(fileName);
+  // The sums above cannot overflow for counts that fit the readers' 32-bit fields.
+  if (claims.Points > std::numeric_limits<std::uint32_t>::max() ||
+      claims.Cells > std::numeric_limits<std::uint32_t>::max() || claims.LeastBytes > held)
+  {
+    throw std::runtime_error(fileName + " is damaged or cut short: its header claims " + std::to_string(claims.Points) +
+                             " points and " + std::to_string(claims.Cells) + " " + claims.CellsAre +
+                             ", which need at least " + std::to_string(claims.LeastBytes) + " bytes; the file holds " +
+                             std::to_string(held));
+  }
+}
+
 TriangleMesh::Pointer
 ReadMesh(const std::string & fileName)
 {
+  CheckMeshFile(fileName);
   const auto reader = itk::MeshFileReader<TriangleMesh>::New();
   reader->SetFileName(fileName);
   reader->Update();

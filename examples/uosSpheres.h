@@ -46,6 +46,12 @@ using MeshSpheres = itk::UnionOfSpheres<double, 3>;
 bool
 IsMeshFile(const std::string & fileName);
 
+/** Refuses a mesh file whose header claims more points or cells than the file can hold (OFF and
+ * legacy VTK, whose ITK readers trust the counts and would loop or allocate by them). */
+void
+CheckMeshFile(const std::string & fileName);
+
+/** Reads a mesh file, checked first (CheckMeshFile()). */
 TriangleMesh::Pointer
 ReadMesh(const std::string & fileName);
 
