@@ -86,6 +86,14 @@ if(BUILD_TESTING)
     "printf 'NDims = 3\\nDimSize = 4 4 4\\nTransformMatrix = 1 0 0 0 2 0 0 0 1\\nElementType = MET_UCHAR\\nElementDataFile = LOCAL\\n' > skew.mha && head -c 64 /dev/zero >> skew.mha && $<TARGET_FILE:uos> morph skew.mha skew.mha f%d.png --frames 2")
   uos_refusal(SlicesSagittalInAMissingDirectory "cannot write the output nodir/x.png: the directory .*nodir does not exist"
     "rm -f out.mha && $<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --sagittal nodir/x.png; test -e out.mha && echo OUT-WRITTEN")
+  # Root may write anywhere by the permission bits, but no file can be made in /proc: checked by
+  # making one, before any output is written.
+  uos_refusal(SlicesSagittalWhereNoFileCanBeMade "cannot write the output /proc/x.png: no file can be made in /proc"
+    "rm -f out.mha && $<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --sagittal /proc/x.png; test -e out.mha && echo OUT-WRITTEN")
+  uos_refusal(MontageWhereNoFileCanBeMade "cannot write the output /proc/m.png: no file can be made in /proc"
+    "rm -f pf0.png && $<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png pf%d.png --frames 2 --montage /proc/m.png; test -e pf0.png && echo OUT-WRITTEN")
+  uos_refusal(SpheresFractionalLabel "--label takes a whole number, not 2.7"
+    "$<TARGET_FILE:uos> spheres ${in}/ShapeC.png s.vtk --binary --label 2.7")
   uos_refusal(SlicesOverAFile "existing exists and is a file; a DICOM series needs a new directory"
     "touch existing && $<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz existing --factor 2")
   uos_refusal(SpheresLabelNotInTheImage "ShapeC.png has no pixel of --label 7: the object is empty"

@@ -24,7 +24,10 @@
 #include "itkImageRegionIterator.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -148,7 +151,12 @@ Arguments::GetWholeNumber(const std::string & name, double fallback, double low,
     // A fallback outside the range marks an option without default: a required one.
     std::ostringstream message;
     message << std::setprecision(15) << "--" << name << (this->Has(name) ? " takes" : " is required: give it")
-            << " a whole number from " << low << " to " << high;
+            << " a whole number";
+    // The widest range, that of the whole numbers a double holds, goes without saying.
+    if (low > -std::ldexp(1.0, 53) || high < std::ldexp(1.0, 53))
+    {
+      message << " from " << low << " to " << high;
+    }
     if (this->Has(name))
     {
       message << ", not " << this->Get(name);
@@ -389,6 +397,22 @@ ResolvedPath(const std::string & path)
   }
   return itksys::SystemTools::FileExists(full) ? itksys::SystemTools::GetRealPath(full) : full;
 }
+
+/** Why no file can be made in `directory`, or "" if one can: a file is made and removed, since
+ * permissions alone do not tell (root may write anywhere by them, but not in /proc). */
+std::string
+WhyNoFileCanBeMadeIn(const std::string & directory)
+{
+  std::string probe = directory + "/.uos-write-check-XXXXXX";
+  const int   descriptor = mkstemp(probe.data());
+  if (descriptor < 0)
+  {
+    return std::strerror(errno);
+  }
+  close(descriptor);
+  unlink(probe.c_str());
+  return {};
+}
 } // namespace
 
 void
@@ -419,10 +443,15 @@ CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::str
       throw std::invalid_argument("cannot write the output " + output + ": the directory " + directory +
                                   " does not exist");
     }
-    if (access(directory.c_str(), W_OK) != 0 ||
-        (itksys::SystemTools::FileExists(resolved) && access(resolved.c_str(), W_OK) != 0))
+    if (itksys::SystemTools::FileExists(resolved) && access(resolved.c_str(), W_OK) != 0)
     {
       throw std::invalid_argument("cannot write the output " + output + ": permission denied");
+    }
+    const std::string why = WhyNoFileCanBeMadeIn(directory);
+    if (!why.empty())
+    {
+      throw std::invalid_argument("cannot write the output " + output + ": no file can be made in " + directory + " (" +
+                                  why + ")");
     }
   }
 }
