@@ -23,6 +23,7 @@
 
 #include <cstring>
 #include <iostream>
+#include <regex>
 
 namespace
 {
@@ -44,6 +45,15 @@ const Subcommand subcommands[] = {
   { "mirror", uos::Mirror, "the mirror symmetry line or plane of an image or volume, or two objects' difference" },
   { "bench", uos::Bench, "benchmarks: bench spheres, bench register, bench assign (exact assignment)" },
 };
+
+/** A message without the "ITK ERROR: Class(0x55d6146e6020): " that ITK's exceptions begin with:
+ * the class stays, the object's address means nothing to a user. */
+std::string
+WithoutObjectAddresses(const std::string & message)
+{
+  static const std::regex prefix("ITK ERROR: ([A-Za-z0-9_]+)\\(0x[0-9a-fA-F]+\\): ");
+  return std::regex_replace(message, prefix, "$1: ");
+}
 
 void
 PrintUsage(std::ostream & os)
@@ -83,12 +93,12 @@ main(int argc, char ** argv)
       }
       catch (const itk::ExceptionObject & e)
       {
-        std::cerr << "uos " << s.name << ": " << e.GetDescription() << std::endl;
+        std::cerr << "uos " << s.name << ": " << WithoutObjectAddresses(e.GetDescription()) << std::endl;
         return 1;
       }
       catch (const std::exception & e)
       {
-        std::cerr << "uos " << s.name << ": " << e.what() << std::endl;
+        std::cerr << "uos " << s.name << ": " << WithoutObjectAddresses(e.what()) << std::endl;
         return 1;
       }
     }
