@@ -114,6 +114,12 @@ if(BUILD_TESTING)
     "printf '# vtk DataFile Version 3.0\\nx\\nASCII\\nDATASET POLYDATA\\nPOINTS 3 float\\n0 0 0 1 0 0 0 1 0\\nPOLYGONS 1000000000 4000000000\\n3 0 1 2\\n' > big.vtk && $<TARGET_FILE:uos> shapes big.vtk ${in}/ShapeSphere.off sh%d.mha --frames 2")
   uos_refusal(EvaluateNanVoxel "nanvoxel.mha has a voxel that is not finite \\(nan\\) at \\[0, 0, 1\\]"
     "printf 'NDims = 3\\nDimSize = 4 4 3\\nElementType = MET_FLOAT\\nElementDataFile = LOCAL\\n' > nanvoxel.mha && head -c 64 /dev/zero >> nanvoxel.mha && printf '\\000\\000\\300\\177' >> nanvoxel.mha && head -c 124 /dev/zero >> nanvoxel.mha && $<TARGET_FILE:uos> evaluate nanvoxel.mha --keep 2")
+  # Label mode cast a NaN voxel to some label and wrote the result (exit 0).
+  uos_refusal(SlicesLabelsNanVoxel "nanlabels.mha has a voxel that is not finite \\(nan\\) at \\[0, 0, 1\\]"
+    "rm -f out.mha && printf 'NDims = 3\\nDimSize = 4 4 3\\nElementType = MET_FLOAT\\nElementDataFile = LOCAL\\n' > nanlabels.mha && head -c 64 /dev/zero >> nanlabels.mha && printf '\\000\\000\\300\\177' >> nanlabels.mha && head -c 124 /dev/zero >> nanlabels.mha && $<TARGET_FILE:uos> slices nanlabels.mha out.mha --factor 2 --labels; test -e out.mha && echo OUT-WRITTEN")
+  # The registration's binned copy named a pixel of half the index, and no file.
+  uos_refusal(RegisterNanPixel "nangrey.nrrd has a pixel that is not finite \\(nan\\) at \\[2, 1\\]"
+    "printf 'NRRD0004\\ntype: float\\ndimension: 2\\nsizes: 4 4\\nencoding: raw\\nendian: little\\n\\n' > nangrey.nrrd && head -c 24 /dev/zero >> nangrey.nrrd && printf '\\000\\000\\300\\177' >> nangrey.nrrd && head -c 36 /dev/zero >> nangrey.nrrd && $<TARGET_FILE:uos> register ${in}/FatMRISlice.png nangrey.nrrd --transform rigid")
   uos_refusal(BinaryNanPixel "nanlabel.nrrd has a pixel that is not finite \\(nan\\) at \\[0, 0\\]"
     "printf 'NRRD0004\\ntype: float\\ndimension: 2\\nsizes: 2 2\\nencoding: raw\\nendian: little\\n\\n\\000\\000\\300\\177' > nanlabel.nrrd && head -c 12 /dev/zero >> nanlabel.nrrd && $<TARGET_FILE:uos> spheres nanlabel.nrrd s.vtk --binary")
   uos_refusal(MorphFramesRequired "--frames is required: give it a whole number from 2 to 10000"

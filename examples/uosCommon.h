@@ -27,6 +27,7 @@
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkProcessObject.h"
 #include "itkRGBPixel.h"
 #include "itkRGBToLuminanceImageFilter.h"
@@ -34,6 +35,7 @@
 #include "itkUnionOfSpheresVolumeIO.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -195,7 +197,9 @@ ResetPeakMemory();
 unsigned int
 ImageDimensionOf(const std::string & fileName);
 
-/** An image file, checked first (VolumeIO::CheckImageFile()). */
+/** An image file, checked first (VolumeIO::CheckImageFile()); a floating-point pixel that is not
+ * finite is refused, naming the file and the pixel (the filters would name only a pixel, and of a
+ * binned copy in registration). */
 template <typename TImage>
 typename TImage::Pointer
 ReadImage(const std::string & fileName)
@@ -204,7 +208,21 @@ ReadImage(const std::string & fileName)
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(fileName);
   reader->Update();
-  return reader->GetOutput();
+  typename TImage::Pointer image = reader->GetOutput();
+  if constexpr (std::is_floating_point<typename TImage::PixelType>::value)
+  {
+    for (itk::ImageRegionConstIteratorWithIndex<TImage> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd();
+         ++it)
+    {
+      if (!std::isfinite(it.Get()))
+      {
+        std::ostringstream message;
+        message << fileName << " has a pixel that is not finite (" << it.Get() << ") at " << it.GetIndex();
+        throw std::invalid_argument(message.str());
+      }
+    }
+  }
+  return image;
 }
 
 /** Writes an image to any ITK image file (compressed where the format allows). */

@@ -715,20 +715,9 @@ Evaluate(int argc, char ** argv)
   const auto                 factor = static_cast<itk::IndexValueType>(keep);
   const VolumeIO::VolumeFile truthFile = VolumeIO::ReadVolume(args.Positionals()[0]);
   const Volume *             truth = truthFile.Image;
-  // A voxel that is not finite would make every score undefined; the rebuilt slices never see it.
-  for (itk::ImageRegionConstIterator<Volume> it(truth, truth->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
-  {
-    if (!std::isfinite(it.Get()))
-    {
-      std::ostringstream message;
-      message << args.Positionals()[0] << " has a voxel that is not finite (" << it.Get() << ") at " << it.GetIndex()
-              << "; the scores against it would be undefined";
-      throw std::invalid_argument(message.str());
-    }
-  }
-  auto           filter = MakeSliceFilter(args, truth);
-  const unsigned axis = filter->GetSliceAxis();
-  const bool     labels = filter->GetLabelMode();
+  auto                       filter = MakeSliceFilter(args, truth);
+  const unsigned             axis = filter->GetSliceAxis();
+  const bool                 labels = filter->GetLabelMode();
 
   // The kept slices as a volume of K times the spacing.
   const auto & region = truth->GetLargestPossibleRegion();

@@ -92,7 +92,7 @@ SimplifyIfAsked(TSpheres * spheres, const Arguments & args, Json & json)
 /** The object of a 2D or 3D binary or label image file as a 0/1 image: its non-zero pixels, those
  * equal to --label, or (a grey image, a CT in HU) those above --threshold. Read as double, so that a float file's
  * labels (0.5, NaN, 1e30) are seen as they are, never cast to an integer type that cannot hold them; a pixel that is
- * not finite is refused. */
+ * not finite is refused (ReadImage()). */
 template <unsigned int VDimension>
 typename itk::Image<int, VDimension>::Pointer
 ReadObject(const std::string & fileName, const Arguments & args)
@@ -109,12 +109,6 @@ ReadObject(const std::string & fileName, const Arguments & args)
   itk::ImageRegionConstIterator<itk::Image<double, VDimension>> in(values, values->GetLargestPossibleRegion());
   for (itk::ImageRegionIterator<LabelImage> out(image, image->GetLargestPossibleRegion()); !out.IsAtEnd(); ++in, ++out)
   {
-    if (!std::isfinite(in.Get()))
-    {
-      std::ostringstream message;
-      message << fileName << " has a pixel that is not finite (" << in.Get() << ") at " << out.GetIndex();
-      throw std::invalid_argument(message.str());
-    }
     out.Set(args.Has("label") ? in.Get() == label : args.Has("threshold") ? in.Get() > threshold : in.Get() != 0.0);
   }
   return image;

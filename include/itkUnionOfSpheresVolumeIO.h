@@ -66,8 +66,9 @@ struct VolumeFile
 };
 
 /** Reads a 3D image file, or a DICOM series directory (one series, ordered by slice position).
- * Throws ExceptionObject for a 2D image, a directory with no or several series, or a series with
- * a missing slice (a gap of more than 1.5 times the usual spacing) or uneven spacing. */
+ * Throws ExceptionObject for a 2D image, a voxel that is not finite, a directory with no or several
+ * series, or a series with a missing slice (a gap of more than 1.5 times the usual spacing) or
+ * uneven spacing. */
 UnionOfSpheres_EXPORT VolumeFile
 ReadVolume(const std::string & path);
 

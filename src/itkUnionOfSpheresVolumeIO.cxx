@@ -23,6 +23,7 @@
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
 #include "itkImageRegionConstIterator.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
 #include "itkImageSeriesReader.h"
 #include "itkExtractImageFilter.h"
@@ -925,6 +926,18 @@ ReadVolume(const std::string & path)
   const auto reader = ImageFileReader<VolumeType>::New();
   reader->SetFileName(path);
   reader->Update();
+  // Grey interpolation would refuse it naming a slice's pixel; labels would cast it to any label.
+  for (ImageRegionConstIteratorWithIndex<VolumeType> it(reader->GetOutput(), reader->GetOutput()->GetBufferedRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    if (!std::isfinite(it.Get()))
+    {
+      std::ostringstream message;
+      message << path << " has a voxel that is not finite (" << it.Get() << ") at " << it.GetIndex();
+      Fail(message.str());
+    }
+  }
   VolumeFile result;
   result.Image = reader->GetOutput();
   result.Component = io->GetComponentType();
