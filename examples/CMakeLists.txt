@@ -130,6 +130,10 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> spheres ${in}/FatMRISlice.png s.vtk --height-scale -1")
   uos_refusal(SlicesOverMaximumMemory "the output of 256 x 256 x 3393 voxels needs about 2.78 GB, more than --max-memory 0.5 GB"
     "rm -f big.mha && $<TARGET_FILE:uos> slices ${in}/CraniumCTInferior.mha big.mha --factor 64 --max-memory 0.5; test -e big.mha && echo OUT-WRITTEN")
+  # 100000 x 100000 pixels in a few compressed bytes: ITK said "Failed to allocate memory for
+  # image." after trying, and would have taken 50 GB where the machine had them.
+  uos_refusal(InputOverMaximumMemory "reading bomb.mha \\(100000 x 100000 pixels\\) needs about 50 GB, more than --max-memory 8 GB"
+    "printf 'NDims = 2\\nDimSize = 100000 100000\\nElementType = MET_UCHAR\\nCompressedData = True\\nCompressedDataSize = 4\\nElementDataFile = LOCAL\\nabcd' > bomb.mha && $<TARGET_FILE:uos> spheres bomb.mha s.vtk --max-memory 8")
   uos_refusal(MontageOverMaximumMemory "the montage of 10000 frames of 256 x 256 pixels needs about 3.28 GB"
     "rm -f mf0.png && $<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png mf%d.png --frames 10000 --montage m.png --max-memory 1; test -e mf0.png && echo OUT-WRITTEN")
   uos_refusal(MeshGridOverMaximumMemory "the grid of 2.2e\\+16 voxels at --spacing 0.0001 needs about"

@@ -237,7 +237,7 @@ int
 BenchRegister(const Arguments & args)
 {
   using Rigid = itk::Euler2DTransform<double>;
-  const auto            fixed = ReadImage<GreyImage>(BenchImage(args, "BrainProtonDensitySliceBorder20.png"));
+  const auto            fixed = ReadImage<GreyImage>(BenchImage(args, "BrainProtonDensitySliceBorder20.png"), args);
   auto                  rotated = Rigid::New();
   Rigid::InputPointType center;
   center[0] = 110.5;
@@ -254,7 +254,7 @@ BenchRegister(const Arguments & args)
   BenchCases                                    cases("register", args.Has("json"));
   for (const auto & pair : pairs)
   {
-    const auto moving = ReadImage<GreyImage>(BenchImage(args, pair.first));
+    const auto moving = ReadImage<GreyImage>(BenchImage(args, pair.first), args);
     auto       method = itk::UnionOfSpheresImageRegistrationMethod<GreyImage, Rigid>::New();
     method->SetFixedImage(fixed);
     method->SetMovingImage(moving);
@@ -334,8 +334,8 @@ Bench(int argc, char ** argv)
   {
     throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] + "' (known: spheres, register, assign)");
   }
-  const auto real =
-    ReadImage<GreyImage>(args.Has("real") ? args.Get("real") : BenchImage(args, "BrainProtonDensitySliceBorder20.png"));
+  const auto real = ReadImage<GreyImage>(
+    args.Has("real") ? args.Get("real") : BenchImage(args, "BrainProtonDensitySliceBorder20.png"), args);
 
   std::vector<std::pair<unsigned int, unsigned int>> sizes = { { 72, 66 }, { 256, 256 } };
   if (!args.Has("quick"))

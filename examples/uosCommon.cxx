@@ -202,6 +202,26 @@ CheckMemory(const Arguments & args, double bytes, const std::string & what)
 }
 
 void
+CheckImageFits(const Arguments & args, const std::string & fileName, double bytesPerPixel)
+{
+  if (itksys::SystemTools::FileIsDirectory(fileName))
+  {
+    return;
+  }
+  const auto  io = VolumeIO::CheckImageFile(fileName);
+  double      pixels = 1.0;
+  std::string size;
+  for (unsigned int d = 0; d < io->GetNumberOfDimensions(); ++d)
+  {
+    pixels *= static_cast<double>(io->GetDimensions(d));
+    size += (d > 0 ? " x " : "") + std::to_string(io->GetDimensions(d));
+  }
+  CheckMemory(args,
+              pixels * bytesPerPixel + static_cast<double>(io->GetImageSizeInBytes()),
+              "reading " + fileName + " (" + size + " pixels)");
+}
+
+void
 Json::Add(const std::string & key, double value)
 {
   std::ostringstream s;

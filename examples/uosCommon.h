@@ -197,14 +197,20 @@ ResetPeakMemory();
 unsigned int
 ImageDimensionOf(const std::string & fileName);
 
-/** An image file, checked first (VolumeIO::CheckImageFile()); a floating-point pixel that is not
- * finite is refused, naming the file and the pixel (the filters would name only a pixel, and of a
- * binned copy in registration). */
+/** Throws std::invalid_argument, before it is read, if an image file (checked by
+ * VolumeIO::CheckImageFile(); a directory, a DICOM series, is left to the series reader) read as pixels of
+ * `bytesPerPixel` would not fit in --max-memory, its own buffer included. */
+void
+CheckImageFits(const Arguments & args, const std::string & fileName, double bytesPerPixel);
+
+/** An image file, checked first (CheckImageFits()); a floating-point pixel that is not finite is
+ * refused, naming the file and the pixel (the filters would name only a pixel, and of a binned
+ * copy in registration). */
 template <typename TImage>
 typename TImage::Pointer
-ReadImage(const std::string & fileName)
+ReadImage(const std::string & fileName, const Arguments & args)
 {
-  VolumeIO::CheckImageFile(fileName);
+  CheckImageFits(args, fileName, sizeof(typename TImage::PixelType));
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(fileName);
   reader->Update();

@@ -125,8 +125,8 @@ Match(int argc, char ** argv)
     }
     Json       a;
     Json       b;
-    const auto spheresA = BuildGreySpheres(ReadImage<GreyImage>(args.Positionals()[0]), args, a);
-    const auto spheresB = BuildGreySpheres(ReadImage<GreyImage>(args.Positionals()[1]), args, b);
+    const auto spheresA = BuildGreySpheres(ReadImage<GreyImage>(args.Positionals()[0], args), args, a);
+    const auto spheresB = BuildGreySpheres(ReadImage<GreyImage>(args.Positionals()[1], args), args, b);
     json.AddRaw("a", a.Str());
     json.AddRaw("b", b.Str());
     MatchAndReport(spheresA.GetPointer(), spheresB.GetPointer(), args, json);

@@ -128,8 +128,8 @@ MorphFrames(const Arguments & args, Json & json)
 {
   using Image = itk::Image<TPixel, 2>;
   auto morph = itk::UnionOfSpheresMorphImageFilter<Image>::New();
-  morph->SetInput1(ReadImage<Image>(args.Positionals()[0]));
-  morph->SetInput2(ReadImage<Image>(args.Positionals()[1]));
+  morph->SetInput1(ReadImage<Image>(args.Positionals()[0], args));
+  morph->SetInput2(ReadImage<Image>(args.Positionals()[1], args));
   ConfigureMorph(args, morph.GetPointer());
   WriteMorphFrames(args, morph.GetPointer(), morph.GetPointer(), json);
 }
@@ -140,8 +140,8 @@ MorphColourFrames(const Arguments & args, Json & json)
 {
   using Image = itk::Image<itk::RGBPixel<unsigned char>, 2>;
   auto colour = itk::UnionOfSpheresColorMorphImageFilter<Image>::New();
-  colour->SetInput1(ReadImage<Image>(args.Positionals()[0]));
-  colour->SetInput2(ReadImage<Image>(args.Positionals()[1]));
+  colour->SetInput1(ReadImage<Image>(args.Positionals()[0], args));
+  colour->SetInput2(ReadImage<Image>(args.Positionals()[1], args));
   ConfigureMorph(args, colour->GetModifiableMorph());
   if (colour->GetMorph()->GetRenderMode() != itk::UnionOfSpheresRenderMode::CorrespondenceField)
   {

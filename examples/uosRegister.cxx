@@ -255,8 +255,8 @@ template <typename TTransform>
 void
 RegisterGrey(const Arguments & args, Json & json)
 {
-  const auto fixed = ReadImage<GreyImage>(args.Positionals()[0]);
-  const auto moving = ReadImage<GreyImage>(args.Positionals()[1]);
+  const auto fixed = ReadImage<GreyImage>(args.Positionals()[0], args);
+  const auto moving = ReadImage<GreyImage>(args.Positionals()[1], args);
   // With --refine, ITK's intensity registration polishes the binned images' result in place of the
   // full images' unions, in a tenth of the time their building takes.
   auto transform = RegisterGreyImages<TTransform>(fixed, moving, args, json, args.Has("refine"));
@@ -301,8 +301,8 @@ RegisterBinary(const Arguments & args, Json & json)
   if (args.Has("resampled"))
   {
     using Image = itk::Image<float, VDimension>;
-    WriteResampled(ReadImage<Image>(args.Positionals()[0]).GetPointer(),
-                   ReadImage<Image>(args.Positionals()[1]).GetPointer(),
+    WriteResampled(ReadImage<Image>(args.Positionals()[0], args).GetPointer(),
+                   ReadImage<Image>(args.Positionals()[1], args).GetPointer(),
                    transform.GetPointer(),
                    args.Get("resampled"));
   }
@@ -443,7 +443,7 @@ MirrorImage(const Arguments & args, unsigned int axis, Json & json)
   typename Image::Pointer image;
   if constexpr (VDimension == 2)
   {
-    image = ReadImage<GreyImage>(args.Positionals()[0]);
+    image = ReadImage<GreyImage>(args.Positionals()[0], args);
     const auto range = itk::UnionOfSpheresImageStages::JointIntensityRange<GreyImage>({ image });
     if (range.first == range.second)
     {
@@ -456,7 +456,7 @@ MirrorImage(const Arguments & args, unsigned int axis, Json & json)
     if (!args.Has("binary") && !args.Has("label") && !args.Has("threshold"))
     {
       // Without a choice the object is every non-zero voxel: wrong for a grey volume (a CT in HU).
-      const auto values = ReadImage<itk::Image<float, 3>>(args.Positionals()[0]);
+      const auto values = ReadImage<itk::Image<float, 3>>(args.Positionals()[0], args);
       for (itk::ImageRegionConstIterator<itk::Image<float, 3>> it(values, values->GetLargestPossibleRegion());
            !it.IsAtEnd();
            ++it)

@@ -114,12 +114,12 @@ ReadShapes(const Arguments & args, Json & json)
     }
     if (meshA || meshB)
     {
-      const auto image = ReadImage<TImage>(meshA ? b : a);
+      const auto image = ReadImage<TImage>(meshA ? b : a, args);
       const auto shape = RasteriseMesh(ReadMesh(meshA ? a : b), image, args, json, meshA ? "a" : "b");
       return meshA ? std::make_pair(shape, image) : std::make_pair(image, shape);
     }
   }
-  return { ReadImage<TImage>(a), ReadImage<TImage>(b) };
+  return { ReadImage<TImage>(a, args), ReadImage<TImage>(b, args) };
 }
 
 template <typename TPixel, unsigned int VDimension>

@@ -190,7 +190,7 @@ ColourSlices(const Arguments & args)
   }
   using ColourVolume = itk::Image<itk::RGBPixel<unsigned char>, 3>;
   auto filter = itk::UnionOfSpheresColorSliceInterpolationImageFilter<ColourVolume>::New();
-  filter->SetInput(ReadImage<ColourVolume>(args.Positionals()[0]));
+  filter->SetInput(ReadImage<ColourVolume>(args.Positionals()[0], args));
   ConfigureSliceFilter(args, filter->GetModifiableSliceInterpolator());
   SetSliceFactor(args, filter->GetModifiableSliceInterpolator());
   filter->UpdateOutputInformation();
@@ -647,6 +647,7 @@ Slices(int argc, char ** argv)
   {
     return ColourSlices(args);
   }
+  CheckImageFits(args, args.Positionals()[0], sizeof(Volume::PixelType));
   const VolumeIO::VolumeFile input = VolumeIO::ReadVolume(args.Positionals()[0]);
   auto                       filter = MakeSliceFilter(args, input.Image);
   SetSliceFactor(args, filter);
@@ -711,8 +712,9 @@ Evaluate(int argc, char ** argv)
     return 0;
   }
   args.Expect(1);
-  const double               keep = args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor);
-  const auto                 factor = static_cast<itk::IndexValueType>(keep);
+  const double keep = args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor);
+  const auto   factor = static_cast<itk::IndexValueType>(keep);
+  CheckImageFits(args, args.Positionals()[0], sizeof(Volume::PixelType));
   const VolumeIO::VolumeFile truthFile = VolumeIO::ReadVolume(args.Positionals()[0]);
   const Volume *             truth = truthFile.Image;
   auto                       filter = MakeSliceFilter(args, truth);

@@ -281,7 +281,7 @@ Spheres(int argc, char ** argv)
       throw std::invalid_argument("grey mode takes a 2D image, this one is " + std::to_string(dimension) +
                                   "D (use --binary for 3D shapes)");
     }
-    auto image = ReadImage<GreyImage>(args.Positionals()[0]);
+    auto image = ReadImage<GreyImage>(args.Positionals()[0], args);
     WriteSpheres(BuildGreySpheres(image, args, json).GetPointer(), args.Positionals()[1]);
   }
   json.Print(std::cout, args.Has("json"));

@@ -98,7 +98,7 @@ typename itk::Image<int, VDimension>::Pointer
 ReadObject(const std::string & fileName, const Arguments & args)
 {
   using LabelImage = itk::Image<int, VDimension>;
-  const auto   values = ReadImage<itk::Image<double, VDimension>>(fileName);
+  const auto   values = ReadImage<itk::Image<double, VDimension>>(fileName, args);
   const double label =
     args.Has("label") ? args.GetWholeNumber("label", 1, -std::ldexp(1.0, 53), std::ldexp(1.0, 53)) : 0.0;
   const double threshold = args.GetNumber("threshold", 0.0);
