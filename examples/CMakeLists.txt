@@ -48,7 +48,7 @@ if(BUILD_TESTING)
     COMMAND uos register ${UnionOfSpheres_SOURCE_DIR}/test/Input/RatLungSlice1.mha
       ${UnionOfSpheres_SOURCE_DIR}/test/Input/RatLungSlice2.mha --outlier-factor 0.5)
   set_tests_properties(uos.register.OutlierFactorBelowOneIsRefused PROPERTIES
-    PASS_REGULAR_EXPRESSION "RegisterSpheres: bad options .*outlier factor 0 or >= 1")
+    PASS_REGULAR_EXPRESSION "--outlier-factor takes 0 \\(off\\) or a number of at least 1, not 0.5")
   set_tests_properties(uos.slices.FactorZeroIsRefused PROPERTIES
     PASS_REGULAR_EXPRESSION "--factor takes a whole number from 1 to 64, not 0")
   # Hostile input and outputs: each refused before any work, naming the file or option (and a
@@ -74,8 +74,15 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png f%d.png --frames -1")
   uos_refusal(ShapesLabelOutOfRange "--label takes a whole number from 0 to 255, not 300"
     "$<TARGET_FILE:uos> shapes ${in}/ShapeC.png ${in}/ShapeCircle.png s%d.png --frames 2 --label 300")
-  uos_refusal(SlicesBadWeights "--weights takes four numbers wp,ws,wf,wz, not 'a,b,c,d'"
+  uos_refusal(SlicesBadWeights "--weights takes four numbers wp,ws,wf,wz, each finite and at least 0, not 'a,b,c,d'"
     "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --weights a,b,c,d")
+  # Options the filters refuse are checked before the unions are built, by their CLI names.
+  uos_refusal(MatchNanWeight "--weights takes four numbers wp,ws,wf,wz, each finite and at least 0, not 'nan,1,1,1'"
+    "$<TARGET_FILE:uos> match ${in}/ShapeC.png ${in}/ShapeCircle.png --weights nan,1,1,1")
+  uos_refusal(SpheresSphericityOutOfRange "--sphericity takes a number in \\(0, 1\\], not 0"
+    "$<TARGET_FILE:uos> spheres ${in}/ShapeC.png s.vtk --sphericity 0")
+  uos_refusal(RegisterTrimOutOfRange "--trim takes a number in \\[0, 0.9\\], not 1"
+    "$<TARGET_FILE:uos> register ${in}/ShapeC.png ${in}/ShapeCircle.png --transform rigid --trim 1")
   uos_refusal(NiftiCutShort "cut.nii.gz is cut short or damaged"
     "head -c 150000 ${in}/KmeansTest_T1UCharRaw.nii.gz > cut.nii.gz && $<TARGET_FILE:uos> slices cut.nii.gz out.mha --factor 2")
   uos_refusal(MetaImageCutShort "cut.mha is cut short: its header claims 3989783 bytes of compressed pixels"

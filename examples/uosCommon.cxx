@@ -143,6 +143,24 @@ Arguments::GetNumberAtLeast(const std::string & name, double fallback, double lo
 }
 
 double
+Arguments::GetNumberInRange(const std::string & name, double fallback, double low, double high, bool lowExcluded) const
+{
+  if (!this->Has(name))
+  {
+    return fallback;
+  }
+  const double value = this->GetNumber(name, fallback);
+  if (value < low || value > high || (lowExcluded && value == low))
+  {
+    std::ostringstream message;
+    message << std::setprecision(15) << "--" << name << " takes a number in " << (lowExcluded ? "(" : "[") << low
+            << ", " << high << "], not " << this->Get(name);
+    throw std::invalid_argument(message.str());
+  }
+  return value;
+}
+
+double
 Arguments::GetWholeNumber(const std::string & name, double fallback, double low, double high) const
 {
   const double value = this->GetNumber(name, fallback);
@@ -364,6 +382,12 @@ ImageDimensionOf(const std::string & fileName)
   return dimension;
 }
 
+double
+SphericityOption(const Arguments & args, double fallback)
+{
+  return args.GetNumberInRange("sphericity", fallback, 0.0, 1.0, true);
+}
+
 itk::MatchingOptions
 ParseMatchingOptions(const Arguments & args, itk::MatchingOptions defaults)
 {
@@ -374,6 +398,8 @@ ParseMatchingOptions(const Arguments & args, itk::MatchingOptions defaults)
     std::istringstream  words(text);
     std::vector<double> w;
     std::string         word;
+    const std::string   refusal =
+      "--weights takes four numbers wp,ws,wf,wz, each finite and at least 0, not '" + text + "'";
     while (std::getline(words, word, ','))
     {
       std::size_t used = 0;
@@ -385,14 +411,15 @@ ParseMatchingOptions(const Arguments & args, itk::MatchingOptions defaults)
       {
         used = 0;
       }
-      if (used == 0 || used != word.size())
+      // stod takes "nan" and "inf", which the matching would refuse only after the unions are built.
+      if (used == 0 || used != word.size() || !std::isfinite(w.back()) || w.back() < 0.0)
       {
-        throw std::invalid_argument("--weights takes four numbers wp,ws,wf,wz, not '" + text + "'");
+        throw std::invalid_argument(refusal);
       }
     }
     if (w.size() != 4)
     {
-      throw std::invalid_argument("--weights takes four numbers wp,ws,wf,wz, not '" + text + "'");
+      throw std::invalid_argument(refusal);
     }
     options.PositionWeight = w[0];
     options.RadiusWeight = w[1];

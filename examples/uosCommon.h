@@ -85,6 +85,10 @@ public:
    * and lie below `low`). A smaller value throws, naming the option. */
   double
   GetNumberAtLeast(const std::string & name, double fallback, double low) const;
+  /** Option `name` (`fallback` if absent) as a number in [low, high], or (low, high] when
+   * `lowExcluded`; otherwise it throws, naming the option and the range. */
+  double
+  GetNumberInRange(const std::string & name, double fallback, double low, double high, bool lowExcluded = false) const;
   /** Option `name` (`fallback` if absent) as a whole number in [low, high], checked before any
    * cast to an integer type; otherwise it throws, naming the option and the range. */
   double
@@ -242,6 +246,10 @@ WriteImage(const TImage * image, const std::string & fileName)
   writer->UseCompressionOn();
   writer->Update();
 }
+
+/** --sphericity (`fallback` if absent), checked to lie in (0, 1] before any work. */
+double
+SphericityOption(const Arguments & args, double fallback);
 
 /** `defaults` with --weights wp,ws,wf,wz and --candidates K of the command line, where given. */
 itk::MatchingOptions

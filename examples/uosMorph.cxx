@@ -38,7 +38,7 @@ ConfigureMorph(const Arguments & args, TFilter * morph)
   model.HeightScale = args.GetNumberAtLeast("height-scale", model.HeightScale, 0.0);
   model.HeightOffset = args.GetNumberAtLeast("height-offset", model.HeightOffset, 0.0);
   model.InvertIntensity = args.Has("invert");
-  model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
+  model.Sphericity = SphericityOption(args, model.Sphericity);
   model.TargetNumberOfSpheres = static_cast<itk::SizeValueType>(args.GetWholeNumber("target", 0, 0, 1e9));
   morph->SetModelOptions(model);
   // --large-motion: the filter's settings for objects that move farther than their size, unless the

@@ -59,8 +59,13 @@ ConfigureSphereRegistration(TMethod * method, const Arguments & args)
   options.PositionWeight = weights.PositionWeight;
   options.RadiusWeight = weights.RadiusWeight;
   options.HeightWeight = weights.HeightWeight;
-  options.TrimFraction = args.GetNumber("trim", options.TrimFraction);
-  options.OutlierFactor = args.GetNumber("outlier-factor", options.OutlierFactor);
+  options.TrimFraction = args.GetNumberInRange("trim", options.TrimFraction, 0.0, 0.9);
+  options.OutlierFactor = args.GetNumberAtLeast("outlier-factor", options.OutlierFactor, 0.0);
+  if (options.OutlierFactor > 0.0 && options.OutlierFactor < 1.0)
+  {
+    throw std::invalid_argument("--outlier-factor takes 0 (off) or a number of at least 1, not " +
+                                args.Get("outlier-factor"));
+  }
   method->SetOptions(options);
 }
 
@@ -172,7 +177,7 @@ ConfigureGreyRegistration(TMethod * method, const Arguments & args, bool coarseO
   itk::HeightFieldModelOptions model;
   model.HeightScale = args.GetNumberAtLeast("height-scale", 0.0, 0.0);
   model.InvertIntensity = args.Has("invert");
-  model.Sphericity = args.GetNumber("sphericity", 0.65);
+  model.Sphericity = SphericityOption(args, 0.65);
   method->SetModelOptions(model);
   ConfigureSphereRegistration(method->GetModifiableSphereRegistration(), args);
 }

@@ -59,7 +59,7 @@ ConfigureSliceFilter(const Arguments & args, SliceFilter * filter)
   filter->SetRenderMode(args.Has("pixel-tracking") ? itk::UnionOfSpheresRenderMode::PixelTracking
                                                    : itk::UnionOfSpheresRenderMode::CorrespondenceField);
   itk::HeightFieldModelOptions model = filter->GetModelOptions();
-  model.Sphericity = args.GetNumber("sphericity", model.Sphericity);
+  model.Sphericity = SphericityOption(args, model.Sphericity);
   model.HeightScale = args.GetNumberAtLeast("height-scale", model.HeightScale, 0.0);
   model.BottomSampleStride =
     static_cast<unsigned int>(args.GetWholeNumber("bottom-stride", model.BottomSampleStride, 1, 1024));

@@ -75,7 +75,7 @@ SimplifyIfAsked(TSpheres * spheres, const Arguments & args, Json & json)
   }
   auto simplifier = itk::UnionOfSpheresSimplifyFilter<TSpheres>::New();
   simplifier->SetInput(spheres);
-  simplifier->SetSphericity(args.GetNumber("sphericity", 0.65));
+  simplifier->SetSphericity(SphericityOption(args, 0.65));
   simplifier->SetTargetNumberOfSpheres(
     static_cast<itk::SizeValueType>(args.Has("target") ? args.GetWholeNumber("target", 0, 1, 1e9) : 0.0));
   WatchProgress(simplifier, "simplify");
