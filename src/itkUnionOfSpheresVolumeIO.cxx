@@ -46,6 +46,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <numeric>
 #include <iomanip>
 #include <random>
 #include <sstream>
@@ -105,6 +106,22 @@ CheckSlicePositions(const ImageSeriesReader<VolumeType>::DictionaryArrayType & t
                                orientation[2] * orientation[3] - orientation[0] * orientation[5],
                                orientation[0] * orientation[4] - orientation[1] * orientation[3] };
     positions.push_back(normal[0] * position[0] + normal[1] * position[1] + normal[2] * position[2]);
+  }
+  // A slice given twice (a copied file) sorts anywhere, so name both instead of the gap it makes.
+  std::vector<std::size_t> order(positions.size());
+  std::iota(order.begin(), order.end(), std::size_t{ 0 });
+  std::sort(
+    order.begin(), order.end(), [&positions](std::size_t a, std::size_t b) { return positions[a] < positions[b]; });
+  for (std::size_t k = 1; k < order.size(); ++k)
+  {
+    if (positions[order[k]] - positions[order[k - 1]] < 1e-3)
+    {
+      std::ostringstream message;
+      message << "the series has two slices at one position (" << positions[order[k]]
+              << " mm along the slice normal): " << itksys::SystemTools::GetFilenameName(files[order[k - 1]]) << " and "
+              << itksys::SystemTools::GetFilenameName(files[order[k]]) << "; remove one";
+      Fail(message.str());
+    }
   }
   if (positions.size() < 3)
   {

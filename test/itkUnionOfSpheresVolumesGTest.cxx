@@ -247,6 +247,16 @@ TEST(UnionOfSpheresVolumes, BadSeriesAndImagesThrow)
   }
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(VolumeIO::ReadVolume(gap)); },
                                                               "the series has a missing slice");
+  // A slice twice: a copy of the first file, which the reader's order puts anywhere.
+  const std::string twice = ScratchDirectory("slice-twice");
+  itksys::SystemTools::MakeDirectory(twice);
+  for (const auto & file : files)
+  {
+    itksys::SystemTools::CopyAFile(file, twice);
+  }
+  itksys::SystemTools::CopyFileAlways(files.front(), twice + "/copy");
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(VolumeIO::ReadVolume(twice)); },
+                                                              "the series has two slices at one position");
   // Two series in one directory.
   const std::string mixed = ScratchDirectory("mixed");
   itksys::SystemTools::MakeDirectory(mixed);
