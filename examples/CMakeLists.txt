@@ -101,6 +101,14 @@ if(BUILD_TESTING)
     "rm -f pf0.png && $<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png pf%d.png --frames 2 --montage /proc/m.png; test -e pf0.png && echo OUT-WRITTEN")
   uos_refusal(SpheresFractionalLabel "--label takes a whole number, not 2.7"
     "$<TARGET_FILE:uos> spheres ${in}/ShapeC.png s.vtk --binary --label 2.7")
+  # An output that no writer takes, or that is a directory, failed after the work (and after the
+  # other outputs were written).
+  uos_refusal(SlicesSagittalUnknownExtension "cannot write the output sag.xyz: no ITK image writer takes the extension '.xyz'"
+    "rm -f out.mha && $<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --sagittal sag.xyz; test -e out.mha && echo OUT-WRITTEN")
+  uos_refusal(MorphMontageIsADirectory "the output mdir is a directory; give a file name"
+    "rm -f md0.png && mkdir -p mdir && $<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png md%d.png --frames 2 --montage mdir; test -e md0.png && echo OUT-WRITTEN")
+  uos_refusal(RegisterTransformUnknownExtension "cannot write the output t.xyz: no ITK transform writer takes its extension"
+    "rm -f r.png && $<TARGET_FILE:uos> register ${in}/ShapeC.png ${in}/ShapeCircle.png --transform rigid --binary --out t.xyz --resampled r.png; test -e r.png && echo OUT-WRITTEN")
   uos_refusal(SlicesOverAFile "existing exists and is a file; a DICOM series needs a new directory"
     "touch existing && $<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz existing --factor 2")
   uos_refusal(SpheresLabelNotInTheImage "ShapeC.png has no pixel of --label 7: the object is empty"

@@ -503,6 +503,48 @@ CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::str
   }
 }
 
+void
+CheckFileOutput(const std::string & path)
+{
+  if (!path.empty() && itksys::SystemTools::FileIsDirectory(path))
+  {
+    throw std::invalid_argument("the output " + path + " is a directory; give a file name");
+  }
+}
+
+void
+CheckImageWriter(const std::string & path)
+{
+  CheckFileOutput(path);
+  if (!path.empty() && !itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::WriteMode))
+  {
+    throw std::invalid_argument("cannot write the output " + path + ": no ITK image writer takes the extension '" +
+                                itksys::SystemTools::GetFilenameLastExtension(path) +
+                                "' (ITK's writers take .mha, .nii.gz, .nrrd, .tif and .png, for example)");
+  }
+}
+
+void
+CheckFrameOutputs(const Arguments & args, bool framesAreImages)
+{
+  const auto & positionals = args.Positionals();
+  const auto   frames = static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames));
+  const auto   paths = FramePaths(positionals[2], frames, args.Get("montage"));
+  CheckOutputs({ positionals[0], positionals[1] }, paths);
+  for (std::size_t k = 0; k < paths.size(); ++k)
+  {
+    const bool isMontage = k + 1 == paths.size();
+    if (framesAreImages || isMontage)
+    {
+      CheckImageWriter(paths[k]);
+    }
+    else
+    {
+      CheckFileOutput(paths[k]);
+    }
+  }
+}
+
 std::vector<std::string>
 FramePaths(const std::string & pattern, unsigned int frames, const std::string & montage)
 {

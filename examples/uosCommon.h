@@ -133,11 +133,27 @@ constexpr double MaximumSliceFactor = 64;
 void
 CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs);
 
+/** Throws std::invalid_argument if the output `path` (ignored when empty) is an existing directory:
+ * checked before the work, since writing to it would fail only after it. */
+void
+CheckFileOutput(const std::string & path);
+
+/** CheckFileOutput(), and throws std::invalid_argument unless an ITK image writer takes `path`'s
+ * extension, so that an unknown one fails before the work and before other outputs are written. */
+void
+CheckImageWriter(const std::string & path);
+
 /** Throws std::invalid_argument, before anything is allocated, if `bytes` (an estimate of the peak
  * memory of `what`) exceeds --max-memory GB (every command's option; default three quarters of
  * the machine's physical memory). */
 void
 CheckMemory(const Arguments & args, double bytes, const std::string & what);
+
+/** The outputs of a command of two inputs and frames (uos morph and shapes): the frames of the
+ * pattern, the third positional, for --frames, and --montage, checked by CheckOutputs() and as
+ * image files (CheckImageWriter()), or only as files when the frames are not images. */
+void
+CheckFrameOutputs(const Arguments & args, bool framesAreImages = true);
 
 /** The files of frames 0 .. frames - 1 of a printf pattern, and `montage` if not empty. */
 std::vector<std::string>

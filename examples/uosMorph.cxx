@@ -200,10 +200,7 @@ Morph(int argc, char ** argv)
     return 0;
   }
   args.Expect(3);
-  CheckOutputs({ args.Positionals()[0], args.Positionals()[1] },
-               FramePaths(args.Positionals()[2],
-                          static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames)),
-                          args.Get("montage")));
+  CheckFrameOutputs(args);
   if (ImageDimensionOf(args.Positionals()[0]) != 2 || ImageDimensionOf(args.Positionals()[1]) != 2)
   {
     throw std::invalid_argument("uos morph takes two 2D images");

@@ -22,6 +22,7 @@
 #include "itkSimilarity2DTransform.h"
 #include "itkSimilarity3DTransform.h"
 #include "itkTransformFileWriter.h"
+#include "itkTransformIOFactory.h"
 #include "itkUnionOfSpheresIntensityRefinement.h"
 #include "itkUnionOfSpheresBinaryImageRegistrationMethod.h"
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
@@ -358,6 +359,14 @@ Register(int argc, char ** argv)
   }
   args.Expect(2);
   CheckOutputs({ args.Positionals()[0], args.Positionals()[1] }, { args.Get("out"), args.Get("resampled") });
+  CheckImageWriter(args.Get("resampled"));
+  CheckFileOutput(args.Get("out"));
+  if (args.Has("out") && !itk::TransformIOFactoryTemplate<double>::CreateTransformIO(args.Get("out").c_str(),
+                                                                                     itk::IOFileModeEnum::WriteMode))
+  {
+    throw std::invalid_argument("cannot write the output " + args.Get("out") +
+                                ": no ITK transform writer takes its extension (give .tfm, .txt, .mat or .h5)");
+  }
   const std::string kind = args.Get("transform", "rigid");
   if (kind != "rigid" && kind != "similarity" && kind != "affine")
   {
@@ -573,6 +582,7 @@ Mirror(int argc, char ** argv)
   }
   args.Expect(1);
   CheckOutputs({ args.Positionals()[0] }, { args.Get("overlay") });
+  CheckImageWriter(args.Get("overlay"));
   args.SetDefault("sphericity", "0.65");
   const unsigned int dimension = ImageDimensionOf(args.Positionals()[0]);
   const std::string  axisName = args.Get("axis", "x");

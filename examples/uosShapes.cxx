@@ -245,10 +245,8 @@ Shapes(int argc, char ** argv)
     return 0;
   }
   args.Expect(3);
-  CheckOutputs({ args.Positionals()[0], args.Positionals()[1] },
-               FramePaths(args.Positionals()[2],
-                          static_cast<unsigned int>(args.GetWholeNumber("frames", 0, 2, MaximumFrames)),
-                          args.Get("montage")));
+  // --spheres frames are unions in VTK polydata, whatever their extension.
+  CheckFrameOutputs(args, !args.Has("spheres"));
   // A mesh is a 3D shape of 8 bits; an image says what it is.
   std::array<unsigned int, 2> dimensions{ { 3, 3 } };
   bool                        bytes = true;

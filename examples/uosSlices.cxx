@@ -114,8 +114,8 @@ SetSliceFactor(const Arguments & args, SliceFilter * filter)
   filter->SetOutputSliceSpacing(spacing);
 }
 
-/** Throws unless `path` is a DICOM directory or a file format that holds volumes: a PNG, JPEG or
- * BMP file would keep one slice of the result. */
+/** Throws unless `path` is a DICOM directory or a file format that holds volumes and that an ITK
+ * image writer takes: a PNG, JPEG or BMP file would keep one slice of the result. */
 void
 CheckVolumeFormat(const std::string & path)
 {
@@ -132,6 +132,7 @@ CheckVolumeFormat(const std::string & path)
                                   "write a volume format (.nii.gz, .mha, .nrrd) or a DICOM directory");
     }
   }
+  CheckImageWriter(path);
 }
 
 /** Throws when --spacing asks for more than MaximumSliceFactor new slices per gap, or the output
@@ -642,6 +643,7 @@ Slices(int argc, char ** argv)
   args.Expect(2);
   CheckOutputs({ args.Positionals()[0] }, { args.Positionals()[1], args.Get("sagittal") });
   CheckVolumeFormat(args.Positionals()[1]);
+  CheckImageWriter(args.Get("sagittal"));
   VolumeIO::CheckVolumeOutput(args.Positionals()[1]);
   if (IsColourVolumeFile(args.Positionals()[0]))
   {

@@ -249,6 +249,7 @@ Spheres(int argc, char ** argv)
   }
   args.Expect(2);
   CheckOutputs({ args.Positionals()[0] }, { args.Positionals()[1] });
+  CheckFileOutput(args.Positionals()[1]);
   Json json;
   json.Add("input", args.Positionals()[0]);
   if (IsMeshFile(args.Positionals()[0]))
