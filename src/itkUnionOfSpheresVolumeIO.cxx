@@ -736,8 +736,12 @@ CheckGridOfHeader(const ImageIOBase & io, const std::string & path)
       }
       if (std::abs(dot - (d == e ? 1.0 : 0.0)) > 1e-4)
       {
-        Fail(path + " has a direction matrix that is not orthonormal (its columns " + std::to_string(d) + " and " +
-             std::to_string(e) + " have the dot product " + std::to_string(dot) + ")");
+        Fail(path + " has a direction matrix that is not orthonormal (" +
+             (d == e
+                ? "its column " + std::to_string(d) + " has the length " + std::to_string(std::sqrt(dot)) + ", not 1"
+                : "its columns " + std::to_string(d) + " and " + std::to_string(e) + " have the dot product " +
+                    std::to_string(dot) + ", not 0") +
+             ")");
       }
     }
   }
