@@ -83,6 +83,14 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> spheres ${in}/ShapeC.png s.vtk --sphericity 0")
   uos_refusal(RegisterTrimOutOfRange "--trim takes a number in \\[0, 0.9\\], not 1"
     "$<TARGET_FILE:uos> register ${in}/ShapeC.png ${in}/ShapeCircle.png --transform rigid --trim 1")
+  # libpng aborted the process on a PNG cut in its header chunks; ITK's JPEG reader crashed on a
+  # JPEG of 20 bytes and read one cut in its image data as if whole.
+  uos_refusal(PngCutInItsHeader "cuthead.png is cut short or damaged: its PNG chunk 'PLTE' at byte 33 claims 768 bytes, and 15 remain"
+    "head -c 60 ${in}/FatMRISlice.png > cuthead.png && $<TARGET_FILE:uos> spheres cuthead.png s.vtk")
+  uos_refusal(JpegCutInItsHeader "cuthead.jpg is cut short or damaged: it ends, or holds no JPEG marker, at byte 20, before the image data"
+    "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png ja%d.jpg --frames 2 > /dev/null && head -c 20 ja0.jpg > cuthead.jpg && $<TARGET_FILE:uos> register cuthead.jpg ${in}/ShapeC.png --transform rigid")
+  uos_refusal(JpegCutInItsImageData "cutdata.jpg is cut short or damaged: its image data end at byte 2000 without the JPEG end-of-image marker"
+    "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png jb%d.jpg --frames 2 > /dev/null && head -c 2000 jb0.jpg > cutdata.jpg && $<TARGET_FILE:uos> spheres cutdata.jpg s.vtk --binary")
   uos_refusal(NiftiCutShort "cut.nii.gz is cut short or damaged"
     "head -c 150000 ${in}/KmeansTest_T1UCharRaw.nii.gz > cut.nii.gz && $<TARGET_FILE:uos> slices cut.nii.gz out.mha --factor 2")
   uos_refusal(MetaImageCutShort "cut.mha is cut short: its header claims 3989783 bytes of compressed pixels"

@@ -46,13 +46,13 @@ const Subcommand subcommands[] = {
   { "bench", uos::Bench, "benchmarks: bench spheres, bench register, bench assign (exact assignment)" },
 };
 
-/** A message without the "ITK ERROR: Class(0x55d6146e6020): " that ITK's exceptions begin with:
- * the class stays, the object's address means nothing to a user. */
+/** A message without the "ITK ERROR: Class(0x55d6146e6020): " (or "itk::ERROR: ...") that ITK's
+ * exceptions begin with: the class stays, the object's address means nothing to a user. */
 std::string
 WithoutObjectAddresses(const std::string & message)
 {
-  static const std::regex prefix("ITK ERROR: ([A-Za-z0-9_]+)\\(0x[0-9a-fA-F]+\\): ");
-  return std::regex_replace(message, prefix, "$1: ");
+  static const std::regex prefix("(ITK ERROR|itk::ERROR): ([A-Za-z0-9_]+)\\(0x[0-9a-fA-F]+\\): ");
+  return std::regex_replace(message, prefix, "$2: ");
 }
 
 void

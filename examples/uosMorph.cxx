@@ -208,12 +208,8 @@ Morph(int argc, char ** argv)
   Json json;
   json.Add("a_input", args.Positionals()[0]);
   json.Add("b_input", args.Positionals()[1]);
-  auto io = itk::ImageIOFactory::CreateImageIO(args.Positionals()[0].c_str(), itk::IOFileModeEnum::ReadMode);
-  io->SetFileName(args.Positionals()[0]);
-  io->ReadImageInformation();
-  auto ioB = itk::ImageIOFactory::CreateImageIO(args.Positionals()[1].c_str(), itk::IOFileModeEnum::ReadMode);
-  ioB->SetFileName(args.Positionals()[1]);
-  ioB->ReadImageInformation();
+  const auto io = VolumeIO::CheckImageFile(args.Positionals()[0]);
+  const auto ioB = VolumeIO::CheckImageFile(args.Positionals()[1]);
   if (!args.Has("resample"))
   {
     CheckSameGrid(*io, *ioB, args.Positionals()[0], args.Positionals()[1]);

@@ -256,9 +256,7 @@ Shapes(int argc, char ** argv)
     if (!IsMeshFile(input))
     {
       dimensions[i] = ImageDimensionOf(input);
-      auto io = itk::ImageIOFactory::CreateImageIO(input.c_str(), itk::IOFileModeEnum::ReadMode);
-      io->SetFileName(input);
-      io->ReadImageInformation();
+      const auto io = VolumeIO::CheckImageFile(input);
       bytes = bytes && io->GetComponentType() == itk::IOComponentEnum::UCHAR;
     }
   }

@@ -167,6 +167,7 @@ IsColourVolumeFile(const std::string & path)
   {
     return false;
   }
+  VolumeIO::CheckImageFileIsWhole(path);
   auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
   if (!io)
   {

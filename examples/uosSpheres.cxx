@@ -67,6 +67,8 @@ BuildGreySpheres(const GreyImage * image, const Arguments & args, Json & json, u
 bool
 IsMeshFile(const std::string & fileName)
 {
+  // Before ITK's readers are asked: some abort the process on a damaged file.
+  VolumeIO::CheckImageFileIsWhole(fileName);
   return !itk::ImageIOFactory::CreateImageIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode) &&
          itk::MeshIOFactory::CreateMeshIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode);
 }

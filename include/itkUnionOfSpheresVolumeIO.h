@@ -97,18 +97,20 @@ CheckVolumeOutput(const std::string & path);
 UnionOfSpheres_EXPORT bool
 IsDicomDirectoryPath(const std::string & path);
 
-/** Throws ExceptionObject, naming the file, unless a DICOM Part 10 file (the "DICM" prefix at
- * byte 128) holds its file meta information and every byte its elements claim: GDCM aborts the
- * process on a file cut short instead of failing. Files without the prefix are left alone (a
- * series reader skips what is not DICOM). */
+/** Throws ExceptionObject, naming the file, unless a DICOM, PNG or JPEG file (known by its first
+ * bytes, whatever its name) holds every byte its structure claims: a DICOM Part 10 file (the "DICM"
+ * prefix at byte 128) its file meta information and its elements, a PNG file its chunks up to IEND,
+ * a JPEG file its segments and an end-of-image marker. GDCM aborts the process on a DICOM file cut
+ * short, libpng on a PNG cut in its header, and ITK's JPEG reader crashes on a JPEG of a few bytes
+ * (and reads one cut in its image data without a word). Other files are left alone. */
 UnionOfSpheres_EXPORT void
-CheckDicomFileIsWhole(const std::string & path);
+CheckImageFileIsWhole(const std::string & path);
 
 /** The image information of an image file (not a DICOM directory), after checks that ITK's
- * readers leave out: the file exists, has at most three dimensions (a fourth of size 1 is
- * allowed), a positive finite voxel size and an orthonormal direction, and holds every byte of
- * pixels its header claims (NIfTI, MetaImage and any gzip-compressed file; ITK would zero-fill a
- * file cut short). Throws ExceptionObject naming the file and what is wrong. */
+ * readers leave out: the file exists and is whole (CheckImageFileIsWhole()), has at most three dimensions (a fourth of
+ * size 1 is allowed), a positive finite voxel size and an orthonormal direction, and holds every byte of pixels its
+ * header claims (NIfTI, MetaImage and any gzip-compressed file; ITK would zero-fill a file cut short). Throws
+ * ExceptionObject naming the file and what is wrong. */
 UnionOfSpheres_EXPORT ImageIOBase::Pointer
                       CheckImageFile(const std::string & path);
 

@@ -159,7 +159,7 @@ ReadDicomSeries(const std::string & directory)
     const std::string file = directory + "/" + listing.GetFile(k);
     if (!itksys::SystemTools::FileIsDirectory(file))
     {
-      CheckDicomFileIsWhole(file);
+      CheckImageFileIsWhole(file);
     }
   }
   const auto names = GDCMSeriesFileNames::New();
@@ -670,6 +670,91 @@ CheckNiftiVoxelSize(const std::string & path)
   }
 }
 
+/** libpng aborts the process on a PNG file cut inside its header chunks (ITK 5.2 sets no error
+ * handler for reading the header), and ITK reports a cut image data chunk without naming what is
+ * missing: the chunks are walked here, up to IEND, against the file's size. */
+void
+CheckPngChunks(const std::string & path)
+{
+  std::ifstream       file(path, std::ios::binary);
+  const std::uint64_t size = itksys::SystemTools::FileLength(path);
+  char                signature[8] = {};
+  file.read(signature, sizeof(signature));
+  if (!file || std::string(signature, sizeof(signature)) != std::string("\x89PNG\r\n\x1a\n", 8))
+  {
+    return; // not PNG: ITK's reader says what it is
+  }
+  std::uint64_t at = sizeof(signature);
+  while (true)
+  {
+    unsigned char header[8] = {};
+    file.seekg(static_cast<std::streamoff>(at));
+    if (at + sizeof(header) > size || !file.read(reinterpret_cast<char *>(header), sizeof(header)))
+    {
+      Fail(path + " is cut short or damaged: it ends at byte " + std::to_string(size) +
+           ", inside the header of a PNG chunk and before the IEND chunk");
+    }
+    const std::uint64_t length = (std::uint64_t{ header[0] } << 24) | (std::uint64_t{ header[1] } << 16) |
+                                 (std::uint64_t{ header[2] } << 8) | std::uint64_t{ header[3] };
+    const std::string type(reinterpret_cast<const char *>(header + 4), 4);
+    // A chunk is its length and type, its data, and a 4-byte CRC.
+    if (at + 12 + length > size)
+    {
+      Fail(path + " is cut short or damaged: its PNG chunk '" + type + "' at byte " + std::to_string(at) + " claims " +
+           std::to_string(length) + " bytes, and " + std::to_string(size - std::min(size, at + 12)) + " remain");
+    }
+    if (type == "IEND")
+    {
+      return;
+    }
+    at += 12 + length;
+  }
+}
+
+/** ITK's JPEG reader crashes on a JPEG file cut inside its header segments and reads one cut in its
+ * image data without a word, the rest made up: the segments are walked here up to the start of
+ * the scan, and the end-of-image marker looked for after it. */
+void
+CheckJpegMarkers(const std::string & path)
+{
+  std::ifstream                    stream(path, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 2 || bytes[0] != 0xFF || bytes[1] != 0xD8)
+  {
+    return; // not JPEG: ITK's reader says what it is
+  }
+  const auto  damaged = [&path](const std::string & what) { Fail(path + " is cut short or damaged: " + what); };
+  std::size_t at = 2;
+  while (true)
+  {
+    if (at + 4 > bytes.size() || bytes[at] != 0xFF)
+    {
+      damaged("it ends, or holds no JPEG marker, at byte " + std::to_string(at) + ", before the image data");
+    }
+    const unsigned    marker = bytes[at + 1];
+    const std::size_t length = (std::size_t{ bytes[at + 2] } << 8) | bytes[at + 3];
+    // A segment is its 2-byte marker and the `length` bytes that follow, the length field included.
+    if (at + 2 + length > bytes.size())
+    {
+      damaged("its JPEG segment at byte " + std::to_string(at) + " claims " + std::to_string(length) + " bytes, and " +
+              std::to_string(bytes.size() - at - 2) + " remain");
+    }
+    at += 2 + length;
+    if (marker == 0xDA)
+    {
+      break; // start of scan: the entropy-coded data follow
+    }
+  }
+  for (std::size_t k = at; k + 1 < bytes.size(); ++k)
+  {
+    if (bytes[k] == 0xFF && bytes[k + 1] == 0xD9)
+    {
+      return;
+    }
+  }
+  damaged("its image data end at byte " + std::to_string(bytes.size()) + " without the JPEG end-of-image marker");
+}
+
 /** Whether `path` ends with `tail`, ignoring case. */
 bool
 EndsWith(const std::string & path, const std::string & tail)
@@ -781,6 +866,8 @@ CheckImageFile(const std::string & path)
   {
     Fail("cannot read " + path + ": no such file");
   }
+  // Before any ITK reader looks at it: some of them abort the process on a damaged file.
+  CheckImageFileIsWhole(path);
   auto io = ImageIOFactory::CreateImageIO(path.c_str(), ImageIOFactory::IOFileModeEnum::ReadMode);
   if (!io)
   {
@@ -807,8 +894,11 @@ CheckImageFile(const std::string & path)
   return io;
 }
 
+namespace
+{
+/** The DICOM part of CheckImageFileIsWhole(). */
 void
-CheckDicomFileIsWhole(const std::string & path)
+CheckDicomElements(const std::string & path)
 {
   std::ifstream                    stream(path, std::ios::binary);
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
@@ -884,6 +974,28 @@ CheckDicomFileIsWhole(const std::string & path)
     damaged("it has no file meta information after its preamble");
   }
 }
+} // namespace
+
+void
+CheckImageFileIsWhole(const std::string & path)
+{
+  std::ifstream stream(path, std::ios::binary);
+  unsigned char head[132] = {};
+  stream.read(reinterpret_cast<char *>(head), sizeof(head));
+  const auto held = static_cast<std::size_t>(stream.gcount());
+  if (held == sizeof(head) && std::string(reinterpret_cast<const char *>(head) + 128, 4) == "DICM")
+  {
+    CheckDicomElements(path);
+  }
+  else if (held >= 8 && std::string(reinterpret_cast<const char *>(head), 8) == std::string("\x89PNG\r\n\x1a\n", 8))
+  {
+    CheckPngChunks(path);
+  }
+  else if (held >= 2 && head[0] == 0xFF && head[1] == 0xD8)
+  {
+    CheckJpegMarkers(path);
+  }
+}
 
 void
 CheckVolumeOutput(const std::string & path)
@@ -938,7 +1050,6 @@ ReadVolume(const std::string & path)
   {
     return ReadDicomSeries(path);
   }
-  CheckDicomFileIsWhole(path);
   const auto io = CheckImageFile(path);
   if (io->GetNumberOfDimensions() < 3 || (io->GetNumberOfDimensions() == 3 && io->GetDimensions(2) < 2))
   {
