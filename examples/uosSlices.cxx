@@ -698,6 +698,89 @@ Slices(int argc, char ** argv)
   return 0;
 }
 
+namespace
+{
+/** The volume of every `factor`-th slice of `truth` along `axis`, at `factor` times the spacing:
+ * what uos evaluate rebuilds the others from. */
+Volume::Pointer
+KeptSlices(const Volume * truth, unsigned int axis, itk::IndexValueType factor)
+{
+  const auto & region = truth->GetLargestPossibleRegion();
+  const auto   kept = static_cast<itk::SizeValueType>((region.GetSize(axis) - 1) / factor) + 1;
+  if (kept < 2)
+  {
+    throw std::invalid_argument("the volume has too few slices along the axis to keep two at --keep " +
+                                std::to_string(factor));
+  }
+  auto sparse = Volume::New();
+  sparse->CopyInformation(truth);
+  auto sparseRegion = region;
+  sparseRegion.SetSize(axis, kept);
+  sparse->SetRegions(sparseRegion);
+  auto spacing = truth->GetSpacing();
+  spacing[axis] *= static_cast<double>(factor);
+  sparse->SetSpacing(spacing);
+  sparse->Allocate();
+  for (itk::ImageRegionIterator<Volume> it(sparse, sparseRegion); !it.IsAtEnd(); ++it)
+  {
+    auto index = it.GetIndex();
+    index[axis] = region.GetIndex(axis) + (index[axis] - region.GetIndex(axis)) * factor;
+    it.Set(truth->GetPixel(index));
+  }
+  return sparse;
+}
+
+/** One way of rebuilding the left-out slices: its output (on the grid of the kept slices' span),
+ * its seconds and its scores. */
+struct Rebuild
+{
+  std::string          Name;
+  Volume::ConstPointer Output;
+  double               Seconds{ 0.0 };
+  Scores               Score{};
+};
+
+/** Scores every rebuild's left-out slices (those of the kept slices' span that are not a multiple
+ * of `factor` from its start) against `truth`, and adds the figures to `json`. */
+void
+ScoreRebuiltSlices(const Volume * truth, unsigned int axis, itk::IndexValueType factor, bool labels,
+                   std::vector<Rebuild> & rebuilds, Json & json)
+{
+  const auto [lo, hi] = itk::UnionOfSpheresImageStages::JointIntensityRange<Volume>({ truth });
+  const double              range = hi - lo;
+  const itk::IndexValueType truthStart = truth->GetLargestPossibleRegion().GetIndex(axis);
+  const itk::IndexValueType rebuiltStart = rebuilds.front().Output->GetLargestPossibleRegion().GetIndex(axis);
+  const auto span = static_cast<itk::IndexValueType>(rebuilds.front().Output->GetLargestPossibleRegion().GetSize(axis));
+  for (itk::IndexValueType j = 0; j + 1 < span; ++j)
+  {
+    if (j % factor == 0)
+    {
+      continue;
+    }
+    const itk::IndexValueType at = truthStart + j;
+    const auto                truthSlice = SliceOf(truth, axis, at);
+    std::set<int>             bracketing;
+    if (labels)
+    {
+      // The labels of the two kept slices: any other output label is invented.
+      bracketing = LabelsOf(SliceOf(truth, axis, at - j % factor));
+      const auto after = LabelsOf(SliceOf(truth, axis, at - j % factor + factor));
+      bracketing.insert(after.begin(), after.end());
+    }
+    for (auto & rebuild : rebuilds)
+    {
+      rebuild.Score.AddSlice(truthSlice, SliceOf(rebuild.Output, axis, rebuiltStart + j), range, labels, bracketing);
+    }
+  }
+  json.Add("keep", static_cast<double>(factor));
+  json.Add("rebuilt_slices", rebuilds.front().Score.Slices);
+  for (const auto & rebuild : rebuilds)
+  {
+    rebuild.Score.Report(json, rebuild.Name + "_", range, labels, rebuild.Seconds);
+  }
+}
+} // namespace
+
 int
 Evaluate(int argc, char ** argv)
 {
@@ -715,46 +798,23 @@ Evaluate(int argc, char ** argv)
     return 0;
   }
   args.Expect(1);
-  const double keep = args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor);
-  const auto   factor = static_cast<itk::IndexValueType>(keep);
+  const auto factor = static_cast<itk::IndexValueType>(args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor));
   CheckImageFits(args, args.Positionals()[0], sizeof(Volume::PixelType));
   const VolumeIO::VolumeFile truthFile = VolumeIO::ReadVolume(args.Positionals()[0]);
   const Volume *             truth = truthFile.Image;
   auto                       filter = MakeSliceFilter(args, truth);
   const unsigned             axis = filter->GetSliceAxis();
   const bool                 labels = filter->GetLabelMode();
-
-  // The kept slices as a volume of K times the spacing.
-  const auto & region = truth->GetLargestPossibleRegion();
-  const auto   kept = static_cast<itk::SizeValueType>((region.GetSize(axis) - 1) / keep) + 1;
-  if (kept < 2)
-  {
-    throw std::invalid_argument("the volume has too few slices along the axis to keep two at --keep " +
-                                std::to_string(factor));
-  }
-  auto sparse = Volume::New();
-  sparse->CopyInformation(truth);
-  auto sparseRegion = region;
-  sparseRegion.SetSize(axis, kept);
-  sparse->SetRegions(sparseRegion);
-  auto spacing = truth->GetSpacing();
-  spacing[axis] *= keep;
-  sparse->SetSpacing(spacing);
-  sparse->Allocate();
-  for (itk::ImageRegionIterator<Volume> it(sparse, sparseRegion); !it.IsAtEnd(); ++it)
-  {
-    auto index = it.GetIndex();
-    index[axis] = region.GetIndex(axis) + (index[axis] - region.GetIndex(axis)) * factor;
-    it.Set(truth->GetPixel(index));
-  }
+  const auto                 sparse = KeptSlices(truth, axis, factor);
   filter->SetInput(sparse);
   filter->SetNumberOfIntermediateSlices(static_cast<unsigned int>(factor - 1));
   CheckSliceRequest(args, filter);
-  Stopwatch uosWatch;
+  std::vector<Rebuild> rebuilds;
+  Stopwatch            watch;
   filter->Update();
-  const double uosSeconds = uosWatch.Seconds();
-  Stopwatch    linearWatch;
-  auto         linear = LinearOnto(sparse, filter->GetOutput());
+  rebuilds.push_back({ "uos", filter->GetOutput(), watch.Seconds() });
+  watch = Stopwatch();
+  auto linear = LinearOnto(sparse, filter->GetOutput());
   if (labels)
   {
     // A linear blend of label values, rounded: what label interpolation must not do.
@@ -763,64 +823,20 @@ Evaluate(int argc, char ** argv)
       it.Set(std::round(it.Get()));
     }
   }
-  const double linearSeconds = linearWatch.Seconds();
-  // Grey volumes: the two other baselines a user would try, cubic across slices and
-  // registration-based interpolation.
-  Volume::Pointer cubic;
-  Volume::Pointer demons;
-  double          cubicSeconds = 0.0;
-  double          demonsSeconds = 0.0;
+  rebuilds.push_back({ "linear", linear, watch.Seconds() });
   if (!labels)
   {
-    Stopwatch cubicWatch;
-    cubic = CubicAcrossSlicesOnto(sparse, filter->GetOutput(), axis, factor);
-    cubicSeconds = cubicWatch.Seconds();
-    Stopwatch demonsWatch;
-    demons = DemonsOnto(sparse, filter->GetOutput(), axis, factor);
-    demonsSeconds = demonsWatch.Seconds();
-  }
-
-  const auto [lo, hi] = itk::UnionOfSpheresImageStages::JointIntensityRange<Volume>({ truth });
-  const double              range = hi - lo;
-  Scores                    uosScores;
-  Scores                    linearScores;
-  Scores                    cubicScores;
-  Scores                    demonsScores;
-  const itk::IndexValueType rebuiltStart = filter->GetOutput()->GetLargestPossibleRegion().GetIndex(axis);
-  for (itk::IndexValueType j = 0; j < static_cast<itk::IndexValueType>((kept - 1) * keep); ++j)
-  {
-    if (j % factor == 0)
-    {
-      continue;
-    }
-    const itk::IndexValueType at = region.GetIndex(axis) + j;
-    const auto                truthSlice = SliceOf(truth, axis, at);
-    std::set<int>             bracketing;
-    if (labels)
-    {
-      // The labels of the two kept slices: any other output label is invented.
-      bracketing = LabelsOf(SliceOf(truth, axis, at - j % factor));
-      const auto after = LabelsOf(SliceOf(truth, axis, at - j % factor + factor));
-      bracketing.insert(after.begin(), after.end());
-    }
-    uosScores.AddSlice(truthSlice, SliceOf(filter->GetOutput(), axis, rebuiltStart + j), range, labels, bracketing);
-    linearScores.AddSlice(truthSlice, SliceOf(linear, axis, rebuiltStart + j), range, labels, bracketing);
-    if (!labels)
-    {
-      cubicScores.AddSlice(truthSlice, SliceOf(cubic, axis, rebuiltStart + j), range, labels, bracketing);
-      demonsScores.AddSlice(truthSlice, SliceOf(demons, axis, rebuiltStart + j), range, labels, bracketing);
-    }
+    // The two other baselines a user would try on grey volumes: cubic across slices and
+    // registration-based interpolation.
+    watch = Stopwatch();
+    const auto cubic = CubicAcrossSlicesOnto(sparse, filter->GetOutput(), axis, factor);
+    rebuilds.push_back({ "cubic", cubic, watch.Seconds() });
+    watch = Stopwatch();
+    const auto demons = DemonsOnto(sparse, filter->GetOutput(), axis, factor);
+    rebuilds.push_back({ "demons", demons, watch.Seconds() });
   }
   Json json;
-  json.Add("keep", keep);
-  json.Add("rebuilt_slices", uosScores.Slices);
-  uosScores.Report(json, "uos_", range, labels, uosSeconds);
-  linearScores.Report(json, "linear_", range, labels, linearSeconds);
-  if (!labels)
-  {
-    cubicScores.Report(json, "cubic_", range, labels, cubicSeconds);
-    demonsScores.Report(json, "demons_", range, labels, demonsSeconds);
-  }
+  ScoreRebuiltSlices(truth, axis, factor, labels, rebuilds, json);
   json.Add("uos_model_seconds", filter->GetModelSeconds());
   json.Add("uos_match_seconds", filter->GetMatchSeconds());
   json.Add("uos_render_seconds", filter->GetRenderSeconds());
