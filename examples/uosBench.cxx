@@ -285,6 +285,28 @@ BenchRegister(const Arguments & args)
   return cases.Finish();
 }
 
+
+/** What `uos bench --help` prints. */
+const char * const benchUsage =
+  "usage: uos bench assign [--n N] [--sparse K] [--vnl] [--json]\n"
+  "Times the exact dense assignment solver on an N x N matrix (default 1000) of squared\n"
+  "distances between two random point sets; --vnl also times ITK's vnl_hungarian_algorithm;\n"
+  "--sparse K the sparse solver over each row's K nearest columns, plus one edge per row\n"
+  "to the column of the same rank in Z order, so that an assignment always exists.\n\n"
+  "usage: uos bench spheres (--data DIR | --real IMAGE) [--quick] [--height-scale S]\n"
+  "                         [--sphericity S] [--json]\n"
+  "Times image to union of spheres on a smooth synthetic image, a noisy one and a real one\n"
+  "(IMAGE, or BrainProtonDensitySliceBorder20.png in DIR, the module's test/Input folder)\n"
+  "resampled to 72x66, 256x256 and 512x512 (--quick: the two smaller sizes), one case at a\n"
+  "time, and prints points, spheres, seconds, peak memory and fidelity per case, and the\n"
+  "simplification stage (default sphericity 0.65), with the seconds of the build on one\n"
+  "thread beside those on all (threads). --json: one JSON object.\n\n"
+  "usage: uos bench register --data DIR [--json]\n"
+  "Registers the brain slice of DIR (the module's test/Input folder) to its copies turned by\n"
+  "10 degrees and shifted by (13, 17) mm with the defaults of uos register, and prints\n"
+  "seconds, the angle's error, the RMS distance between the found and the true motions over\n"
+  "the slice, and peak memory.\n";
+
 int
 Bench(int argc, char ** argv)
 {
@@ -295,24 +317,7 @@ Bench(int argc, char ** argv)
   Arguments         args(argc, argv, 2, Join(Join(assignOptions, registerOptions), spheresOptions));
   if (args.Has("help") || args.Positionals().empty())
   {
-    std::cout << "usage: uos bench assign [--n N] [--sparse K] [--vnl] [--json]\n"
-                 "Times the exact dense assignment solver on an N x N matrix (default 1000) of squared\n"
-                 "distances between two random point sets; --vnl also times ITK's vnl_hungarian_algorithm;\n"
-                 "--sparse K the sparse solver over each row's K nearest columns, plus one edge per row\n"
-                 "to the column of the same rank in Z order, so that an assignment always exists.\n\n"
-                 "usage: uos bench spheres (--data DIR | --real IMAGE) [--quick] [--height-scale S]\n"
-                 "                         [--sphericity S] [--json]\n"
-                 "Times image to union of spheres on a smooth synthetic image, a noisy one and a real one\n"
-                 "(IMAGE, or BrainProtonDensitySliceBorder20.png in DIR, the module's test/Input folder)\n"
-                 "resampled to 72x66, 256x256 and 512x512 (--quick: the two smaller sizes), one case at a\n"
-                 "time, and prints points, spheres, seconds, peak memory and fidelity per case, and the\n"
-                 "simplification stage (default sphericity 0.65), with the seconds of the build on one\n"
-                 "thread beside those on all (threads). --json: one JSON object.\n\n"
-                 "usage: uos bench register --data DIR [--json]\n"
-                 "Registers the brain slice of DIR (the module's test/Input folder) to its copies turned by\n"
-                 "10 degrees and shifted by (13, 17) mm with the defaults of uos register, and prints\n"
-                 "seconds, the angle's error, the RMS distance between the found and the true motions over\n"
-                 "the slice, and peak memory.\n";
+    std::cout << benchUsage;
     return args.Has("help") ? 0 : 2;
   }
   if (!args.Positionals().empty() && args.Positionals()[0] == "assign")

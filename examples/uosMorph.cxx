@@ -154,6 +154,35 @@ MorphColourFrames(const Arguments & args, Json & json)
 
 } // namespace
 
+
+/** What `uos morph --help` prints. */
+const char * const morphUsage =
+  "usage: uos morph A B OUT_PATTERN --frames N [--montage FILE.png] [--json]\n"
+  "                [--height-scale H] [--height-offset O] [--invert] [--sphericity S | --target N]\n"
+  "                [--weights wp,ws,wf,wz] [--candidates K] [--fade] [--volume] [--no-rotations]\n"
+  "                [--cross-fade-limit L] [--resample] [--pixel-tracking [--large-motion]]\n"
+  "Morphs 2D image A into B through matched unions of spheres and writes frames 0..N-1\n"
+  "(t = i / (N - 1)) to OUT_PATTERN, a printf pattern such as out/frame%02d.png, in the pixel\n"
+  "type of A. The models, their matching and the motion they give (a global affine part and a\n"
+  "smooth residual field refined by the images) are made once; each frame carries A and B\n"
+  "part-way along the motion and blends them. 8-bit RGB images: the motion from their\n"
+  "luminance, every channel carried along it.\n"
+  "  --montage FILE.png  all frames side by side, scaled to 8 bits\n"
+  "  --height-scale/--height-offset/--invert  the height field (defaults: 16 and 1 spacings)\n"
+  "  --sphericity S (default 0.65) | --target N  simplification\n"
+  "  --weights, --candidates  matching, as in uos match\n"
+  "  --fade  extra spheres fade in place instead of growing out of a partner\n"
+  "  --cross-fade-limit L  a pair whose intensities differ by more than L of the window\n"
+  "      is re-paired with partners of like intensity (default 0.6; 0: off)\n"
+  "  --volume  radii interpolated so that sphere volumes change linearly\n"
+  "  --no-rotations  spheres do not turn with their feature rotations\n"
+  "  --resample  resample B onto A's grid when the grids differ (else an error)\n"
+  "  --pixel-tracking  render by pixel tracking (Tam & Fournier) instead\n"
+  "  --large-motion  pixel tracking of objects that move farther than their own size: weights\n"
+  "      1,16,0,16 and --candidates 0 (dense; images up to about 100 x 100) unless given,\n"
+  "      no consistency fallback, and hidden surface points take the other image's sample\n"
+  "  --json  frames, spheres_a, spheres_b, model_builds, seconds per stage\n";
+
 int
 Morph(int argc, char ** argv)
 {
@@ -172,31 +201,7 @@ Morph(int argc, char ** argv)
                         { "pixel-tracking", true } }));
   if (args.Has("help"))
   {
-    std::cout << "usage: uos morph A B OUT_PATTERN --frames N [--montage FILE.png] [--json]\n"
-                 "                [--height-scale H] [--height-offset O] [--invert] [--sphericity S | --target N]\n"
-                 "                [--weights wp,ws,wf,wz] [--candidates K] [--fade] [--volume] [--no-rotations]\n"
-                 "                [--cross-fade-limit L] [--resample] [--pixel-tracking [--large-motion]]\n"
-                 "Morphs 2D image A into B through matched unions of spheres and writes frames 0..N-1\n"
-                 "(t = i / (N - 1)) to OUT_PATTERN, a printf pattern such as out/frame%02d.png, in the pixel\n"
-                 "type of A. The models, their matching and the motion they give (a global affine part and a\n"
-                 "smooth residual field refined by the images) are made once; each frame carries A and B\n"
-                 "part-way along the motion and blends them. 8-bit RGB images: the motion from their\n"
-                 "luminance, every channel carried along it.\n"
-                 "  --montage FILE.png  all frames side by side, scaled to 8 bits\n"
-                 "  --height-scale/--height-offset/--invert  the height field (defaults: 16 and 1 spacings)\n"
-                 "  --sphericity S (default 0.65) | --target N  simplification\n"
-                 "  --weights, --candidates  matching, as in uos match\n"
-                 "  --fade  extra spheres fade in place instead of growing out of a partner\n"
-                 "  --cross-fade-limit L  a pair whose intensities differ by more than L of the window\n"
-                 "      is re-paired with partners of like intensity (default 0.6; 0: off)\n"
-                 "  --volume  radii interpolated so that sphere volumes change linearly\n"
-                 "  --no-rotations  spheres do not turn with their feature rotations\n"
-                 "  --resample  resample B onto A's grid when the grids differ (else an error)\n"
-                 "  --pixel-tracking  render by pixel tracking (Tam & Fournier) instead\n"
-                 "  --large-motion  pixel tracking of objects that move farther than their own size: weights\n"
-                 "      1,16,0,16 and --candidates 0 (dense; images up to about 100 x 100) unless given,\n"
-                 "      no consistency fallback, and hidden surface points take the other image's sample\n"
-                 "  --json  frames, spheres_a, spheres_b, model_builds, seconds per stage\n";
+    std::cout << morphUsage;
     return 0;
   }
   args.Expect(3);

@@ -316,6 +316,41 @@ RegisterBinary(const Arguments & args, Json & json)
 
 } // namespace
 
+
+/** What `uos register --help` prints. */
+const char * const registerUsage =
+  "usage: uos register FIXED MOVING --transform rigid|similarity|affine [--out T.tfm]\n"
+  "                   [--resampled OUT] [--refine] [--binary | --label V] [--shrink F]\n"
+  "                   [--sphericity S | --target N] [--weights wp,ws,wf,wz] [--trim F]\n"
+  "                   [--outlier-factor K]\n"
+  "                   [--no-surface-refine] [--json]\n"
+  "Registers two images by matching their unions of spheres, with no starting guess: moments,\n"
+  "then matching, least-squares fit and trimming repeated, from every orientation the\n"
+  "axes leave open (2D: a sweep of the rotation, each angle placed where like spheres vote).\n"
+  "Grey 2D images (height fields; every start on the images binned F x F, --shrink F\n"
+  "default 2, then one refinement on the full images) or, with --binary / --label V, the\n"
+  "objects of 2D or 3D binary images: their unions built on the images binned F x F (x F)\n"
+  "(--shrink F, default the least that leaves 300000 pixels) and simplified to --target N spheres (default\n"
+  "4000), then the fit refined by closest points between the objects' boundary pixels where\n"
+  "the two grids overlap. --weights as in uos match (wf does not apply: partners are the\n"
+  "nearest by position, radius and height).\n"
+  "  --sphericity S    (grey) how much the unions are simplified (default 0.65; up to 1, least)\n"
+  "  --trim F          share of the matches with the largest residuals each fit leaves out\n"
+  "                    (default 0.2, 0 to 0.9)\n"
+  "  --outlier-factor K  each fit also leaves out matches more than K times the median\n"
+  "                    residual off, down to half of them (default 2, at least 1; 0: off)\n"
+  "  --no-surface-refine  (binary) the spheres' fit as it is, without the boundary fit\n"
+  "  --out T.tfm       the transform as an ITK transform file\n"
+  "  --resampled OUT   the moving image resampled onto the fixed grid\n"
+  "  --refine          (grey) the binned images' result as the start of ITK's v4 intensity\n"
+  "                    registration (mean squares, regular-step gradient descent) on the full\n"
+  "                    images, in place of the full images' spheres (a third of the time; it\n"
+  "                    ends at the mean squares optimum); spheres_result keeps the spheres' own\n"
+  "                    transform\n"
+  "  --json            matrix (row-major) and offset (x_moving = matrix * x_fixed + offset,\n"
+  "                    ITK's convention), angle_degrees (2D), scale, iterations, pairs_kept,\n"
+  "                    rms (mm), seconds per stage\n";
+
 int
 Register(int argc, char ** argv)
 {
@@ -323,38 +358,7 @@ Register(int argc, char ** argv)
     argc, argv, 2, Join(registrationOptions, { { "transform" }, { "out" }, { "refine", true }, { "resampled" } }));
   if (args.Has("help"))
   {
-    std::cout
-      << "usage: uos register FIXED MOVING --transform rigid|similarity|affine [--out T.tfm]\n"
-         "                   [--resampled OUT] [--refine] [--binary | --label V] [--shrink F]\n"
-         "                   [--sphericity S | --target N] [--weights wp,ws,wf,wz] [--trim F]\n"
-         "                   [--outlier-factor K]\n"
-         "                   [--no-surface-refine] [--json]\n"
-         "Registers two images by matching their unions of spheres, with no starting guess: moments,\n"
-         "then matching, least-squares fit and trimming repeated, from every orientation the\n"
-         "axes leave open (2D: a sweep of the rotation, each angle placed where like spheres vote).\n"
-         "Grey 2D images (height fields; every start on the images binned F x F, --shrink F\n"
-         "default 2, then one refinement on the full images) or, with --binary / --label V, the\n"
-         "objects of 2D or 3D binary images: their unions built on the images binned F x F (x F)\n"
-         "(--shrink F, default the least that leaves 300000 pixels) and simplified to --target N spheres (default\n"
-         "4000), then the fit refined by closest points between the objects' boundary pixels where\n"
-         "the two grids overlap. --weights as in uos match (wf does not apply: partners are the\n"
-         "nearest by position, radius and height).\n"
-         "  --sphericity S    (grey) how much the unions are simplified (default 0.65; up to 1, least)\n"
-         "  --trim F          share of the matches with the largest residuals each fit leaves out\n"
-         "                    (default 0.2, 0 to 0.9)\n"
-         "  --outlier-factor K  each fit also leaves out matches more than K times the median\n"
-         "                    residual off, down to half of them (default 2, at least 1; 0: off)\n"
-         "  --no-surface-refine  (binary) the spheres' fit as it is, without the boundary fit\n"
-         "  --out T.tfm       the transform as an ITK transform file\n"
-         "  --resampled OUT   the moving image resampled onto the fixed grid\n"
-         "  --refine          (grey) the binned images' result as the start of ITK's v4 intensity\n"
-         "                    registration (mean squares, regular-step gradient descent) on the full\n"
-         "                    images, in place of the full images' spheres (a third of the time; it\n"
-         "                    ends at the mean squares optimum); spheres_result keeps the spheres' own\n"
-         "                    transform\n"
-         "  --json            matrix (row-major) and offset (x_moving = matrix * x_fixed + offset,\n"
-         "                    ITK's convention), angle_degrees (2D), scale, iterations, pairs_kept,\n"
-         "                    rms (mm), seconds per stage\n";
+    std::cout << registerUsage;
     return 0;
   }
   args.Expect(2);
@@ -446,14 +450,17 @@ JsonArray(const std::array<double, 3> & values, unsigned int dimension)
   return text.str() + "]";
 }
 
-/** uos mirror on a 2D grey image (VDimension 2) or a 3D object: the symmetry, the rigid motion
- * and (--overlay) the image and its reflection superimposed before and after, in 3D as an axial
- * and a coronal cut. */
+/** The image type of uos mirror: grey in 2D, an object's 0/1 voxels in 3D. */
 template <unsigned int VDimension>
-void
-MirrorImage(const Arguments & args, unsigned int axis, Json & json)
+using MirrorInput = std::conditional_t<VDimension == 2, GreyImage, itk::Image<int, 3>>;
+
+/** The image uos mirror works on: a 2D grey image, or the 3D object of --binary, --label or
+ * --threshold (ReadObject()); a constant image or an empty object is refused. */
+template <unsigned int VDimension>
+typename MirrorInput<VDimension>::Pointer
+ReadMirrorInput(const Arguments & args)
 {
-  using Image = std::conditional_t<VDimension == 2, GreyImage, itk::Image<int, 3>>;
+  using Image = MirrorInput<VDimension>;
   typename Image::Pointer image;
   if constexpr (VDimension == 2)
   {
@@ -489,7 +496,38 @@ MirrorImage(const Arguments & args, unsigned int axis, Json & json)
       throw std::invalid_argument(EmptyObjectMessage(args.Positionals()[0], args));
     }
   }
-  auto mirror = itk::UnionOfSpheresMirrorSymmetry<Image>::New();
+  return image;
+}
+
+/** --overlay: the image with its reflection before and after the found motion (3D: an axial and
+ * a coronal view of each). */
+template <typename TImage, typename TMirror>
+void
+WriteMirrorOverlay(const TImage * image, const TMirror * mirror, const std::string & fileName)
+{
+  constexpr unsigned int                          VDimension = TImage::ImageDimension;
+  const TImage *                                  reflected = mirror->GetReflectedImage();
+  const auto                                      after = Resampled(reflected, mirror->GetTransform(), image);
+  std::vector<itk::Image<float, 2>::ConstPointer> views;
+  for (const unsigned int cut : VDimension == 2 ? std::vector<unsigned int>{ 2 } : std::vector<unsigned int>{ 2, 1 })
+  {
+    const auto view = MontageView<TImage>(image, cut);
+    views.push_back(Superimposed(view, MontageView<TImage>(reflected, cut)));
+    views.push_back(Superimposed(view, MontageView<TImage>(after, cut)));
+  }
+  WriteMontage(views, fileName);
+}
+
+/** uos mirror on a 2D grey image (VDimension 2) or a 3D object: the symmetry, the rigid motion
+ * and (--overlay) the image and its reflection superimposed before and after, in 3D as an axial
+ * and a coronal cut. */
+template <unsigned int VDimension>
+void
+MirrorImage(const Arguments & args, unsigned int axis, Json & json)
+{
+  using Image = MirrorInput<VDimension>;
+  const auto image = ReadMirrorInput<VDimension>(args);
+  auto       mirror = itk::UnionOfSpheresMirrorSymmetry<Image>::New();
   mirror->SetInput(image);
   mirror->SetMirrorAxis(axis);
   mirror->SetSplitObjects(args.Has("split"));
@@ -536,19 +574,34 @@ MirrorImage(const Arguments & args, unsigned int axis, Json & json)
   }
   if (args.Has("overlay"))
   {
-    const Image * reflected = mirror->GetReflectedImage();
-    const auto    after = Resampled(reflected, mirror->GetTransform(), image.GetPointer());
-    std::vector<itk::Image<float, 2>::ConstPointer> views;
-    for (const unsigned int cut : VDimension == 2 ? std::vector<unsigned int>{ 2 } : std::vector<unsigned int>{ 2, 1 })
-    {
-      const auto view = MontageView<Image>(image, cut);
-      views.push_back(Superimposed(view, MontageView<Image>(reflected, cut)));
-      views.push_back(Superimposed(view, MontageView<Image>(after, cut)));
-    }
-    WriteMontage(views, args.Get("overlay"));
+    WriteMirrorOverlay(image.GetPointer(), mirror.GetPointer(), args.Get("overlay"));
   }
 }
 } // namespace
+
+
+/** What `uos mirror --help` prints. */
+const char * const mirrorUsage =
+  "usage: uos mirror IMAGE [--axis x|y|z] [--overlay FILE.png] [--shrink F] [--trim F]\n"
+  "                 [--outlier-factor K] [2D: --sphericity S] [3D: --threshold T | --label V | --binary]\n"
+  "                 [3D: --target N] [3D: --split] [--json]\n"
+  "Finds the mirror symmetry of an image (one half of a head or pelvis against the other, one leg\n"
+  "against the other): reflects the image about its centre plane across --axis (default x, the\n"
+  "image's first axis: left-right in a DICOM volume), registers the image to its reflection with a\n"
+  "rigid transform by matching their spheres, and reports the symmetry plane (a line in 2D) and\n"
+  "the rigid motion that brings one side onto the other. A 2D image is registered as a grey\n"
+  "image (options as uos register); a 3D one as its object (options as uos register --binary):\n"
+  "its non-zero voxels (--binary, the default), those of --label V, or those above\n"
+  "--threshold T (a CT's bone: --threshold 300).\n"
+  "  --split  (3D) two separate objects (two legs): the one on the low side of the axis is\n"
+  "          registered to the mirror image of the other; the motion is their rigid difference\n"
+  "          (rotation_degrees: its turn), the plane the one that best maps one onto the other\n"
+  "  --overlay FILE.png  the image and its reflection superimposed, before and after (3D: an\n"
+  "          axial and a coronal cut through the middle)\n"
+  "  --json  symmetry_normal (unit) and symmetry_point (on the plane, physical), 2D also\n"
+  "          symmetry_angle_degrees (the line's angle from the image's y axis, or x axis with\n"
+  "          --axis y), matrix, offset and angle_degrees (2D) of the rigid motion (fixed: the\n"
+  "          image, moving: the reflection), the registration's figures and seconds\n";
 
 int
 Mirror(int argc, char ** argv)
@@ -557,27 +610,7 @@ Mirror(int argc, char ** argv)
     argc, argv, 2, Join(registrationOptions, { { "axis" }, { "overlay" }, { "threshold" }, { "split", true } }));
   if (args.Has("help"))
   {
-    std::cout
-      << "usage: uos mirror IMAGE [--axis x|y|z] [--overlay FILE.png] [--shrink F] [--trim F]\n"
-         "                 [--outlier-factor K] [2D: --sphericity S] [3D: --threshold T | --label V | --binary]\n"
-         "                 [3D: --target N] [3D: --split] [--json]\n"
-         "Finds the mirror symmetry of an image (one half of a head or pelvis against the other, one leg\n"
-         "against the other): reflects the image about its centre plane across --axis (default x, the\n"
-         "image's first axis: left-right in a DICOM volume), registers the image to its reflection with a\n"
-         "rigid transform by matching their spheres, and reports the symmetry plane (a line in 2D) and\n"
-         "the rigid motion that brings one side onto the other. A 2D image is registered as a grey\n"
-         "image (options as uos register); a 3D one as its object (options as uos register --binary):\n"
-         "its non-zero voxels (--binary, the default), those of --label V, or those above\n"
-         "--threshold T (a CT's bone: --threshold 300).\n"
-         "  --split  (3D) two separate objects (two legs): the one on the low side of the axis is\n"
-         "          registered to the mirror image of the other; the motion is their rigid difference\n"
-         "          (rotation_degrees: its turn), the plane the one that best maps one onto the other\n"
-         "  --overlay FILE.png  the image and its reflection superimposed, before and after (3D: an\n"
-         "          axial and a coronal cut through the middle)\n"
-         "  --json  symmetry_normal (unit) and symmetry_point (on the plane, physical), 2D also\n"
-         "          symmetry_angle_degrees (the line's angle from the image's y axis, or x axis with\n"
-         "          --axis y), matrix, offset and angle_degrees (2D) of the rigid motion (fixed: the\n"
-         "          image, moving: the reflection), the registration's figures and seconds\n";
+    std::cout << mirrorUsage;
     return 0;
   }
   args.Expect(1);

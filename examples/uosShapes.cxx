@@ -188,6 +188,43 @@ ShapeFrames(const Arguments & args, Json & json)
 
 } // namespace
 
+
+/** What `uos shapes --help` prints. */
+const char * const shapesUsage =
+  "usage: uos shapes A B OUT_PATTERN --frames N [--label V] [--background B] [--no-align]\n"
+  "                 [--no-refine] [--no-linear-volume] [--spacing S] [--sphere-residual [--sigma S]]\n"
+  "                 [--target N] [--spheres]\n"
+  "                 [--montage FILE.png] [--json]\n"
+  "In-between shapes of two binary or label images (2D or 3D, any grids) or closed triangle\n"
+  "meshes (OFF, OBJ, VTK polydata, ...), written as frames 0..N-1 (t = i / (N - 1)) to\n"
+  "OUT_PATTERN, a printf pattern such as out/shape%02d.nii.gz, on A's grid. A mesh becomes\n"
+  "its union of spheres, rasterised on the other input's grid (two meshes: on a grid around\n"
+  "both, --spacing S apart, default the largest extent / 128). A is aligned onto B by\n"
+  "moments; the pose, the stretch between the shapes' second moments and (with\n"
+  "--sphere-residual) the moves of their matched unions of spheres carry each pixel to A and\n"
+  "B, where the signed distances are blended. Built once for all frames.\n"
+  "  --label V       only label V (default: every label that is not the background)\n"
+  "  --background B  the background value (default 0)\n"
+  "  --no-align      no alignment by moments: the shapes interpolate where they are\n"
+  "  --no-refine     the moments' alignment as it is, without closest-point refinement on\n"
+  "                  the labels' boundaries\n"
+  "  --no-linear-volume  cut the blended distances at 0 (default: at the level that makes\n"
+  "                  the volume go linearly from A's to B's)\n"
+  "  --sphere-residual  add the matched spheres' moves beyond the stretch (off: on real\n"
+  "                  shapes they were noise that thinned labels and skewed the C)\n"
+  "  --target N      spheres per model for the matching and per --spheres frame (default\n"
+  "                  1000, 0 = all)\n"
+  "  --spheres       write each frame as the union of spheres of its shape (every label as\n"
+  "                  one), VTK polydata as uos spheres writes (OUT_PATTERN such as\n"
+  "                  out/shape%02d.vtk), instead of as an image\n"
+  "  --sigma S       how far a matched pair's move spreads, mm (default 0 = automatic)\n"
+  "  --montage FILE.png  all frames side by side (3D: their middle slices), 8 bits\n"
+  "  --mesh-spacing S  how far apart a mesh's surface is sampled (default: its diagonal / 100)\n"
+  "  --json  frames, alignment scale, each mesh's figures (as uos spheres), spheres and sigma "
+  "(--sphere-residual), "
+  "model_builds,\n"
+  "          seconds\n";
+
 int
 Shapes(int argc, char ** argv)
 {
@@ -209,39 +246,7 @@ Shapes(int argc, char ** argv)
                    { "spheres", true } });
   if (args.Has("help"))
   {
-    std::cout << "usage: uos shapes A B OUT_PATTERN --frames N [--label V] [--background B] [--no-align]\n"
-                 "                 [--no-refine] [--no-linear-volume] [--spacing S] [--sphere-residual [--sigma S]]\n"
-                 "                 [--target N] [--spheres]\n"
-                 "                 [--montage FILE.png] [--json]\n"
-                 "In-between shapes of two binary or label images (2D or 3D, any grids) or closed triangle\n"
-                 "meshes (OFF, OBJ, VTK polydata, ...), written as frames 0..N-1 (t = i / (N - 1)) to\n"
-                 "OUT_PATTERN, a printf pattern such as out/shape%02d.nii.gz, on A's grid. A mesh becomes\n"
-                 "its union of spheres, rasterised on the other input's grid (two meshes: on a grid around\n"
-                 "both, --spacing S apart, default the largest extent / 128). A is aligned onto B by\n"
-                 "moments; the pose, the stretch between the shapes' second moments and (with\n"
-                 "--sphere-residual) the moves of their matched unions of spheres carry each pixel to A and\n"
-                 "B, where the signed distances are blended. Built once for all frames.\n"
-                 "  --label V       only label V (default: every label that is not the background)\n"
-                 "  --background B  the background value (default 0)\n"
-                 "  --no-align      no alignment by moments: the shapes interpolate where they are\n"
-                 "  --no-refine     the moments' alignment as it is, without closest-point refinement on\n"
-                 "                  the labels' boundaries\n"
-                 "  --no-linear-volume  cut the blended distances at 0 (default: at the level that makes\n"
-                 "                  the volume go linearly from A's to B's)\n"
-                 "  --sphere-residual  add the matched spheres' moves beyond the stretch (off: on real\n"
-                 "                  shapes they were noise that thinned labels and skewed the C)\n"
-                 "  --target N      spheres per model for the matching and per --spheres frame (default\n"
-                 "                  1000, 0 = all)\n"
-                 "  --spheres       write each frame as the union of spheres of its shape (every label as\n"
-                 "                  one), VTK polydata as uos spheres writes (OUT_PATTERN such as\n"
-                 "                  out/shape%02d.vtk), instead of as an image\n"
-                 "  --sigma S       how far a matched pair's move spreads, mm (default 0 = automatic)\n"
-                 "  --montage FILE.png  all frames side by side (3D: their middle slices), 8 bits\n"
-                 "  --mesh-spacing S  how far apart a mesh's surface is sampled (default: its diagonal / 100)\n"
-                 "  --json  frames, alignment scale, each mesh's figures (as uos spheres), spheres and sigma "
-                 "(--sphere-residual), "
-                 "model_builds,\n"
-                 "          seconds\n";
+    std::cout << shapesUsage;
     return 0;
   }
   args.Expect(3);
