@@ -91,6 +91,9 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png ja%d.jpg --frames 2 > /dev/null && head -c 20 ja0.jpg > cuthead.jpg && $<TARGET_FILE:uos> register cuthead.jpg ${in}/ShapeC.png --transform rigid")
   uos_refusal(JpegCutInItsImageData "cutdata.jpg is cut short or damaged: its image data end at byte 2000 without the JPEG end-of-image marker"
     "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png jb%d.jpg --frames 2 > /dev/null && head -c 2000 jb0.jpg > cutdata.jpg && $<TARGET_FILE:uos> spheres cutdata.jpg s.vtk --binary")
+  # ITK's VTK image reader zero-filled a binary file cut short (exit 0).
+  uos_refusal(VtkImageCutShort "cutv.vtk is cut short: its header claims 65536 bytes of pixels, the file holds 29619"
+    "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png vt%d.vtk --frames 2 > /dev/null && head -c 30000 vt0.vtk > cutv.vtk && $<TARGET_FILE:uos> spheres cutv.vtk s.vtk")
   uos_refusal(NiftiCutShort "cut.nii.gz is cut short or damaged"
     "head -c 150000 ${in}/KmeansTest_T1UCharRaw.nii.gz > cut.nii.gz && $<TARGET_FILE:uos> slices cut.nii.gz out.mha --factor 2")
   uos_refusal(MetaImageCutShort "cut.mha is cut short: its header claims 3989783 bytes of compressed pixels"

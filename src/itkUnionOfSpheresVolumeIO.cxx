@@ -832,12 +832,36 @@ CheckGridOfHeader(const ImageIOBase & io, const std::string & path)
   }
 }
 
+/** The bytes of a legacy VTK image file after its header (the line that starts its point data:
+ * LOOKUP_TABLE, COLOR_SCALARS, VECTORS or TENSORS), and whether the data are ASCII. ITK's VTK
+ * image reader fills what a file cut short lacks with zeros, without a word. */
+std::pair<std::uint64_t, bool>
+VtkImageDataBytes(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  bool          ascii = false;
+  std::string   line;
+  for (int k = 0; k < 64 && std::getline(file, line); ++k)
+  {
+    const std::string upper = itksys::SystemTools::UpperCase(line);
+    ascii = ascii || upper.rfind("ASCII", 0) == 0;
+    for (const char * start : { "LOOKUP_TABLE", "COLOR_SCALARS", "VECTORS", "TENSORS" })
+    {
+      if (upper.rfind(start, 0) == 0)
+      {
+        return { itksys::SystemTools::FileLength(path) - static_cast<std::uint64_t>(file.tellg()), ascii };
+      }
+    }
+  }
+  return { 0, ascii };
+}
+
 /** Throws when the file holds fewer bytes of pixels than the header claims. */
 void
 CheckPixelBytes(const ImageIOBase & io, const std::string & path)
 {
-  const std::uint64_t claimed = io.GetImageSizeInBytes();
-  std::uint64_t       held = claimed;
+  std::uint64_t claimed = io.GetImageSizeInBytes();
+  std::uint64_t held = claimed;
   if (EndsWith(path, ".gz"))
   {
     held = InflatedSize(path);
@@ -849,6 +873,13 @@ CheckPixelBytes(const ImageIOBase & io, const std::string & path)
   else if (EndsWith(path, ".mha") || EndsWith(path, ".mhd"))
   {
     CheckMetaImageData(path, claimed);
+  }
+  else if (EndsWith(path, ".vtk"))
+  {
+    const auto [bytes, ascii] = VtkImageDataBytes(path);
+    held = bytes;
+    // ASCII holds a value in at least two bytes, a digit and a separator.
+    claimed = ascii ? 2 * io.GetImageSizeInPixels() * io.GetNumberOfComponents() : claimed;
   }
   if (held < claimed)
   {
