@@ -94,6 +94,8 @@ if(BUILD_TESTING)
   # ITK's VTK image reader zero-filled a binary file cut short (exit 0).
   uos_refusal(VtkImageCutShort "cutv.vtk is cut short: its header claims 65536 bytes of pixels, the file holds 29619"
     "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png vt%d.vtk --frames 2 > /dev/null && head -c 30000 vt0.vtk > cutv.vtk && $<TARGET_FILE:uos> spheres cutv.vtk s.vtk")
+  uos_refusal(NiftiPairCutShort "pair0.hdr is cut short: its header claims 65536 bytes of pixels, the file holds 32768"
+    "$<TARGET_FILE:uos> morph ${in}/ShapeC.png ${in}/ShapeCircle.png pair%d.hdr --frames 2 > /dev/null && truncate -s 32768 pair0.img && $<TARGET_FILE:uos> spheres pair0.hdr s.vtk")
   uos_refusal(NiftiCutShort "cut.nii.gz is cut short or damaged"
     "head -c 150000 ${in}/KmeansTest_T1UCharRaw.nii.gz > cut.nii.gz && $<TARGET_FILE:uos> slices cut.nii.gz out.mha --factor 2")
   uos_refusal(MetaImageCutShort "cut.mha is cut short: its header claims 3989783 bytes of compressed pixels"

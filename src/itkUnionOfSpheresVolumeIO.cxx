@@ -870,6 +870,14 @@ CheckPixelBytes(const ImageIOBase & io, const std::string & path)
   {
     held = itksys::SystemTools::FileLength(path);
   }
+  else if (EndsWith(path, ".hdr"))
+  {
+    // A NIfTI or Analyze pair: the pixels are in the .img (or .img.gz) beside the header.
+    const std::string pixels = path.substr(0, path.size() - 4) + ".img";
+    held = itksys::SystemTools::FileExists(pixels)           ? itksys::SystemTools::FileLength(pixels)
+           : itksys::SystemTools::FileExists(pixels + ".gz") ? InflatedSize(pixels + ".gz")
+                                                             : 0;
+  }
   else if (EndsWith(path, ".mha") || EndsWith(path, ".mhd"))
   {
     CheckMetaImageData(path, claimed);
