@@ -46,6 +46,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <limits>
 #include <numeric>
 #include <iomanip>
 #include <random>
@@ -727,6 +728,11 @@ CheckJpegMarkers(const std::string & path)
   std::size_t at = 2;
   while (true)
   {
+    // A marker may be preceded by fill bytes 0xFF.
+    while (at + 2 < bytes.size() && bytes[at] == 0xFF && bytes[at + 1] == 0xFF)
+    {
+      ++at;
+    }
     if (at + 4 > bytes.size() || bytes[at] != 0xFF)
     {
       damaged("it ends, or holds no JPEG marker, at byte " + std::to_string(at) + ", before the image data");
@@ -833,8 +839,9 @@ CheckGridOfHeader(const ImageIOBase & io, const std::string & path)
 }
 
 /** The bytes of a legacy VTK image file after its header (the line that starts its point data:
- * LOOKUP_TABLE, COLOR_SCALARS, VECTORS or TENSORS), and whether the data are ASCII. ITK's VTK
- * image reader fills what a file cut short lacks with zeros, without a word. */
+ * LOOKUP_TABLE, COLOR_SCALARS, VECTORS or TENSORS), and whether the data are ASCII; the largest
+ * count when no such line comes in the first 64, a layout left to ITK's reader. ITK's VTK image
+ * reader fills what a file cut short lacks with zeros, without a word. */
 std::pair<std::uint64_t, bool>
 VtkImageDataBytes(const std::string & path)
 {
@@ -853,7 +860,7 @@ VtkImageDataBytes(const std::string & path)
       }
     }
   }
-  return { 0, ascii };
+  return { std::numeric_limits<std::uint64_t>::max(), ascii };
 }
 
 /** Throws when the file holds fewer bytes of pixels than the header claims. */
