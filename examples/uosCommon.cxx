@@ -466,6 +466,7 @@ void
 CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs)
 {
   std::map<std::string, std::string> seen;
+  std::map<std::string, std::string> whyNotByDirectory;
   for (const auto & input : inputs)
   {
     seen.emplace(ResolvedPath(input), "the input " + input);
@@ -494,7 +495,13 @@ CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::str
     {
       throw std::invalid_argument("cannot write the output " + output + ": permission denied");
     }
-    const std::string why = WhyNoFileCanBeMadeIn(directory);
+    // One trial per directory: a morph may write 10000 frames into one.
+    const auto [tried, first] = whyNotByDirectory.emplace(directory, std::string());
+    if (first)
+    {
+      tried->second = WhyNoFileCanBeMadeIn(directory);
+    }
+    const std::string & why = tried->second;
     if (!why.empty())
     {
       throw std::invalid_argument("cannot write the output " + output + ": no file can be made in " + directory + " (" +

@@ -127,9 +127,9 @@ constexpr double MaximumFrames = 10000;
 constexpr double MaximumSliceFactor = 64;
 
 /** Throws std::invalid_argument unless every path of `outputs` (the empty ones ignored) can be
- * written (its directory exists and is writable) and none names one of `inputs` or another output,
- * compared as resolved paths (symbolic links followed): a command never overwrites what it reads,
- * and never fails on a bad path after writing its other outputs. */
+ * written (its directory exists and a file can be made in it) and none names one of `inputs` or
+ * another output, compared as resolved paths (symbolic links followed): a command never
+ * overwrites what it reads, and never fails on a bad path after writing its other outputs. */
 void
 CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs);
 
@@ -218,8 +218,8 @@ unsigned int
 ImageDimensionOf(const std::string & fileName);
 
 /** Throws std::invalid_argument, before it is read, if an image file (checked by
- * VolumeIO::CheckImageFile(); a directory, a DICOM series, is left to the series reader) read as pixels of
- * `bytesPerPixel` would not fit in --max-memory, its own buffer included. */
+ * VolumeIO::CheckImageFile(); a directory, a DICOM series, is left to the series reader) read
+ * as pixels of `bytesPerPixel` would not fit in --max-memory, its own buffer included. */
 void
 CheckImageFits(const Arguments & args, const std::string & fileName, double bytesPerPixel);
 
