@@ -59,21 +59,47 @@ struct Grid
   Sample(double x, double y) const;
 };
 
+/** Where a bilinear sample at (x, y) of a width x height array (row by row, clamped at the border)
+ * reads, and with what weights: computed once for arrays that share the grid. */
+struct BilinearSite
+{
+  std::size_t Corner00{ 0 };
+  std::size_t Corner10{ 0 };
+  std::size_t Corner01{ 0 };
+  std::size_t Corner11{ 0 };
+  double      FractionX{ 0.0 };
+  double      FractionY{ 0.0 };
+
+  BilinearSite(long width, long height, double x, double y)
+  {
+    x = std::min(std::max(x, 0.0), static_cast<double>(width - 1));
+    y = std::min(std::max(y, 0.0), static_cast<double>(height - 1));
+    const long x0 = std::min(static_cast<long>(x), std::max(0L, width - 2));
+    const long y0 = std::min(static_cast<long>(y), std::max(0L, height - 2));
+    const long x1 = std::min(x0 + 1, width - 1);
+    const long y1 = std::min(y0 + 1, height - 1);
+    FractionX = x - static_cast<double>(x0);
+    FractionY = y - static_cast<double>(y0);
+    Corner00 = static_cast<std::size_t>(x0 + width * y0);
+    Corner10 = static_cast<std::size_t>(x1 + width * y0);
+    Corner01 = static_cast<std::size_t>(x0 + width * y1);
+    Corner11 = static_cast<std::size_t>(x1 + width * y1);
+  }
+
+  double
+  Of(const float * values) const
+  {
+    const double top = (1.0 - FractionX) * values[Corner00] + FractionX * values[Corner10];
+    const double bottom = (1.0 - FractionX) * values[Corner01] + FractionX * values[Corner11];
+    return (1.0 - FractionY) * top + FractionY * bottom;
+  }
+};
+
 /** Bilinear value at (x, y) of a width x height array (row by row), clamped at the border. */
 double
 BilinearAt(const float * values, long width, long height, double x, double y)
 {
-  x = std::min(std::max(x, 0.0), static_cast<double>(width - 1));
-  y = std::min(std::max(y, 0.0), static_cast<double>(height - 1));
-  const long   x0 = std::min(static_cast<long>(x), std::max(0L, width - 2));
-  const long   y0 = std::min(static_cast<long>(y), std::max(0L, height - 2));
-  const long   x1 = std::min(x0 + 1, width - 1);
-  const long   y1 = std::min(y0 + 1, height - 1);
-  const double fx = x - static_cast<double>(x0);
-  const double fy = y - static_cast<double>(y0);
-  const double top = (1.0 - fx) * values[x0 + width * y0] + fx * values[x1 + width * y0];
-  const double bottom = (1.0 - fx) * values[x0 + width * y1] + fx * values[x1 + width * y1];
-  return (1.0 - fy) * top + fy * bottom;
+  return BilinearSite(width, height, x, y).Of(values);
 }
 
 /** Keys' cubic convolution (a = -1/2) at (x, y) of a width x height array, clamped at the border:
@@ -134,6 +160,97 @@ GaussianKernel(double sigma)
   return kernel;
 }
 
+/** The weight sums of a kernel centred at each of `length` positions, over the positions inside. */
+std::vector<float>
+KernelWeightsInside(const std::vector<float> & kernel, long length)
+{
+  const long         radius = static_cast<long>(kernel.size() / 2);
+  std::vector<float> weights(static_cast<std::size_t>(length));
+  for (long i = 0; i < length; ++i)
+  {
+    float weight = 0.0f;
+    for (long j = std::max(0L, i - radius); j <= std::min(length - 1, i + radius); ++j)
+    {
+      weight += kernel[static_cast<std::size_t>(j - i + radius)];
+    }
+    weights[static_cast<std::size_t>(i)] = weight;
+  }
+  return weights;
+}
+
+/** Convolves each row of `source` with a symmetric kernel into `target`, renormalised over the
+ * pixels inside at the border. Each value is summed tap by tap in ascending order; away from the
+ * border the loop runs over the taps outside, over the row inside, so that it vectorises. */
+void
+ConvolveRows(const Grid & source, const std::vector<float> & kernel, Grid & target)
+{
+  const long               width = source.Width;
+  const long               radius = static_cast<long>(kernel.size() / 2);
+  const std::vector<float> weights = KernelWeightsInside(kernel, width);
+  std::vector<float>       sums(static_cast<std::size_t>(width));
+  for (long y = 0; y < source.Height; ++y)
+  {
+    const float * row = source.Values.data() + y * width;
+    float *       out = target.Values.data() + y * width;
+    for (long i = 0; i < width; ++i)
+    {
+      if (i < radius || i + radius >= width)
+      {
+        float sum = 0.0f;
+        for (long j = std::max(0L, i - radius); j <= std::min(width - 1, i + radius); ++j)
+        {
+          sum += kernel[static_cast<std::size_t>(j - i + radius)] * row[j];
+        }
+        out[i] = sum / weights[static_cast<std::size_t>(i)];
+      }
+    }
+    std::fill(sums.begin(), sums.end(), 0.0f);
+    for (long k = 0; k < static_cast<long>(kernel.size()); ++k)
+    {
+      const float w = kernel[static_cast<std::size_t>(k)];
+      for (long i = radius; i + radius < width; ++i)
+      {
+        sums[static_cast<std::size_t>(i)] += w * row[i + k - radius];
+      }
+    }
+    for (long i = radius; i + radius < width; ++i)
+    {
+      out[i] = sums[static_cast<std::size_t>(i)] / weights[static_cast<std::size_t>(i)];
+    }
+  }
+}
+
+/** Convolves each column of `source` with a symmetric kernel into `target`, as ConvolveRows() does
+ * the rows: a whole row of sums at a time, the taps in ascending order. */
+void
+ConvolveColumns(const Grid & source, const std::vector<float> & kernel, Grid & target)
+{
+  const long               width = source.Width;
+  const long               height = source.Height;
+  const long               radius = static_cast<long>(kernel.size() / 2);
+  const std::vector<float> weights = KernelWeightsInside(kernel, height);
+  std::vector<float>       sums(static_cast<std::size_t>(width));
+  for (long y = 0; y < height; ++y)
+  {
+    std::fill(sums.begin(), sums.end(), 0.0f);
+    for (long j = std::max(0L, y - radius); j <= std::min(height - 1, y + radius); ++j)
+    {
+      const float   w = kernel[static_cast<std::size_t>(j - y + radius)];
+      const float * row = source.Values.data() + j * width;
+      for (long x = 0; x < width; ++x)
+      {
+        sums[static_cast<std::size_t>(x)] += w * row[x];
+      }
+    }
+    float *     out = target.Values.data() + y * width;
+    const float weight = weights[static_cast<std::size_t>(y)];
+    for (long x = 0; x < width; ++x)
+    {
+      out[x] = sums[static_cast<std::size_t>(x)] / weight;
+    }
+  }
+}
+
 /** Separable Gaussian smoothing in place; at the border the kernel is renormalised over the pixels
  * inside, so a constant stays constant. */
 void
@@ -144,35 +261,9 @@ Blur(Grid & grid, double sigma)
     return;
   }
   const std::vector<float> kernel = GaussianKernel(sigma);
-  const long               radius = static_cast<long>(kernel.size() / 2);
-  std::vector<float>       line;
-  const auto               pass = [&](long count, long length, long stride, long step) {
-    line.resize(static_cast<std::size_t>(length));
-    for (long c = 0; c < count; ++c)
-    {
-      float * values = grid.Values.data() + c * stride;
-      for (long i = 0; i < length; ++i)
-      {
-        const long begin = std::max(0L, i - radius);
-        const long end = std::min(length - 1, i + radius);
-        float      sum = 0.0f;
-        float      weight = 0.0f;
-        for (long j = begin; j <= end; ++j)
-        {
-          const float w = kernel[static_cast<std::size_t>(j - i + radius)];
-          sum += w * values[j * step];
-          weight += w;
-        }
-        line[static_cast<std::size_t>(i)] = sum / weight;
-      }
-      for (long i = 0; i < length; ++i)
-      {
-        values[i * step] = line[static_cast<std::size_t>(i)];
-      }
-    }
-  };
-  pass(grid.Height, grid.Width, grid.Width, 1);
-  pass(grid.Width, grid.Height, 1, grid.Width);
+  Grid                     rows(grid.Width, grid.Height);
+  ConvolveRows(grid, kernel, rows);
+  ConvolveColumns(rows, kernel, grid);
 }
 
 /** One level of the fit: the residuals of the samples, smoothed on a grid of `step` pixels. */
@@ -499,9 +590,11 @@ RefineLevel(const Grid & a, const Grid & b, unsigned int iterations, double fiel
         const double ya = static_cast<double>(y) - 0.5 * vy;
         const double xb = static_cast<double>(x) + 0.5 * vx;
         const double yb = static_cast<double>(y) + 0.5 * vy;
-        const double difference = b.Sample(xb, yb) - a.Sample(xa, ya);
-        const double gx = 0.5 * (ax.Sample(xa, ya) + bx.Sample(xb, yb));
-        const double gy = 0.5 * (ay.Sample(xa, ya) + by.Sample(xb, yb));
+        const BilinearSite inA(a.Width, a.Height, xa, ya);
+        const BilinearSite inB(a.Width, a.Height, xb, yb);
+        const double       difference = inB.Of(b.Values.data()) - inA.Of(a.Values.data());
+        const double       gx = 0.5 * (inA.Of(ax.Values.data()) + inB.Of(bx.Values.data()));
+        const double       gy = 0.5 * (inA.Of(ay.Values.data()) + inB.Of(by.Values.data()));
         // Gauss-Newton on (B(p + u/2) - A(p - u/2))^2, damped by the difference itself so that no
         // step exceeds half a pixel (the demons' normalisation).
         const double denominator = gx * gx + gy * gy + difference * difference;
