@@ -103,7 +103,10 @@ namespace itk
  * threads. The output requested region is honoured (only its slices and its in-plane part are
  * rendered), so the filter streams. In grey mode the input is requested whole, because the
  * intensity window is the whole volume's; in label mode only the slices that bracket the request.
- * Progress is reported per group of pairs.
+ * In grey mode with CorrespondenceField the fields are computed in windows of as many pairs as
+ * work units and each pair is rendered as soon as its fields are there, so that the memory beyond
+ * the input and the output is a few slices' worth whatever the number of slices (unless
+ * KeepCorrespondenceFields). Progress is reported per group of pairs.
  *
  * Throws itk::ExceptionObject for fewer than two slices along SliceAxis, a SliceAxis out of range,
  * a negative or non-finite OutputSliceSpacing, NaN pixels, and anything the stages reject.
@@ -329,10 +332,18 @@ private:
   /** Grey mode, CorrespondenceField: the midpoint field between two slices' planes. */
   PlaneField
   CorrespondenceFieldOf(const SliceModel & a, const SliceModel & b, StageSeconds & seconds) const;
-  /** Grey mode, CorrespondenceField: the fields of the given pairs and of their neighbours (for the
-   * cubic), into m_CorrespondenceFields. */
+  /** Grey mode, CorrespondenceField: the given pairs' fields (and, for the cubic, their neighbours')
+   * computed in windows of as many as work units, each pair rendered as soon as its fields are
+   * there; kept in m_CorrespondenceFields with KeepCorrespondenceFields. */
   void
-  ComputeCorrespondenceFields(const std::vector<IndexValueType> & pairs, double lo, double hi);
+  InterpolateAlongFields(const std::vector<IndexValueType> & pairs, double lo, double hi);
+  /** Grey mode, CorrespondenceField: renders the new slices of `pairs` into `output`'s requested
+   * region from planeOf(slice) along fieldOf(pair), fields firstField .. lastField. */
+  template <typename TPlaneOf, typename TFieldOf>
+  void
+  RenderPairsAlongFields(const std::vector<IndexValueType> & pairs, IndexValueType firstField,
+                         IndexValueType lastField, const TPlaneOf & planeOf, const TFieldOf & fieldOf,
+                         OutputImageType * output);
   /** Grey mode, CorrespondenceField: renders the new slices of `output`'s requested region from
    * `volume` along m_CorrespondenceFields. */
   void

@@ -580,74 +580,112 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RunInPar
 
 template <typename TInputImage, typename TOutputImage>
 void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::ComputeCorrespondenceFields(
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::InterpolateAlongFields(
   const std::vector<IndexValueType> & pairs, double lo, double hi)
 {
-  // Fields for the rendered pairs and, for the cubic, their neighbours; models for their slices.
+  // Fields for the rendered pairs and, for the cubic, their neighbours, computed in windows of as
+  // many fields as work units; a pair is rendered as soon as its fields are there, and what no later
+  // pair needs is released, so memory is bounded by a few slices whatever the volume's length.
   const IndexValueType inputBegin = this->GetInput()->GetLargestPossibleRegion().GetIndex(m_SliceAxis);
   const IndexValueType lastPair =
     inputBegin + static_cast<IndexValueType>(this->GetInput()->GetLargestPossibleRegion().GetSize(m_SliceAxis)) - 2;
   const IndexValueType reach = m_CubicAcrossSlices ? 1 : 0;
   const IndexValueType firstField = std::max(inputBegin, pairs.front() - reach);
   const IndexValueType lastField = std::min(lastPair, pairs.back() + reach);
-  const auto           fieldCount = static_cast<std::size_t>(lastField - firstField + 1);
+  const auto           window = static_cast<IndexValueType>(std::max(1u, this->GetNumberOfWorkUnits()));
 
-  std::vector<std::unique_ptr<SliceModel>> models(fieldCount + 1);
-  this->RunInParallel(models.size(), [&](SizeValueType j, StageSeconds & stage) {
-    models[j] = this->BuildSliceModel(firstField + static_cast<IndexValueType>(j), lo, hi, stage);
-  });
-  m_NumberOfSliceModels += models.size();
-  this->UpdateProgress(0.4f);
-  std::vector<PlaneField> fields(fieldCount);
-  this->RunInParallel(fieldCount, [&](SizeValueType j, StageSeconds & stage) {
-    fields[j] = this->CorrespondenceFieldOf(*models[j], *models[j + 1], stage);
-  });
-  m_FirstFieldPair = firstField;
-  m_CorrespondenceFields = std::move(fields);
+  std::vector<PlaneField>                               fields(static_cast<std::size_t>(lastField - firstField + 1));
+  std::map<IndexValueType, std::unique_ptr<SliceModel>> models;
+  std::map<IndexValueType, PlaneImage>                  planes;
+  std::size_t                                           rendered = 0;
+  IndexValueType                                        released = firstField;
+  for (IndexValueType begin = firstField; begin <= lastField; begin += window)
+  {
+    const IndexValueType        end = std::min(lastField, begin + window - 1);
+    std::vector<IndexValueType> missing;
+    for (IndexValueType slice = begin; slice <= end + 1; ++slice)
+    {
+      if (models.find(slice) == models.end())
+      {
+        missing.push_back(slice);
+      }
+    }
+    std::vector<std::unique_ptr<SliceModel>> built(missing.size());
+    this->RunInParallel(missing.size(), [&](SizeValueType j, StageSeconds & stage) {
+      built[j] = this->BuildSliceModel(missing[j], lo, hi, stage);
+    });
+    for (std::size_t j = 0; j < missing.size(); ++j)
+    {
+      models[missing[j]] = std::move(built[j]);
+    }
+    m_NumberOfSliceModels += missing.size();
+    this->RunInParallel(static_cast<std::size_t>(end - begin + 1), [&](SizeValueType j, StageSeconds & stage) {
+      const IndexValueType field = begin + static_cast<IndexValueType>(j);
+      fields[static_cast<std::size_t>(field - firstField)] =
+        this->CorrespondenceFieldOf(*models.at(field), *models.at(field + 1), stage);
+    });
+    // Only slice end + 1 serves a later field; the render needs the others' pixels alone.
+    for (auto it = models.begin(); it != models.end();)
+    {
+      if (it->first == end + 1)
+      {
+        planes[it->first] = it->second->Plane;
+        ++it;
+        continue;
+      }
+      planes[it->first] = std::move(it->second->Plane);
+      it = models.erase(it);
+    }
+
+    // The pairs whose fields (and, for the cubic, their neighbours') are all there.
+    const IndexValueType        ready = end == lastField ? lastField : end - reach;
+    std::vector<IndexValueType> now;
+    while (rendered < pairs.size() && pairs[rendered] <= ready)
+    {
+      now.push_back(pairs[rendered++]);
+    }
+    this->RenderPairsAlongFields(
+      now,
+      firstField,
+      lastField,
+      [&](IndexValueType slice) -> const PlaneImage & { return planes.at(slice); },
+      [&](IndexValueType pair) -> const PlaneField & { return fields[static_cast<std::size_t>(pair - firstField)]; },
+      this->GetOutput());
+    // A later pair q reaches back to plane and field q - reach.
+    const IndexValueType needed = rendered < pairs.size() ? pairs[rendered] - reach : lastField + 2;
+    planes.erase(planes.begin(), planes.lower_bound(needed));
+    for (; released < std::min(needed, end + 1) && !m_KeepCorrespondenceFields; ++released)
+    {
+      fields[static_cast<std::size_t>(released - firstField)] = PlaneField{};
+    }
+    this->UpdateProgress(static_cast<float>(rendered) / static_cast<float>(pairs.size()));
+  }
+  if (m_KeepCorrespondenceFields)
+  {
+    m_FirstFieldPair = firstField;
+    m_CorrespondenceFields = std::move(fields);
+  }
 }
 
 template <typename TInputImage, typename TOutputImage>
+template <typename TPlaneOf, typename TFieldOf>
 void
-UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderAlongFields(const InputImageType * volume,
-                                                                                          OutputImageType *      output)
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderPairsAlongFields(
+  const std::vector<IndexValueType> & pairs,
+  IndexValueType                      firstField,
+  IndexValueType                      lastField,
+  const TPlaneOf &                    planeOf,
+  const TFieldOf &                    fieldOf,
+  OutputImageType *                   output)
 {
-  const std::vector<IndexValueType> pairs = this->RequestedPairs(output->GetRequestedRegion());
-  if (pairs.empty())
-  {
-    return;
-  }
-  const auto fieldCount = static_cast<IndexValueType>(m_CorrespondenceFields.size());
-  if (pairs.front() < m_FirstFieldPair || pairs.back() >= m_FirstFieldPair + fieldCount)
-  {
-    itkExceptionMacro("no correspondence fields are kept for the slices between input slices "
-                      << pairs.front() << " and " << pairs.back() + 1
-                      << "; update in grey mode, RenderMode CorrespondenceField, with KeepCorrespondenceFields on and "
-                         "the same requested region first");
-  }
-  // The planes the pairs' trajectories pass through: for the cubic, one slice beyond each side.
-  const IndexValueType    reach = m_CubicAcrossSlices ? 1 : 0;
-  const IndexValueType    firstPlane = std::max(m_FirstFieldPair, pairs.front() - reach);
-  const IndexValueType    lastPlane = std::min(m_FirstFieldPair + fieldCount, pairs.back() + 1 + reach);
-  std::vector<PlaneImage> planes(static_cast<std::size_t>(lastPlane - firstPlane + 1));
-  this->RunInParallel(planes.size(), [&](SizeValueType j, StageSeconds &) {
-    planes[j] = UnionOfSpheresImageStages::PlaneOf(
-      this->ExtractSlice(volume, firstPlane + static_cast<IndexValueType>(j)).GetPointer());
-  });
-  const auto planeOf = [&](IndexValueType slice) -> const PlaneImage & {
-    return planes[static_cast<std::size_t>(slice - firstPlane)];
-  };
-  const auto fieldOf = [&](IndexValueType pair) -> const PlaneField & {
-    return m_CorrespondenceFields[static_cast<std::size_t>(pair - m_FirstFieldPair)];
-  };
-
   const auto factor = static_cast<IndexValueType>(m_SliceFactor);
-  const auto first = volume->GetLargestPossibleRegion().GetIndex();
+  const auto first = this->GetInput()->GetLargestPossibleRegion().GetIndex();
   const auto inPlane = this->InPlaneAxes();
   const bool sharp = m_FieldOptions.CubicSampling;
   this->RunInParallel(pairs.size(), [&](SizeValueType j, StageSeconds & stage) {
     const auto           start = std::chrono::steady_clock::now();
     const IndexValueType pair = pairs[j];
-    const bool cubic = m_CubicAcrossSlices && pair > m_FirstFieldPair && pair + 1 < m_FirstFieldPair + fieldCount;
+    const bool           cubic = m_CubicAcrossSlices && pair > firstField && pair < lastField;
     const auto [firstSlice, lastSlice] = this->OutputSlicesOf(pair, output->GetRequestedRegion());
     for (IndexValueType outputSlice = firstSlice; outputSlice <= lastSlice; ++outputSlice)
     {
@@ -669,6 +707,44 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderAl
     }
     stage.Render += UnionOfSpheresImageStages::SecondsSince(start);
   });
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderAlongFields(const InputImageType * volume,
+                                                                                          OutputImageType *      output)
+{
+  const std::vector<IndexValueType> pairs = this->RequestedPairs(output->GetRequestedRegion());
+  if (pairs.empty())
+  {
+    return;
+  }
+  const IndexValueType lastField = m_FirstFieldPair + static_cast<IndexValueType>(m_CorrespondenceFields.size()) - 1;
+  if (pairs.front() < m_FirstFieldPair || pairs.back() > lastField)
+  {
+    itkExceptionMacro("no correspondence fields are kept for the slices between input slices "
+                      << pairs.front() << " and " << pairs.back() + 1
+                      << "; update in grey mode, RenderMode CorrespondenceField, with KeepCorrespondenceFields on and "
+                         "the same requested region first");
+  }
+  // The planes the pairs' trajectories pass through: for the cubic, one slice beyond each side.
+  const IndexValueType    reach = m_CubicAcrossSlices ? 1 : 0;
+  const IndexValueType    firstPlane = std::max(m_FirstFieldPair, pairs.front() - reach);
+  const IndexValueType    lastPlane = std::min(lastField + 1, pairs.back() + 1 + reach);
+  std::vector<PlaneImage> planes(static_cast<std::size_t>(lastPlane - firstPlane + 1));
+  this->RunInParallel(planes.size(), [&](SizeValueType j, StageSeconds &) {
+    planes[j] = UnionOfSpheresImageStages::PlaneOf(
+      this->ExtractSlice(volume, firstPlane + static_cast<IndexValueType>(j)).GetPointer());
+  });
+  this->RenderPairsAlongFields(
+    pairs,
+    m_FirstFieldPair,
+    lastField,
+    [&](IndexValueType slice) -> const PlaneImage & { return planes[static_cast<std::size_t>(slice - firstPlane)]; },
+    [&](IndexValueType pair) -> const PlaneField & {
+      return m_CorrespondenceFields[static_cast<std::size_t>(pair - m_FirstFieldPair)];
+    },
+    output);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -786,14 +862,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
 
   if (!m_LabelMode && m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
   {
-    this->ComputeCorrespondenceFields(pairs, lo, hi);
-    this->UpdateProgress(0.8f);
-    this->RenderAlongFields(input, this->GetOutput());
-    if (!m_KeepCorrespondenceFields)
-    {
-      m_CorrespondenceFields = {};
-    }
-    this->UpdateProgress(1.0f);
+    this->InterpolateAlongFields(pairs, lo, hi);
     return;
   }
 
