@@ -90,6 +90,10 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
   /** Refinement: Gaussian smoothing of the field after each iteration, pixels of the level (default
    * 1.5, >= 0): the regularisation (diffusion-like). */
   double FieldSigma{ 1.5 };
+  /** Refinement: the most Gaussian smoothing at the finest level, pixels (default 0: FieldSigma there
+   * as on the coarser levels; > 0: at most this). The coarse levels carry the large smooth motion;
+   * the finest only the last pixel, which a wide kernel would wash out of small structures. */
+  double FinestFieldSigma{ 0.0 };
   /** Rendering: sample the images by Keys' cubic convolution (sharper between pixels) instead of
    * bilinearly (default off). */
   bool CubicSampling{ false };
@@ -98,7 +102,7 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
   auto
   Tied() const
   {
-    return std::tie(FitSigma, RobustIterations, Levels, Iterations, FieldSigma, CubicSampling);
+    return std::tie(FitSigma, RobustIterations, Levels, Iterations, FieldSigma, FinestFieldSigma, CubicSampling);
   }
   /**@{*/
   /** Equal when every option is. */
@@ -133,7 +137,7 @@ operator<<(std::ostream & os, const CorrespondenceFieldOptions & options)
 {
   return os << "FitSigma " << options.FitSigma << ", RobustIterations " << options.RobustIterations << ", Levels "
             << options.Levels << ", Iterations " << options.Iterations << ", FieldSigma " << options.FieldSigma
-            << ", CubicSampling " << options.CubicSampling;
+            << ", FinestFieldSigma " << options.FinestFieldSigma << ", CubicSampling " << options.CubicSampling;
 }
 
 /** Prints the mode's name. */

@@ -84,7 +84,10 @@ namespace itk
  * - RadiusInterpolation (Linear), grey mode: how radii go from A to B.
  * - RenderMode (CorrespondenceField), grey mode: see above.
  * - FieldOptions, grey mode, CorrespondenceField: the field's fit and refinement
- *   (CorrespondenceFieldOptions; defaults as there, except Levels 2 and CubicSampling on).
+ *   (CorrespondenceFieldOptions; defaults as there, except Levels 2, FinestFieldSigma 2 and
+ *   CubicSampling on). Levels is raised until the coarsest level is at most 128 pixels a side (a
+ *   512 x 512 slice gets three), so that the refinement starts where the unions' motion is a few
+ *   pixels.
  * - FieldSmoothingScale (3, >= 0; physical units), grey mode, CorrespondenceField: the field's
  *   regularisation in physical units, so that it means the same anatomy at any pixel size: the
  *   refinement smooths at FieldSmoothingScale / (mean in-plane spacing) pixels, at least 1, in place
@@ -92,6 +95,14 @@ namespace itk
  * - ModelShrinkFactor (2, 1 .. 64), grey mode, CorrespondenceField: the unions are built from the
  *   slices binned by this factor (at most down to 16 pixels a side; the height scale kept in
  *   spacings of the binned slice).
+ * - MaximumModelSize (64, 0 .. 4096; pixels; 0: no limit), grey mode, CorrespondenceField: the
+ *   binning grows beyond ModelShrinkFactor until the binned slice's longer side is at most this
+ *   many pixels. Between neighbouring slices the unions carry the large motion and the refinement
+ *   the detail, so the unions and their matching cost the same per pair whatever the pixels; on
+ *   the bundled CT at 512 x 512 this made the filter four times quicker at the same PSNR
+ *   (docs/evaluation.md).
+ * - UseSphereSamples (on), grey mode, CorrespondenceField: the fields start from the matched
+ *   spheres' moves; off, from zero (the refinement alone, no unions built).
  * - CubicAcrossSlices (on), grey mode, CorrespondenceField: the Catmull-Rom blend through four
  *   slices (the first and last gap of the volume blend linearly).
  * - DisplacementMedianRadius (2, >= 0) and ConsistencyFallback (on), grey mode, PixelTracking: as in
@@ -229,6 +240,20 @@ public:
   itkGetConstMacro(ModelShrinkFactor, unsigned int);
   /**@}*/
   /**@{*/
+  /** Grey mode, CorrespondenceField: the largest side, in pixels, of the binned slices the unions are
+   * built from; the binning grows beyond ModelShrinkFactor until it fits (default 64; 0: no limit). */
+  itkSetClampMacro(MaximumModelSize, unsigned int, 0, 4096);
+  itkGetConstMacro(MaximumModelSize, unsigned int);
+  /**@}*/
+  /**@{*/
+  /** Grey mode, CorrespondenceField: start each field from the matched spheres' moves (default on),
+   * or from zero, the refinement alone (no unions are built): the ablation that shows what the
+   * spheres add. */
+  itkSetMacro(UseSphereSamples, bool);
+  itkGetConstMacro(UseSphereSamples, bool);
+  itkBooleanMacro(UseSphereSamples);
+  /**@}*/
+  /**@{*/
   /** Grey mode, PixelTracking: radius r of the (2r + 1)^2 median window over the tracked displacements (default 2;
    * 0: off). */
   itkSetMacro(DisplacementMedianRadius, unsigned int);
@@ -262,9 +287,11 @@ public:
   itkGetConstMacro(NumberOfSliceModels, SizeValueType);
   /**@{*/
   /** Seconds of the last update summed over threads: building (and simplifying) the slices'
-   * unions, matching them (and fitting and refining the fields), rendering the new slices. */
+   * unions, matching them, fitting and refining the fields (grey mode, CorrespondenceField),
+   * rendering the new slices. */
   itkGetConstMacro(ModelSeconds, double);
   itkGetConstMacro(MatchSeconds, double);
+  itkGetConstMacro(FieldSeconds, double);
   itkGetConstMacro(RenderSeconds, double);
   /**@}*/
 
@@ -312,6 +339,9 @@ private:
   /** Slice `slice` of a volume on the input's grid, in the slices' plane frame. */
   typename SliceImageType::Pointer
   ExtractSlice(const InputImageType * volume, IndexValueType slice) const;
+  /** Grey mode, CorrespondenceField: the binning of a slice of this size before it becomes a union. */
+  unsigned int
+  ModelShrinkFactorFor(const typename SliceImageType::SizeType & size) const;
   std::unique_ptr<SliceModel>
   BuildSliceModel(IndexValueType slice, double lo, double hi, StageSeconds & seconds) const;
   /** Copies the input slices of `input` that fall in the requested region of `output`. */
@@ -341,9 +371,8 @@ private:
    * region from planeOf(slice) along fieldOf(pair), fields firstField .. lastField. */
   template <typename TPlaneOf, typename TFieldOf>
   void
-  RenderPairsAlongFields(const std::vector<IndexValueType> & pairs, IndexValueType firstField,
-                         IndexValueType lastField, const TPlaneOf & planeOf, const TFieldOf & fieldOf,
-                         OutputImageType * output);
+  RenderPairsAlongFields(const std::vector<IndexValueType> & pairs, IndexValueType firstField, IndexValueType lastField,
+                         const TPlaneOf & planeOf, const TFieldOf & fieldOf, OutputImageType * output);
   /** Grey mode, CorrespondenceField: renders the new slices of `output`'s requested region from
    * `volume` along m_CorrespondenceFields. */
   void
@@ -385,6 +414,8 @@ private:
   double                            m_FieldSmoothingScale{ 3.0 };
   bool                              m_CubicAcrossSlices{ true };
   unsigned int                      m_ModelShrinkFactor{ 2 };
+  unsigned int                      m_MaximumModelSize{ 64 };
+  bool                              m_UseSphereSamples{ true };
   bool                              m_KeepCorrespondenceFields{ false };
   unsigned int                      m_SliceFactor{ 2 };
   /** The fields between input slices p and p + 1, p = m_FirstFieldPair, m_FirstFieldPair + 1, ... */
@@ -393,6 +424,7 @@ private:
   SizeValueType           m_NumberOfSliceModels{ 0 };
   double                  m_ModelSeconds{ 0.0 };
   double                  m_MatchSeconds{ 0.0 };
+  double                  m_FieldSeconds{ 0.0 };
   double                  m_RenderSeconds{ 0.0 };
 };
 

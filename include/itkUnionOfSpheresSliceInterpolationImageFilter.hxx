@@ -63,6 +63,7 @@ struct UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::S
 {
   double Model{ 0.0 };
   double Match{ 0.0 };
+  double Field{ 0.0 };
   double Render{ 0.0 };
 };
 
@@ -96,6 +97,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultF
   // (both chosen by the leave-out protocol on the bundled CT and T1 volumes: docs/evaluation.md).
   CorrespondenceFieldOptions options;
   options.Levels = 2;
+  options.FinestFieldSigma = 2.0;
   options.CubicSampling = true;
   return options;
 }
@@ -210,6 +212,24 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::ExtractS
 }
 
 template <typename TInputImage, typename TOutputImage>
+unsigned int
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::ModelShrinkFactorFor(
+  const typename SliceImageType::SizeType & size) const
+{
+  // The field's refinement gives the last pixel, so its unions need only the slice binned: by
+  // ModelShrinkFactor, and further while the binned slice is larger than MaximumModelSize, so that
+  // the unions and their matching cost the same per pair at any number of pixels. The binned slice
+  // keeps at least 16 pixels a side.
+  const SizeValueType largest = std::max(size[0], size[1]);
+  SizeValueType       factor = m_ModelShrinkFactor;
+  if (m_MaximumModelSize > 0)
+  {
+    factor = std::max(factor, (largest + m_MaximumModelSize - 1) / m_MaximumModelSize);
+  }
+  return static_cast<unsigned int>(std::max<SizeValueType>(1, std::min(factor, std::min(size[0], size[1]) / 16)));
+}
+
+template <typename TInputImage, typename TOutputImage>
 auto
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSliceModel(IndexValueType slice, double lo,
                                                                                         double         hi,
@@ -219,16 +239,18 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
   auto model = std::make_unique<SliceModel>();
   model->Image = this->ExtractSlice(this->GetInput(), slice);
   const auto start = std::chrono::steady_clock::now();
+  const bool alongField = m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField;
+  if (!m_LabelMode && alongField && !m_UseSphereSamples)
+  {
+    model->Plane = UnionOfSpheresImageStages::PlaneOf(model->Image.GetPointer());
+    return model;
+  }
   if (!m_LabelMode)
   {
-    HeightFieldModelOptions options = m_ModelOptions;
-    // The field's refinement gives the last pixel, so its unions need only the slice binned.
-    // The binned slice keeps at least 16 pixels a side.
+    HeightFieldModelOptions               options = m_ModelOptions;
     typename SliceImageType::ConstPointer source = model->Image;
-    const auto &                          size = model->Image->GetLargestPossibleRegion().GetSize();
-    const unsigned int                    shrinkFactor =
-      std::max(1u, std::min(m_ModelShrinkFactor, static_cast<unsigned int>(std::min(size[0], size[1]) / 16)));
-    if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField && shrinkFactor > 1)
+    const unsigned int shrinkFactor = this->ModelShrinkFactorFor(model->Image->GetLargestPossibleRegion().GetSize());
+    if (alongField && shrinkFactor > 1)
     {
       const auto shrink = BinShrinkImageFilter<SliceImageType, SliceImageType>::New();
       shrink->SetInput(model->Image);
@@ -248,7 +270,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
     seconds.Model += simplifySeconds;
     model->Grey = spheres->GetSphereArrays();
     model->GreyNeighbors = spheres->GetNeighbors();
-    if (m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)
+    if (alongField)
     {
       model->Plane = UnionOfSpheresImageStages::PlaneOf(model->Image.GetPointer());
     }
@@ -501,28 +523,41 @@ PlaneField
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::CorrespondenceFieldOf(
   const SliceModel & a, const SliceModel & b, StageSeconds & seconds) const
 {
-  const auto      start = std::chrono::steady_clock::now();
-  SphereAlignment identity;
-  identity.Dimension = 3;
-  const SphereMatching matching =
-    MatchSpheres(a.Grey, a.GreyNeighbors, b.Grey, b.GreyNeighbors, identity, m_MatchingOptions);
   // The slices' plane frame: physical = spacing * index, buffer = index - the region's first index.
-  const auto &                   spacing = a.Image->GetSpacing();
-  const auto &                   first = a.Image->GetLargestPossibleRegion().GetIndex();
-  const std::vector<FieldSample> samples =
-    UnionOfSpheresImageStages::FieldSamplesOf(a.Grey, b.Grey, matching, [&](const double * center, double * buffer) {
-      for (unsigned int d = 0; d < 2; ++d)
-      {
-        buffer[d] = center[d] / spacing[d] - static_cast<double>(first[d]);
-      }
-    });
+  const auto &             spacing = a.Image->GetSpacing();
+  const auto &             first = a.Image->GetLargestPossibleRegion().GetIndex();
+  std::vector<FieldSample> samples;
+  if (m_UseSphereSamples)
+  {
+    const auto      start = std::chrono::steady_clock::now();
+    SphereAlignment identity;
+    identity.Dimension = 3;
+    const SphereMatching matching =
+      MatchSpheres(a.Grey, a.GreyNeighbors, b.Grey, b.GreyNeighbors, identity, m_MatchingOptions);
+    samples =
+      UnionOfSpheresImageStages::FieldSamplesOf(a.Grey, b.Grey, matching, [&](const double * center, double * buffer) {
+        for (unsigned int d = 0; d < 2; ++d)
+        {
+          buffer[d] = center[d] / spacing[d] - static_cast<double>(first[d]);
+        }
+      });
+    seconds.Match += UnionOfSpheresImageStages::SecondsSince(start);
+  }
+  const auto                 start = std::chrono::steady_clock::now();
   CorrespondenceFieldOptions options = m_FieldOptions;
   if (m_FieldSmoothingScale > 0.0)
   {
     options.FieldSigma = std::max(1.0, 2.0 * m_FieldSmoothingScale / (spacing[0] + spacing[1]));
   }
+  // The refinement starts no finer than 128 pixels a side, where the unions' motion is a few pixels.
+  const auto & size = a.Image->GetLargestPossibleRegion().GetSize();
+  for (SizeValueType coarsest = std::max(size[0], size[1]) >> (std::max(1u, options.Levels) - 1); coarsest > 128;
+       coarsest = (coarsest + 1) / 2)
+  {
+    ++options.Levels;
+  }
   PlaneField field = ComputeCorrespondenceField(a.Plane, b.Plane, samples, options);
-  seconds.Match += UnionOfSpheresImageStages::SecondsSince(start);
+  seconds.Field += UnionOfSpheresImageStages::SecondsSince(start);
   return field;
 }
 
@@ -554,6 +589,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RunInPar
   {
     m_ModelSeconds += seconds[j].Model;
     m_MatchSeconds += seconds[j].Match;
+    m_FieldSeconds += seconds[j].Field;
     m_RenderSeconds += seconds[j].Render;
   }
   // The first error: an itk::ExceptionObject as it was thrown, any other as one.
@@ -671,12 +707,8 @@ template <typename TInputImage, typename TOutputImage>
 template <typename TPlaneOf, typename TFieldOf>
 void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RenderPairsAlongFields(
-  const std::vector<IndexValueType> & pairs,
-  IndexValueType                      firstField,
-  IndexValueType                      lastField,
-  const TPlaneOf &                    planeOf,
-  const TFieldOf &                    fieldOf,
-  OutputImageType *                   output)
+  const std::vector<IndexValueType> & pairs, IndexValueType firstField, IndexValueType lastField,
+  const TPlaneOf & planeOf, const TFieldOf & fieldOf, OutputImageType * output)
 {
   const auto factor = static_cast<IndexValueType>(m_SliceFactor);
   const auto first = this->GetInput()->GetLargestPossibleRegion().GetIndex();
@@ -837,6 +869,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
   m_NumberOfSliceModels = 0;
   m_ModelSeconds = 0.0;
   m_MatchSeconds = 0.0;
+  m_FieldSeconds = 0.0;
   m_RenderSeconds = 0.0;
   m_CorrespondenceFields = {};
   const InputImageType * input = this->GetInput();
@@ -938,13 +971,15 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::PrintSel
   os << indent << "FieldSmoothingScale: " << m_FieldSmoothingScale << " (0 = FieldOptions' FieldSigma)" << std::endl;
   os << indent << "CubicAcrossSlices: " << m_CubicAcrossSlices << std::endl;
   os << indent << "ModelShrinkFactor: " << m_ModelShrinkFactor << std::endl;
+  os << indent << "MaximumModelSize: " << m_MaximumModelSize << " (0 = no limit)" << std::endl;
+  os << indent << "UseSphereSamples: " << m_UseSphereSamples << std::endl;
   os << indent << "DisplacementMedianRadius: " << m_DisplacementMedianRadius << std::endl;
   os << indent << "ConsistencyFallback: " << m_ConsistencyFallback << std::endl;
   os << indent << "KeepCorrespondenceFields: " << m_KeepCorrespondenceFields << " (" << m_CorrespondenceFields.size()
      << " kept)" << std::endl;
   os << indent << "NumberOfSliceModels: " << m_NumberOfSliceModels << std::endl;
   os << indent << "ModelSeconds: " << m_ModelSeconds << ", MatchSeconds: " << m_MatchSeconds
-     << ", RenderSeconds: " << m_RenderSeconds << std::endl;
+     << ", FieldSeconds: " << m_FieldSeconds << ", RenderSeconds: " << m_RenderSeconds << std::endl;
 }
 
 } // end namespace itk

@@ -584,12 +584,12 @@ RefineLevel(const Grid & a, const Grid & b, unsigned int iterations, double fiel
     {
       for (long x = 0; x < a.Width; ++x)
       {
-        float &      vx = ux.At(x, y);
-        float &      vy = uy.At(x, y);
-        const double xa = static_cast<double>(x) - 0.5 * vx;
-        const double ya = static_cast<double>(y) - 0.5 * vy;
-        const double xb = static_cast<double>(x) + 0.5 * vx;
-        const double yb = static_cast<double>(y) + 0.5 * vy;
+        float &            vx = ux.At(x, y);
+        float &            vy = uy.At(x, y);
+        const double       xa = static_cast<double>(x) - 0.5 * vx;
+        const double       ya = static_cast<double>(y) - 0.5 * vy;
+        const double       xb = static_cast<double>(x) + 0.5 * vx;
+        const double       yb = static_cast<double>(y) + 0.5 * vy;
         const BilinearSite inA(a.Width, a.Height, xa, ya);
         const BilinearSite inB(a.Width, a.Height, xb, yb);
         const double       difference = inB.Of(b.Values.data()) - inA.Of(a.Values.data());
@@ -1028,7 +1028,10 @@ RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const Corr
       vx = Rescale(vx, levelA.Width, levelA.Height, 2.0);
       vy = Rescale(vy, levelA.Width, levelA.Height, 2.0);
     }
-    RefineLevel(levelA, pyramid[level].second, options.Iterations, options.FieldSigma, vx, vy);
+    const double sigma = level == 0 && options.FinestFieldSigma > 0.0
+                           ? std::min(options.FieldSigma, options.FinestFieldSigma)
+                           : options.FieldSigma;
+    RefineLevel(levelA, pyramid[level].second, options.Iterations, sigma, vx, vy);
   }
   field.X = std::move(vx.Values);
   field.Y = std::move(vy.Values);
