@@ -20,6 +20,7 @@
 #include "itkEuler2DTransform.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkLinearInterpolateImageFunction.h"
+#include "itkRegionOfInterestImageFilter.h"
 #include "itkResampleImageFilter.h"
 #include "itkUnionOfSpheresAssignment.h"
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
@@ -286,6 +287,102 @@ BenchRegister(const Arguments & args)
 }
 
 
+namespace
+{
+/** `volume` resampled linearly in the plane of its slices across axis 2 to `pixels` x `pixels` over
+ * the same field of view; the slices themselves are kept. */
+Volume::Pointer
+ResampledInPlane(const Volume * volume, itk::SizeValueType pixels)
+{
+  const auto resampler = itk::ResampleImageFilter<Volume, Volume>::New();
+  resampler->SetInput(volume);
+  auto size = volume->GetLargestPossibleRegion().GetSize();
+  auto spacing = volume->GetSpacing();
+  auto origin = volume->GetOrigin();
+  for (const unsigned int d : { 0u, 1u })
+  {
+    const double fieldOfView = spacing[d] * static_cast<double>(size[d]);
+    // The first pixel's centre moves by half the change of the pixel size.
+    const double           newSpacing = fieldOfView / static_cast<double>(pixels);
+    itk::Vector<double, 3> shift{ 0.0 };
+    shift[d] = 0.5 * (newSpacing - spacing[d]);
+    origin += volume->GetDirection() * shift;
+    spacing[d] = newSpacing;
+    size[d] = pixels;
+  }
+  resampler->SetSize(size);
+  resampler->SetOutputSpacing(spacing);
+  resampler->SetOutputOrigin(origin);
+  resampler->SetOutputDirection(volume->GetDirection());
+  resampler->SetOutputStartIndex(volume->GetLargestPossibleRegion().GetIndex());
+  resampler->Update();
+  return resampler->GetOutput();
+}
+} // namespace
+
+/** The slice filter at 128 to 1024 pixels in plane (the bundled CT resampled), keep 1 in 2,
+ * against linear and ITK's demons: seconds per pair of each stage, peak memory and growth. */
+int
+BenchSlices(const Arguments & args)
+{
+  const VolumeIO::VolumeFile ct = VolumeIO::ReadVolume(BenchImage(args, "CraniumCTInferior.mha"));
+  // The first --slices slices: enough pairs to time, few enough for a short run.
+  const auto slices = static_cast<itk::SizeValueType>(args.GetWholeNumber("slices", 9, 3, 54));
+  auto       region = ct.Image->GetLargestPossibleRegion();
+  if (region.GetSize(2) < slices)
+  {
+    throw std::invalid_argument("the bench volume has fewer than " + std::to_string(slices) + " slices");
+  }
+  region.SetSize(2, slices);
+  const auto extract = itk::RegionOfInterestImageFilter<Volume, Volume>::New();
+  extract->SetInput(ct.Image);
+  extract->SetRegionOfInterest(region);
+  extract->Update();
+  std::vector<itk::SizeValueType> sizes = { 128, 256, 512 };
+  if (!args.Has("quick"))
+  {
+    sizes.push_back(1024);
+  }
+  BenchCases cases("slices", args.Has("json"));
+  // Seconds per pair, UoS and demons, of each size: the growth exponents between sizes.
+  std::vector<std::pair<double, double>> perPair;
+  for (const itk::SizeValueType pixels : sizes)
+  {
+    const auto volume = ResampledInPlane(extract->GetOutput(), pixels);
+    ResetPeakMemory();
+    Json json;
+    json.Add("size", std::to_string(pixels) + "x" + std::to_string(pixels) + "x" + std::to_string(slices));
+    const LeaveOutSeconds seconds = LeaveOut(args, volume, 2, json);
+    const auto            pairs = static_cast<double>(seconds.Pairs);
+    json.Add("pairs", pairs);
+    json.Add("uos_seconds_per_pair", seconds.Uos / pairs);
+    json.Add("unions_thread_seconds_per_pair", seconds.Model / pairs);
+    json.Add("matching_thread_seconds_per_pair", seconds.Match / pairs);
+    json.Add("field_thread_seconds_per_pair", seconds.Field / pairs);
+    json.Add("render_thread_seconds_per_pair", seconds.Render / pairs);
+    json.Add("linear_seconds_per_pair", seconds.Linear / pairs);
+    json.Add("demons_seconds_per_pair", seconds.Demons / pairs);
+    json.Add("demons_over_uos", seconds.Demons / seconds.Uos);
+    if (!perPair.empty())
+    {
+      // t ~ pixels^e: e = log(t2 / t1) / log(pixels2 / pixels1), pixels x 4 per step.
+      json.Add("uos_exponent", std::log(seconds.Uos / pairs / perPair.back().first) / std::log(4.0));
+      json.Add("demons_exponent", std::log(seconds.Demons / pairs / perPair.back().second) / std::log(4.0));
+    }
+    perPair.emplace_back(seconds.Uos / pairs, seconds.Demons / pairs);
+    cases.Add(json);
+  }
+  if (perPair.size() == 4)
+  {
+    // 256 to 1024 in plane: 16 times the pixels.
+    Json json;
+    json.Add("uos_exponent_256_to_1024", std::log(perPair[3].first / perPair[1].first) / std::log(16.0));
+    json.Add("demons_exponent_256_to_1024", std::log(perPair[3].second / perPair[1].second) / std::log(16.0));
+    cases.Add(json);
+  }
+  return cases.Finish();
+}
+
 /** What `uos bench --help` prints. */
 const char * const benchUsage =
   "usage: uos bench assign [--n N] [--sparse K] [--vnl] [--json]\n"
@@ -301,6 +398,12 @@ const char * const benchUsage =
   "time, and prints points, spheres, seconds, peak memory and fidelity per case, and the\n"
   "simplification stage (default sphericity 0.65), with the seconds of the build on one\n"
   "thread beside those on all (threads). --json: one JSON object.\n\n"
+  "usage: uos bench slices --data DIR [--quick] [--slices N] [grey-mode options of uos slices] [--json]\n"
+  "The leave-out protocol of uos evaluate (keep 1 in 2) on the first N slices (default 9) of the\n"
+  "CT of DIR (the module's test/Input folder) resampled in plane to 128, 256, 512 and 1024 pixels\n"
+  "a side (--quick: up to 512): PSNR of UoS, linear and ITK's demons, seconds per slice pair of\n"
+  "each (UoS's unions, matching, field fit and refinement, and render summed over threads), peak\n"
+  "memory, and how the seconds per pair grow with the pixels (the exponent e of pixels^e).\n\n"
   "usage: uos bench register --data DIR [--json]\n"
   "Registers the brain slice of DIR (the module's test/Input folder) to its copies turned by\n"
   "10 degrees and shifted by (13, 17) mm with the defaults of uos register, and prints\n"
@@ -312,9 +415,10 @@ Bench(int argc, char ** argv)
 {
   const OptionTable assignOptions{ { "n" }, { "vnl", true }, { "sparse" } };
   const OptionTable registerOptions{ { "data" } };
+  const OptionTable slicesOptions = Join(SliceOptions(), { { "data" }, { "quick", true }, { "slices" } });
   const OptionTable spheresOptions{ { "quick", true },   { "data" },         { "real" },       { "height-scale" },
                                     { "height-offset" }, { "invert", true }, { "sphericity" }, { "target" } };
-  Arguments         args(argc, argv, 2, Join(Join(assignOptions, registerOptions), spheresOptions));
+  Arguments args(argc, argv, 2, Join(Join(Join(assignOptions, registerOptions), spheresOptions), slicesOptions));
   if (args.Has("help") || args.Positionals().empty())
   {
     std::cout << benchUsage;
@@ -324,6 +428,11 @@ Bench(int argc, char ** argv)
   {
     args.Expect(1, assignOptions);
     return BenchAssign(args);
+  }
+  if (!args.Positionals().empty() && args.Positionals()[0] == "slices")
+  {
+    args.Expect(1, slicesOptions);
+    return BenchSlices(args);
   }
   if (!args.Positionals().empty() && args.Positionals()[0] == "register")
   {
@@ -337,7 +446,8 @@ Bench(int argc, char ** argv)
   }
   if (args.Positionals()[0] != "spheres")
   {
-    throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] + "' (known: spheres, register, assign)");
+    throw std::invalid_argument("unknown benchmark '" + args.Positionals()[0] +
+                                "' (known: spheres, slices, register, assign)");
   }
   const auto real = ReadImage<GreyImage>(
     args.Has("real") ? args.Get("real") : BenchImage(args, "BrainProtonDensitySliceBorder20.png"), args);

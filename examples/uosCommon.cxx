@@ -33,6 +33,7 @@
 #include <iostream>
 #include <map>
 #include <regex>
+#include <sstream>
 #include <unistd.h>
 #ifdef __GLIBC__
 #  include <malloc.h>
@@ -328,19 +329,25 @@ WatchProgress(itk::ProcessObject * filter, const std::string & label)
   {
     return;
   }
-  auto command = itk::CStyleCommand::New();
-  auto text = new std::string(label);
-  command->SetClientData(text);
-  command->SetConstCallback([](const itk::Object * caller, const itk::EventObject &, void * data) {
-    const auto * process = static_cast<const itk::ProcessObject *>(caller);
-    const int    width = 30;
-    const int    done = static_cast<int>(process->GetProgress() * width + 0.5f);
-    std::cerr << "\r" << *static_cast<std::string *>(data) << " [" << std::string(done, '#')
-              << std::string(width - done, ' ') << "] " << static_cast<int>(process->GetProgress() * 100) << "%"
-              << (process->GetProgress() >= 1.0f ? "\n" : "") << std::flush;
+  // ProcessObject::UpdateProgress() invokes the event on the non-const filter: a plain observer.
+  const Stopwatch watch;
+  filter->AddObserver(itk::ProgressEvent(), [filter, label, watch](const itk::EventObject &) {
+    const double       progress = std::min(1.0, std::max(0.0, static_cast<double>(filter->GetProgress())));
+    const double       elapsed = watch.Seconds();
+    const int          width = 30;
+    const auto         done = static_cast<int>(progress * width + 0.5);
+    std::ostringstream line;
+    line << "\r" << label << " [" << std::string(done, '#') << std::string(width - done, ' ') << "] " << std::setw(3)
+         << static_cast<int>(progress * 100.0) << "%  " << std::fixed << std::setprecision(1) << elapsed
+         << " s elapsed";
+    if (progress > 0.0 && progress < 1.0)
+    {
+      line << ", about " << elapsed * (1.0 - progress) / progress << " s left";
+    }
+    // Blanks over what a longer line before left.
+    line << "          " << (progress >= 1.0 ? "\n" : "");
+    std::cerr << line.str() << std::flush;
   });
-  command->SetClientDataDeleteCallback([](void * data) { delete static_cast<std::string *>(data); });
-  filter->AddObserver(itk::ProgressEvent(), command);
 }
 
 double

@@ -379,6 +379,31 @@ WriteFrames(TFilter * filter, const Arguments & args, unsigned int frames,
   return renderSeconds;
 }
 
+/** The seconds of one leave-out run: wall seconds of each rebuild, and the UoS filter's stages
+ * summed over threads, for `Pairs` pairs of kept slices. */
+struct LeaveOutSeconds
+{
+  itk::SizeValueType Pairs{ 0 };
+  double             Uos{ 0.0 };
+  double             Linear{ 0.0 };
+  double             Demons{ 0.0 };
+  double             Model{ 0.0 };
+  double             Match{ 0.0 };
+  double             Field{ 0.0 };
+  double             Render{ 0.0 };
+};
+
+/** The options of uos slices that set up its filter (grey and label mode), shared by evaluate and
+ * bench slices. */
+const OptionTable &
+SliceOptions();
+
+/** The leave-out protocol of uos evaluate on `truth`: keeps every `factor`-th slice, rebuilds the
+ * others with UoS (the options of the command line) and the baselines, and adds the scores and
+ * seconds to `json` (with the peak memory after the UoS rebuild). */
+LeaveOutSeconds
+LeaveOut(const Arguments & args, const Volume * truth, itk::IndexValueType factor, Json & json);
+
 // The subcommands.
 int
 Spheres(int argc, char ** argv);

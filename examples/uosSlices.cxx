@@ -42,15 +42,36 @@ namespace
 {
 using SliceFilter = itk::UnionOfSpheresSliceInterpolationImageFilter<Volume>;
 
-const OptionTable sliceOptions{ { "factor" },        { "spacing" },          { "axis" },
-                                { "labels", true },  { "sphericity" },       { "height-scale" },
-                                { "median" },        { "weights" },          { "candidates" },
-                                { "bottom-stride" }, { "cross-fade-limit" }, { "pixel-tracking", true },
-                                { "field-levels" },  { "field-iterations" }, { "field-smoothing" } };
+const OptionTable sliceOptions{ { "factor" },
+                                { "spacing" },
+                                { "axis" },
+                                { "labels", true },
+                                { "sphericity" },
+                                { "height-scale" },
+                                { "median" },
+                                { "weights" },
+                                { "candidates" },
+                                { "bottom-stride" },
+                                { "cross-fade-limit" },
+                                { "pixel-tracking", true },
+                                { "field-levels" },
+                                { "field-iterations" },
+                                { "field-smoothing" },
+                                { "no-sphere-samples", true } };
 
+} // namespace
+
+const OptionTable &
+SliceOptions()
+{
+  return sliceOptions;
+}
+
+namespace
+{
 /** Sets the options of the command line on a slice filter (--axis, --labels, --sphericity,
  * --height-scale, --bottom-stride, --median, --weights, --candidates, --cross-fade-limit,
- * --pixel-tracking, --field-*). */
+ * --pixel-tracking, --field-*, --no-sphere-samples). */
 void
 ConfigureSliceFilter(const Arguments & args, SliceFilter * filter)
 {
@@ -78,6 +99,7 @@ ConfigureSliceFilter(const Arguments & args, SliceFilter * filter)
     throw std::invalid_argument("--field-smoothing takes a positive length in mm");
   }
   filter->SetFieldSmoothingScale(smoothing);
+  filter->SetUseSphereSamples(!args.Has("no-sphere-samples"));
   filter->SetDisplacementMedianRadius(static_cast<unsigned int>(args.GetWholeNumber("median", 2, 0, 50)));
 }
 
@@ -631,14 +653,17 @@ Slices(int argc, char ** argv)
     std::cout << "usage: uos slices IN OUT (--factor N | --spacing S) [--axis A] [--labels] [--sagittal FILE.png]\n"
                  "                  [--sphericity S] [--height-scale H] [--median R] [--weights wp,ws,wf,wz]\n"
                  "                  [--candidates K] [--bottom-stride N] [--cross-fade-limit L] [--pixel-tracking]\n"
-                 "                  [--field-levels N] [--field-iterations N] [--field-smoothing MM] [--json]\n\n"
+                 "                  [--field-levels N] [--field-iterations N] [--field-smoothing MM]\n"
+                 "                  [--no-sphere-samples] [--json]\n\n"
                  "New slices between the slices of a volume. IN: a volume file or a DICOM series directory;\n"
                  "an 8-bit RGB volume file is interpolated along the correspondence of its luminance.\n"
                  "OUT: any ITK image file, or a directory for a DICOM series (new series, patient and study kept).\n"
                  "--factor N: N - 1 new slices per gap. --spacing S: the nearest whole factor to that spacing.\n"
                  "--axis A: the axis across the slices (default 2). --labels: a label volume, shapes interpolated.\n"
                  "--sagittal FILE.png: a slice across the new slices (the middle one along axis 0, or 1 when A is 0),\n"
-                 "linear interpolation on the left, UoS on the right.\n";
+                 "linear interpolation on the left, UoS on the right.\n"
+                 "--no-sphere-samples: each field from zero, refined by the slices alone (no unions): what the\n"
+                 "spheres add, for comparison.\n";
     return 0;
   }
   args.Expect(2);
@@ -682,6 +707,7 @@ Slices(int argc, char ** argv)
   json.Add("seconds", seconds);
   json.Add("model_seconds", filter->GetModelSeconds());
   json.Add("match_seconds", filter->GetMatchSeconds());
+  json.Add("field_seconds", filter->GetFieldSeconds());
   json.Add("render_seconds", filter->GetRenderSeconds());
   json.Add("peak_mb", PeakMemoryMB());
   if (args.Has("sagittal"))
@@ -781,6 +807,64 @@ ScoreRebuiltSlices(const Volume * truth, unsigned int axis, itk::IndexValueType 
 }
 } // namespace
 
+/** The leave-out protocol of uos evaluate on `truth`: keeps every `factor`-th slice, rebuilds the
+ * others with UoS (the options of the command line) and the baselines, and adds the scores and
+ * seconds to `json` (with the peak memory after the UoS rebuild). */
+LeaveOutSeconds
+LeaveOut(const Arguments & args, const Volume * truth, itk::IndexValueType factor, Json & json)
+{
+  auto           filter = MakeSliceFilter(args, truth);
+  const unsigned axis = filter->GetSliceAxis();
+  const bool     labels = filter->GetLabelMode();
+  const auto     sparse = KeptSlices(truth, axis, factor);
+  filter->SetInput(sparse);
+  filter->SetNumberOfIntermediateSlices(static_cast<unsigned int>(factor - 1));
+  CheckSliceRequest(args, filter);
+  std::vector<Rebuild> rebuilds;
+  LeaveOutSeconds      seconds;
+  seconds.Pairs = sparse->GetLargestPossibleRegion().GetSize(axis) - 1;
+  Stopwatch watch;
+  filter->Update();
+  seconds.Uos = watch.Seconds();
+  const double uosPeak = PeakMemoryMB();
+  rebuilds.push_back({ "uos", filter->GetOutput(), seconds.Uos });
+  watch = Stopwatch();
+  auto linear = LinearOnto(sparse, filter->GetOutput());
+  if (labels)
+  {
+    // A linear blend of label values, rounded: what label interpolation must not do.
+    for (itk::ImageRegionIterator<Volume> it(linear, linear->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+    {
+      it.Set(std::round(it.Get()));
+    }
+  }
+  seconds.Linear = watch.Seconds();
+  rebuilds.push_back({ "linear", linear, seconds.Linear });
+  if (!labels)
+  {
+    // The two other baselines a user would try on grey volumes: cubic across slices and
+    // registration-based interpolation.
+    watch = Stopwatch();
+    const auto cubic = CubicAcrossSlicesOnto(sparse, filter->GetOutput(), axis, factor);
+    rebuilds.push_back({ "cubic", cubic, watch.Seconds() });
+    watch = Stopwatch();
+    const auto demons = DemonsOnto(sparse, filter->GetOutput(), axis, factor);
+    seconds.Demons = watch.Seconds();
+    rebuilds.push_back({ "demons", demons, seconds.Demons });
+  }
+  ScoreRebuiltSlices(truth, axis, factor, labels, rebuilds, json);
+  seconds.Model = filter->GetModelSeconds();
+  seconds.Match = filter->GetMatchSeconds();
+  seconds.Field = filter->GetFieldSeconds();
+  seconds.Render = filter->GetRenderSeconds();
+  json.Add("uos_model_seconds", seconds.Model);
+  json.Add("uos_match_seconds", seconds.Match);
+  json.Add("uos_field_seconds", seconds.Field);
+  json.Add("uos_render_seconds", seconds.Render);
+  json.Add("uos_peak_mb", uosPeak);
+  return seconds;
+}
+
 int
 Evaluate(int argc, char ** argv)
 {
@@ -794,52 +878,16 @@ Evaluate(int argc, char ** argv)
          "diffeomorphic demons (50 iterations, sigma 1.5, both slices warped part-way and blended), and\n"
          "scores only the rebuilt slices against the truth: PSNR (peak = max - min of the volume), SSIM\n"
          "(Gaussian 11 x 11, sigma 1.5), MAE and the 99.9th percentile of |error|, with seconds; with\n"
-         "--labels, Dice per label, mean Dice and voxels of invented labels.\n";
+         "--labels, Dice per label, mean Dice and voxels of invented labels. --no-sphere-samples: the\n"
+         "UoS rebuild without its spheres (each field refined from zero), to see what they add.\n";
     return 0;
   }
   args.Expect(1);
   const auto factor = static_cast<itk::IndexValueType>(args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor));
   CheckImageFits(args, args.Positionals()[0], sizeof(Volume::PixelType));
   const VolumeIO::VolumeFile truthFile = VolumeIO::ReadVolume(args.Positionals()[0]);
-  const Volume *             truth = truthFile.Image;
-  auto                       filter = MakeSliceFilter(args, truth);
-  const unsigned             axis = filter->GetSliceAxis();
-  const bool                 labels = filter->GetLabelMode();
-  const auto                 sparse = KeptSlices(truth, axis, factor);
-  filter->SetInput(sparse);
-  filter->SetNumberOfIntermediateSlices(static_cast<unsigned int>(factor - 1));
-  CheckSliceRequest(args, filter);
-  std::vector<Rebuild> rebuilds;
-  Stopwatch            watch;
-  filter->Update();
-  rebuilds.push_back({ "uos", filter->GetOutput(), watch.Seconds() });
-  watch = Stopwatch();
-  auto linear = LinearOnto(sparse, filter->GetOutput());
-  if (labels)
-  {
-    // A linear blend of label values, rounded: what label interpolation must not do.
-    for (itk::ImageRegionIterator<Volume> it(linear, linear->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
-    {
-      it.Set(std::round(it.Get()));
-    }
-  }
-  rebuilds.push_back({ "linear", linear, watch.Seconds() });
-  if (!labels)
-  {
-    // The two other baselines a user would try on grey volumes: cubic across slices and
-    // registration-based interpolation.
-    watch = Stopwatch();
-    const auto cubic = CubicAcrossSlicesOnto(sparse, filter->GetOutput(), axis, factor);
-    rebuilds.push_back({ "cubic", cubic, watch.Seconds() });
-    watch = Stopwatch();
-    const auto demons = DemonsOnto(sparse, filter->GetOutput(), axis, factor);
-    rebuilds.push_back({ "demons", demons, watch.Seconds() });
-  }
-  Json json;
-  ScoreRebuiltSlices(truth, axis, factor, labels, rebuilds, json);
-  json.Add("uos_model_seconds", filter->GetModelSeconds());
-  json.Add("uos_match_seconds", filter->GetMatchSeconds());
-  json.Add("uos_render_seconds", filter->GetRenderSeconds());
+  Json                       json;
+  LeaveOut(args, truthFile.Image, factor, json);
   json.Print(std::cout, args.Has("json"));
   return 0;
 }
