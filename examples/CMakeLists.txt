@@ -37,6 +37,11 @@ if(BUILD_TESTING)
     COMMAND ${CMAKE_COMMAND} -DUOS=$<TARGET_FILE:uos> -DIN=${UnionOfSpheres_SOURCE_DIR}/test/Input/CT5N
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/uos-dicom-output -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckDicomOutput.cmake)
   set_tests_properties(uos.slices.DicomOutputValidates PROPERTIES SKIP_REGULAR_EXPRESSION "dciodvfy not found")
+  # On a terminal (script gives one) the bar advances pair by pair, with the time left, to 100%.
+  add_test(NAME uos.slices.ProgressAdvancesOnATerminal
+    COMMAND script -qec "$<TARGET_FILE:uos> slices ${UnionOfSpheres_SOURCE_DIR}/test/Input/KmeansTest_T1UCharRaw.nii.gz ${CMAKE_CURRENT_BINARY_DIR}/uos-progress.nii.gz --factor 2" /dev/null)
+  set_tests_properties(uos.slices.ProgressAdvancesOnATerminal PROPERTIES
+    PASS_REGULAR_EXPRESSION "slices \\[#+ +\\] +[1-9][0-9]?%  [1-9][0-9]?/61 pairs, [0-9.]+ s elapsed, about [0-9.]+ s left.*100%  61/61 pairs")
   add_test(NAME uos.VersionNamesTheModuleAndITK COMMAND uos --version)
   set_tests_properties(uos.VersionNamesTheModuleAndITK PROPERTIES
     PASS_REGULAR_EXPRESSION "^uos \\(UnionOfSpheres\\) ${UnionOfSpheres_VERSION}, ITK [0-9]+\\.[0-9]+")

@@ -323,7 +323,8 @@ Json::Print(std::ostream & os, bool asJson) const
 }
 
 void
-WatchProgress(itk::ProcessObject * filter, const std::string & label)
+WatchProgress(itk::ProcessObject * filter, const std::string & label,
+              const std::function<std::string(double)> & describeDone)
 {
   if (!isatty(STDERR_FILENO))
   {
@@ -331,15 +332,15 @@ WatchProgress(itk::ProcessObject * filter, const std::string & label)
   }
   // ProcessObject::UpdateProgress() invokes the event on the non-const filter: a plain observer.
   const Stopwatch watch;
-  filter->AddObserver(itk::ProgressEvent(), [filter, label, watch](const itk::EventObject &) {
+  filter->AddObserver(itk::ProgressEvent(), [filter, label, watch, describeDone](const itk::EventObject &) {
     const double       progress = std::min(1.0, std::max(0.0, static_cast<double>(filter->GetProgress())));
     const double       elapsed = watch.Seconds();
     const int          width = 30;
     const auto         done = static_cast<int>(progress * width + 0.5);
     std::ostringstream line;
     line << "\r" << label << " [" << std::string(done, '#') << std::string(width - done, ' ') << "] " << std::setw(3)
-         << static_cast<int>(progress * 100.0) << "%  " << std::fixed << std::setprecision(1) << elapsed
-         << " s elapsed";
+         << static_cast<int>(progress * 100.0) << "%  " << (describeDone ? describeDone(progress) + ", " : "")
+         << std::fixed << std::setprecision(1) << elapsed << " s elapsed";
     if (progress > 0.0 && progress < 1.0)
     {
       line << ", about " << elapsed * (1.0 - progress) / progress << " s left";

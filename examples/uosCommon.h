@@ -203,9 +203,11 @@ private:
   std::chrono::steady_clock::time_point m_Start{ std::chrono::steady_clock::now() };
 };
 
-/** Shows a filter's progress events as a bar on stderr when it is a terminal; silent otherwise. */
+/** Shows a filter's progress events on stderr when it is a terminal (silent otherwise): a bar, the
+ * percent, `describeDone(progress)` when given (such as "12/53 pairs"), the seconds elapsed and left. */
 void
-WatchProgress(itk::ProcessObject * filter, const std::string & label);
+WatchProgress(itk::ProcessObject * filter, const std::string & label,
+              const std::function<std::string(double)> & describeDone = {});
 
 /** Peak resident memory of this process in MB since the last ResetPeakMemory(). */
 double

@@ -110,7 +110,11 @@ MakeSliceFilter(const Arguments & args, const Volume * input)
   auto filter = SliceFilter::New();
   filter->SetInput(input);
   ConfigureSliceFilter(args, filter);
-  WatchProgress(filter, "slices");
+  const SliceFilter * watched = filter;
+  WatchProgress(filter, "slices", [watched](double progress) {
+    const auto pairs = watched->GetInput()->GetLargestPossibleRegion().GetSize(watched->GetSliceAxis()) - 1;
+    return std::to_string(std::lround(progress * static_cast<double>(pairs))) + "/" + std::to_string(pairs) + " pairs";
+  });
   return filter;
 }
 
