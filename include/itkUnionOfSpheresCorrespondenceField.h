@@ -94,6 +94,12 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
    * as on the coarser levels; > 0: at most this). The coarse levels carry the large smooth motion;
    * the finest only the last pixel, which a wide kernel would wash out of small structures. */
   double FinestFieldSigma{ 0.0 };
+  /** Refinement: also refine the coarsest level from no motion, and go on from whichever start, the
+   * given field or none, leaves the smaller mean squared difference between the images there
+   * (default off). Where the images differ by a small motion, a start fitted to sparse matches can be
+   * further off than no motion at all; where they differ by more than the pyramid captures, it is
+   * not. */
+  bool TryStillStart{ false };
   /** Rendering: sample the images by Keys' cubic convolution (sharper between pixels) instead of
    * bilinearly (default off). */
   bool CubicSampling{ false };
@@ -102,7 +108,8 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
   auto
   Tied() const
   {
-    return std::tie(FitSigma, RobustIterations, Levels, Iterations, FieldSigma, FinestFieldSigma, CubicSampling);
+    return std::tie(
+      FitSigma, RobustIterations, Levels, Iterations, FieldSigma, FinestFieldSigma, TryStillStart, CubicSampling);
   }
   /**@{*/
   /** Equal when every option is. */
@@ -137,7 +144,8 @@ operator<<(std::ostream & os, const CorrespondenceFieldOptions & options)
 {
   return os << "FitSigma " << options.FitSigma << ", RobustIterations " << options.RobustIterations << ", Levels "
             << options.Levels << ", Iterations " << options.Iterations << ", FieldSigma " << options.FieldSigma
-            << ", FinestFieldSigma " << options.FinestFieldSigma << ", CubicSampling " << options.CubicSampling;
+            << ", FinestFieldSigma " << options.FinestFieldSigma << ", TryStillStart " << options.TryStillStart
+            << ", CubicSampling " << options.CubicSampling;
 }
 
 /** Prints the mode's name. */

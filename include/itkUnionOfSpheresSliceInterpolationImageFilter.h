@@ -84,8 +84,8 @@ namespace itk
  * - RadiusInterpolation (Linear), grey mode: how radii go from A to B.
  * - RenderMode (CorrespondenceField), grey mode: see above.
  * - FieldOptions, grey mode, CorrespondenceField: the field's fit and refinement
- *   (CorrespondenceFieldOptions; defaults as there, except Levels 2, FinestFieldSigma 2 and
- *   CubicSampling on). Levels is raised until the coarsest level is at most 128 pixels a side (a
+ *   (CorrespondenceFieldOptions; defaults as there, except Levels 2, FinestFieldSigma 2,
+ *   TryStillStart on and CubicSampling on). Levels is raised until the coarsest level is at most 128 pixels a side (a
  *   512 x 512 slice gets three), so that the refinement starts where the unions' motion is a few
  *   pixels.
  * - FieldSmoothingScale (3, >= 0; physical units), grey mode, CorrespondenceField: the field's

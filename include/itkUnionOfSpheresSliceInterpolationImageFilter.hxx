@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -98,6 +99,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::DefaultF
   CorrespondenceFieldOptions options;
   options.Levels = 2;
   options.FinestFieldSigma = 2.0;
+  options.TryStillStart = true;
   options.CubicSampling = true;
   return options;
 }
@@ -886,11 +888,20 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Generate
   double hi = 0.0;
   if (!m_LabelMode)
   {
-    std::tie(lo, hi) = UnionOfSpheresImageStages::JointIntensityRange<InputImageType>({ input });
-    if (!std::isfinite(lo) || !std::isfinite(hi))
+    // NaN compares false with everything: the range alone would not see it, and the unions are not
+    // always built (UseSphereSamples off).
+    if (!std::numeric_limits<InputPixelType>::is_integer)
     {
-      itkExceptionMacro("the input has non-finite pixels (NaN or infinity)");
+      for (ImageRegionConstIteratorWithIndex<InputImageType> it(input, input->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+      {
+        if (!std::isfinite(static_cast<double>(it.Get())))
+        {
+          itkExceptionMacro("voxel " << it.GetIndex() << " of the input is not finite ("
+                                     << static_cast<double>(it.Get()) << ")");
+        }
+      }
     }
+    std::tie(lo, hi) = UnionOfSpheresImageStages::JointIntensityRange<InputImageType>({ input });
   }
 
   if (!m_LabelMode && m_RenderMode == UnionOfSpheresRenderMode::CorrespondenceField)

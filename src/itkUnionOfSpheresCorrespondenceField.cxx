@@ -610,6 +610,26 @@ RefineLevel(const Grid & a, const Grid & b, unsigned int iterations, double fiel
   }
 }
 
+/** The mean squared difference between B(p + u/2) and A(p - u/2): how well a midpoint field u
+ * explains the two images. */
+double
+MismatchAlong(const Grid & a, const Grid & b, const Grid & ux, const Grid & uy)
+{
+  double sum = 0.0;
+  for (long y = 0; y < a.Height; ++y)
+  {
+    for (long x = 0; x < a.Width; ++x)
+    {
+      const double vx = ux.At(x, y);
+      const double vy = uy.At(x, y);
+      const double difference = b.Sample(static_cast<double>(x) + 0.5 * vx, static_cast<double>(y) + 0.5 * vy) -
+                                a.Sample(static_cast<double>(x) - 0.5 * vx, static_cast<double>(y) - 0.5 * vy);
+      sum += difference * difference;
+    }
+  }
+  return sum / static_cast<double>(a.Values.size());
+}
+
 /** |gradient| smoothed at `sigma` pixels: how much structure lies about each pixel. */
 Grid
 StructureOf(const Grid & image, double sigma)
@@ -1020,7 +1040,30 @@ RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const Corr
   const auto & coarsest = pyramid.back().first;
   Grid         vx = Rescale(ux, coarsest.Width, coarsest.Height, 1.0 / coarsestFactor);
   Grid         vy = Rescale(uy, coarsest.Width, coarsest.Height, 1.0 / coarsestFactor);
-  for (std::size_t level = pyramid.size(); level-- > 0;)
+  // The sphere samples' start against no motion: both refined on the coarsest level, and the
+  // finer levels go on from the one that leaves the images closer there.
+  const std::size_t coarsestLevel = pyramid.size() - 1;
+  const bool        compareStarts =
+    options.TryStillStart && (std::any_of(field.X.begin(), field.X.end(), [](float v) { return v != 0.0f; }) ||
+                              std::any_of(field.Y.begin(), field.Y.end(), [](float v) { return v != 0.0f; }));
+  const auto sigmaOf = [&options](std::size_t level) {
+    return level == 0 && options.FinestFieldSigma > 0.0 ? std::min(options.FieldSigma, options.FinestFieldSigma)
+                                                        : options.FieldSigma;
+  };
+  if (compareStarts)
+  {
+    const Grid & coarseB = pyramid[coarsestLevel].second;
+    Grid         stillX(coarsest.Width, coarsest.Height);
+    Grid         stillY(coarsest.Width, coarsest.Height);
+    RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), vx, vy);
+    RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), stillX, stillY);
+    if (MismatchAlong(coarsest, coarseB, stillX, stillY) < MismatchAlong(coarsest, coarseB, vx, vy))
+    {
+      vx = std::move(stillX);
+      vy = std::move(stillY);
+    }
+  }
+  for (std::size_t level = compareStarts ? coarsestLevel : pyramid.size(); level-- > 0;)
   {
     const Grid & levelA = pyramid[level].first;
     if (vx.Width != levelA.Width || vx.Height != levelA.Height)
@@ -1028,10 +1071,7 @@ RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const Corr
       vx = Rescale(vx, levelA.Width, levelA.Height, 2.0);
       vy = Rescale(vy, levelA.Width, levelA.Height, 2.0);
     }
-    const double sigma = level == 0 && options.FinestFieldSigma > 0.0
-                           ? std::min(options.FieldSigma, options.FinestFieldSigma)
-                           : options.FieldSigma;
-    RefineLevel(levelA, pyramid[level].second, options.Iterations, sigma, vx, vy);
+    RefineLevel(levelA, pyramid[level].second, options.Iterations, sigmaOf(level), vx, vy);
   }
   field.X = std::move(vx.Values);
   field.Y = std::move(vy.Values);

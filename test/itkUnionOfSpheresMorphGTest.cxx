@@ -799,3 +799,100 @@ TEST(UnionOfSpheresInterpolation, BasicObjectMethods)
     "Object",
     { "RadiusInterpolation", "UseFeatureRotations" });
 }
+
+namespace
+{
+/** A 64 x 64 plane with a Gaussian blob (sigma 5 px, peak 200) centred at (cx, cy). */
+itk::PlaneImage
+BlobPlane(double cx, double cy)
+{
+  itk::PlaneImage plane;
+  plane.Width = 64;
+  plane.Height = 64;
+  plane.Pixels.resize(64 * 64);
+  for (itk::SizeValueType y = 0; y < 64; ++y)
+  {
+    for (itk::SizeValueType x = 0; x < 64; ++x)
+    {
+      const double dx = static_cast<double>(x) - cx;
+      const double dy = static_cast<double>(y) - cy;
+      plane.Pixels[x + 64 * y] = static_cast<float>(200.0 * std::exp(-(dx * dx + dy * dy) / 50.0));
+    }
+  }
+  return plane;
+}
+
+/** A 64 x 64 field of one displacement everywhere. */
+itk::PlaneField
+ConstantField(float x, float y)
+{
+  itk::PlaneField field;
+  field.Width = 64;
+  field.Height = 64;
+  field.X.assign(64 * 64, x);
+  field.Y.assign(64 * 64, y);
+  return field;
+}
+} // namespace
+
+TEST(UnionOfSpheresCorrespondenceField, RefinementRecoversAShiftFromNoMotion)
+{
+  // B is A moved by (2, -1) px: about the blob the midpoint field is that move.
+  const itk::PlaneImage           a = BlobPlane(30.0, 33.0);
+  const itk::PlaneImage           b = BlobPlane(32.0, 32.0);
+  itk::PlaneField                 field = ConstantField(0.0f, 0.0f);
+  itk::CorrespondenceFieldOptions options;
+  options.Levels = 2;
+  options.Iterations = 50;
+  itk::RefineCorrespondenceField(a, b, options, field);
+  const std::size_t centre = 31 + 64 * 32;
+  EXPECT_NEAR(field.X[centre], 2.0, 0.15);
+  EXPECT_NEAR(field.Y[centre], -1.0, 0.15);
+}
+
+TEST(UnionOfSpheresCorrespondenceField, TryStillStartDropsAStartThatIsFartherOffThanNoMotion)
+{
+  // Two equal images and a start 3 px off everywhere: the still start explains them exactly, so
+  // with TryStillStart the field ends near zero; without, the flat parts keep the wrong start.
+  const itk::PlaneImage           image = BlobPlane(32.0, 32.0);
+  itk::CorrespondenceFieldOptions options;
+  options.Levels = 2;
+  itk::PlaneField kept = ConstantField(3.0f, 0.0f);
+  itk::RefineCorrespondenceField(image, image, options, kept);
+  options.TryStillStart = true;
+  itk::PlaneField tried = ConstantField(3.0f, 0.0f);
+  itk::RefineCorrespondenceField(image, image, options, tried);
+  double keptMean = 0.0;
+  double triedLargest = 0.0;
+  for (std::size_t p = 0; p < tried.X.size(); ++p)
+  {
+    keptMean += std::hypot(kept.X[p], kept.Y[p]) / static_cast<double>(kept.X.size());
+    triedLargest = std::max(triedLargest, std::hypot(static_cast<double>(tried.X[p]), static_cast<double>(tried.Y[p])));
+  }
+  EXPECT_GT(keptMean, 1.0);
+  EXPECT_LT(triedLargest, 1e-6);
+}
+
+TEST(UnionOfSpheresCorrespondenceField, FinestFieldSigmaLimitsOnlyTheFinestLevel)
+{
+  // One level: the limit is the smoothing there, so a limit of 2 px gives what FieldSigma 2 gives.
+  const itk::PlaneImage           a = BlobPlane(30.0, 33.0);
+  const itk::PlaneImage           b = BlobPlane(32.0, 32.0);
+  itk::CorrespondenceFieldOptions options;
+  options.Levels = 1;
+  options.FieldSigma = 6.0;
+  options.FinestFieldSigma = 2.0;
+  itk::PlaneField limited = ConstantField(0.0f, 0.0f);
+  itk::RefineCorrespondenceField(a, b, options, limited);
+  options.FieldSigma = 2.0;
+  options.FinestFieldSigma = 0.0;
+  itk::PlaneField plain = ConstantField(0.0f, 0.0f);
+  itk::RefineCorrespondenceField(a, b, options, plain);
+  EXPECT_EQ(limited.X, plain.X);
+  EXPECT_EQ(limited.Y, plain.Y);
+  // A limit above FieldSigma changes nothing.
+  options.FinestFieldSigma = 5.0;
+  itk::PlaneField above = ConstantField(0.0f, 0.0f);
+  itk::RefineCorrespondenceField(a, b, options, above);
+  EXPECT_EQ(above.X, plain.X);
+}

@@ -465,6 +465,10 @@ TEST(UnionOfSpheresSliceInterpolation, BadInputThrows)
   filter->SetInput(withNaN);
   UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(filter->Update()); },
                                                               "is not finite (nan)");
+  // Also where no union would meet the voxel: the fields from no motion.
+  filter->SetUseSphereSamples(false);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>([&] { static_cast<void>(filter->Update()); },
+                                                              "voxel [3, 3, 1] of the input is not finite (nan)");
 }
 
 namespace
@@ -617,7 +621,11 @@ TEST(UnionOfSpheresSliceInterpolation, BasicObjectMethodsPrintEveryOption)
                                                  "MatchingOptions: PositionWeight",
                                                  "FieldOptions: FitSigma",
                                                  "FieldSmoothingScale: ",
+                                                 "FinestFieldSigma 2",
+                                                 "TryStillStart 1",
                                                  "ModelShrinkFactor: ",
+                                                 "MaximumModelSize: 64",
+                                                 "UseSphereSamples: 1",
                                                  "KeepCorrespondenceFields: " });
   UnionOfSpheresTest::ExpectBasicObjectMethods(ColourSlices::New().GetPointer(),
                                                "UnionOfSpheresColorSliceInterpolationImageFilter",
