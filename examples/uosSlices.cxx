@@ -680,43 +680,52 @@ Slices(int argc, char ** argv)
     return ColourSlices(args);
   }
   CheckImageFits(args, args.Positionals()[0], sizeof(Volume::PixelType));
-  const VolumeIO::VolumeFile input = VolumeIO::ReadVolume(args.Positionals()[0]);
-  auto                       filter = MakeSliceFilter(args, input.Image);
+  VolumeIO::VolumeFile input = VolumeIO::ReadVolume(args.Positionals()[0]);
+  auto                 filter = MakeSliceFilter(args, input.Image);
   SetSliceFactor(args, filter);
   CheckSliceRequest(args, filter);
   Stopwatch watch;
   filter->Update();
-  const double   seconds = watch.Seconds();
-  const Volume * output = filter->GetOutput();
-  // DICOM slices along the slice axis that are input slices are acquired; the others are made.
-  std::vector<bool> acquired(output->GetLargestPossibleRegion().GetSize(2), false);
-  for (std::size_t k = 0; filter->GetSliceAxis() == 2 && k < acquired.size(); k += filter->GetSliceFactor())
-  {
-    acquired[k] = true;
-  }
-  VolumeIO::WriteVolume(output, args.Positionals()[1], input.Component, input.Tags, acquired);
-
-  Json         json;
-  const auto & inSize = input.Image->GetLargestPossibleRegion().GetSize();
-  const auto & outSize = output->GetLargestPossibleRegion().GetSize();
+  const double       seconds = watch.Seconds();
+  const unsigned int axis = filter->GetSliceAxis();
+  const auto         factor = filter->GetSliceFactor();
+  Volume::Pointer    output = filter->GetOutput();
+  const auto         inSize = input.Image->GetLargestPossibleRegion().GetSize();
+  const auto         outSize = output->GetLargestPossibleRegion().GetSize();
+  Json               json;
   json.AddRaw("input_size",
               "[" + std::to_string(inSize[0]) + ", " + std::to_string(inSize[1]) + ", " + std::to_string(inSize[2]) +
                 "]");
   json.AddRaw("output_size",
               "[" + std::to_string(outSize[0]) + ", " + std::to_string(outSize[1]) + ", " + std::to_string(outSize[2]) +
                 "]");
-  json.Add("factor", filter->GetSliceFactor());
-  json.Add("output_spacing", output->GetSpacing()[filter->GetSliceAxis()]);
+  json.Add("factor", factor);
+  json.Add("output_spacing", output->GetSpacing()[axis]);
   json.Add("slice_models", static_cast<double>(filter->GetNumberOfSliceModels()));
   json.Add("seconds", seconds);
   json.Add("model_seconds", filter->GetModelSeconds());
   json.Add("match_seconds", filter->GetMatchSeconds());
   json.Add("field_seconds", filter->GetFieldSeconds());
   json.Add("render_seconds", filter->GetRenderSeconds());
+  // The input is not needed for writing (unless for the sagittal view): freed first, so that the
+  // written copy of the output does not add to it.
+  output->DisconnectPipeline();
+  filter = nullptr;
+  if (!args.Has("sagittal"))
+  {
+    input.Image = nullptr;
+  }
+  // DICOM slices along the slice axis that are input slices are acquired; the others are made.
+  std::vector<bool> acquired(outSize[2], false);
+  for (std::size_t k = 0; axis == 2 && k < acquired.size(); k += factor)
+  {
+    acquired[k] = true;
+  }
+  VolumeIO::WriteVolume(output, args.Positionals()[1], input.Component, input.Tags, acquired);
   json.Add("peak_mb", PeakMemoryMB());
   if (args.Has("sagittal"))
   {
-    const unsigned int across = filter->GetSliceAxis() == 0 ? 1 : 0;
+    const unsigned int across = axis == 0 ? 1 : 0;
     const auto         linear = LinearOnto(input.Image, output);
     const auto         middle =
       output->GetLargestPossibleRegion().GetIndex(across) + static_cast<itk::IndexValueType>(outSize[across] / 2);
