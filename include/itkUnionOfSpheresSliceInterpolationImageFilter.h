@@ -24,6 +24,7 @@
 #include "itkUnionOfSpheresInterpolation.h"
 #include "itkUnionOfSpheresImageStages.h"
 #include <array>
+#include <map>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -342,6 +343,11 @@ private:
   /** Grey mode, CorrespondenceField: the binning of a slice of this size before it becomes a union. */
   unsigned int
   ModelShrinkFactorFor(const typename SliceImageType::SizeType & size) const;
+  /** The models of slices, by slice index, that a run keeps while later pairs need them. */
+  using SliceModels = std::map<IndexValueType, std::unique_ptr<SliceModel>>;
+  /** Builds the models of `slices` that `models` lacks (each once, in parallel) and adds them. */
+  void
+  AddSliceModels(const std::vector<IndexValueType> & slices, double lo, double hi, SliceModels & models);
   std::unique_ptr<SliceModel>
   BuildSliceModel(IndexValueType slice, double lo, double hi, StageSeconds & seconds) const;
   /** Copies the input slices of `input` that fall in the requested region of `output`. */

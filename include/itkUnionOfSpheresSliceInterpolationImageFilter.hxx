@@ -302,6 +302,30 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::BuildSli
 
 template <typename TInputImage, typename TOutputImage>
 void
+UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::AddSliceModels(
+  const std::vector<IndexValueType> & slices, double lo, double hi, SliceModels & models)
+{
+  std::vector<IndexValueType> missing;
+  for (const IndexValueType slice : slices)
+  {
+    if (models.find(slice) == models.end() && std::find(missing.begin(), missing.end(), slice) == missing.end())
+    {
+      missing.push_back(slice);
+    }
+  }
+  std::vector<std::unique_ptr<SliceModel>> built(missing.size());
+  this->RunInParallel(missing.size(), [&](SizeValueType j, StageSeconds & stage) {
+    built[j] = this->BuildSliceModel(missing[j], lo, hi, stage);
+  });
+  for (std::size_t j = 0; j < missing.size(); ++j)
+  {
+    models[missing[j]] = std::move(built[j]);
+  }
+  m_NumberOfSliceModels += missing.size();
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::CopyInputSlices(const InputImageType * input,
                                                                                         OutputImageType * output) const
 {
@@ -632,31 +656,20 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
   const IndexValueType lastField = std::min(lastPair, pairs.back() + reach);
   const auto           window = static_cast<IndexValueType>(std::max(1u, this->GetNumberOfWorkUnits()));
 
-  std::vector<PlaneField>                               fields(static_cast<std::size_t>(lastField - firstField + 1));
-  std::map<IndexValueType, std::unique_ptr<SliceModel>> models;
-  std::map<IndexValueType, PlaneImage>                  planes;
-  std::size_t                                           rendered = 0;
-  IndexValueType                                        released = firstField;
+  std::vector<PlaneField>              fields(static_cast<std::size_t>(lastField - firstField + 1));
+  SliceModels                          models;
+  std::map<IndexValueType, PlaneImage> planes;
+  std::size_t                          rendered = 0;
+  IndexValueType                       released = firstField;
   for (IndexValueType begin = firstField; begin <= lastField; begin += window)
   {
     const IndexValueType        end = std::min(lastField, begin + window - 1);
-    std::vector<IndexValueType> missing;
+    std::vector<IndexValueType> slices;
     for (IndexValueType slice = begin; slice <= end + 1; ++slice)
     {
-      if (models.find(slice) == models.end())
-      {
-        missing.push_back(slice);
-      }
+      slices.push_back(slice);
     }
-    std::vector<std::unique_ptr<SliceModel>> built(missing.size());
-    this->RunInParallel(missing.size(), [&](SizeValueType j, StageSeconds & stage) {
-      built[j] = this->BuildSliceModel(missing[j], lo, hi, stage);
-    });
-    for (std::size_t j = 0; j < missing.size(); ++j)
-    {
-      models[missing[j]] = std::move(built[j]);
-    }
-    m_NumberOfSliceModels += missing.size();
+    this->AddSliceModels(slices, lo, hi, models);
     this->RunInParallel(static_cast<std::size_t>(end - begin + 1), [&](SizeValueType j, StageSeconds & stage) {
       const IndexValueType field = begin + static_cast<IndexValueType>(j);
       fields[static_cast<std::size_t>(field - firstField)] =
@@ -920,31 +933,18 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
 {
   // Groups of as many pairs as work units: the group's missing slice models are built in parallel,
   // then its pairs are interpolated in parallel; models no later pair needs are released.
-  const auto groupSize = static_cast<std::size_t>(std::max(1u, this->GetNumberOfWorkUnits()));
-  std::map<IndexValueType, std::unique_ptr<SliceModel>> models;
+  const auto  groupSize = static_cast<std::size_t>(std::max(1u, this->GetNumberOfWorkUnits()));
+  SliceModels models;
   for (std::size_t group = 0; group < pairs.size(); group += groupSize)
   {
     const std::size_t           groupEnd = std::min(pairs.size(), group + groupSize);
-    std::vector<IndexValueType> missing;
+    std::vector<IndexValueType> slices;
     for (std::size_t p = group; p < groupEnd; ++p)
     {
-      for (const IndexValueType slice : { pairs[p], pairs[p] + 1 })
-      {
-        if (models.find(slice) == models.end() && std::find(missing.begin(), missing.end(), slice) == missing.end())
-        {
-          missing.push_back(slice);
-        }
-      }
+      slices.push_back(pairs[p]);
+      slices.push_back(pairs[p] + 1);
     }
-    std::vector<std::unique_ptr<SliceModel>> built(missing.size());
-    this->RunInParallel(missing.size(), [&](SizeValueType j, StageSeconds & stage) {
-      built[j] = this->BuildSliceModel(missing[j], lo, hi, stage);
-    });
-    for (std::size_t j = 0; j < missing.size(); ++j)
-    {
-      models[missing[j]] = std::move(built[j]);
-    }
-    m_NumberOfSliceModels += missing.size();
+    this->AddSliceModels(slices, lo, hi, models);
     this->RunInParallel(groupEnd - group, [&](SizeValueType j, StageSeconds & stage) {
       const IndexValueType pair = pairs[group + j];
       this->InterpolatePair(*models.at(pair), *models.at(pair + 1), pair, stage);
