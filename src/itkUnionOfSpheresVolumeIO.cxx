@@ -624,43 +624,70 @@ CheckTextHeaderGeometry(const std::string & path, const std::vector<std::string>
   }
 }
 
+/** The 348 bytes of a NIfTI-1 or Analyze 7.5 header, read with gzread (which reads .nii, .nii.gz and
+ * .hdr alike), in either byte order. */
+class NiftiHeader
+{
+public:
+  explicit NiftiHeader(const std::string & path)
+  {
+    const gzFile file = gzopen(path.c_str(), "rb");
+    if (!file)
+    {
+      return;
+    }
+    const int read = gzread(file, m_Bytes, Size);
+    gzclose(file);
+    // A big-endian header reads its size, 348, only with its bytes swapped.
+    std::int32_t declaredSize = 0;
+    std::memcpy(&declaredSize, m_Bytes, sizeof(declaredSize));
+    m_Swapped = declaredSize != Size;
+    m_Valid = read == Size && this->At<std::int32_t>(0) == Size;
+  }
+
+  /** Whether the file starts with such a header. */
+  bool
+  IsValid() const
+  {
+    return m_Valid;
+  }
+
+  /** The value at byte `offset`, in the header's byte order. */
+  template <typename T>
+  T
+  At(std::size_t offset) const
+  {
+    unsigned char bytes[sizeof(T)];
+    for (std::size_t k = 0; k < sizeof(T); ++k)
+    {
+      bytes[k] = m_Bytes[offset + (m_Swapped ? sizeof(T) - 1 - k : k)];
+    }
+    T value;
+    std::memcpy(&value, bytes, sizeof(T));
+    return value;
+  }
+
+private:
+  static constexpr int Size = 348;
+  unsigned char        m_Bytes[Size]{};
+  bool                 m_Swapped{ false };
+  bool                 m_Valid{ false };
+};
+
 /** ITK's NIfTI reader takes a voxel size (pixdim) of nan, inf or 0 as 1 mm; the header is read for
- * it here (gzread reads .nii and .nii.gz alike). */
+ * it here. */
 void
 CheckNiftiVoxelSize(const std::string & path)
 {
-  constexpr int headerSize = 348;
-  unsigned char header[headerSize]{};
-  const gzFile  file = gzopen(path.c_str(), "rb");
-  if (!file)
-  {
-    return;
-  }
-  const int read = gzread(file, header, headerSize);
-  gzclose(file);
-  // A big-endian header reads its size, 348, only with its bytes swapped.
-  std::int32_t declaredSize = 0;
-  std::memcpy(&declaredSize, header, sizeof(declaredSize));
-  const bool swapped = declaredSize != headerSize;
-  const auto bytesAt = [&header, swapped](std::size_t offset, std::size_t size, void * value) {
-    unsigned char bytes[4];
-    for (std::size_t k = 0; k < size; ++k)
-    {
-      bytes[k] = header[offset + (swapped ? size - 1 - k : k)];
-    }
-    std::memcpy(value, bytes, size);
-  };
-  bytesAt(0, 4, &declaredSize);
-  if (read != headerSize || declaredSize != headerSize)
+  const NiftiHeader header(path);
+  if (!header.IsValid())
   {
     return; // not NIfTI-1: ITK's reader says what it is
   }
-  std::int16_t dimensions = 0;
-  bytesAt(40, 2, &dimensions);
+  const auto dimensions = header.At<std::int16_t>(40);
   for (std::int16_t d = 1; d <= std::min<std::int16_t>(dimensions, 3); ++d)
   {
-    float voxelSize = 0.0f;
-    bytesAt(76 + 4 * static_cast<std::size_t>(d), 4, &voxelSize);
+    const auto voxelSize = header.At<float>(76 + 4 * static_cast<std::size_t>(d));
     if (!std::isfinite(voxelSize) || voxelSize == 0.0f)
     {
       std::ostringstream value;
@@ -869,21 +896,38 @@ CheckPixelBytes(const ImageIOBase & io, const std::string & path)
 {
   std::uint64_t claimed = io.GetImageSizeInBytes();
   std::uint64_t held = claimed;
-  if (EndsWith(path, ".gz"))
+  if (EndsWith(path, ".nii") || EndsWith(path, ".nii.gz") || EndsWith(path, ".hdr"))
+  {
+    // A NIfTI file, or an Analyze or NIfTI pair (the pixels in the .img or .img.gz beside the .hdr),
+    // from vox_offset on. ITK reads a scaled file (scl_slope) as floats: the file holds its own
+    // datatype, whose bits per voxel (bitpix, all components) the header gives.
+    const NiftiHeader header(path);
+    const std::string pairedPixels = path.substr(0, path.size() - 4) + ".img";
+    if (EndsWith(path, ".nii.gz"))
+    {
+      held = InflatedSize(path);
+    }
+    else if (EndsWith(path, ".nii"))
+    {
+      held = itksys::SystemTools::FileLength(path);
+    }
+    else
+    {
+      held = itksys::SystemTools::FileExists(pairedPixels)           ? itksys::SystemTools::FileLength(pairedPixels)
+             : itksys::SystemTools::FileExists(pairedPixels + ".gz") ? InflatedSize(pairedPixels + ".gz")
+                                                                     : 0;
+    }
+    if (header.IsValid())
+    {
+      const auto bitsPerVoxel = header.At<std::int16_t>(72);
+      const auto offset = static_cast<std::uint64_t>(std::max(0.0f, header.At<float>(108)));
+      claimed = bitsPerVoxel > 0 ? io.GetImageSizeInPixels() * static_cast<std::uint64_t>(bitsPerVoxel) / 8 : claimed;
+      held = held > offset ? held - offset : 0;
+    }
+  }
+  else if (EndsWith(path, ".gz"))
   {
     held = InflatedSize(path);
-  }
-  else if (EndsWith(path, ".nii"))
-  {
-    held = itksys::SystemTools::FileLength(path);
-  }
-  else if (EndsWith(path, ".hdr"))
-  {
-    // A NIfTI or Analyze pair: the pixels are in the .img (or .img.gz) beside the header.
-    const std::string pixels = path.substr(0, path.size() - 4) + ".img";
-    held = itksys::SystemTools::FileExists(pixels)           ? itksys::SystemTools::FileLength(pixels)
-           : itksys::SystemTools::FileExists(pixels + ".gz") ? InflatedSize(pixels + ".gz")
-                                                             : 0;
   }
   else if (EndsWith(path, ".mha") || EndsWith(path, ".mhd"))
   {

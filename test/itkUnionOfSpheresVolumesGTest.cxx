@@ -28,6 +28,7 @@
 #include "itkUnionOfSpheresVolumeIO.h"
 #include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
+#include <filesystem>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -353,4 +354,41 @@ TEST(UnionOfSpheresVolumes, NiftiVoxelSizeThatIsNotFiniteIsRefused)
                                                                                            : "inf") +
                                                                   " along axis 0 in its header (pixdim)");
   }
+}
+
+TEST(UnionOfSpheresVolumes, ScaledNiftiIsReadByItsOwnDatatype)
+{
+  // int16 voxels of 7 with scl_slope 2 (ITK reads them as floats, 14): a whole file, not one cut short.
+  const auto write = [](const std::string & path, float slope, float intercept) {
+    char               header[352] = {};
+    const std::int32_t headerSize = 348;
+    std::memcpy(header, &headerSize, sizeof(headerSize));
+    const std::int16_t dimensions[8] = { 3, 4, 4, 3, 1, 1, 1, 1 };
+    std::memcpy(header + 40, dimensions, sizeof(dimensions));
+    const std::int16_t shortType[2] = { 4, 16 }; // datatype INT16, bits per pixel
+    std::memcpy(header + 70, shortType, sizeof(shortType));
+    const float pixdim[8] = { 1.0f, 1.0f, 1.0f, 2.0f, 1.0f, 1.0f, 1.0f, 1.0f };
+    std::memcpy(header + 76, pixdim, sizeof(pixdim));
+    const float dataOffset = 352.0f;
+    std::memcpy(header + 108, &dataOffset, sizeof(dataOffset));
+    std::memcpy(header + 112, &slope, sizeof(slope));
+    std::memcpy(header + 116, &intercept, sizeof(intercept));
+    std::memcpy(header + 344, "n+1", 4);
+    std::ofstream file(path, std::ios::binary);
+    file.write(header, sizeof(header));
+    const std::vector<std::int16_t> pixels(4 * 4 * 3, 7);
+    file.write(reinterpret_cast<const char *>(pixels.data()), static_cast<std::streamsize>(pixels.size() * 2));
+  };
+  const std::string directory = ScratchDirectory("nifti-scaled");
+  itksys::SystemTools::MakeDirectory(directory);
+  write(directory + "/scaled.nii", 2.0f, 0.0f);
+  const VolumeIO::VolumeFile scaled = VolumeIO::ReadVolume(directory + "/scaled.nii");
+  EXPECT_FLOAT_EQ(scaled.Image->GetPixel({ { 1, 2, 1 } }), 14.0f);
+  write(directory + "/intercept.nii", 0.0f, 5.0f);
+  EXPECT_NO_THROW(static_cast<void>(VolumeIO::ReadVolume(directory + "/intercept.nii")));
+  // Cut short in its own datatype, it is still refused.
+  itksys::SystemTools::CopyFileAlways(directory + "/scaled.nii", directory + "/cut.nii");
+  std::filesystem::resize_file(directory + "/cut.nii", 352 + 2 * 40);
+  UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
+    [&] { static_cast<void>(VolumeIO::ReadVolume(directory + "/cut.nii")); }, "is cut short");
 }
