@@ -88,6 +88,23 @@ if(BUILD_TESTING)
     "$<TARGET_FILE:uos> spheres ${in}/ShapeC.png s.vtk --sphericity 0")
   uos_refusal(RegisterTrimOutOfRange "--trim takes a number in \\[0, 0.9\\], not 1"
     "$<TARGET_FILE:uos> register ${in}/ShapeC.png ${in}/ShapeCircle.png --transform rigid --trim 1")
+  # Options given twice or empty were taken silently (the last value, or 0); evaluate ignored --factor.
+  uos_refusal(RepeatedOption "option --factor is given twice; give it once"
+    "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --factor 3")
+  uos_refusal(EmptyOptionValue "option --axis needs a value, not an empty one"
+    "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --axis ''")
+  uos_refusal(EmptyOptionValueAfterEquals "option --axis needs a value, not an empty one"
+    "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --axis=")
+  uos_refusal(FlagWithAValue "option --json is a flag and takes no value"
+    "$<TARGET_FILE:uos> slices ${in}/KmeansTest_T1UCharRaw.nii.gz out.mha --factor 2 --json=1")
+  uos_refusal(EvaluateTakesNoFactor "the leave-out test sets the slice factor itself \\(--keep K\\)"
+    "$<TARGET_FILE:uos> evaluate ${in}/KmeansTest_T1UCharRaw.nii.gz --keep 2 --factor 2")
+  # libpng aborted the process on a width of 0 in the PNG header.
+  uos_refusal(PngOfWidthZero "z.png is damaged: its PNG header \\(IHDR\\) gives a width of 0 pixels"
+    "cp ${in}/FatMRISlice.png z.png && printf '\\000\\000\\000\\000' | dd of=z.png bs=1 seek=16 conv=notrunc 2>/dev/null && $<TARGET_FILE:uos> spheres z.png s.vtk")
+  add_test(NAME uos.slices.OptionValueAfterEquals
+    COMMAND uos slices ${in}/KmeansTest_T1UCharRaw.nii.gz ${CMAKE_CURRENT_BINARY_DIR}/uos-equals.mha --factor=2 --axis=2)
+  set_tests_properties(uos.slices.OptionValueAfterEquals PROPERTIES PASS_REGULAR_EXPRESSION "factor: 2")
   # libpng aborted the process on a PNG cut in its header chunks; ITK's JPEG reader crashed on a
   # JPEG of 20 bytes and read one cut in its image data as if whole.
   uos_refusal(PngCutInItsHeader "cuthead.png is cut short or damaged: its PNG chunk 'PLTE' at byte 33 claims 768 bytes, and 15 remain"

@@ -71,20 +71,33 @@ Arguments::Arguments(int argc, char ** argv, int first, OptionTable table)
     const std::string word = argv[i];
     if (word.size() > 2 && word.compare(0, 2, "--") == 0)
     {
-      const std::string name = word.substr(2);
+      // --name value, or --name=value.
+      const std::size_t equals = word.find('=');
+      const std::string name = word.substr(2, equals == std::string::npos ? std::string::npos : equals - 2);
       const bool        isFlag = InTable(commonOptions, name, true) || InTable(m_Table, name, true);
+      if (m_Options.count(name) != 0)
+      {
+        throw std::invalid_argument("option --" + name + " is given twice; give it once");
+      }
       if (isFlag)
       {
+        if (equals != std::string::npos)
+        {
+          throw std::invalid_argument("option --" + name + " is a flag and takes no value");
+        }
         m_Options[name] = "";
+        continue;
       }
-      else if (i + 1 < argc)
-      {
-        m_Options[name] = argv[++i];
-      }
-      else
+      if (equals == std::string::npos && i + 1 >= argc)
       {
         throw std::invalid_argument("option --" + name + " needs a value");
       }
+      const std::string value = equals == std::string::npos ? std::string(argv[++i]) : word.substr(equals + 1);
+      if (value.empty())
+      {
+        throw std::invalid_argument("option --" + name + " needs a value, not an empty one");
+      }
+      m_Options[name] = value;
     }
     else
     {

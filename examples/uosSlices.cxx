@@ -826,6 +826,11 @@ ScoreRebuiltSlices(const Volume * truth, unsigned int axis, itk::IndexValueType 
 LeaveOutSeconds
 LeaveOut(const Arguments & args, const Volume * truth, itk::IndexValueType factor, Json & json)
 {
+  if (args.Has("factor") || args.Has("spacing"))
+  {
+    throw std::invalid_argument("the leave-out test sets the slice factor itself (--keep K): --factor and --spacing "
+                                "are for uos slices");
+  }
   auto           filter = MakeSliceFilter(args, truth);
   const unsigned axis = filter->GetSliceAxis();
   const bool     labels = filter->GetLabelMode();

@@ -735,6 +735,23 @@ CheckPngChunks(const std::string & path)
     {
       return;
     }
+    if (type == "IHDR" && length >= 8)
+    {
+      // libpng aborts the process on a width or height of 0 (its limit is 2^31 - 1).
+      unsigned char extent[8] = {};
+      file.read(reinterpret_cast<char *>(extent), sizeof(extent));
+      for (const unsigned int d : { 0u, 1u })
+      {
+        const std::uint64_t pixels = (std::uint64_t{ extent[4 * d] } << 24) |
+                                     (std::uint64_t{ extent[4 * d + 1] } << 16) |
+                                     (std::uint64_t{ extent[4 * d + 2] } << 8) | std::uint64_t{ extent[4 * d + 3] };
+        if (pixels == 0 || pixels > 0x7fffffffu)
+        {
+          Fail(path + " is damaged: its PNG header (IHDR) gives a " + (d == 0 ? "width" : "height") + " of " +
+               std::to_string(pixels) + " pixels");
+        }
+      }
+    }
     at += 12 + length;
   }
 }
