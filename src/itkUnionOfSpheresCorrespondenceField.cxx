@@ -1040,8 +1040,8 @@ RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const Corr
   const auto & coarsest = pyramid.back().first;
   Grid         vx = Rescale(ux, coarsest.Width, coarsest.Height, 1.0 / coarsestFactor);
   Grid         vy = Rescale(uy, coarsest.Width, coarsest.Height, 1.0 / coarsestFactor);
-  // The sphere samples' start against no motion: both refined on the coarsest level, and the
-  // finer levels go on from the one that leaves the images closer there.
+  // The given start (the sphere samples' fit) against no motion: both refined on the coarsest
+  // level, and the finer levels go on from the one that explains the images there.
   const std::size_t coarsestLevel = pyramid.size() - 1;
   const bool        compareStarts =
     options.TryStillStart && (std::any_of(field.X.begin(), field.X.end(), [](float v) { return v != 0.0f; }) ||
@@ -1057,7 +1057,9 @@ RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const Corr
     Grid         stillY(coarsest.Width, coarsest.Height);
     RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), vx, vy);
     RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), stillX, stillY);
-    if (MismatchAlong(coarsest, coarseB, stillX, stillY) < MismatchAlong(coarsest, coarseB, vx, vy))
+    // No motion is the simpler explanation: the given start is kept only where it explains the
+    // images clearly better (10% less mismatch).
+    if (0.9 * MismatchAlong(coarsest, coarseB, stillX, stillY) < MismatchAlong(coarsest, coarseB, vx, vy))
     {
       vx = std::move(stillX);
       vy = std::move(stillY);

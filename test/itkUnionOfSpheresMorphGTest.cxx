@@ -873,6 +873,34 @@ TEST(UnionOfSpheresCorrespondenceField, TryStillStartDropsAStartThatIsFartherOff
   EXPECT_LT(triedLargest, 1e-6);
 }
 
+TEST(UnionOfSpheresCorrespondenceField, TryStillStartKeepsAStartThatExplainsAFarMove)
+{
+  // A bright bar 2 px wide moved 8 px, four times its width: from no motion the refinement finds
+  // no overlap to pull on; the right start explains the images far better, so it is kept.
+  const auto bar = [](itk::SizeValueType left) {
+    itk::PlaneImage plane = BlobPlane(0.0, 0.0);
+    std::fill(plane.Pixels.begin(), plane.Pixels.end(), 0.0f);
+    for (itk::SizeValueType y = 8; y < 56; ++y)
+    {
+      plane.Pixels[left + 64 * y] = 200.0f;
+      plane.Pixels[left + 1 + 64 * y] = 200.0f;
+    }
+    return plane;
+  };
+  const itk::PlaneImage           a = bar(24);
+  const itk::PlaneImage           b = bar(32);
+  itk::CorrespondenceFieldOptions options;
+  options.Levels = 2;
+  options.TryStillStart = true;
+  itk::PlaneField fromStart = ConstantField(8.0f, 0.0f);
+  itk::RefineCorrespondenceField(a, b, options, fromStart);
+  itk::PlaneField fromStill = ConstantField(0.0f, 0.0f);
+  itk::RefineCorrespondenceField(a, b, options, fromStill);
+  const std::size_t middle = 29 + 64 * 32; // between the bar in A and in B
+  EXPECT_NEAR(fromStart.X[middle], 8.0, 0.5);
+  EXPECT_LT(std::abs(fromStill.X[middle]), 2.0);
+}
+
 TEST(UnionOfSpheresCorrespondenceField, FinestFieldSigmaLimitsOnlyTheFinestLevel)
 {
   // One level: the limit is the smoothing there, so a limit of 2 px gives what FieldSigma 2 gives.
