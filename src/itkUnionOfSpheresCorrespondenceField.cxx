@@ -19,7 +19,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -131,15 +130,21 @@ CubicConvolutionAt(const float * values, long width, long height, double x, doub
   return sum;
 }
 
-/** How a render samples its images: bilinearly, or by cubic convolution. */
-std::function<double(const std::vector<float> &, double, double)>
-ImageSampler(long width, long height, bool cubic)
+/** How a render samples its images: bilinearly, or by cubic convolution. A plain object, not a
+ * std::function, so that the render's inner loop calls it inline. */
+struct ImageSampler
 {
-  return [width, height, cubic](const std::vector<float> & values, double x, double y) {
-    return cubic ? CubicConvolutionAt(values.data(), width, height, x, y)
-                 : BilinearAt(values.data(), width, height, x, y);
-  };
-}
+  long Width{ 0 };
+  long Height{ 0 };
+  bool Cubic{ false };
+
+  double
+  operator()(const std::vector<float> & values, double x, double y) const
+  {
+    return Cubic ? CubicConvolutionAt(values.data(), Width, Height, x, y)
+                 : BilinearAt(values.data(), Width, Height, x, y);
+  }
+};
 
 double
 Grid::Sample(double x, double y) const
@@ -915,7 +920,7 @@ RenderAlongMotion(const PlaneImage & a, const PlaneImage & b, const PlaneMotion 
   const long         width = static_cast<long>(a.Width);
   const long         height = static_cast<long>(a.Height);
   const PlaneField & residual = motion.Residual;
-  const auto         sampleImage = ImageSampler(width, height, cubicSampling);
+  const auto         sampleImage = ImageSampler{ width, height, cubicSampling };
   return MakePlane(a.Width, a.Height, [&](long x, long y, std::size_t) {
     // p at t came from G_t^-1(p) in A, which G carries to q in B's frame.
     const double p[2] = { static_cast<double>(x), static_cast<double>(y) };
@@ -1103,7 +1108,7 @@ RenderAlongField(const PlaneImage & a, const PlaneImage & b, const PlaneField & 
   const auto sample = [width, height](const std::vector<float> & values, double x, double y) {
     return BilinearAt(values.data(), width, height, x, y);
   };
-  const auto sampleImage = ImageSampler(width, height, cubicSampling);
+  const auto sampleImage = ImageSampler{ width, height, cubicSampling };
   // Catmull-Rom weights of the four samples at t (before, A, B, after).
   const double t2 = t * t;
   const double t3 = t2 * t;
