@@ -675,18 +675,22 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
       fields[static_cast<std::size_t>(field - firstField)] =
         this->CorrespondenceFieldOf(*models.at(field), *models.at(field + 1), stage);
     });
-    // Only slice end + 1 serves a later field; the render needs the others' pixels alone.
+    // Only slice end + 1 serves a later field (and keeps its pixels in its model); the render needs
+    // the others' pixels alone.
     for (auto it = models.begin(); it != models.end();)
     {
       if (it->first == end + 1)
       {
-        planes[it->first] = it->second->Plane;
         ++it;
         continue;
       }
       planes[it->first] = std::move(it->second->Plane);
       it = models.erase(it);
     }
+    const auto planeOf = [&](IndexValueType slice) -> const PlaneImage & {
+      const auto model = models.find(slice);
+      return model != models.end() ? model->second->Plane : planes.at(slice);
+    };
 
     // The pairs whose fields (and, for the cubic, their neighbours') are all there.
     const IndexValueType        ready = end == lastField ? lastField : end - reach;
@@ -699,7 +703,7 @@ UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::Interpol
       now,
       firstField,
       lastField,
-      [&](IndexValueType slice) -> const PlaneImage & { return planes.at(slice); },
+      planeOf,
       [&](IndexValueType pair) -> const PlaneField & { return fields[static_cast<std::size_t>(pair - firstField)]; },
       this->GetOutput());
     // A later pair q reaches back to plane and field q - reach.
