@@ -116,15 +116,22 @@ CubicConvolutionAt(const float * values, long width, long height, double x, doub
     d = std::abs(d);
     return d <= 1.0 ? (1.5 * d - 2.5) * d * d + 1.0 : (d < 2.0 ? ((-0.5 * d + 2.5) * d - 4.0) * d + 2.0 : 0.0);
   };
+  // The four column weights and columns serve all four rows.
+  double weightsX[4];
+  long   columns[4];
+  for (long i = -1; i <= 2; ++i)
+  {
+    weightsX[i + 1] = kernel(static_cast<double>(i) - fx);
+    columns[i + 1] = std::min(std::max(x0 + i, 0L), width - 1);
+  }
   double sum = 0.0;
   for (long j = -1; j <= 2; ++j)
   {
-    const long   row = std::min(std::max(y0 + j, 0L), height - 1);
-    const double weightY = kernel(static_cast<double>(j) - fy);
-    for (long i = -1; i <= 2; ++i)
+    const float * row = values + width * std::min(std::max(y0 + j, 0L), height - 1);
+    const double  weightY = kernel(static_cast<double>(j) - fy);
+    for (long i = 0; i < 4; ++i)
     {
-      const long column = std::min(std::max(x0 + i, 0L), width - 1);
-      sum += weightY * kernel(static_cast<double>(i) - fx) * values[column + width * row];
+      sum += weightY * weightsX[i] * row[columns[i]];
     }
   }
   return sum;
