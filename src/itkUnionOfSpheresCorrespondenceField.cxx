@@ -576,16 +576,63 @@ Gradient(const Grid & image, Grid & dx, Grid & dy)
   }
 }
 
+/** An image's value and gradient at one pixel, side by side: the demons step reads all three at
+ * the same four corners, so they share one cache line. */
+struct alignas(16) Texel
+{
+  /** Value, d/dx, d/dy, and 0 (the padding that makes a texel one 4-float vector). */
+  float Channels[4];
+};
+
+std::vector<Texel>
+TexelsOf(const Grid & image)
+{
+  Grid dx;
+  Grid dy;
+  Gradient(image, dx, dy);
+  std::vector<Texel> texels(image.Values.size());
+  for (std::size_t p = 0; p < texels.size(); ++p)
+  {
+    texels[p] = { { image.Values[p], dx.Values[p], dy.Values[p], 0.0f } };
+  }
+  return texels;
+}
+
+/** The bilinear value and gradient at (x, y) (clamped at the border), in floats: the demons step's
+ * inner loop, a tenth quicker than three BilinearSite::Of() in doubles. */
+inline Texel
+TexelAt(const Texel * texels, long width, long height, float x, float y)
+{
+  x = std::min(std::max(x, 0.0f), static_cast<float>(width - 1));
+  y = std::min(std::max(y, 0.0f), static_cast<float>(height - 1));
+  const long    x0 = std::min(static_cast<long>(x), std::max(0L, width - 2));
+  const long    y0 = std::min(static_cast<long>(y), std::max(0L, height - 2));
+  const long    stepX = x0 + 1 < width ? 1 : 0;
+  const long    stepY = y0 + 1 < height ? width : 0;
+  const float   fx = x - static_cast<float>(x0);
+  const float   fy = y - static_cast<float>(y0);
+  const Texel & t00 = texels[x0 + width * y0];
+  const Texel & t10 = (&t00)[stepX];
+  const Texel & t01 = (&t00)[stepY];
+  const Texel & t11 = (&t00)[stepX + stepY];
+  const float   w00 = (1.0f - fx) * (1.0f - fy);
+  const float   w10 = fx * (1.0f - fy);
+  const float   w01 = (1.0f - fx) * fy;
+  const float   w11 = fx * fy;
+  Texel         mixed;
+  for (unsigned int c = 0; c < 4; ++c)
+  {
+    mixed.Channels[c] = w00 * t00.Channels[c] + w10 * t10.Channels[c] + w01 * t01.Channels[c] + w11 * t11.Channels[c];
+  }
+  return mixed;
+}
+
 /** Symmetric demons iterations on one pyramid level. */
 void
 RefineLevel(const Grid & a, const Grid & b, unsigned int iterations, double fieldSigma, Grid & ux, Grid & uy)
 {
-  Grid ax;
-  Grid ay;
-  Grid bx;
-  Grid by;
-  Gradient(a, ax, ay);
-  Gradient(b, bx, by);
+  const std::vector<Texel> texelsA = TexelsOf(a);
+  const std::vector<Texel> texelsB = TexelsOf(b);
   const auto [aLow, aHigh] = std::minmax_element(a.Values.begin(), a.Values.end());
   const auto [bLow, bHigh] = std::minmax_element(b.Values.begin(), b.Values.end());
   const double range = std::max(*aHigh, *bHigh) - std::min(*aLow, *bLow);
@@ -594,26 +641,28 @@ RefineLevel(const Grid & a, const Grid & b, unsigned int iterations, double fiel
   {
     for (long y = 0; y < a.Height; ++y)
     {
+      float * rowX = &ux.At(0, y);
+      float * rowY = &uy.At(0, y);
       for (long x = 0; x < a.Width; ++x)
       {
-        float &            vx = ux.At(x, y);
-        float &            vy = uy.At(x, y);
-        const double       xa = static_cast<double>(x) - 0.5 * vx;
-        const double       ya = static_cast<double>(y) - 0.5 * vy;
-        const double       xb = static_cast<double>(x) + 0.5 * vx;
-        const double       yb = static_cast<double>(y) + 0.5 * vy;
-        const BilinearSite inA(a.Width, a.Height, xa, ya);
-        const BilinearSite inB(a.Width, a.Height, xb, yb);
-        const double       difference = inB.Of(b.Values.data()) - inA.Of(a.Values.data());
-        const double       gx = 0.5 * (inA.Of(ax.Values.data()) + inB.Of(bx.Values.data()));
-        const double       gy = 0.5 * (inA.Of(ay.Values.data()) + inB.Of(by.Values.data()));
+        const float halfX = 0.5f * rowX[x];
+        const float halfY = 0.5f * rowY[x];
+        const Texel inA =
+          TexelAt(texelsA.data(), a.Width, a.Height, static_cast<float>(x) - halfX, static_cast<float>(y) - halfY);
+        const Texel inB =
+          TexelAt(texelsB.data(), a.Width, a.Height, static_cast<float>(x) + halfX, static_cast<float>(y) + halfY);
+        // The step in doubles: a difference or gradient of floats near their limit stays finite.
+        const double difference = static_cast<double>(inB.Channels[0]) - inA.Channels[0];
+        const double gx = 0.5 * (static_cast<double>(inA.Channels[1]) + inB.Channels[1]);
+        const double gy = 0.5 * (static_cast<double>(inA.Channels[2]) + inB.Channels[2]);
         // Gauss-Newton on (B(p + u/2) - A(p - u/2))^2, damped by the difference itself so that no
         // step exceeds half a pixel (the demons' normalisation).
         const double denominator = gx * gx + gy * gy + difference * difference;
         if (denominator > flat)
         {
-          vx -= static_cast<float>(difference * gx / denominator);
-          vy -= static_cast<float>(difference * gy / denominator);
+          const double step = difference / denominator;
+          rowX[x] -= static_cast<float>(step * gx);
+          rowY[x] -= static_cast<float>(step * gy);
         }
       }
     }
