@@ -95,10 +95,12 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
    * the finest only the last pixel, which a wide kernel would wash out of small structures. */
   double FinestFieldSigma{ 0.0 };
   /** Refinement: also refine the coarsest level from no motion, and go on from the given field only
-   * if it leaves at least 10% less mean squared difference between the images there than no motion
-   * does (default off). Where the images differ by a small motion, a start fitted to sparse matches
-   * can be further off than no motion at all; where they differ by more than the pyramid captures
-   * (a thin structure moving farther than its width), it explains them far better. */
+   * if it leaves at least 10% less mean squared difference between the images there than no
+   * motion does (default off). A given field that explains the images no better than no motion
+   * before refinement is dropped unrefined. Where the images differ by a small motion, a start
+   * fitted to sparse matches can be further off than no motion at all; where they differ by more
+   * than the pyramid captures (a thin structure moving farther than its width), it explains them
+   * far better. */
   bool TryStillStart{ false };
   /** Rendering: sample the images by Keys' cubic convolution (sharper between pixels) instead of
    * bilinearly (default off). */

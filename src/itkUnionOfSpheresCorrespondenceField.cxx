@@ -1104,29 +1104,39 @@ RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const Corr
   // The given start (the sphere samples' fit) against no motion: both refined on the coarsest
   // level, and the finer levels go on from the one that explains the images there.
   const std::size_t coarsestLevel = pyramid.size() - 1;
-  const bool        compareStarts =
-    options.TryStillStart && (std::any_of(field.X.begin(), field.X.end(), [](float v) { return v != 0.0f; }) ||
-                              std::any_of(field.Y.begin(), field.Y.end(), [](float v) { return v != 0.0f; }));
-  const auto sigmaOf = [&options](std::size_t level) {
+  bool              coarsestRefined = false;
+  const auto        sigmaOf = [&options](std::size_t level) {
     return level == 0 && options.FinestFieldSigma > 0.0 ? std::min(options.FieldSigma, options.FinestFieldSigma)
-                                                        : options.FieldSigma;
+                                                               : options.FieldSigma;
   };
-  if (compareStarts)
+  if (options.TryStillStart && (std::any_of(field.X.begin(), field.X.end(), [](float v) { return v != 0.0f; }) ||
+                                std::any_of(field.Y.begin(), field.Y.end(), [](float v) { return v != 0.0f; })))
   {
     const Grid & coarseB = pyramid[coarsestLevel].second;
     Grid         stillX(coarsest.Width, coarsest.Height);
     Grid         stillY(coarsest.Width, coarsest.Height);
-    RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), vx, vy);
-    RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), stillX, stillY);
-    // No motion is the simpler explanation: the given start is kept only where it explains the
-    // images clearly better (10% less mismatch).
-    if (0.9 * MismatchAlong(coarsest, coarseB, stillX, stillY) < MismatchAlong(coarsest, coarseB, vx, vy))
+    // A start that explains the images no better than no motion before refinement is not worth
+    // refining as well (between neighbouring slices of a scan, most are so).
+    if (MismatchAlong(coarsest, coarseB, vx, vy) >= MismatchAlong(coarsest, coarseB, stillX, stillY))
     {
       vx = std::move(stillX);
       vy = std::move(stillY);
     }
+    else
+    {
+      RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), vx, vy);
+      RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), stillX, stillY);
+      // No motion is the simpler explanation: the given start is kept only where it explains the
+      // images clearly better (10% less mismatch).
+      if (0.9 * MismatchAlong(coarsest, coarseB, stillX, stillY) < MismatchAlong(coarsest, coarseB, vx, vy))
+      {
+        vx = std::move(stillX);
+        vy = std::move(stillY);
+      }
+      coarsestRefined = true;
+    }
   }
-  for (std::size_t level = compareStarts ? coarsestLevel : pyramid.size(); level-- > 0;)
+  for (std::size_t level = coarsestRefined ? coarsestLevel : pyramid.size(); level-- > 0;)
   {
     const Grid & levelA = pyramid[level].first;
     if (vx.Width != levelA.Width || vx.Height != levelA.Height)
