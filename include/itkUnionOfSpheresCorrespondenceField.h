@@ -95,7 +95,7 @@ struct UnionOfSpheres_EXPORT CorrespondenceFieldOptions
    * the finest only the last pixel, which a wide kernel would wash out of small structures. */
   double FinestFieldSigma{ 0.0 };
   /** Refinement: also refine the coarsest level from no motion, and go on from the given field only
-   * if it leaves at least 10% less mean squared difference between the images there than no
+   * if it leaves at least a fifth less mean squared difference between the images there than no
    * motion does (default off). A given field that explains the images no better than no motion
    * before refinement is dropped unrefined. Where the images differ by a small motion, a start
    * fitted to sparse matches can be further off than no motion at all; where they differ by more

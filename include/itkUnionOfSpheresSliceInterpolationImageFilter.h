@@ -96,12 +96,12 @@ namespace itk
  * - ModelShrinkFactor (2, 1 .. 64), grey mode, CorrespondenceField: the unions are built from the
  *   slices binned by this factor (at most down to 16 pixels a side; the height scale kept in
  *   spacings of the binned slice).
- * - MaximumModelSize (64, 0 .. 4096; pixels; 0: no limit), grey mode, CorrespondenceField: the
+ * - MaximumModelSize (48, 0 .. 4096; pixels; 0: no limit), grey mode, CorrespondenceField: the
  *   binning grows beyond ModelShrinkFactor until the binned slice's longer side is at most this
  *   many pixels. Between neighbouring slices the unions carry the large motion and the refinement
- *   the detail, so the unions and their matching cost the same per pair whatever the pixels; on
- *   the bundled CT at 512 x 512 this made the filter four times quicker at the same PSNR
- *   (docs/evaluation.md).
+ *   the detail, so the unions and their matching cost the same per pair whatever the pixels
+ *   (docs/evaluation.md: 48 against 64 scores the same on the bundled volumes, twice as quick
+ *   unions; 32 loses the thin bright shell of the tests).
  * - UseSphereSamples (on), grey mode, CorrespondenceField: the fields start from the matched
  *   spheres' moves; off, from zero (the refinement alone, no unions built).
  * - CubicAcrossSlices (on), grey mode, CorrespondenceField: the Catmull-Rom blend through four
@@ -420,7 +420,7 @@ private:
   double                            m_FieldSmoothingScale{ 3.0 };
   bool                              m_CubicAcrossSlices{ true };
   unsigned int                      m_ModelShrinkFactor{ 2 };
-  unsigned int                      m_MaximumModelSize{ 64 };
+  unsigned int                      m_MaximumModelSize{ 48 };
   bool                              m_UseSphereSamples{ true };
   bool                              m_KeepCorrespondenceFields{ false };
   unsigned int                      m_SliceFactor{ 2 };

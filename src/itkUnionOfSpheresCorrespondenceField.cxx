@@ -1127,8 +1127,8 @@ RefineCorrespondenceField(const PlaneImage & a, const PlaneImage & b, const Corr
       RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), vx, vy);
       RefineLevel(coarsest, coarseB, options.Iterations, sigmaOf(coarsestLevel), stillX, stillY);
       // No motion is the simpler explanation: the given start is kept only where it explains the
-      // images clearly better (10% less mismatch).
-      if (0.9 * MismatchAlong(coarsest, coarseB, stillX, stillY) < MismatchAlong(coarsest, coarseB, vx, vy))
+      // images clearly better (a fifth less mismatch).
+      if (0.8 * MismatchAlong(coarsest, coarseB, stillX, stillY) < MismatchAlong(coarsest, coarseB, vx, vy))
       {
         vx = std::move(stillX);
         vy = std::move(stillY);

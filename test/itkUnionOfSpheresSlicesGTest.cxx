@@ -624,7 +624,7 @@ TEST(UnionOfSpheresSliceInterpolation, BasicObjectMethodsPrintEveryOption)
                                                  "FinestFieldSigma 2",
                                                  "TryStillStart 1",
                                                  "ModelShrinkFactor: ",
-                                                 "MaximumModelSize: 64",
+                                                 "MaximumModelSize: 48",
                                                  "UseSphereSamples: 1",
                                                  "KeepCorrespondenceFields: " });
   UnionOfSpheresTest::ExpectBasicObjectMethods(ColourSlices::New().GetPointer(),
