@@ -3,14 +3,15 @@ cmake_minimum_required(VERSION 3.16.3)
 project(UnionOfSpheres VERSION 0.1.0 LANGUAGES C CXX)
 
 set(UnionOfSpheres_LIBRARIES UnionOfSpheres)
-# The ITK modules the command line (examples/) needs beyond the module's public ones: the image,
+# The ITK modules the command line (apps/uos/) needs beyond the module's public ones: the image,
 # mesh and transform IO it registers, and ITK's demons.
 set(UnionOfSpheres_CLI_ITK_COMPONENTS ITKImageIntensity ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOVTK ITKIOJPEG
   ITKIOTIFF ITKIOGDCM ITKIOMeshBase ITKIOMeshOFF ITKIOMeshOBJ ITKIOMeshVTK ITKIOTransformBase
   ITKIOTransformInsightLegacy ITKPDEDeformableRegistration)
 
-# (a) Inside an ITK source tree, as a remote module; uos comes as the module's examples (on with
-# ITK's BUILD_EXAMPLES, as Module_UnionOfSpheres_BUILD_EXAMPLES).
+# (a) Inside an ITK source tree, as a remote module; the example programs, and with them the uos
+# command line, come as the module's examples (on with ITK's BUILD_EXAMPLES, as
+# Module_UnionOfSpheres_BUILD_EXAMPLES).
 if(ITK_SOURCE_DIR OR COMMAND itk_module_impl AND NOT UnionOfSpheres_STANDALONE)
   itk_module_impl()
   itk_module_examples()
@@ -44,8 +45,9 @@ find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_ITK_COMPONENTS})
 if(EXISTS "${ITK_CMAKE_DIR}/ITKModuleExternal.cmake" AND NOT UnionOfSpheres_STANDALONE)
   list(APPEND CMAKE_MODULE_PATH ${ITK_CMAKE_DIR})
   include(ITKModuleExternal)
-  option(Module_UnionOfSpheres_BUILD_EXAMPLES "Build the uos command line" ON)
+  option(Module_UnionOfSpheres_BUILD_EXAMPLES "Build the example programs and the uos command line" ON)
   if(Module_UnionOfSpheres_BUILD_EXAMPLES)
+    add_subdirectory(apps/uos)
     add_subdirectory(examples)
   endif()
   return()
@@ -65,7 +67,8 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 option(BUILD_SHARED_LIBS "Build the UnionOfSpheres library shared (keeps CGAL's link private)" ON)
 option(BUILD_TESTING "Build the tests" ON)
-option(UnionOfSpheres_BUILD_EXAMPLES "Build the uos command line" ON)
+option(UnionOfSpheres_BUILD_APPLICATION "Build the uos command line (apps/uos)" ON)
+option(UnionOfSpheres_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 option(UnionOfSpheres_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(UnionOfSpheres_SANITIZE)
   # Pointer overflow stays recoverable so that one finding inside ITK 5.2 can be suppressed
@@ -83,6 +86,9 @@ if(BUILD_TESTING)
   enable_testing()
 endif()
 add_subdirectory(src)
+if(UnionOfSpheres_BUILD_APPLICATION)
+  add_subdirectory(apps/uos)
+endif()
 if(UnionOfSpheres_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
