@@ -7,7 +7,7 @@ set(UnionOfSpheres_LIBRARIES UnionOfSpheres)
 # mesh and transform IO it registers, and ITK's demons.
 set(UnionOfSpheres_CLI_ITK_COMPONENTS ITKImageIntensity ITKIOPNG ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOVTK ITKIOJPEG
   ITKIOTIFF ITKIOGDCM ITKIOMeshBase ITKIOMeshOFF ITKIOMeshOBJ ITKIOMeshVTK ITKIOTransformBase
-  ITKIOTransformInsightLegacy ITKPDEDeformableRegistration)
+  ITKIOTransformInsightLegacy ITKPDEDeformableRegistration ITKZLIB)
 
 # (a) Inside an ITK source tree, as a remote module; the example programs, and with them the uos
 # command line, come as the module's examples (on with ITK's BUILD_EXAMPLES, as
@@ -86,8 +86,8 @@ if(BUILD_TESTING)
   enable_testing()
 endif()
 add_subdirectory(src)
-if(UnionOfSpheres_BUILD_APPLICATION)
-  add_subdirectory(apps/uos)
+if(UnionOfSpheres_BUILD_APPLICATION OR BUILD_TESTING)
+  add_subdirectory(apps/uos) # without BUILD_APPLICATION, only the tests of its file checks
 endif()
 if(UnionOfSpheres_BUILD_EXAMPLES)
   add_subdirectory(examples)

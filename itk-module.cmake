@@ -22,7 +22,6 @@ itk_module(UnionOfSpheres
   PRIVATE_DEPENDS
     ITKIOGDCM
     ITKGDCM
-    ITKZLIB
   COMPILE_DEPENDS
     ITKQuadEdgeMesh
   TEST_DEPENDS

@@ -29,15 +29,16 @@
 namespace itk
 {
 /** \brief Volumes in and out of slice interpolation: image files and DICOM series directories,
- * read with the checks that ITK's readers leave out and written so that a failure destroys
- * nothing.
+ * read with the checks of their geometry and DICOM bytes that ITK's readers leave out, and written
+ * so that a failure destroys nothing.
  *
  * What UnionOfSpheresSliceInterpolationImageFilter needs around it to take a CT or MR series and
  * give a new one: a DICOM directory read as one volume in slice-position order (refusing several
  * series, a missing slice or uneven spacing), and the interpolated volume written back as a new
- * series whose made slices say they are derived. Files cut short, damaged DICOM files (GDCM
- * aborts the process on some), non-finite voxel sizes and skewed directions are refused with an
- * ExceptionObject that names the file and what is wrong.
+ * series whose made slices say they are derived. Damaged DICOM files (GDCM aborts the process on
+ * some), non-finite voxel sizes, skewed directions and non-finite voxels are refused with an
+ * ExceptionObject that names the file and what is wrong. The byte-level checks of other formats
+ * (PNG, JPEG, NIfTI, MetaImage, gzip) are the `uos` application's (apps/uos/uosFileChecks.h).
  *
  * Reading uses ITK's image IO factories: a program registers them as usual (ITK's
  * `ITK_IO_FACTORY_REGISTER_MANAGER`, set by `include(${ITK_USE_FILE})`).
@@ -65,8 +66,9 @@ struct VolumeFile
   std::vector<std::string> Files{};
 };
 
-/** Reads a 3D image file, or a DICOM series directory (one series, ordered by slice position).
- * Throws ExceptionObject for a 2D image, a voxel that is not finite, a directory with no or several
+/** Reads a 3D image file (after ReadImageInformation()'s checks), or a DICOM series directory
+ * (one series, ordered by slice position, each file checked by CheckDicomFileIsWhole()). Throws
+ * ExceptionObject for a 2D image, a voxel that is not finite, a directory with no or several
  * series, or a series with a missing slice (a gap of more than 1.5 times the usual spacing) or
  * uneven spacing. */
 UnionOfSpheres_EXPORT VolumeFile
@@ -97,22 +99,19 @@ CheckVolumeOutput(const std::string & path);
 UnionOfSpheres_EXPORT bool
 IsDicomDirectoryPath(const std::string & path);
 
-/** Throws ExceptionObject, naming the file, unless a DICOM, PNG or JPEG file (known by its first
- * bytes, whatever its name) holds every byte its structure claims: a DICOM Part 10 file (the "DICM"
- * prefix at byte 128) its file meta information and its elements, a PNG file its chunks up to IEND,
- * a JPEG file its segments and an end-of-image marker. GDCM aborts the process on a DICOM file cut
- * short, libpng on a PNG cut in its header, and ITK's JPEG reader crashes on a JPEG of a few bytes
- * (and reads one cut in its image data without a word). Other files are left alone. */
+/** Throws ExceptionObject, naming the file, unless a DICOM Part 10 file (the "DICM" prefix at
+ * byte 128, whatever its name) holds its file meta information and every element it claims: GDCM
+ * aborts the process on a DICOM file cut short. Other files are left alone. */
 UnionOfSpheres_EXPORT void
-CheckImageFileIsWhole(const std::string & path);
+CheckDicomFileIsWhole(const std::string & path);
 
-/** The image information of an image file (not a DICOM directory), after checks that ITK's
- * readers leave out: the file exists and is whole (CheckImageFileIsWhole()), has at most three dimensions (a fourth of
- * size 1 is allowed), a positive finite voxel size and an orthonormal direction, and holds every byte of pixels its
- * header claims (NIfTI, MetaImage and any gzip-compressed file; ITK would zero-fill a file cut short). Throws
- * ExceptionObject naming the file and what is wrong. */
+/** The image information of an image file as ITK's image IO reads it, after checks that ITK's
+ * readers leave out: the file exists, a DICOM file is whole (CheckDicomFileIsWhole()), the header
+ * parses, the image has at most three dimensions (a fourth of size 1 is allowed), a positive
+ * finite voxel size and an orthonormal direction. Throws ExceptionObject naming the file and what
+ * is wrong. */
 UnionOfSpheres_EXPORT ImageIOBase::Pointer
-                      CheckImageFile(const std::string & path);
+                      ReadImageInformation(const std::string & path);
 
 /** A new DICOM UID under the 2.25 root (random). */
 UnionOfSpheres_EXPORT std::string

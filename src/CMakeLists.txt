@@ -31,9 +31,7 @@ target_include_directories(UnionOfSpheres PUBLIC
   $<BUILD_INTERFACE:${UnionOfSpheres_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/UnionOfSpheres>)
-# Debian's ITK takes zlib from the system, which ITK_LIBRARIES leaves out.
-find_package(ZLIB REQUIRED)
-target_link_libraries(UnionOfSpheres PUBLIC ${ITK_LIBRARIES} PRIVATE CGAL::CGAL ZLIB::ZLIB)
+target_link_libraries(UnionOfSpheres PUBLIC ${ITK_LIBRARIES} PRIVATE CGAL::CGAL)
 target_compile_features(UnionOfSpheres PUBLIC cxx_std_17)
 set_target_properties(UnionOfSpheres PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 install(TARGETS UnionOfSpheres EXPORT UnionOfSpheresTargets

@@ -5,6 +5,23 @@ if(COMMAND itk_module_impl)
   include(${ITK_USE_FILE})
   include(GNUInstallDirs)
 endif()
+# The checks of image files before ITK's readers see them, in a library of the application's own
+# that uos and its unit tests link (built for the tests also where uos itself is not).
+add_library(uosFileChecks STATIC uosFileChecks.cxx)
+target_include_directories(uosFileChecks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(uosFileChecks PUBLIC UnionOfSpheres ${ITK_LIBRARIES})
+if(NOT COMMAND itk_module_impl)
+  # Debian's ITK takes zlib from the system, which ITK_LIBRARIES leaves out.
+  find_package(ZLIB REQUIRED)
+  target_link_libraries(uosFileChecks PRIVATE ZLIB::ZLIB)
+endif()
+if(BUILD_TESTING AND NOT COMMAND itk_module_impl)
+  add_subdirectory(test)
+endif()
+if(NOT UnionOfSpheres_BUILD_APPLICATION AND NOT COMMAND itk_module_impl)
+  return()
+endif()
+
 add_executable(uos
   uos.cxx
   uosCommon.cxx
@@ -17,7 +34,7 @@ add_executable(uos
   uosShapes.cxx
 )
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(uos PRIVATE UnionOfSpheres ${ITK_LIBRARIES} nlohmann_json::nlohmann_json)
+target_link_libraries(uos PRIVATE uosFileChecks nlohmann_json::nlohmann_json)
 target_compile_definitions(uos PRIVATE UnionOfSpheres_VERSION_STRING="${UnionOfSpheres_VERSION}")
 # The installed uos finds the installed library beside it, wherever the prefix is.
 set_target_properties(uos PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

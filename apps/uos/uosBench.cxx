@@ -325,7 +325,7 @@ ResampledInPlane(const Volume * volume, itk::SizeValueType pixels)
 int
 BenchSlices(const Arguments & args)
 {
-  const VolumeIO::VolumeFile ct = VolumeIO::ReadVolume(BenchImage(args, "CraniumCTInferior.mha"));
+  const VolumeIO::VolumeFile ct = ReadCheckedVolume(BenchImage(args, "CraniumCTInferior.mha"));
   // The first --slices slices: enough pairs to time, few enough for a short run.
   const auto slices = static_cast<itk::SizeValueType>(args.GetWholeNumber("slices", 9, 3, 54));
   auto       region = ct.Image->GetLargestPossibleRegion();

@@ -240,7 +240,7 @@ CheckImageFits(const Arguments & args, const std::string & fileName, double byte
   {
     return;
   }
-  const auto  io = VolumeIO::CheckImageFile(fileName);
+  const auto  io = CheckImageFile(fileName);
   double      pixels = 1.0;
   std::string size;
   for (unsigned int d = 0; d < io->GetNumberOfDimensions(); ++d)
@@ -390,10 +390,20 @@ ResetPeakMemory()
   std::ofstream("/proc/self/clear_refs") << "5";
 }
 
+VolumeIO::VolumeFile
+ReadCheckedVolume(const std::string & path)
+{
+  if (!itksys::SystemTools::FileIsDirectory(path))
+  {
+    CheckImageFile(path);
+  }
+  return VolumeIO::ReadVolume(path);
+}
+
 unsigned int
 ImageDimensionOf(const std::string & fileName)
 {
-  const auto   io = VolumeIO::CheckImageFile(fileName);
+  const auto   io = CheckImageFile(fileName);
   unsigned int dimension = io->GetNumberOfDimensions();
   // A 3D file of one slice is a 2D image.
   while (dimension > 2 && io->GetDimensions(dimension - 1) == 1)

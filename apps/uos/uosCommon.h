@@ -32,7 +32,7 @@
 #include "itkRGBPixel.h"
 #include "itkRGBToLuminanceImageFilter.h"
 #include "itkUnionOfSpheresMatching.h"
-#include "itkUnionOfSpheresVolumeIO.h"
+#include "uosFileChecks.h"
 
 #include <chrono>
 #include <cmath>
@@ -48,8 +48,11 @@
 namespace uos
 {
 
-namespace VolumeIO = itk::UnionOfSpheresVolumeIO;
 using Volume = VolumeIO::VolumeType;
+
+/** VolumeIO::ReadVolume() of a volume file after CheckImageFile(), or of a DICOM series directory. */
+VolumeIO::VolumeFile
+ReadCheckedVolume(const std::string & path);
 
 /** An option of a command: --Name, followed by a value unless it is a flag. */
 struct Option
@@ -220,7 +223,7 @@ unsigned int
 ImageDimensionOf(const std::string & fileName);
 
 /** Throws std::invalid_argument, before it is read, if an image file (checked by
- * VolumeIO::CheckImageFile(); a directory, a DICOM series, is left to the series reader) read
+ * CheckImageFile(); a directory, a DICOM series, is left to the series reader) read
  * as pixels of `bytesPerPixel` would not fit in --max-memory, its own buffer included. */
 void
 CheckImageFits(const Arguments & args, const std::string & fileName, double bytesPerPixel);

@@ -213,8 +213,8 @@ Morph(int argc, char ** argv)
   Json json;
   json.Add("a_input", args.Positionals()[0]);
   json.Add("b_input", args.Positionals()[1]);
-  const auto io = VolumeIO::CheckImageFile(args.Positionals()[0]);
-  const auto ioB = VolumeIO::CheckImageFile(args.Positionals()[1]);
+  const auto io = CheckImageFile(args.Positionals()[0]);
+  const auto ioB = CheckImageFile(args.Positionals()[1]);
   if (!args.Has("resample"))
   {
     CheckSameGrid(*io, *ioB, args.Positionals()[0], args.Positionals()[1]);

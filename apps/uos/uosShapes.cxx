@@ -261,7 +261,7 @@ Shapes(int argc, char ** argv)
     if (!IsMeshFile(input))
     {
       dimensions[i] = ImageDimensionOf(input);
-      const auto io = VolumeIO::CheckImageFile(input);
+      const auto io = CheckImageFile(input);
       bytes = bytes && io->GetComponentType() == itk::IOComponentEnum::UCHAR;
     }
   }

@@ -193,7 +193,7 @@ IsColourVolumeFile(const std::string & path)
   {
     return false;
   }
-  VolumeIO::CheckImageFileIsWhole(path);
+  CheckImageFileIsWhole(path);
   auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
   if (!io)
   {
@@ -680,7 +680,7 @@ Slices(int argc, char ** argv)
     return ColourSlices(args);
   }
   CheckImageFits(args, args.Positionals()[0], sizeof(Volume::PixelType));
-  VolumeIO::VolumeFile input = VolumeIO::ReadVolume(args.Positionals()[0]);
+  VolumeIO::VolumeFile input = ReadCheckedVolume(args.Positionals()[0]);
   auto                 filter = MakeSliceFilter(args, input.Image);
   SetSliceFactor(args, filter);
   CheckSliceRequest(args, filter);
@@ -903,7 +903,7 @@ Evaluate(int argc, char ** argv)
   args.Expect(1);
   const auto factor = static_cast<itk::IndexValueType>(args.GetWholeNumber("keep", 0, 2, MaximumSliceFactor));
   CheckImageFits(args, args.Positionals()[0], sizeof(Volume::PixelType));
-  const VolumeIO::VolumeFile truthFile = VolumeIO::ReadVolume(args.Positionals()[0]);
+  const VolumeIO::VolumeFile truthFile = ReadCheckedVolume(args.Positionals()[0]);
   Json                       json;
   LeaveOut(args, truthFile.Image, factor, json);
   json.Print(std::cout, args.Has("json"));

@@ -68,7 +68,7 @@ bool
 IsMeshFile(const std::string & fileName)
 {
   // Before ITK's readers are asked: some abort the process on a damaged file.
-  VolumeIO::CheckImageFileIsWhole(fileName);
+  CheckImageFileIsWhole(fileName);
   return !itk::ImageIOFactory::CreateImageIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode) &&
          itk::MeshIOFactory::CreateMeshIO(fileName.c_str(), itk::IOFileModeEnum::ReadMode);
 }
