@@ -19,6 +19,7 @@
 #define itkUnionOfSpheresColorMorphImageFilter_hxx
 
 #include "itkUnionOfSpheresColorMorphImageFilter.h"
+#include "itkUnionOfSpheresLuminance.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkUnionOfSpheresImageStages.h"
 #include <chrono>

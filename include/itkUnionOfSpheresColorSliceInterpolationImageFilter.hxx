@@ -19,6 +19,7 @@
 #define itkUnionOfSpheresColorSliceInterpolationImageFilter_hxx
 
 #include "itkUnionOfSpheresColorSliceInterpolationImageFilter.h"
+#include "itkUnionOfSpheresLuminance.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkUnionOfSpheresImageStages.h"

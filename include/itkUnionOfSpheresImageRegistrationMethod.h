@@ -18,7 +18,7 @@
 #ifndef itkUnionOfSpheresImageRegistrationMethod_h
 #define itkUnionOfSpheresImageRegistrationMethod_h
 
-#include "itkUnionOfSpheresImageStages.h"
+#include "itkUnionOfSpheresHeightFieldModelOptions.h"
 #include "itkUnionOfSpheresImageRegistrationBase.h"
 #include <vector>
 

@@ -19,6 +19,7 @@
 #define itkUnionOfSpheresImageRegistrationMethod_hxx
 
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
+#include "itkUnionOfSpheresImageStages.h"
 #include "itkBinShrinkImageFilter.h"
 #include <algorithm>
 #include <exception>

@@ -24,7 +24,7 @@
 #include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkUnionOfSpheresInterpolator.h"
 #include <limits>
-#include "itkUnionOfSpheresImageStages.h"
+#include "itkUnionOfSpheresHeightFieldModelOptions.h"
 #include <tuple>
 
 namespace itk

@@ -19,6 +19,7 @@
 #define itkUnionOfSpheresMorphImageFilter_hxx
 
 #include "itkUnionOfSpheresMorphImageFilter.h"
+#include "itkUnionOfSpheresPixelTracking.h"
 #include "itkAffineTransform.h"
 #include "itkUnionOfSpheresImageRegistrationMethod.h"
 #include "itkLinearInterpolateImageFunction.h"

@@ -22,7 +22,7 @@
 #include "itkUnionOfSpheres.h"
 #include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkUnionOfSpheresInterpolation.h"
-#include "itkUnionOfSpheresImageStages.h"
+#include "itkUnionOfSpheresHeightFieldModelOptions.h"
 #include <array>
 #include <map>
 #include <memory>

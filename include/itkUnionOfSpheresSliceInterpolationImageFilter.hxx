@@ -19,6 +19,8 @@
 #define itkUnionOfSpheresSliceInterpolationImageFilter_hxx
 
 #include "itkUnionOfSpheresSliceInterpolationImageFilter.h"
+#include "itkUnionOfSpheresImageStages.h"
+#include "itkUnionOfSpheresPixelTracking.h"
 #include "itkBinShrinkImageFilter.h"
 #include "itkBinaryImageToUnionOfSpheresFilter.h"
 #include "itkImageRegionConstIterator.h"
