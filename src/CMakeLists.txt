@@ -4,6 +4,8 @@ find_package(CGAL REQUIRED)
 set(UnionOfSpheres_SRCS
   itkUnionOfSpheresAssignment.cxx
   itkUnionOfSpheresBinaryMask.cxx
+  itkUnionOfSpheresBoundarySamples.cxx
+  itkUnionOfSpheresClosestPoints.cxx
   itkUnionOfSpheresClustering.cxx
   itkUnionOfSpheresCorrespondenceField.cxx
   itkUnionOfSpheresDelaunay.cxx
