@@ -31,13 +31,14 @@ endif()
 macro(itk_module name)
   cmake_parse_arguments(_UnionOfSpheres_Module "EXCLUDE_FROM_DEFAULT;ENABLE_SHARED" "DESCRIPTION"
     "DEPENDS;PRIVATE_DEPENDS;COMPILE_DEPENDS;TEST_DEPENDS" ${ARGN})
-  set(UnionOfSpheres_ITK_COMPONENTS ${_UnionOfSpheres_Module_DEPENDS} ${_UnionOfSpheres_Module_PRIVATE_DEPENDS}
-    ${_UnionOfSpheres_Module_COMPILE_DEPENDS}
-    ${_UnionOfSpheres_Module_TEST_DEPENDS})
+  set(UnionOfSpheres_LIBRARY_ITK_COMPONENTS ${_UnionOfSpheres_Module_DEPENDS} ${_UnionOfSpheres_Module_PRIVATE_DEPENDS}
+    ${_UnionOfSpheres_Module_COMPILE_DEPENDS})
+  set(UnionOfSpheres_TEST_ITK_COMPONENTS ${_UnionOfSpheres_Module_TEST_DEPENDS})
 endmacro()
 include(${CMAKE_CURRENT_SOURCE_DIR}/itk-module.cmake)
-list(REMOVE_ITEM UnionOfSpheres_ITK_COMPONENTS ITKTestKernel ITKGoogleTest)
-list(APPEND UnionOfSpheres_ITK_COMPONENTS ${UnionOfSpheres_CLI_ITK_COMPONENTS})
+list(REMOVE_ITEM UnionOfSpheres_TEST_ITK_COMPONENTS ITKTestKernel ITKGoogleTest)
+set(UnionOfSpheres_ITK_COMPONENTS ${UnionOfSpheres_LIBRARY_ITK_COMPONENTS} ${UnionOfSpheres_TEST_ITK_COMPONENTS}
+  ${UnionOfSpheres_CLI_ITK_COMPONENTS})
 list(REMOVE_DUPLICATES UnionOfSpheres_ITK_COMPONENTS)
 find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_ITK_COMPONENTS})
 
@@ -54,10 +55,20 @@ if(EXISTS "${ITK_CMAKE_DIR}/ITKModuleExternal.cmake" AND NOT UnionOfSpheres_STAN
 endif()
 
 # (c) Plain standalone build, e.g. against Debian's ITK 5.2, which lacks ITKModuleExternal.cmake.
-include(${ITK_USE_FILE})
-# The module's code is compiled with the warning flags an ITK tree gives it; ITK's headers are
-# system headers here, so that what warns is the module's own code (ITK 5.2 warns in itkSize.h).
-include_directories(SYSTEM ${ITK_INCLUDE_DIRS})
+# The library links the ITK modules it needs, not those its tests and the command line add, and
+# registers no image IO: a program does. The tests, uos and the examples each find what they add
+# and register its IO in their own directory, as any program using the module does:
+# uos_use_itk(COMPONENTS...).
+macro(uos_use_itk)
+  find_package(ITK 5.2 REQUIRED COMPONENTS ${UnionOfSpheres_LIBRARY_ITK_COMPONENTS} ${ARGN})
+  include(${ITK_USE_FILE})
+  # The module's code is compiled with the warning flags an ITK tree gives it; ITK's headers are
+  # system headers here, so that what warns is the module's own code (ITK 5.2 warns in itkSize.h).
+  include_directories(SYSTEM ${ITK_INCLUDE_DIRS})
+endmacro()
+set(ITK_NO_IO_FACTORY_REGISTER_MANAGER ON)
+uos_use_itk()
+set(ITK_NO_IO_FACTORY_REGISTER_MANAGER OFF)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wall -Wcast-align -Wctad-maybe-unsupported -Wdisabled-optimization -Wextra -Wformat=2
     -Wno-format-nonliteral -Wno-strict-overflow -Woverloaded-virtual -Wpointer-arith -Wshadow -Wstrict-null-sentinel

@@ -1,11 +1,15 @@
 # Short programs an ITK user copies from, built the way ITKModuleTemplate builds its examples: in an
 # ITK tree or an ITKModuleExternal build ITK finds the module as one of its own; in the plain
-# standalone build the library target and ITK are there already.
+# standalone build the library is a target of this project, and ITK is found with the IO the
+# examples read and write (uos_use_itk, the top-level CMakeLists.txt).
 cmake_minimum_required(VERSION 3.16.3)
 project(UnionOfSpheresExamples)
 
-if(COMMAND itk_module_impl OR NOT TARGET UnionOfSpheres)
-  find_package(ITK REQUIRED COMPONENTS UnionOfSpheres ITKIOImageBase ITKIOMeta ITKIONIFTI ITKIOPNG ITKImageGrid)
+set(UnionOfSpheresExamples_ITK_COMPONENTS ITKIOImageBase ITKIOMeta ITKIONIFTI ITKIOPNG ITKImageGrid)
+if(COMMAND uos_use_itk)
+  uos_use_itk(${UnionOfSpheresExamples_ITK_COMPONENTS})
+else()
+  find_package(ITK REQUIRED COMPONENTS UnionOfSpheres ${UnionOfSpheresExamples_ITK_COMPONENTS})
   include(${ITK_USE_FILE})
 endif()
 

@@ -4,6 +4,8 @@ if(COMMAND itk_module_impl)
   find_package(ITK REQUIRED COMPONENTS UnionOfSpheres ${UnionOfSpheres_CLI_ITK_COMPONENTS})
   include(${ITK_USE_FILE})
   include(GNUInstallDirs)
+else()
+  uos_use_itk(${UnionOfSpheres_CLI_ITK_COMPONENTS})
 endif()
 # The checks of image files before ITK's readers see them, in a library of the application's own
 # that uos and its unit tests link (built for the tests also where uos itself is not).

@@ -18,6 +18,7 @@
 // The checks uos makes of image files before ITK's readers see them (uosFileChecks.h).
 
 #include "uosFileChecks.h"
+#include "itkImageFileReader.h" // registers the image IO this program reads with (ITK_USE_FILE)
 #include "itkUnionOfSpheresTestHelpers.h"
 #include "itksys/SystemTools.hxx"
 
