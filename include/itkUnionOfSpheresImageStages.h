@@ -22,6 +22,7 @@
 #include "itkImageRegionIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkImageToUnionOfSpheresFilter.h"
+#include "itkDataObject.h"
 #include "itkInterpolateImageFunction.h"
 #include "itkUnionOfSpheresCorrespondenceField.h"
 #include "itkUnionOfSpheresHeightFieldModelOptions.h"
@@ -55,6 +56,17 @@ SecondsSince(std::chrono::steady_clock::time_point start)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+/** Creates, on the calling thread, the ITK globals that the pipelines a job builds and updates read
+ * on their first use (DataObject's GlobalReleaseDataFlag, Object's GlobalWarningDisplay). ITK 5.2
+ * creates a global at its first read without a lock (itkSingleton.h), so two worker threads that
+ * read one first at the same moment leak a copy (LeakSanitizer saw it, once in some hundred runs). */
+inline void
+CreateGlobalsBeforeThreads()
+{
+  static_cast<void>(DataObject::GetGlobalReleaseDataFlag());
+  static_cast<void>(Object::GetGlobalWarningDisplay());
+}
+
 /** Runs job(0) and job(1) side by side on `threader` (two work units at most, `workUnits` if fewer;
  * two independent unions gain more this way than from splitting each one's triangulation into
  * tiles, which costs overlap) and rethrows the first error as it was thrown. */
@@ -62,6 +74,7 @@ template <typename TJob>
 void
 RunTwoSideBySide(MultiThreaderBase * threader, unsigned int workUnits, const TJob & job)
 {
+  CreateGlobalsBeforeThreads();
   std::exception_ptr errors[2];
   threader->SetNumberOfWorkUnits(std::min(2u, workUnits));
   threader->ParallelizeArray(

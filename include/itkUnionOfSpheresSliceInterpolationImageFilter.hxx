@@ -595,6 +595,7 @@ void
 UnionOfSpheresSliceInterpolationImageFilter<TInputImage, TOutputImage>::RunInParallel(std::size_t  jobs,
                                                                                       const TJob & job)
 {
+  UnionOfSpheresImageStages::CreateGlobalsBeforeThreads(); // each job builds and updates ITK filters
   MultiThreaderBase * threader = this->GetMultiThreader();
   threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   std::vector<StageSeconds>       seconds(jobs);
