@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -34,9 +35,13 @@
 #include <map>
 #include <regex>
 #include <sstream>
-#include <unistd.h>
 #ifdef __GLIBC__
 #  include <malloc.h>
+#endif
+#ifdef _WIN32
+#  include <io.h>
+#else
+#  include <unistd.h>
 #endif
 
 namespace uos
@@ -44,6 +49,18 @@ namespace uos
 
 namespace
 {
+
+/** Whether standard error is a terminal (where a progress line can be redrawn). */
+bool
+StandardErrorIsATerminal()
+{
+#ifdef _WIN32
+  return _isatty(_fileno(stderr)) != 0;
+#else
+  return isatty(STDERR_FILENO) != 0;
+#endif
+}
+
 /** The options every command takes. */
 const OptionTable commonOptions{ { "help", true }, { "json", true }, { "max-memory" } };
 
@@ -339,7 +356,7 @@ void
 WatchProgress(itk::ProcessObject * filter, const std::string & label,
               const std::function<std::string(double)> & describeDone)
 {
-  if (!isatty(STDERR_FILENO))
+  if (!StandardErrorIsATerminal())
   {
     return;
   }
@@ -522,7 +539,8 @@ CheckOutputs(const std::vector<std::string> & inputs, const std::vector<std::str
       throw std::invalid_argument("cannot write the output " + output + ": the directory " + directory +
                                   " does not exist");
     }
-    if (itksys::SystemTools::FileExists(resolved) && access(resolved.c_str(), W_OK) != 0)
+    if (itksys::SystemTools::FileExists(resolved) &&
+        !itksys::SystemTools::TestFileAccess(resolved, itksys::TEST_FILE_WRITE))
     {
       throw std::invalid_argument("cannot write the output " + output + ": permission denied");
     }
