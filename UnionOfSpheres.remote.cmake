@@ -46,8 +46,9 @@
 #       build (Debian's ITK has none).
 
 # This file goes to ITK's Modules/Remote/. GIT_REPOSITORY is where ITK's remote modules are kept,
-# for when the module is published there; tools/check-itk-tree.sh checks this file with a clone of
-# this repository in its place.
+# for when the module is published there; GIT_TAG pins a commit, as ITK asks of every remote module
+# (moved on when ITK takes a new version of the module). tools/check-itk-tree.sh checks this file
+# with a clone of this repository and its HEAD in their place.
 itk_fetch_module(
   UnionOfSpheres
   "Unions of spheres from images and shapes: slice interpolation and morphing, registration (rigid
@@ -55,5 +56,5 @@ to affine, mirror symmetry in 2D and 3D) and shape interpolation, after Tam & Fo
 Fournier. Needs CGAL."
   MODULE_COMPLIANCE_LEVEL 2
   GIT_REPOSITORY https://github.com/InsightSoftwareConsortium/ITKUnionOfSpheres.git
-  GIT_TAG main
+  GIT_TAG b9dfb7ff7f77025b14db2221d2446c7fa0ae55a4
   )
