@@ -113,7 +113,7 @@ CheckDicomFileIsWhole(const std::string & path);
 UnionOfSpheres_EXPORT ImageIOBase::Pointer
                       ReadImageInformation(const std::string & path);
 
-/** A new DICOM UID under the 2.25 root (random). */
+/** A new DICOM UID: GDCM's root and a random (RFC 4122) UUID, from GDCM's generator. */
 UnionOfSpheres_EXPORT std::string
                       NewDicomUid();
 

@@ -34,6 +34,7 @@
 #include "gdcmItem.h"
 #include "gdcmReader.h"
 #include "gdcmSequenceOfItems.h"
+#include "gdcmUIDGenerator.h"
 #include "gdcmWriter.h"
 
 #include <algorithm>
@@ -48,7 +49,6 @@
 #include <limits>
 #include <numeric>
 #include <iomanip>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -708,12 +708,10 @@ IsDicomDirectoryPath(const std::string & path)
 std::string
 NewDicomUid()
 {
-  // 2.25.<decimal integer> (ISO/IEC 9834-8 form) from 126 random bits: 38 digits, no leading zero.
-  static std::mt19937_64 generator{ std::random_device{}() };
-  std::ostringstream     uid;
-  uid << "2.25." << (generator() % 9000000000000000000ull + 1000000000000000000ull) << std::setw(19)
-      << std::setfill('0') << generator() % 10000000000000000000ull;
-  return uid.str();
+  // GDCM's generator: its root and an RFC 4122 UUID from the system's random source, so that two
+  // runs cannot repeat each other's UIDs (a generator seeded with 32 bits has only 2^32 sequences).
+  gdcm::UIDGenerator generator;
+  return generator.Generate();
 }
 
 VolumeFile

@@ -25,11 +25,13 @@
 #include "itksys/SystemTools.hxx"
 #include "gdcmReader.h"
 #include "gdcmSequenceOfItems.h"
+#include "gdcmUIDGenerator.h"
 #include "itkUnionOfSpheresVolumeIO.h"
 #include "itkUnionOfSpheresTestHelpers.h"
 #include <gtest/gtest.h>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <vector>
 
 namespace
@@ -311,5 +313,19 @@ TEST(UnionOfSpheresVolumes, DamagedDicomFilesAreNamedInsteadOfAborting)
     }
     UnionOfSpheresTest::ExpectThrowNaming<itk::ExceptionObject>(
       [&] { static_cast<void>(VolumeIO::ReadVolume(victim)); }, "is damaged");
+  }
+}
+
+TEST(UnionOfSpheresVolumes, NewDicomUidsAreValidAndDistinct)
+{
+  // Series, study and instance UIDs of a written series: valid DICOM UIDs (digits and dots, at most
+  // 64 characters, GDCM's check), none repeated.
+  std::set<std::string> seen;
+  for (int k = 0; k < 2000; ++k)
+  {
+    const std::string uid = VolumeIO::NewDicomUid();
+    ASSERT_LE(uid.size(), 64u) << uid;
+    ASSERT_TRUE(gdcm::UIDGenerator::IsValid(uid.c_str())) << uid;
+    ASSERT_TRUE(seen.insert(uid).second) << uid << " came twice";
   }
 }
